@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.25)
+project(inkgrid VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Comic-strip rendering after Peter Hall: a CPU ray tracer with a procedural slab grid")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(INKGRID_BUILD_TESTS "Build the Catch2 test suite" ON)
+
+# Warnings for our own targets only, through an INTERFACE target.
+add_library(inkgrid_warnings INTERFACE)
+target_compile_options(inkgrid_warnings INTERFACE -Wall -Wextra -Wpedantic)
+
+find_package(glm REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(OpenImageIO REQUIRED)
+find_package(tinyobjloader REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(TBB REQUIRED)
+
+# Tricky: Debian's OpenImageIO target lists /usr/include/opencv4 as an include directory although
+# nothing of OpenCV is needed; CMake refuses a missing include directory, so drop it.
+foreach(prop INTERFACE_INCLUDE_DIRECTORIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES)
+  get_target_property(dirs OpenImageIO::OpenImageIO ${prop})
+  if(dirs)
+    list(REMOVE_ITEM dirs "/usr/include/opencv4")
+    set_target_properties(OpenImageIO::OpenImageIO PROPERTIES ${prop} "${dirs}")
+  endif()
+endforeach()
+
+add_subdirectory(hatch)
+add_subdirectory(renderer)
+add_subdirectory(io)
+add_subdirectory(apps)
+
+if(INKGRID_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

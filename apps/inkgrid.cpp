@@ -1,0 +1,168 @@
+// The inkgrid command line: renders scene files (or the built-in kitchen) in comic-strip style.
+#include "apps/progress.h"
+#include "io/image_file.h"
+#include "io/input_error.h"
+#include "io/scene_loader.h"
+#include "io/style_reader.h"
+#include "renderer/render.h"
+
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+namespace {
+
+using namespace inkgrid;
+
+constexpr int kExitBadInput = 2;
+constexpr int kExitFailure = 1;
+
+struct RenderArgs {
+    std::string scene;
+    std::string output = "inkgrid.png";
+    int spp = 0, threads = 0, width = 0, height = 0;
+    std::string pattern;
+    std::vector<std::string> aovs;
+    bool quiet = false;
+};
+
+struct AovOutput {
+    Aov aov;
+    std::filesystem::path path;
+};
+
+ImageKind kind_of(Aov aov) {
+    switch (aov) {
+    case Aov::normal: return ImageKind::normal;
+    case Aov::depth: return ImageKind::depth;
+    default: return aov_info(aov).is_color ? ImageKind::color : ImageKind::data;
+    }
+}
+
+std::string aov_name_list() {
+    std::string names;
+    for (const AovInfo& info : aov_infos()) names += (names.empty() ? "" : ", ") + std::string(info.name);
+    return names;
+}
+
+std::vector<AovOutput> parse_aov_args(const std::vector<std::string>& args) {
+    std::vector<AovOutput> outputs;
+    for (const std::string& arg : args) {
+        const std::size_t eq = arg.find('=');
+        const auto aov = eq == std::string::npos ? std::nullopt : parse_aov(arg.substr(0, eq));
+        if (!aov || eq + 1 >= arg.size())
+            throw InputError("--aov", arg, "expected NAME=FILE with NAME one of " + aov_name_list());
+        outputs.push_back({*aov, arg.substr(eq + 1)});
+    }
+    return outputs;
+}
+
+/// Applies the command line's overrides to a loaded scene.
+void apply_overrides(Scene& scene, const RenderArgs& args) {
+    ImageSettings& image = scene.image;
+    const double aspect = double(image.width) / double(image.height);
+    if (args.width > 0 && args.height > 0) {
+        image.width = args.width, image.height = args.height;
+    } else if (args.width > 0) { // one side given: keep the scene's aspect ratio
+        image.width = args.width;
+        image.height = std::max(1, int(std::lround(args.width / aspect)));
+    } else if (args.height > 0) {
+        image.height = args.height;
+        image.width = std::max(1, int(std::lround(args.height * aspect)));
+    }
+    if (image.width > 16384 || image.height > 16384 || double(image.width) * image.height > 8192.0 * 8192.0)
+        throw InputError("--width/--height", "", "the image must be at most 16384 on a side and 8192 x 8192 pixels in all");
+    if (args.spp > 0) image.spp = args.spp;
+    if (!args.pattern.empty()) {
+        const auto pattern = hatch::parse_pattern(args.pattern);
+        if (!pattern)
+            throw InputError("--pattern", args.pattern,
+                             "not a pattern: give 8 characters of 0 and 1 or one of " + pattern_name_list());
+        for (Style& style : scene.styles) style.hatch.pattern = *pattern;
+    }
+}
+
+std::string summary_line(const Scene& scene, int threads, const RenderStats& stats) {
+    const double rays = double(stats.primary_rays + stats.shadow_rays);
+    const double seconds = stats.render_seconds;
+    char line[256];
+    std::snprintf(line, sizeof line, "%dx%d, %d spp, %d thread%s: %.2f s, %.2f M rays, %.1f Mrays/s",
+                  scene.image.width, scene.image.height, scene.image.spp, threads, threads == 1 ? "" : "s",
+                  seconds, rays * 1e-6, seconds > 0 ? rays * 1e-6 / seconds : 0.0);
+    return line;
+}
+
+int run_render(const RenderArgs& args) {
+    LoadedScene loaded = args.scene.empty() ? load_default_scene() : load_scene(args.scene);
+    for (const std::string& warning : loaded.warnings) std::fprintf(stderr, "inkgrid: warning: %s\n", warning.c_str());
+    Scene& scene = loaded.scene;
+    apply_overrides(scene, args);
+
+    const std::filesystem::path output = args.output;
+    const std::vector<AovOutput> aov_outputs = parse_aov_args(args.aovs);
+    check_output_path(output);
+    for (const AovOutput& a : aov_outputs) check_output_path(a.path);
+
+    RenderProgress progress;
+    RenderOptions options;
+    options.threads = args.threads;
+    options.progress = &progress;
+    for (const AovOutput& a : aov_outputs) options.aovs.push_back(a.aov);
+
+    ProgressPrinter printer(progress, args.quiet);
+    const RenderResult result = render(scene, options);
+    printer.stop();
+
+    write_image(output, result.beauty, ImageKind::color);
+    for (const AovOutput& a : aov_outputs) write_image(a.path, *result.aov(a.aov), kind_of(a.aov));
+    const int threads = args.threads > 0 ? args.threads : default_thread_count();
+    std::fprintf(stderr, "%s\n", summary_line(scene, threads, result.stats).c_str());
+    return 0;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"inkgrid: comic-strip rendering (after Peter Hall) with a procedural slab grid"};
+    app.set_version_flag("--version", std::string("inkgrid ") + INKGRID_VERSION);
+    app.require_subcommand(1);
+
+    RenderArgs args;
+    CLI::App* render_cmd = app.add_subcommand("render", "Render a scene file (or the built-in kitchen) to an image");
+    render_cmd->add_option("scene", args.scene, "Scene JSON file (default: the built-in kitchen scene)");
+    render_cmd->add_option("-o,--output", args.output, "Output image: .png, .jpg, .tif or .exr")
+        ->capture_default_str();
+    render_cmd->add_option("--spp", args.spp, "Samples per pixel (overrides the scene)")->check(CLI::Range(1, 4096));
+    render_cmd->add_option("--threads", args.threads, "Render threads (default: all cores)")->check(CLI::Range(1, 1024));
+    render_cmd->add_option("--width", args.width, "Image width in pixels (keeps the aspect ratio if alone)")
+        ->check(CLI::Range(1, 16384));
+    render_cmd->add_option("--height", args.height, "Image height in pixels (keeps the aspect ratio if alone)")
+        ->check(CLI::Range(1, 16384));
+    render_cmd->add_option("--pattern", args.pattern,
+                           "Pattern for every object: 8 characters of 0/1 or one of " + pattern_name_list());
+    render_cmd->add_option("--aov", args.aovs, "Extra image NAME=FILE, NAME one of " + aov_name_list());
+    render_cmd->add_flag("-q,--quiet", args.quiet, "No progress output (the summary line stays)");
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        if (e.get_exit_code() == 0) return app.exit(e);
+        std::fprintf(stderr, "inkgrid: %s\n", e.what());
+        std::fprintf(stderr, "Run 'inkgrid --help' or 'inkgrid render --help' for usage.\n");
+        return kExitBadInput;
+    }
+
+    try {
+        return run_render(args);
+    } catch (const InputError& e) {
+        std::fprintf(stderr, "inkgrid: %s\n", e.what());
+        return kExitBadInput;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "inkgrid: error: %s\n", e.what());
+        return kExitFailure;
+    }
+}

@@ -1,0 +1,113 @@
+#include "hatch/hatch.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
+
+namespace inkgrid::hatch {
+
+namespace {
+glm::mat3 rotation_xyz(glm::vec3 degrees) {
+    const glm::vec3 r = glm::radians(degrees);
+    const float cx = std::cos(r.x), sx = std::sin(r.x);
+    const float cy = std::cos(r.y), sy = std::sin(r.y);
+    const float cz = std::cos(r.z), sz = std::sin(r.z);
+    // Column-major: each glm::mat3 constructor argument group is a column.
+    const glm::mat3 rx(1, 0, 0, 0, cx, sx, 0, -sx, cx);
+    const glm::mat3 ry(cy, 0, -sy, 0, 1, 0, sy, 0, cy);
+    const glm::mat3 rz(cz, sz, 0, -sz, cz, 0, 0, 0, 1);
+    return rz * ry * rx;
+}
+} // namespace
+
+GridFrame make_grid_frame(glm::vec3 rotate_degrees, float scale, glm::vec3 offset) {
+    return GridFrame{rotation_xyz(rotate_degrees), offset, scale};
+}
+
+GridFrame attach_grid_frame(const GridFrame& frame, const glm::mat3& rotation,
+                            glm::vec3 translation) {
+    return GridFrame{rotation * frame.axes, rotation * frame.origin + translation, frame.scale};
+}
+
+SlabSample make_slab_sample(const GridFrame& frame, glm::vec3 point, glm::vec3 normal,
+                            glm::vec3 dpdx, glm::vec3 dpdy) {
+    const float inv_scale = 1.0f / frame.scale;
+    const glm::vec3 rel = point - frame.origin;
+    SlabSample s;
+    for (int a = 0; a < 3; ++a) {
+        const glm::vec3 axis = frame.axes[a];
+        s.grid[a] = glm::dot(axis, rel) * inv_scale;
+        s.width_factor[a] = width_factor(axis, normal);
+        s.half_extent[a] =
+            0.5f * (std::abs(glm::dot(axis, dpdx)) + std::abs(glm::dot(axis, dpdy))) * inv_scale;
+    }
+    return s;
+}
+
+float energy(glm::vec3 lit_color) {
+    const float e = std::max({lit_color.r, lit_color.g, lit_color.b});
+    return std::clamp(e, 0.0f, 1.0f);
+}
+
+float adapted_gap(float g0, float k, float energy) {
+    return std::ldexp(g0, int(std::floor(k * energy)));
+}
+
+float adapted_width(float w0, float k, float energy) {
+    return std::ldexp(w0, int(std::floor(-k * energy)));
+}
+
+float width_factor(glm::vec3 slab_normal, glm::vec3 surface_normal) {
+    const float c = glm::dot(slab_normal, surface_normal);
+    return std::sqrt(std::max(0.0f, 1.0f - c * c));
+}
+
+float nearest_plane_distance(float u, float gap) {
+    const float r = u - gap * std::floor(u / gap);
+    return std::clamp(std::min(r, gap - r), 0.0f, 0.5f * gap);
+}
+
+float slab_coverage(float u, float gap, float half_width, float half_extent) {
+    if (!(half_width > 0.0f)) return 0.0f; // parallel to the set: no lines, even on a plane
+    if (half_width >= 0.5f * gap) return 1.0f;
+    const float r = u - gap * std::floor(u / gap); // position within the period, [0, gap)
+    // Tricky: below a thousandth of a gap, float cancellation in the box filter costs more
+    // than point sampling loses; both give the same answer at that scale.
+    if (half_extent < 1e-3f * gap) return std::min(r, gap - r) <= half_width ? 1.0f : 0.0f;
+    // Ink accumulated from 0 to x: 2w per whole period, plus the partial slabs of the last one
+    // (a period [0, gap) is inked on [0, w] and [gap - w, gap)).
+    const auto cumulative = [gap, half_width](float x) {
+        const float periods = std::floor(x / gap);
+        const float s = x - periods * gap;
+        return periods * 2.0f * half_width + std::min(s, half_width) +
+               std::max(0.0f, s - (gap - half_width));
+    };
+    const float covered = cumulative(r + half_extent) - cumulative(r - half_extent);
+    return std::clamp(covered / (2.0f * half_extent), 0.0f, 1.0f);
+}
+
+float pattern_coverage(Pattern pattern, glm::vec3 c) {
+    const auto entry = [pattern](int i) { return float((pattern.table >> i) & 1u); };
+    // Tricky: a + t (b - a) (not (1 - t) a + t b) keeps constant tables exact.
+    const auto lerp = [](float a, float b, float t) { return a + t * (b - a); };
+    float by_uv[4];
+    for (int uv = 0; uv < 4; ++uv) by_uv[uv] = lerp(entry(2 * uv), entry(2 * uv + 1), c.z);
+    const float u0 = lerp(by_uv[0], by_uv[1], c.y);
+    const float u1 = lerp(by_uv[2], by_uv[3], c.y);
+    return lerp(u0, u1, c.x);
+}
+
+float ink(const HatchParams& params, float energy, const SlabSample& sample) {
+    const float gap = adapted_gap(params.gap, params.k, energy);
+    const float width = adapted_width(params.width, params.k, energy);
+    const bool filtered = params.antialias == Antialias::coverage;
+    glm::vec3 c;
+    for (int a = 0; a < 3; ++a)
+        c[a] = slab_coverage(sample.grid[a], gap, width * sample.width_factor[a],
+                             filtered ? sample.half_extent[a] : 0.0f);
+    return pattern_coverage(params.pattern, c);
+}
+
+} // namespace inkgrid::hatch

@@ -1,0 +1,71 @@
+#!/usr/bin/env bash
+# inkgrid.sh: the quick start. On Debian 12 it installs the packages inkgrid needs (apt-get, with
+# sudo when not root), configures CMake in Release, builds incrementally, then runs.
+#
+#   ./inkgrid.sh render [ARGS...]   render (no ARGS: the built-in kitchen scene to inkgrid.png);
+#                                   ARGS are those of 'inkgrid render', e.g. a scene and -o FILE
+#   ./inkgrid.sh test [ARGS...]     run every test through CTest (ARGS go to ctest)
+#   ./inkgrid.sh build              install and build only
+#   ./inkgrid.sh bench [ARGS...]    run the benchmark harness (ARGS go to inkgrid-bench)
+#
+# Environment: BUILD_DIR (default: build), JOBS (default: all cores).
+set -euo pipefail
+cd "$(dirname "$0")"
+root=$(pwd)
+build_dir=${BUILD_DIR:-build}
+
+packages=(
+  g++ cmake ninja-build pkg-config
+  libembree-dev libglm-dev libopenimageio-dev openimageio-tools libtinyobjloader-dev
+  nlohmann-json3-dev catch2 libcli11-dev libtbb-dev
+  fonts-dejavu-core
+)
+
+install_missing() {
+  local missing=()
+  for p in "${packages[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  local sudo=()
+  if [ "$(id -u)" != 0 ]; then
+    command -v sudo >/dev/null || { echo "inkgrid.sh: need root or sudo to install: ${missing[*]}" >&2; exit 1; }
+    sudo=(sudo)
+  fi
+  echo "inkgrid.sh: installing ${missing[*]}" >&2
+  "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update -q >/dev/null
+  "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends "${missing[@]}" >/dev/null
+}
+
+build() {
+  install_missing
+  if [ ! -f "$build_dir/build.ninja" ]; then
+    cmake -S "$root" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+  fi
+  cmake --build "$build_dir" --parallel "${JOBS:-$(nproc)}"
+}
+
+command=${1:-}
+[ $# -gt 0 ] && shift
+case $command in
+  render)
+    build >&2
+    if [ $# -eq 0 ]; then set -- -o inkgrid.png; fi
+    exec "$build_dir/apps/inkgrid" render "$@"
+    ;;
+  test)
+    build >&2
+    exec ctest --test-dir "$build_dir" --output-on-failure -j "${JOBS:-$(nproc)}" "$@"
+    ;;
+  build)
+    build
+    ;;
+  bench)
+    build >&2
+    exec "$build_dir/apps/inkgrid-bench" "$@"
+    ;;
+  *)
+    sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//' >&2
+    exit 2
+    ;;
+esac

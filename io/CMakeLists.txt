@@ -1,0 +1,18 @@
+# Input and output: scene JSON, OBJ/MTL meshes, image files. Loaders throw InputError; only the
+# apps decide to exit.
+
+# The built-in default scene is assets/scenes/kitchen.json, compiled in.
+set(default_scene ${PROJECT_SOURCE_DIR}/assets/scenes/kitchen.json)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${default_scene})
+file(READ ${default_scene} INKGRID_DEFAULT_SCENE_JSON)
+configure_file(default_scene.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp @ONLY)
+
+add_library(inkgrid_io
+  json_fields.cpp style_reader.cpp obj_loader.cpp scene_loader.cpp image_file.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp)
+add_library(inkgrid::io ALIAS inkgrid_io)
+target_include_directories(inkgrid_io PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(inkgrid_io
+  PUBLIC inkgrid::renderer
+  PRIVATE nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader OpenImageIO::OpenImageIO
+          inkgrid_warnings)

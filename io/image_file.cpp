@@ -1,0 +1,114 @@
+#include "io/image_file.h"
+
+#include "io/input_error.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <system_error>
+
+#include <unistd.h>
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+
+namespace inkgrid {
+
+namespace OIIO = OIIO_NAMESPACE;
+
+namespace {
+
+struct Format {
+    const char* name; ///< OpenImageIO's format name
+    OIIO::TypeDesc color_type, data_type;
+    bool integer; ///< stores integers: colours are sRGB-encoded, data clamped to 0..1
+};
+
+std::string lower_extension(const std::filesystem::path& path) {
+    std::string ext = path.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    return ext;
+}
+
+Format format_of(const std::filesystem::path& path) {
+    const std::string ext = lower_extension(path);
+    if (ext == ".png") return {"png", OIIO::TypeDesc::UINT8, OIIO::TypeDesc::UINT8, true};
+    if (ext == ".jpg" || ext == ".jpeg") return {"jpeg", OIIO::TypeDesc::UINT8, OIIO::TypeDesc::UINT8, true};
+    if (ext == ".tif" || ext == ".tiff") return {"tiff", OIIO::TypeDesc::UINT16, OIIO::TypeDesc::UINT16, true};
+    if (ext == ".exr") return {"openexr", OIIO::TypeDesc::HALF, OIIO::TypeDesc::FLOAT, false};
+    throw InputError(path.string(), "",
+                     "unsupported image format \"" + ext + "\" (use .png, .jpg, .tif or .exr)");
+}
+
+std::filesystem::path temporary_beside(const std::filesystem::path& path) {
+    // Built with append: GCC 12 warns falsely (-Wrestrict) on "." + std::string.
+    std::string name(".");
+    name.append(path.filename().string()).append(".tmp").append(std::to_string(::getpid()));
+    return path.parent_path() / name;
+}
+
+} // namespace
+
+void check_output_path(const std::filesystem::path& path) {
+    format_of(path);
+    const std::filesystem::path folder = path.parent_path().empty() ? "." : path.parent_path();
+    std::error_code ec;
+    if (!std::filesystem::is_directory(folder, ec))
+        throw InputError(path.string(), "", "cannot write: folder " + folder.string() + " does not exist");
+    if (std::filesystem::is_directory(path, ec))
+        throw InputError(path.string(), "", "cannot write: it is a folder");
+    if (::access(folder.c_str(), W_OK) != 0)
+        throw InputError(path.string(), "", "cannot write: folder " + folder.string() + " is not writable");
+}
+
+void write_image(const std::filesystem::path& path, const Image& image, ImageKind kind) {
+    const Format format = format_of(path);
+    const OIIO::ImageSpec spec(image.width, image.height, image.channels, OIIO::TypeDesc::FLOAT);
+    OIIO::ImageBuf linear(spec, const_cast<float*>(image.pixels.data()));
+    OIIO::ImageBuf encoded;
+    if (format.integer && kind == ImageKind::color) {
+        OIIO::ImageBufAlgo::colorconvert(encoded, linear, "linear", "sRGB");
+    } else if (format.integer && kind == ImageKind::normal) {
+        encoded = OIIO::ImageBufAlgo::mad(linear, 0.5f, 0.5f);
+    } else if (format.integer && kind == ImageKind::depth) {
+        const auto stats = OIIO::ImageBufAlgo::computePixelStats(linear);
+        const float largest = stats.max.empty() ? 0.0f : stats.max[0];
+        encoded = OIIO::ImageBufAlgo::mul(linear, largest > 0 ? 1.0f / largest : 1.0f);
+    } else {
+        encoded.copy(linear);
+    }
+    if (encoded.has_error()) throw InputError(path.string(), "", "cannot encode: " + encoded.geterror());
+
+    const std::filesystem::path temporary = temporary_beside(path);
+    const OIIO::TypeDesc type = kind == ImageKind::color ? format.color_type : format.data_type;
+    if (!encoded.write(temporary.string(), type, format.name)) {
+        std::string error = encoded.geterror();
+        std::error_code ec;
+        std::filesystem::remove(temporary, ec);
+        if (error.empty()) error = "unknown error";
+        throw InputError(path.string(), "", "cannot write: " + error);
+    }
+    std::error_code ec;
+    std::filesystem::rename(temporary, path, ec);
+    if (ec) {
+        std::filesystem::remove(temporary, ec);
+        throw InputError(path.string(), "", "cannot write: " + ec.message());
+    }
+}
+
+Image read_image(const std::filesystem::path& path) {
+    OIIO::ImageBuf file(path.string());
+    if (!file.read(0, 0, true, OIIO::TypeDesc::FLOAT))
+        throw InputError(path.string(), "", "cannot read: " + file.geterror());
+    OIIO::ImageBuf linear;
+    const OIIO::ImageSpec& spec = file.spec();
+    const bool integer = spec.format.basetype == OIIO::TypeDesc::UINT8 || spec.format.basetype == OIIO::TypeDesc::UINT16;
+    if (integer && spec.nchannels >= 3) OIIO::ImageBufAlgo::colorconvert(linear, file, "sRGB", "linear");
+    else linear.copy(file);
+    Image image(spec.width, spec.height, spec.nchannels);
+    linear.get_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, image.pixels.data());
+    return image;
+}
+
+} // namespace inkgrid

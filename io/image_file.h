@@ -1,0 +1,30 @@
+// Writing images through OpenImageIO, atomically: a failed write never leaves a broken file over
+// a good one.
+#pragma once
+
+#include "renderer/image.h"
+
+#include <filesystem>
+
+namespace inkgrid {
+
+/// What the values of an image mean, which decides their encoding in 8- and 16-bit files.
+enum class ImageKind {
+    color,  ///< linear RGB: sRGB-encoded in .png/.jpg/.tif, linear half floats in .exr
+    data,   ///< 0..1 values stored as they are (float in .exr)
+    normal, ///< -1..1 vectors: stored as 0.5 n + 0.5 in integer files
+    depth,  ///< distances: divided by the largest in integer files
+};
+
+/// Throws InputError unless `path` has a supported extension (.png .jpg .jpeg .tif .tiff .exr)
+/// and its folder exists and is writable. Call before a long render.
+void check_output_path(const std::filesystem::path& path);
+
+/// Writes `image` to `path` (format from the extension) via a temporary file in the same folder
+/// that is renamed into place. Throws InputError.
+void write_image(const std::filesystem::path& path, const Image& image, ImageKind kind);
+
+/// Reads an image file as linear float (sRGB-decoded for 8/16-bit files). Throws InputError.
+Image read_image(const std::filesystem::path& path);
+
+} // namespace inkgrid

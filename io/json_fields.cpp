@@ -1,0 +1,147 @@
+#include "io/json_fields.h"
+
+#include "io/input_error.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace inkgrid {
+
+namespace {
+std::string format_number(double x) {
+    std::ostringstream out;
+    out << x;
+    return out.str();
+}
+} // namespace
+
+std::string describe_json_type(const Json& value) {
+    switch (value.type()) {
+    case Json::value_t::null: return "null";
+    case Json::value_t::object: return "an object";
+    case Json::value_t::array: return "an array";
+    case Json::value_t::string: return "a string";
+    case Json::value_t::boolean: return "a boolean";
+    default: return "a number";
+    }
+}
+
+JsonFields::JsonFields(const Json& value, std::string pointer, const std::string& file)
+    : value_(value), pointer_(std::move(pointer)), file_(file) {
+    if (!value.is_object())
+        fail(pointer_.empty() ? "/" : pointer_, "expected an object, got " + describe_json_type(value));
+}
+
+std::string JsonFields::pointer_to(std::string_view key) const {
+    std::string escaped;
+    for (char c : key) {
+        if (c == '~') escaped += "~0";
+        else if (c == '/') escaped += "~1";
+        else escaped += c;
+    }
+    return pointer_ + "/" + escaped;
+}
+
+const Json* JsonFields::get(std::string_view key) {
+    const auto it = value_.find(key);
+    if (it == value_.end()) return nullptr;
+    read_.emplace(key);
+    return &*it;
+}
+
+double JsonFields::number(std::string_view key, double fallback, double min, double max) {
+    const Json* v = get(key);
+    if (!v) return fallback;
+    if (!v->is_number()) fail(pointer_to(key), "expected a number, got " + describe_json_type(*v));
+    const double x = v->get<double>();
+    if (!std::isfinite(x) || x < min || x > max)
+        fail(pointer_to(key), "expected a number from " + format_number(min) + " to " +
+                                  format_number(max) + ", got " + format_number(x));
+    return x;
+}
+
+int JsonFields::integer(std::string_view key, int fallback, int min, int max) {
+    const Json* v = get(key);
+    if (!v) return fallback;
+    if (!v->is_number()) fail(pointer_to(key), "expected an integer, got " + describe_json_type(*v));
+    const double x = v->get<double>();
+    if (x != std::floor(x) || x < min || x > max)
+        fail(pointer_to(key), "expected an integer from " + std::to_string(min) + " to " +
+                                  std::to_string(max) + ", got " + format_number(x));
+    return int(x);
+}
+
+bool JsonFields::boolean(std::string_view key, bool fallback) {
+    const Json* v = get(key);
+    if (!v) return fallback;
+    if (!v->is_boolean()) fail(pointer_to(key), "expected true or false, got " + describe_json_type(*v));
+    return v->get<bool>();
+}
+
+std::string JsonFields::string(std::string_view key, const std::string& fallback) {
+    const Json* v = get(key);
+    if (!v) return fallback;
+    if (!v->is_string()) fail(pointer_to(key), "expected a string, got " + describe_json_type(*v));
+    return v->get<std::string>();
+}
+
+std::string JsonFields::required_string(std::string_view key) {
+    if (!has(key)) fail(pointer_, "missing required field \"" + std::string(key) + "\"");
+    return string(key, "");
+}
+
+glm::vec3 JsonFields::vec3(std::string_view key, glm::vec3 fallback) {
+    const Json* v = get(key);
+    return v ? read_vec3(*v, pointer_to(key), file_) : fallback;
+}
+
+glm::vec3 JsonFields::required_vec3(std::string_view key) {
+    if (!has(key)) fail(pointer_, "missing required field \"" + std::string(key) + "\"");
+    return vec3(key, {});
+}
+
+glm::vec3 JsonFields::color(std::string_view key, glm::vec3 fallback) {
+    const glm::vec3 c = vec3(key, fallback);
+    if (c.r < 0 || c.g < 0 || c.b < 0) fail(pointer_to(key), "colour components must be >= 0");
+    return c;
+}
+
+glm::vec2 JsonFields::positive_vec2(std::string_view key, glm::vec2 fallback) {
+    const Json* v = get(key);
+    if (!v) return fallback;
+    if (!v->is_array() || v->size() != 2 || !(*v)[0].is_number() || !(*v)[1].is_number())
+        fail(pointer_to(key), "expected an array of two numbers");
+    const glm::vec2 x((*v)[0].get<double>(), (*v)[1].get<double>());
+    if (!(x.x > 0 && x.y > 0 && std::isfinite(x.x) && std::isfinite(x.y)))
+        fail(pointer_to(key), "both numbers must be finite and > 0");
+    return x;
+}
+
+void JsonFields::finish() const {
+    for (const auto& [key, member] : value_.items())
+        if (!read_.contains(key)) fail(pointer_to(key), "unknown key \"" + key + "\"");
+}
+
+void JsonFields::fail(const std::string& pointer, const std::string& problem) const {
+    throw InputError(file_, pointer, problem);
+}
+
+glm::vec3 read_vec3(const Json& value, const std::string& pointer, const std::string& file) {
+    if (!value.is_array() || value.size() != 3)
+        throw InputError(file, pointer, "expected an array of three numbers, got " +
+                                            (value.is_array() ? "an array of " + std::to_string(value.size())
+                                                              : describe_json_type(value)));
+    glm::vec3 out;
+    for (int i = 0; i < 3; ++i) {
+        if (!value[i].is_number())
+            throw InputError(file, pointer + "/" + std::to_string(i),
+                             "expected a number, got " + describe_json_type(value[i]));
+        const double x = value[i].get<double>();
+        if (!std::isfinite(x) || std::abs(x) > 1e30)
+            throw InputError(file, pointer + "/" + std::to_string(i), "number out of range");
+        out[i] = float(x);
+    }
+    return out;
+}
+
+} // namespace inkgrid

@@ -1,0 +1,24 @@
+// Wavefront OBJ (+ MTL) meshes through tinyobjloader, checked line by line first so that bad
+// numbers and indices are reported with their line.
+#pragma once
+
+#include "renderer/scene.h"
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace inkgrid {
+
+/// A mesh in its own coordinates, with the materials its MTL files define.
+struct ObjMesh {
+    Mesh mesh; ///< smooth normals computed where the file has none; materials index `materials`
+    std::vector<Material> materials; ///< empty when the file uses no MTL material
+    std::vector<std::string> warnings;
+};
+
+/// Loads and validates an OBJ file. Polygons are fanned into triangles; degenerate triangles are
+/// dropped with a warning. Throws InputError naming the file and line of the first problem.
+ObjMesh load_obj(const std::filesystem::path& path);
+
+} // namespace inkgrid

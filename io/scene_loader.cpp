@@ -1,0 +1,350 @@
+#include "io/scene_loader.h"
+
+#include "io/input_error.h"
+#include "io/json_fields.h"
+#include "io/obj_loader.h"
+#include "io/style_reader.h"
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_inverse.hpp>
+
+namespace inkgrid {
+
+namespace {
+
+constexpr int kMaxImageSide = 16384;
+constexpr long long kMaxPixels = 8192LL * 8192LL;
+
+/// An object's placement: scale, then rotation (degrees about x, then y, then z), then
+/// translation. Only the rigid part (rotation, translation) moves an anchored grid.
+struct Transform {
+    glm::vec3 scale{1.0f};
+    glm::mat3 rotation{1.0f};
+    glm::vec3 translation{0.0f};
+
+    glm::vec3 point(glm::vec3 p) const { return rotation * (scale * p) + translation; }
+    glm::vec3 normal(glm::vec3 n) const { return glm::normalize(rotation * (n / scale)); }
+};
+
+class SceneReader {
+public:
+    SceneReader(const std::string& file, std::filesystem::path base_dir)
+        : file_(file), base_dir_(std::move(base_dir)) {}
+
+    LoadedScene read(const Json& root) {
+        JsonFields top(root, "", file_);
+        if (const Json* v = top.get("camera")) read_camera(*v);
+        if (const Json* v = top.get("image")) read_image(*v);
+        scene_.background = top.color("background", glm::vec3(1.0f));
+        scene_.ambient = top.color("ambient", glm::vec3(0.08f));
+        if (const Json* v = top.get("materials")) read_materials(*v);
+        default_material_ = add_material(Material{"default", glm::vec3(0.8f), glm::vec3(0.0f), 32.0f});
+        if (const Json* v = top.get("styles")) read_styles(*v);
+        if (const Json* v = top.get("default_style"))
+            default_style_ = style_index(*v, top.pointer_to("default_style"));
+        else
+            default_style_ = add_style(Style{"default", {}, {}, false, {}, {}});
+        if (const Json* v = top.get("lights")) read_lights(*v);
+        else add_default_light();
+        const Json* objects = top.get("objects");
+        if (!objects) top.fail("/", "missing required field \"objects\"");
+        read_objects(*objects);
+        top.finish();
+        return {std::move(scene_), std::move(warnings_)};
+    }
+
+private:
+    void read_camera(const Json& value) {
+        JsonFields f(value, "/camera", file_);
+        Camera& c = scene_.camera;
+        c.position = f.vec3("position", c.position);
+        c.look_at = f.vec3("look_at", c.look_at);
+        c.up = f.vec3("up", c.up);
+        c.fov_degrees = float(f.number("fov", c.fov_degrees, 0.1, 179.0));
+        f.finish();
+        const glm::vec3 forward = c.look_at - c.position;
+        if (!(glm::length(forward) > 1e-6f)) f.fail("/camera/look_at", "must differ from position");
+        if (!(glm::length(glm::cross(glm::normalize(forward), c.up)) > 1e-4f))
+            f.fail("/camera/up", "must not be parallel to the view direction (or zero)");
+    }
+
+    void read_image(const Json& value) {
+        JsonFields f(value, "/image", file_);
+        ImageSettings& im = scene_.image;
+        im.width = f.integer("width", im.width, 1, kMaxImageSide);
+        im.height = f.integer("height", im.height, 1, kMaxImageSide);
+        im.spp = f.integer("spp", im.spp, 1, 4096);
+        im.seed = std::uint32_t(f.integer("seed", 0, 0, 2147483647));
+        im.jitter = f.boolean("jitter", im.jitter);
+        f.finish();
+        if (static_cast<long long>(im.width) * im.height > kMaxPixels)
+            f.fail("/image", "width x height must be at most 8192 x 8192 pixels");
+    }
+
+    void read_materials(const Json& value) {
+        if (!value.is_object()) throw InputError(file_, "/materials", "expected an object of named materials");
+        for (const auto& [name, material] : value.items())
+            material_names_[name] = add_material(read_material(material, "/materials/" + name, name));
+    }
+
+    Material read_material(const Json& value, const std::string& pointer, const std::string& name) {
+        JsonFields f(value, pointer, file_);
+        Material m;
+        m.name = name;
+        m.diffuse = f.color("diffuse", m.diffuse);
+        m.specular = f.color("specular", m.specular);
+        m.shininess = float(f.number("shininess", m.shininess, 0.0, 1e6));
+        f.finish();
+        return m;
+    }
+
+    std::uint32_t add_material(Material m) {
+        scene_.materials.push_back(std::move(m));
+        return std::uint32_t(scene_.materials.size() - 1);
+    }
+
+    std::uint32_t material_index(const Json& value, const std::string& pointer, const std::string& object) {
+        if (value.is_string()) {
+            const auto it = material_names_.find(value.get<std::string>());
+            if (it == material_names_.end())
+                throw InputError(file_, pointer, "no material named \"" + value.get<std::string>() + "\" in /materials");
+            return it->second;
+        }
+        return add_material(read_material(value, pointer, object));
+    }
+
+    void read_styles(const Json& value) {
+        if (!value.is_object()) throw InputError(file_, "/styles", "expected an object of named styles");
+        for (const auto& [name, style] : value.items()) {
+            Style s = read_style(style, "/styles/" + name, file_);
+            s.name = name;
+            style_names_[name] = add_style(std::move(s));
+        }
+    }
+
+    std::uint32_t add_style(Style s) {
+        scene_.styles.push_back(std::move(s));
+        return std::uint32_t(scene_.styles.size() - 1);
+    }
+
+    std::uint32_t style_index(const Json& value, const std::string& pointer) {
+        if (value.is_string()) {
+            const auto it = style_names_.find(value.get<std::string>());
+            if (it == style_names_.end())
+                throw InputError(file_, pointer, "no style named \"" + value.get<std::string>() + "\" in /styles");
+            return it->second;
+        }
+        return add_style(read_style(value, pointer, file_));
+    }
+
+    void read_lights(const Json& value) {
+        if (!value.is_array()) throw InputError(file_, "/lights", "expected an array of lights");
+        for (std::size_t i = 0; i < value.size(); ++i) {
+            JsonFields f(value[i], "/lights/" + std::to_string(i), file_);
+            Light light;
+            const std::string type = f.required_string("type");
+            if (type == "point") {
+                light.type = LightType::point;
+                light.position = f.required_vec3("position");
+            } else if (type == "directional") {
+                light.type = LightType::directional;
+                light.direction = f.required_vec3("direction");
+                if (!(glm::length(light.direction) > 0.0f)) f.fail(f.pointer_to("direction"), "must not be zero");
+                light.direction = glm::normalize(light.direction);
+            } else {
+                f.fail(f.pointer_to("type"), "unknown light type \"" + type + "\" (expected point or directional)");
+            }
+            const glm::vec3 color = f.color("color", glm::vec3(1.0f));
+            const float intensity = float(f.number("intensity", 1.0, 0.0, 1e6));
+            light.color = color * intensity;
+            f.finish();
+            scene_.lights.push_back(light);
+        }
+    }
+
+    /// Without "lights": one white point light above and to the right of the camera.
+    void add_default_light() {
+        const Camera& c = scene_.camera;
+        const glm::vec3 forward = glm::normalize(c.look_at - c.position);
+        const glm::vec3 right = glm::normalize(glm::cross(forward, c.up));
+        const glm::vec3 up = glm::cross(right, forward);
+        const float distance = glm::length(c.look_at - c.position);
+        scene_.lights.push_back({LightType::point, c.position + distance * (0.5f * right + 0.75f * up),
+                                 glm::vec3(0, -1, 0), glm::vec3(1.0f)});
+    }
+
+    Transform read_transform(const Json& value, const std::string& pointer) {
+        JsonFields f(value, pointer, file_);
+        Transform t;
+        t.translation = f.vec3("translate", t.translation);
+        t.rotation = make_grid_frame_rotation(f.vec3("rotate", glm::vec3(0.0f)));
+        if (const Json* s = f.get("scale")) {
+            if (s->is_number()) t.scale = glm::vec3(float(f.number("scale", 1.0, 1e-12, 1e12)));
+            else t.scale = read_vec3(*s, f.pointer_to("scale"), file_);
+            if (!(t.scale.x > 0 && t.scale.y > 0 && t.scale.z > 0))
+                f.fail(f.pointer_to("scale"), "scale factors must be > 0");
+        }
+        f.finish();
+        return t;
+    }
+
+    static glm::mat3 make_grid_frame_rotation(glm::vec3 degrees) {
+        return hatch::make_grid_frame(degrees, 1.0f, glm::vec3(0.0f)).axes;
+    }
+
+    void read_objects(const Json& value) {
+        if (!value.is_array()) throw InputError(file_, "/objects", "expected an array of objects");
+        for (std::size_t i = 0; i < value.size(); ++i) read_object(value[i], "/objects/" + std::to_string(i), i);
+    }
+
+    void read_object(const Json& value, const std::string& pointer, std::size_t index) {
+        JsonFields f(value, pointer, file_);
+        Object object;
+        const std::string type = f.required_string("type");
+        object.name = f.string("name", type + " " + std::to_string(index));
+        const Transform transform = f.has("transform") ? read_transform(*f.get("transform"), f.pointer_to("transform"))
+                                                       : Transform{};
+        object.rotation = transform.rotation;
+        object.translation = transform.translation;
+        object.style = f.has("style") ? style_index(*f.get("style"), f.pointer_to("style")) : default_style_;
+        const bool names_material = f.has("material");
+        object.material = names_material ? material_index(*f.get("material"), f.pointer_to("material"), object.name)
+                                         : default_material_;
+
+        if (type == "sphere") {
+            object.kind = ShapeKind::sphere;
+            const glm::vec3 center = f.vec3("center", glm::vec3(0.0f));
+            const float radius = float(f.number("radius", 1.0, 0.0, 1e12));
+            if (!(radius > 0)) f.fail(f.pointer_to("radius"), "must be > 0");
+            if (transform.scale.x != transform.scale.y || transform.scale.y != transform.scale.z)
+                f.fail(f.pointer_to("transform") + "/scale", "a sphere takes a uniform scale only");
+            object.sphere = {transform.point(center), radius * transform.scale.x};
+        } else if (type == "plane") {
+            const glm::vec3 point = f.vec3("point", glm::vec3(0.0f));
+            glm::vec3 normal = f.vec3("normal", glm::vec3(0, 1, 0));
+            if (!(glm::length(normal) > 0)) f.fail(f.pointer_to("normal"), "must not be zero");
+            const glm::vec2 size = f.positive_vec2("size", glm::vec2(10.0f));
+            object.mesh = make_plane(point, glm::normalize(normal), size);
+        } else if (type == "box") {
+            const glm::vec3 center = f.vec3("center", glm::vec3(0.0f));
+            const glm::vec3 size = f.vec3("size", glm::vec3(1.0f));
+            if (!(size.x > 0 && size.y > 0 && size.z > 0)) f.fail(f.pointer_to("size"), "all sizes must be > 0");
+            object.mesh = make_box(center, size);
+        } else if (type == "mesh") {
+            const std::string relative = f.required_string("file");
+            const std::filesystem::path path = base_dir_ / relative;
+            ObjMesh obj = load_obj(path);
+            for (std::string& w : obj.warnings) warnings_.push_back(std::move(w));
+            object.mesh = std::move(obj.mesh);
+            if (!names_material && !obj.materials.empty()) {
+                const std::uint32_t first = std::uint32_t(scene_.materials.size());
+                for (Material& m : obj.materials) add_material(std::move(m));
+                for (std::uint32_t& m : object.mesh.materials) m += first;
+            } else {
+                object.mesh.materials.clear();
+            }
+        } else {
+            f.fail(f.pointer_to("type"), "unknown object type \"" + type + "\" (expected mesh, sphere, plane or box)");
+        }
+        f.finish();
+
+        if (object.kind == ShapeKind::mesh) {
+            for (glm::vec3& p : object.mesh.positions) p = transform.point(p);
+            for (glm::vec3& n : object.mesh.normals) n = transform.normal(n);
+        }
+        scene_.objects.push_back(std::move(object));
+    }
+
+    static Mesh make_plane(glm::vec3 point, glm::vec3 normal, glm::vec2 size) {
+        // size[0] runs along t1, size[1] along t2; for a floor (normal +y) that is x and z, for a
+        // wall facing +z it is x and y.
+        const glm::vec3 reference = std::abs(normal.y) < 0.999f ? glm::vec3(0, 1, 0) : glm::vec3(0, 0, 1);
+        const glm::vec3 t1 = glm::normalize(glm::cross(reference, normal)) * (0.5f * size.x);
+        const glm::vec3 t2 = glm::normalize(glm::cross(normal, t1)) * (0.5f * size.y);
+        Mesh mesh;
+        mesh.positions = {point - t1 - t2, point + t1 - t2, point + t1 + t2, point - t1 + t2};
+        mesh.normals.assign(4, normal);
+        mesh.triangles = {{0, 1, 2}, {0, 2, 3}};
+        return mesh;
+    }
+
+    static Mesh make_box(glm::vec3 center, glm::vec3 size) {
+        Mesh mesh;
+        const glm::vec3 h = 0.5f * size;
+        for (int axis = 0; axis < 3; ++axis)
+            for (int sign = -1; sign <= 1; sign += 2) {
+                glm::vec3 n(0.0f);
+                n[axis] = float(sign);
+                const int a = (axis + 1) % 3, b = (axis + 2) % 3;
+                const std::uint32_t base = std::uint32_t(mesh.positions.size());
+                for (int corner = 0; corner < 4; ++corner) {
+                    glm::vec3 p = n * h;
+                    p[a] = ((corner == 1 || corner == 2) ? 1.0f : -1.0f) * h[a];
+                    p[b] = (corner >= 2 ? 1.0f : -1.0f) * h[b] * float(sign);
+                    mesh.positions.push_back(center + p);
+                    mesh.normals.push_back(n);
+                }
+                mesh.triangles.push_back({base, base + 1, base + 2});
+                mesh.triangles.push_back({base, base + 2, base + 3});
+            }
+        return mesh;
+    }
+
+    std::string file_;
+    std::filesystem::path base_dir_;
+    Scene scene_;
+    std::vector<std::string> warnings_;
+    std::map<std::string, std::uint32_t> material_names_;
+    std::map<std::string, std::uint32_t> style_names_;
+    std::uint32_t default_material_ = 0;
+    std::uint32_t default_style_ = 0;
+};
+
+/// "line L, column C" of a byte offset, for JSON syntax errors.
+std::string line_and_column(std::string_view text, std::size_t offset) {
+    std::size_t line = 1, column = 1;
+    for (std::size_t i = 0; i < offset && i < text.size(); ++i) {
+        if (text[i] == '\n') ++line, column = 1;
+        else ++column;
+    }
+    return "line " + std::to_string(line) + ", column " + std::to_string(column);
+}
+
+} // namespace
+
+LoadedScene parse_scene(std::string_view text, const std::string& file,
+                        const std::filesystem::path& base_dir) {
+    Json root;
+    try {
+        root = Json::parse(text.begin(), text.end());
+    } catch (const Json::parse_error& e) {
+        // nlohmann's message repeats the position; keep only what went wrong.
+        std::string what = e.what();
+        const std::size_t colon = what.find(": ", what.find("parse error"));
+        if (colon != std::string::npos) what = what.substr(colon + 2);
+        throw InputError(file, line_and_column(text, e.byte == 0 ? 0 : e.byte - 1), "malformed JSON: " + what);
+    }
+    return SceneReader(file, base_dir).read(root);
+}
+
+LoadedScene load_scene(const std::filesystem::path& path) {
+    const std::string file = path.string();
+    if (!std::filesystem::exists(path)) throw InputError(file, "", "no such file");
+    if (!std::filesystem::is_regular_file(path)) throw InputError(file, "", "not a regular file");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(file, "", "cannot open the file");
+    std::ostringstream text;
+    text << in.rdbuf();
+    return parse_scene(text.str(), file, path.parent_path());
+}
+
+LoadedScene load_default_scene() {
+    return parse_scene(default_scene_json(), "<built-in kitchen scene>", std::filesystem::current_path());
+}
+
+} // namespace inkgrid

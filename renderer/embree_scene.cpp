@@ -1,0 +1,113 @@
+#include "renderer/embree_scene.h"
+
+#include <cstddef>
+#include <cstring>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+
+#include <embree3/rtcore.h>
+
+namespace inkgrid {
+
+// The packets are handed to Embree as they are: their layouts must be Embree's.
+static_assert(sizeof(RayPacket) == sizeof(RTCRay16));
+static_assert(offsetof(RayPacket, tfar) == offsetof(RTCRay16, tfar));
+static_assert(offsetof(RayPacket, flags) == offsetof(RTCRay16, flags));
+static_assert(sizeof(RayHitPacket) == sizeof(RTCRayHit16));
+static_assert(offsetof(RayHitPacket, ng_x) == offsetof(RTCRayHit16, hit.Ng_x));
+static_assert(offsetof(RayHitPacket, geom_id) == offsetof(RTCRayHit16, hit.geomID));
+static_assert(offsetof(RayHitPacket, inst_id) == offsetof(RTCRayHit16, hit.instID));
+static_assert(RTC_MAX_INSTANCE_LEVEL_COUNT == 1);
+static_assert(kNoHit == RTC_INVALID_GEOMETRY_ID);
+
+struct EmbreeScene::Impl {
+    RTCDevice device = nullptr;
+    RTCScene scene = nullptr;
+    std::mutex error_mutex;
+    std::string first_error; ///< Embree reports through a C callback, which must not throw
+
+    static void on_error(void* user, RTCError, const char* message) {
+        auto* self = static_cast<Impl*>(user);
+        std::lock_guard lock(self->error_mutex);
+        if (self->first_error.empty()) self->first_error = message ? message : "unknown error";
+    }
+
+    void throw_if_failed(const char* what) {
+        std::lock_guard lock(error_mutex);
+        if (!first_error.empty()) throw std::runtime_error(std::string("Embree: ") + what + ": " + first_error);
+    }
+
+    void add_mesh(const Mesh& mesh, unsigned geom_id) {
+        RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+        auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
+            geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+            mesh.positions.size()));
+        auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+            geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
+            mesh.triangles.size()));
+        if (vertices && indices) {
+            std::memcpy(vertices, mesh.positions.data(), mesh.positions.size() * 3 * sizeof(float));
+            std::memcpy(indices, mesh.triangles.data(), mesh.triangles.size() * 3 * sizeof(unsigned));
+        }
+        attach(geom, geom_id);
+    }
+
+    void add_sphere(const Sphere& sphere, unsigned geom_id) {
+        RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
+        auto* point = static_cast<float*>(rtcSetNewGeometryBuffer(
+            geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), 1));
+        if (point) {
+            point[0] = sphere.center.x;
+            point[1] = sphere.center.y;
+            point[2] = sphere.center.z;
+            point[3] = sphere.radius;
+        }
+        attach(geom, geom_id);
+    }
+
+    void attach(RTCGeometry geom, unsigned geom_id) {
+        rtcCommitGeometry(geom);
+        rtcAttachGeometryByID(scene, geom, geom_id);
+        rtcReleaseGeometry(geom);
+    }
+};
+
+EmbreeScene::EmbreeScene(const Scene& scene, int threads) : impl_(std::make_unique<Impl>()) {
+    const std::string config = threads > 0 ? "threads=" + std::to_string(threads) : "";
+    impl_->device = rtcNewDevice(config.c_str());
+    if (!impl_->device) throw std::runtime_error("Embree: cannot create a device");
+    rtcSetDeviceErrorFunction(impl_->device, &Impl::on_error, impl_.get());
+    impl_->scene = rtcNewScene(impl_->device);
+    rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
+    for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+        const Object& object = scene.objects[i];
+        if (object.kind == ShapeKind::sphere)
+            impl_->add_sphere(object.sphere, unsigned(i));
+        else
+            impl_->add_mesh(object.mesh, unsigned(i));
+    }
+    rtcCommitScene(impl_->scene);
+    impl_->throw_if_failed("building the scene");
+}
+
+EmbreeScene::~EmbreeScene() {
+    if (impl_->scene) rtcReleaseScene(impl_->scene);
+    if (impl_->device) rtcReleaseDevice(impl_->device);
+}
+
+void EmbreeScene::intersect(const LaneMask& active, RayHitPacket& rays, bool coherent) const {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    context.flags = coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+    rtcIntersect16(active.lane, impl_->scene, &context, reinterpret_cast<RTCRayHit16*>(&rays));
+}
+
+void EmbreeScene::occluded(const LaneMask& active, RayPacket& rays, bool coherent) const {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    context.flags = coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+    rtcOccluded16(active.lane, impl_->scene, &context, reinterpret_cast<RTCRay16*>(&rays));
+}
+
+} // namespace inkgrid

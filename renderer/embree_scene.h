@@ -1,0 +1,32 @@
+// The scene's geometry in Embree: the only part of inkgrid that talks to Embree.
+#pragma once
+
+#include "renderer/packet.h"
+#include "renderer/scene.h"
+
+#include <memory>
+
+namespace inkgrid {
+
+/// Owns an Embree device and a committed scene built from a Scene's objects. Geometry id g is
+/// object g. Thread-safe for tracing once constructed.
+class EmbreeScene {
+public:
+    /// Builds the BVH. `threads` limits Embree's build threads (0: all cores). Throws
+    /// std::runtime_error with Embree's message when Embree refuses the scene.
+    explicit EmbreeScene(const Scene& scene, int threads = 0);
+    ~EmbreeScene();
+    EmbreeScene(const EmbreeScene&) = delete;
+    EmbreeScene& operator=(const EmbreeScene&) = delete;
+
+    /// Closest hits for the active lanes; `coherent` hints that the rays are neighbours.
+    void intersect(const LaneMask& active, RayHitPacket& rays, bool coherent = true) const;
+    /// Occlusion for the active lanes: occluded lanes get tfar = -infinity.
+    void occluded(const LaneMask& active, RayPacket& rays, bool coherent = true) const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+} // namespace inkgrid

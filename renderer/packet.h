@@ -1,0 +1,39 @@
+// Sixteen-wide ray packets in structure-of-arrays form. The layouts match Embree's RTCRay16 and
+// RTCRayHit16 (checked in embree_scene.cpp), so the tracer passes them through without copying.
+#pragma once
+
+#include <cstdint>
+
+namespace inkgrid {
+
+inline constexpr int kPacketSize = 16;
+inline constexpr std::uint32_t kNoHit = 0xffffffffu; ///< geom_id of a lane that hit nothing
+
+/// Rays to trace for occlusion only. After tracing, tfar of an occluded lane is -infinity.
+struct alignas(64) RayPacket {
+    float org_x[kPacketSize], org_y[kPacketSize], org_z[kPacketSize];
+    float tnear[kPacketSize];
+    float dir_x[kPacketSize], dir_y[kPacketSize], dir_z[kPacketSize];
+    float time[kPacketSize];
+    float tfar[kPacketSize];
+    std::uint32_t mask[kPacketSize];
+    std::uint32_t id[kPacketSize];
+    std::uint32_t flags[kPacketSize];
+};
+
+/// Rays to trace for the closest hit.
+struct alignas(64) RayHitPacket {
+    RayPacket ray;
+    float ng_x[kPacketSize], ng_y[kPacketSize], ng_z[kPacketSize]; ///< unnormalised
+    float u[kPacketSize], v[kPacketSize];                          ///< barycentrics
+    std::uint32_t prim_id[kPacketSize];
+    std::uint32_t geom_id[kPacketSize];
+    std::uint32_t inst_id[kPacketSize];
+};
+
+/// Lane mask in Embree's convention: -1 traces the lane, 0 skips it.
+struct alignas(64) LaneMask {
+    int lane[kPacketSize];
+};
+
+} // namespace inkgrid

@@ -1,0 +1,371 @@
+#include "renderer/render.h"
+
+#include "renderer/camera.h"
+#include "renderer/embree_scene.h"
+#include "renderer/sampling.h"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include <glm/geometric.hpp>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+namespace inkgrid {
+
+const Image* RenderResult::aov(Aov which) const {
+    for (const auto& [kind, image] : aovs)
+        if (kind == which) return &image;
+    return nullptr;
+}
+
+namespace {
+
+constexpr int kTileSize = 16; ///< pixels; tiles are split into 4x4 blocks, one packet each
+constexpr int kBlockSize = 4;
+static_assert(kBlockSize * kBlockSize == kPacketSize);
+
+/// What shading needs of one object, gathered once per render.
+struct ObjectShading {
+    const Object* object;
+    const Style* style;
+    hatch::GridFrame grid; ///< in world space
+    glm::vec3 id_color;
+};
+
+/// Everything one sample produces; the beauty colour and each AOV are box-filtered alike.
+struct SampleValues {
+    glm::vec3 beauty{0.0f}, phong{0.0f}, surface{0.0f}, normal{0.0f}, id_color{0.0f};
+    float ink = 0.0f, energy = 0.0f, depth = 0.0f;
+};
+
+glm::vec3 object_id_color(std::size_t index) {
+    const std::uint32_t h = hash_u32(std::uint32_t(index) * 0x9e3779b9u + 0x7f4a7c15u);
+    return glm::vec3(0.2f) + 0.8f * glm::vec3(float(h & 0xff), float((h >> 8) & 0xff),
+                                              float((h >> 16) & 0xff)) / 255.0f;
+}
+
+/// Offsets a point off its surface along the geometric normal, scaled with its magnitude so that
+/// shadow rays do not hit the surface they start on.
+glm::vec3 offset_point(glm::vec3 p, glm::vec3 ng) {
+    const float magnitude = std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z), 1.0f});
+    return p + ng * (1e-4f * magnitude);
+}
+
+/// Hit data of one lane, gathered from the packet for shading.
+struct Hit {
+    bool valid = false;
+    const ObjectShading* object = nullptr;
+    const Material* material = nullptr;
+    glm::vec3 position{0.0f}, dir{0.0f}, ng{0.0f}, n{0.0f};
+    float t = 0.0f;
+};
+
+/// One worker's packets and per-lane state for a 4x4 block; reused across the blocks of a tile.
+struct Scratch {
+    explicit Scratch(std::size_t lights) : cosine(lights), to_light(lights) {}
+    RayHitPacket rays{};
+    RayPacket shadow{};
+    std::array<Hit, kPacketSize> hits{};
+    std::vector<std::array<float, kPacketSize>> cosine;       ///< N.L per light, 0 if unlit
+    std::vector<std::array<glm::vec3, kPacketSize>> to_light; ///< unit direction per light
+    std::int64_t primary_rays = 0;
+    std::int64_t shadow_rays = 0;
+};
+
+class FrameRenderer {
+public:
+    FrameRenderer(const Scene& scene, const EmbreeScene& embree, const RenderOptions& options)
+        : scene_(scene), embree_(embree),
+          camera_(scene.camera, scene.image.width, scene.image.height),
+          strata_(stratum_grid(scene.image.spp)) {
+        for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+            const Object& object = scene.objects[i];
+            const Style& style = scene.styles[object.style];
+            hatch::GridFrame grid = style.grid;
+            if (style.anchor_to_object)
+                grid = hatch::attach_grid_frame(grid, object.rotation, object.translation);
+            objects_.push_back({&object, &style, grid, object_id_color(i)});
+        }
+        const int w = scene.image.width, h = scene.image.height;
+        beauty_ = Image(w, h, 3);
+        for (Aov aov : options.aovs) aovs_.emplace_back(aov, Image(w, h, aov_info(aov).channels));
+    }
+
+    /// Renders one tile; safe to call concurrently for different tiles.
+    void render_tile(int tile_x, int tile_y, Scratch& scratch) {
+        const int x0 = tile_x * kTileSize, y0 = tile_y * kTileSize;
+        const int x1 = std::min(x0 + kTileSize, scene_.image.width);
+        const int y1 = std::min(y0 + kTileSize, scene_.image.height);
+        for (int by = y0; by < y1; by += kBlockSize)
+            for (int bx = x0; bx < x1; bx += kBlockSize)
+                render_block(bx, by, x1, y1, scratch);
+        const float weight = 1.0f / float(scene_.image.spp);
+        for (int y = y0; y < y1; ++y)
+            for (int x = x0; x < x1; ++x) {
+                for (int c = 0; c < 3; ++c) beauty_.at(x, y)[c] *= weight;
+                for (auto& [aov, image] : aovs_)
+                    for (int c = 0; c < image.channels; ++c) image.at(x, y)[c] *= weight;
+            }
+    }
+
+    int tiles_x() const { return (scene_.image.width + kTileSize - 1) / kTileSize; }
+    int tiles_y() const { return (scene_.image.height + kTileSize - 1) / kTileSize; }
+    RenderResult take_result() { return {std::move(beauty_), std::move(aovs_), {}}; }
+
+private:
+    void render_block(int bx, int by, int x1, int y1, Scratch& scratch) {
+        const ImageSettings& settings = scene_.image;
+        for (int s = 0; s < settings.spp; ++s) {
+            // 1. One primary ray per pixel of the 4x4 block, all for sample s.
+            LaneMask active{};
+            int count = 0;
+            for (int lane = 0; lane < kPacketSize; ++lane) {
+                const int x = bx + lane % kBlockSize, y = by + lane / kBlockSize;
+                const bool inside = x < x1 && y < y1;
+                active.lane[lane] = inside ? -1 : 0;
+                count += inside;
+                const glm::vec2 offset = sample_offset(strata_, s, x, y, settings.seed, settings.jitter);
+                const glm::vec3 d = camera_.direction(float(x) + offset.x, float(y) + offset.y);
+                const glm::vec3 o = camera_.origin();
+                RayPacket& r = scratch.rays.ray;
+                r.org_x[lane] = o.x, r.org_y[lane] = o.y, r.org_z[lane] = o.z;
+                r.dir_x[lane] = d.x, r.dir_y[lane] = d.y, r.dir_z[lane] = d.z;
+                r.tnear[lane] = 0.0f;
+                r.tfar[lane] = std::numeric_limits<float>::infinity();
+                r.time[lane] = 0.0f;
+                r.mask[lane] = 0xffffffffu;
+                r.id[lane] = std::uint32_t(lane);
+                r.flags[lane] = 0;
+                scratch.rays.geom_id[lane] = kNoHit;
+                scratch.rays.inst_id[lane] = kNoHit;
+            }
+            scratch.primary_rays += count;
+            embree_.intersect(active, scratch.rays);
+
+            // 2. Surface points of the hits, and shadow rays towards every light.
+            for (int lane = 0; lane < kPacketSize; ++lane)
+                prepare_hit(scratch, lane, active.lane[lane] != 0);
+            for (std::size_t l = 0; l < scene_.lights.size(); ++l) trace_shadows(scratch, l);
+
+            // 3. Shade and accumulate.
+            for (int lane = 0; lane < kPacketSize; ++lane) {
+                if (!active.lane[lane]) continue;
+                accumulate(bx + lane % kBlockSize, by + lane / kBlockSize, shade(scratch, lane));
+            }
+        }
+    }
+
+    void prepare_hit(Scratch& scratch, int lane, bool traced) const {
+        const RayHitPacket& rays = scratch.rays;
+        Hit& hit = scratch.hits[lane];
+        const std::uint32_t geom = rays.geom_id[lane];
+        hit.valid = traced && geom != kNoHit;
+        if (!hit.valid) return;
+        const RayPacket& r = scratch.rays.ray;
+        hit.dir = glm::vec3(r.dir_x[lane], r.dir_y[lane], r.dir_z[lane]);
+        hit.t = r.tfar[lane];
+        hit.position = glm::vec3(r.org_x[lane], r.org_y[lane], r.org_z[lane]) + hit.t * hit.dir;
+        hit.object = &objects_[geom];
+        const Object& object = *hit.object->object;
+        const std::uint32_t prim = rays.prim_id[lane];
+        glm::vec3 ng;
+        if (object.kind == ShapeKind::sphere) {
+            ng = glm::normalize(hit.position - object.sphere.center);
+            hit.n = ng;
+        } else {
+            ng = glm::normalize(glm::vec3(rays.ng_x[lane], rays.ng_y[lane], rays.ng_z[lane]));
+            const Mesh& mesh = object.mesh;
+            if (!mesh.normals.empty()) {
+                const glm::uvec3 tri = mesh.triangles[prim];
+                const float u = rays.u[lane], v = rays.v[lane];
+                hit.n = glm::normalize((1.0f - u - v) * mesh.normals[tri.x] +
+                                       u * mesh.normals[tri.y] + v * mesh.normals[tri.z]);
+            } else {
+                hit.n = ng;
+            }
+        }
+        // Two-sided surfaces: both normals face the viewer.
+        if (glm::dot(ng, hit.dir) > 0.0f) ng = -ng;
+        if (glm::dot(hit.n, ng) < 0.0f) hit.n = -hit.n;
+        hit.ng = ng;
+        const std::uint32_t material =
+            object.mesh.materials.empty() ? object.material : object.mesh.materials[prim];
+        hit.material = &scene_.materials[material];
+    }
+
+    /// Fills the shadow packet for light `l`, traces it and records each lane's lighting.
+    void trace_shadows(Scratch& scratch, std::size_t l) const {
+        RayPacket& shadow = scratch.shadow;
+        const Light& light = scene_.lights[l];
+        LaneMask active{};
+        std::int64_t count = 0;
+        for (int lane = 0; lane < kPacketSize; ++lane) {
+            const Hit& hit = scratch.hits[lane];
+            float& cosine = scratch.cosine[l][lane];
+            cosine = 0.0f;
+            active.lane[lane] = 0;
+            if (!hit.valid) continue;
+            glm::vec3 to_light;
+            float distance;
+            if (light.type == LightType::point) {
+                to_light = light.position - hit.position;
+                distance = glm::length(to_light);
+                to_light /= distance;
+            } else {
+                to_light = -glm::normalize(light.direction);
+                distance = std::numeric_limits<float>::infinity();
+            }
+            scratch.to_light[l][lane] = to_light;
+            // A light below the geometric surface cannot reach the visible side.
+            if (glm::dot(hit.ng, to_light) <= 0.0f || glm::dot(hit.n, to_light) <= 0.0f) continue;
+            cosine = glm::dot(hit.n, to_light);
+            const glm::vec3 origin = offset_point(hit.position, hit.ng);
+            shadow.org_x[lane] = origin.x, shadow.org_y[lane] = origin.y, shadow.org_z[lane] = origin.z;
+            shadow.dir_x[lane] = to_light.x, shadow.dir_y[lane] = to_light.y, shadow.dir_z[lane] = to_light.z;
+            shadow.tnear[lane] = 0.0f;
+            shadow.tfar[lane] = std::isinf(distance) ? distance : distance * (1.0f - 1e-4f);
+            shadow.time[lane] = 0.0f;
+            shadow.mask[lane] = 0xffffffffu;
+            shadow.id[lane] = std::uint32_t(lane);
+            shadow.flags[lane] = 0;
+            active.lane[lane] = -1;
+            ++count;
+        }
+        scratch.shadow_rays += count;
+        if (count == 0) return;
+        embree_.occluded(active, shadow, false);
+        for (int lane = 0; lane < kPacketSize; ++lane)
+            if (active.lane[lane] && shadow.tfar[lane] == -std::numeric_limits<float>::infinity())
+                scratch.cosine[l][lane] = 0.0f;
+    }
+
+    SampleValues shade(const Scratch& scratch, int lane) const {
+        SampleValues out;
+        const Hit& hit = scratch.hits[lane];
+        if (!hit.valid) {
+            out.beauty = out.phong = out.surface = scene_.background;
+            return out;
+        }
+        const Material& m = *hit.material;
+        const Style& style = *hit.object->style;
+        const glm::vec3 view = -hit.dir;
+
+        // Phong: ambient + per visible light (kd N.L + ks (R.V)^n) x light colour.
+        glm::vec3 lit = scene_.ambient * m.diffuse;
+        for (std::size_t l = 0; l < scene_.lights.size(); ++l) {
+            const float cosine = scratch.cosine[l][lane];
+            if (cosine <= 0.0f) continue;
+            const glm::vec3 to_light = scratch.to_light[l][lane];
+            const glm::vec3 reflected = 2.0f * cosine * hit.n - to_light;
+            const float rv = std::max(0.0f, glm::dot(reflected, view));
+            const glm::vec3 specular = rv > 0.0f ? m.specular * std::pow(rv, m.shininess) : glm::vec3(0.0f);
+            lit += (m.diffuse * cosine + specular) * scene_.lights[l].color;
+        }
+        const glm::vec3 shadow_color = style.shadow_color.value_or(lit);
+        const glm::vec3 surface_color = style.surface_color.value_or(m.diffuse);
+
+        // The sample's footprint on the surface: the camera's ray differentials, one stratum
+        // wide, carried to the tangent plane (Igehy 1999).
+        glm::vec3 ddx, ddy;
+        camera_.direction_differentials(hit.dir, ddx, ddy);
+        ddx /= float(strata_.x);
+        ddy /= float(strata_.y);
+        float cos_incidence = glm::dot(hit.dir, hit.ng);
+        cos_incidence = std::min(cos_incidence, -1e-4f);
+        const auto to_surface = [&](glm::vec3 dd) {
+            const glm::vec3 dp = hit.t * dd;
+            return dp - (glm::dot(dp, hit.ng) / cos_incidence) * hit.dir;
+        };
+        const hatch::SlabSample slab = hatch::make_slab_sample(
+            hit.object->grid, hit.position, hit.n, to_surface(ddx), to_surface(ddy));
+
+        const float e = hatch::energy(lit);
+        const float ink = hatch::ink(style.hatch, e, slab);
+        // Tricky: this form keeps ink = 1 exactly the shadow colour and ink = 0 the surface colour.
+        out.beauty = ink * shadow_color + (1.0f - ink) * surface_color;
+        out.phong = lit;
+        out.surface = surface_color;
+        out.ink = ink;
+        out.energy = e;
+        out.depth = hit.t;
+        out.normal = hit.n;
+        out.id_color = hit.object->id_color;
+        return out;
+    }
+
+    void accumulate(int x, int y, const SampleValues& v) {
+        float* b = beauty_.at(x, y);
+        b[0] += v.beauty.r, b[1] += v.beauty.g, b[2] += v.beauty.b;
+        for (auto& [aov, image] : aovs_) {
+            float* p = image.at(x, y);
+            switch (aov) {
+            case Aov::phong: p[0] += v.phong.r, p[1] += v.phong.g, p[2] += v.phong.b; break;
+            case Aov::surface: p[0] += v.surface.r, p[1] += v.surface.g, p[2] += v.surface.b; break;
+            case Aov::ink: p[0] += v.ink; break;
+            case Aov::energy: p[0] += v.energy; break;
+            case Aov::depth: p[0] += v.depth; break;
+            case Aov::normal: p[0] += v.normal.x, p[1] += v.normal.y, p[2] += v.normal.z; break;
+            case Aov::object: p[0] += v.id_color.r, p[1] += v.id_color.g, p[2] += v.id_color.b; break;
+            }
+        }
+    }
+
+    const Scene& scene_;
+    const EmbreeScene& embree_;
+    PinholeCamera camera_;
+    glm::ivec2 strata_;
+    std::vector<ObjectShading> objects_;
+    Image beauty_;
+    std::vector<std::pair<Aov, Image>> aovs_;
+};
+
+} // namespace
+
+int default_thread_count() { return tbb::this_task_arena::max_concurrency(); }
+
+RenderResult render(const Scene& scene, const RenderOptions& options) {
+    using clock = std::chrono::steady_clock;
+    const auto seconds = [](clock::duration d) { return std::chrono::duration<double>(d).count(); };
+    const auto start = clock::now();
+    const EmbreeScene embree(scene, options.threads);
+    const auto built = clock::now();
+
+    FrameRenderer frame(scene, embree, options);
+    const int tiles_x = frame.tiles_x();
+    const int tile_count = tiles_x * frame.tiles_y();
+    if (options.progress) {
+        options.progress->tiles_done = 0;
+        options.progress->tiles_total = tile_count;
+    }
+    std::atomic<std::int64_t> primary{0}, shadow{0};
+    const int threads = options.threads > 0 ? options.threads : tbb::task_arena::automatic;
+    tbb::task_arena arena(threads);
+    arena.execute([&] {
+        tbb::parallel_for(
+            tbb::blocked_range<int>(0, tile_count, 1),
+            [&](const tbb::blocked_range<int>& range) {
+                Scratch scratch(scene.lights.size());
+                for (int tile = range.begin(); tile != range.end(); ++tile) {
+                    frame.render_tile(tile % tiles_x, tile / tiles_x, scratch);
+                    if (options.progress) options.progress->tiles_done.fetch_add(1);
+                }
+                primary += scratch.primary_rays;
+                shadow += scratch.shadow_rays;
+            },
+            tbb::simple_partitioner());
+    });
+
+    RenderResult result = frame.take_result();
+    result.stats.build_seconds = seconds(built - start);
+    result.stats.render_seconds = seconds(clock::now() - built);
+    result.stats.primary_rays = primary;
+    result.stats.shadow_rays = shadow;
+    return result;
+}
+
+} // namespace inkgrid

@@ -1,0 +1,44 @@
+// Stratified pixel samples seeded per (pixel, sample), so images do not depend on scheduling.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+#include <glm/vec2.hpp>
+
+namespace inkgrid {
+
+/// A 32-bit integer hash with good avalanche (the "lowbias32" finaliser).
+constexpr std::uint32_t hash_u32(std::uint32_t x) {
+    x ^= x >> 16;
+    x *= 0x7feb352du;
+    x ^= x >> 15;
+    x *= 0x846ca68bu;
+    x ^= x >> 16;
+    return x;
+}
+
+/// The most square grid nx x ny with nx * ny = spp and nx >= ny (4 -> 2x2, 8 -> 4x2).
+inline glm::ivec2 stratum_grid(int spp) {
+    int ny = int(std::sqrt(double(spp)));
+    while (spp % ny != 0) --ny;
+    return {spp / ny, ny};
+}
+
+/// Position of sample s inside pixel (x, y), in [0, 1)^2: stratum s of the grid, jittered
+/// within it by a hash of (x, y, s, seed) unless `jitter` is false (then the stratum centre).
+inline glm::vec2 sample_offset(glm::ivec2 strata, int s, int x, int y, std::uint32_t seed,
+                               bool jitter) {
+    glm::vec2 within(0.5f);
+    if (jitter) {
+        std::uint32_t h = hash_u32(std::uint32_t(x) * 0x8da6b343u ^ std::uint32_t(y) * 0xd8163841u ^
+                                   std::uint32_t(s) * 0xcb1ab31fu ^ hash_u32(seed));
+        within.x = float(h >> 8) * 0x1p-24f;
+        h = hash_u32(h);
+        within.y = float(h >> 8) * 0x1p-24f;
+    }
+    return {(float(s % strata.x) + within.x) / float(strata.x),
+            (float(s / strata.x) + within.y) / float(strata.y)};
+}
+
+} // namespace inkgrid

@@ -1,0 +1,100 @@
+// The plain scene description the renderer consumes: world-space geometry, lights, materials and
+// styles. io/ builds it from scene files; nothing here knows about files or Embree.
+#pragma once
+
+#include "hatch/hatch.h"
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/mat3x3.hpp>
+#include <glm/vec3.hpp>
+
+namespace inkgrid {
+
+/// A pinhole camera. Image right is forward x up; `fov_degrees` is the vertical field of view.
+struct Camera {
+    glm::vec3 position{0.0f, 1.0f, 4.0f};
+    glm::vec3 look_at{0.0f, 0.5f, 0.0f};
+    glm::vec3 up{0.0f, 1.0f, 0.0f};
+    float fov_degrees = 45.0f;
+};
+
+/// Output resolution and sampling.
+struct ImageSettings {
+    int width = 640;
+    int height = 480;
+    int spp = 4;             ///< samples per pixel on a stratified grid, averaged with a box filter
+    std::uint32_t seed = 0;  ///< jitter seed; the image depends on it, not on threads or tiling
+    bool jitter = true;      ///< false puts every sample at the centre of its stratum
+};
+
+enum class LightType { point, directional };
+
+/// A light without falloff, as in the classic Phong model.
+struct Light {
+    LightType type = LightType::point;
+    glm::vec3 position{0.0f};                 ///< point lights, world space
+    glm::vec3 direction{0.0f, -1.0f, 0.0f};   ///< directional lights: where the light travels
+    glm::vec3 color{1.0f};                    ///< linear RGB, already multiplied by intensity
+};
+
+/// Phong coefficients, linear RGB.
+struct Material {
+    std::string name;
+    glm::vec3 diffuse{0.8f};
+    glm::vec3 specular{0.0f};
+    float shininess = 32.0f;
+};
+
+/// How an object is drawn: the grid, its placement, and the two colours of Hall's method.
+struct Style {
+    std::string name;
+    hatch::HatchParams hatch;
+    hatch::GridFrame grid;          ///< relative to the world, or to the object when anchored
+    bool anchor_to_object = false;
+    std::optional<glm::vec3> shadow_color;  ///< unset: the lit colour C_shd
+    std::optional<glm::vec3> surface_color; ///< unset: the diffuse colour kd
+};
+
+/// A triangle mesh in world space.
+struct Mesh {
+    std::vector<glm::vec3> positions;
+    std::vector<glm::vec3> normals;          ///< per vertex, or empty for flat shading
+    std::vector<glm::uvec3> triangles;
+    std::vector<std::uint32_t> materials;    ///< per triangle, or empty: the object's material
+};
+
+/// An analytic sphere in world space.
+struct Sphere {
+    glm::vec3 center{0.0f};
+    float radius = 1.0f;
+};
+
+enum class ShapeKind { mesh, sphere };
+
+struct Object {
+    std::string name;
+    ShapeKind kind = ShapeKind::mesh;
+    Mesh mesh;
+    Sphere sphere;
+    std::uint32_t material = 0;       ///< index into Scene::materials
+    std::uint32_t style = 0;          ///< index into Scene::styles
+    glm::mat3 rotation{1.0f};         ///< rigid part of the object's transform, for anchored grids
+    glm::vec3 translation{0.0f};
+};
+
+struct Scene {
+    Camera camera;
+    ImageSettings image;
+    glm::vec3 background{1.0f};
+    glm::vec3 ambient{0.08f};
+    std::vector<Light> lights;
+    std::vector<Material> materials;  ///< never empty once loaded
+    std::vector<Style> styles;        ///< never empty once loaded
+    std::vector<Object> objects;
+};
+
+} // namespace inkgrid
