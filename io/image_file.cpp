@@ -103,7 +103,8 @@ Image read_image(const std::filesystem::path& path) {
         throw InputError(path.string(), "", "cannot read: " + file.geterror());
     OIIO::ImageBuf linear;
     const OIIO::ImageSpec& spec = file.spec();
-    const bool integer = spec.format.basetype == OIIO::TypeDesc::UINT8 || spec.format.basetype == OIIO::TypeDesc::UINT16;
+    const OIIO::TypeDesc stored = file.nativespec().format;
+    const bool integer = stored.basetype == OIIO::TypeDesc::UINT8 || stored.basetype == OIIO::TypeDesc::UINT16;
     if (integer && spec.nchannels >= 3) OIIO::ImageBufAlgo::colorconvert(linear, file, "sRGB", "linear");
     else linear.copy(file);
     Image image(spec.width, spec.height, spec.nchannels);

@@ -2,7 +2,9 @@
 
 #include "io/input_error.h"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 #include <sstream>
 
 namespace inkgrid {
@@ -12,6 +14,21 @@ std::string format_number(double x) {
     std::ostringstream out;
     out << x;
     return out.str();
+}
+/// Levenshtein distance, for "did you mean" hints on misspelt keys.
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+    std::vector<std::size_t> row(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+        std::size_t diagonal = row[0];
+        row[0] = i;
+        for (std::size_t j = 1; j <= b.size(); ++j) {
+            const std::size_t substitution = diagonal + (a[i - 1] != b[j - 1]);
+            diagonal = row[j];
+            row[j] = std::min({row[j] + 1, row[j - 1] + 1, substitution});
+        }
+    }
+    return row[b.size()];
 }
 } // namespace
 
@@ -85,8 +102,17 @@ std::string JsonFields::string(std::string_view key, const std::string& fallback
     return v->get<std::string>();
 }
 
+void JsonFields::require(std::string_view key) const {
+    if (has(key)) return;
+    std::string problem = "missing required field \"" + std::string(key) + "\"";
+    for (const auto& [other, member] : value_.items())
+        if (!read_.contains(other) && edit_distance(other, key) <= 2)
+            problem += " (unknown key \"" + other + "\" is a typo for it?)";
+    fail(pointer_, problem);
+}
+
 std::string JsonFields::required_string(std::string_view key) {
-    if (!has(key)) fail(pointer_, "missing required field \"" + std::string(key) + "\"");
+    require(key);
     return string(key, "");
 }
 
@@ -96,7 +122,7 @@ glm::vec3 JsonFields::vec3(std::string_view key, glm::vec3 fallback) {
 }
 
 glm::vec3 JsonFields::required_vec3(std::string_view key) {
-    if (!has(key)) fail(pointer_, "missing required field \"" + std::string(key) + "\"");
+    require(key);
     return vec3(key, {});
 }
 

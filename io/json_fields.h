@@ -43,6 +43,9 @@ public:
     glm::vec3 color(std::string_view key, glm::vec3 fallback);
     glm::vec2 positive_vec2(std::string_view key, glm::vec2 fallback);
 
+    /// Throws unless `key` is present, suggesting a misspelt key if there is one.
+    void require(std::string_view key) const;
+
     /// Throws for the first member that was never read.
     void finish() const;
 

@@ -52,7 +52,7 @@ public:
         if (const Json* v = top.get("lights")) read_lights(*v);
         else add_default_light();
         const Json* objects = top.get("objects");
-        if (!objects) top.fail("/", "missing required field \"objects\"");
+        if (!objects) top.require("objects");
         read_objects(*objects);
         top.finish();
         return {std::move(scene_), std::move(warnings_)};

@@ -1,1 +1,22 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
 
+# Unit tests of the hatch library: GLM only, like the library.
+add_executable(test_hatch main.cpp test_pattern.cpp test_hatch_formulas.cpp)
+target_link_libraries(test_hatch PRIVATE inkgrid::hatch Catch2::Catch2 inkgrid_warnings)
+catch_discover_tests(test_hatch)
+
+# Renders, scene files and images in-process.
+add_executable(test_render main.cpp test_render_invariants.cpp test_phong.cpp test_scene_loader.cpp
+                           test_image_file.cpp render_helpers.cpp)
+target_link_libraries(test_render PRIVATE inkgrid::io inkgrid::renderer Catch2::Catch2 inkgrid_warnings)
+target_compile_definitions(test_render PRIVATE INKGRID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+catch_discover_tests(test_render)
+
+# The command line as a user runs it: exit codes, messages, files written or not.
+add_executable(test_cli main.cpp test_cli.cpp)
+target_link_libraries(test_cli PRIVATE Catch2::Catch2 inkgrid_warnings)
+target_compile_definitions(test_cli PRIVATE INKGRID_EXE="$<TARGET_FILE:inkgrid>"
+                                            INKGRID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_cli inkgrid)
+catch_discover_tests(test_cli)

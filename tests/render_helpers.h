@@ -1,0 +1,23 @@
+// Shared helpers for tests that render.
+#pragma once
+
+#include "io/scene_loader.h"
+#include "renderer/render.h"
+
+#include <string>
+
+namespace inkgrid::test {
+
+/// Parses scene JSON written in a test (paths relative to the source tree's assets/scenes).
+Scene scene_from_json(const std::string& json);
+
+/// The built-in kitchen at a test-sized resolution.
+Scene small_kitchen(int width = 128, int height = 96, int spp = 4);
+
+/// Renders with the given AOVs and thread count.
+RenderResult render_with(const Scene& scene, std::vector<Aov> aovs, int threads = 2);
+
+/// Largest absolute difference between two images of the same shape (infinity if shapes differ).
+float max_abs_difference(const Image& a, const Image& b);
+
+} // namespace inkgrid::test

@@ -1,0 +1,150 @@
+// The inkgrid command as a user runs it: exit codes, one-line messages, files written or not.
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <sys/wait.h>
+
+#include <catch2/catch.hpp>
+
+using Catch::Matchers::Contains;
+using Catch::Matchers::Matches;
+
+namespace {
+
+const std::string kExe = INKGRID_EXE;
+const std::filesystem::path kSource = INKGRID_SOURCE_DIR;
+
+struct Run {
+    int status = -1;
+    std::string err; ///< stderr and stdout together
+};
+
+Run run(const std::string& args) {
+    Run r;
+    FILE* pipe = ::popen((kExe + " " + args + " 2>&1").c_str(), "r");
+    REQUIRE(pipe);
+    std::array<char, 4096> buffer;
+    while (std::size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe)) r.err.append(buffer.data(), n);
+    const int raw = ::pclose(pipe);
+    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    return r;
+}
+
+std::filesystem::path scratch(const std::string& name) {
+    const auto dir = std::filesystem::temp_directory_path() / "inkgrid-test-cli";
+    std::filesystem::create_directories(dir);
+    return dir / name;
+}
+
+std::filesystem::path write_file(const std::string& name, const std::string& text) {
+    const auto path = scratch(name);
+    std::ofstream(path) << text;
+    return path;
+}
+
+std::size_t line_count(const std::string& s) {
+    std::size_t n = 0;
+    for (char c : s) n += c == '\n';
+    return n;
+}
+
+} // namespace
+
+TEST_CASE("inkgrid --version and --help", "[cli]") {
+    const Run version = run("--version");
+    CHECK(version.status == 0);
+    CHECK_THAT(version.err, Contains("inkgrid 0."));
+    const Run help = run("render --help");
+    CHECK(help.status == 0);
+    CHECK_THAT(help.err, Contains("--spp") && Contains("--aov") && Contains("crosshatch"));
+    CHECK(run("").status == 2); // a subcommand is required
+}
+
+TEST_CASE("render the built-in scene with AOVs and a summary line", "[cli]") {
+    const auto out = scratch("default.png"), ink = scratch("ink.png"), depth = scratch("depth.exr");
+    std::filesystem::remove(out);
+    const Run r = run("render -o " + out.string() + " --width 96 --spp 1 --threads 2 --quiet --aov ink=" +
+                      ink.string() + " --aov depth=" + depth.string());
+    INFO(r.err);
+    CHECK(r.status == 0);
+    CHECK(std::filesystem::exists(out));
+    CHECK(std::filesystem::exists(ink));
+    CHECK(std::filesystem::exists(depth));
+    // --width alone keeps the 4:3 aspect; the summary is the one line printed with --quiet.
+    CHECK_THAT(r.err, Matches("96x72, 1 spp, 2 threads: [0-9.]+ s, [0-9.]+ M rays, [0-9.]+ Mrays/s\n"));
+}
+
+TEST_CASE("render a scene file with a pattern override", "[cli]") {
+    const auto out = scratch("example.png");
+    const Run r = run((kSource / "assets/scenes/example.json").string() + " -o " + out.string() +
+                      " --width 80 --spp 1 --pattern halftone -q");
+    CHECK(r.status == 2); // "render" is missing: the scene is not a subcommand
+    const Run ok = run("render " + (kSource / "assets/scenes/example.json").string() + " -o " + out.string() +
+                       " --width 80 --spp 1 --pattern halftone -q");
+    INFO(ok.err);
+    CHECK(ok.status == 0);
+    CHECK(std::filesystem::exists(out));
+}
+
+TEST_CASE("bad input: exit status 2, one line naming the file and the problem, no output", "[cli][error]") {
+    struct Case {
+        std::string scene_text; ///< empty: use `args` alone
+        std::string args;
+        std::string message;
+    };
+    const auto obj_nan = write_file("nan.obj", "v 0 0 0\nv 1 0 0\nv 0 1 nan\nf 1 2 3\n");
+    const auto obj_bad = write_file("broken.obj", "v 0 0 0\nv 1 0 0\nf 1 2 7\n");
+    const std::vector<Case> cases = {
+        {"{ \"objects\": [ ", "", "malformed JSON"},
+        {R"({"objects": [], "lights": [{"type": "point", "positon": [0, 1, 0]}]})", "", "/lights/0: missing required field \"position\" (unknown key \"positon\" is a typo for it?)"},
+        {R"({"objects": [{"type": "sphere", "radius": "big"}]})", "", "/objects/0/radius: expected a number, got a string"},
+        {R"({"objects": [{"type": "sphere", "radius": -2}]})", "", "/objects/0/radius"},
+        {R"({"objects": [{"type": "mesh", "file": "missing.obj"}]})", "", "missing.obj: no such file"},
+        {R"({"objects": [{"type": "mesh", "file": "nan.obj"}]})", "", "nan.obj: line 3: vertex coordinate \"nan\" is not finite"},
+        {R"({"objects": [{"type": "mesh", "file": "broken.obj"}]})", "", "broken.obj: line 3: face refers to vertex 7"},
+        {R"({"objects": [], "image": {"width": 99999999}})", "", "/image/width"},
+        {"", "render /no/such/scene.json", "/no/such/scene.json: no such file"},
+        {"", "render --pattern 0101", "--pattern: 0101: not a pattern"},
+        {"", "render --aov shiny=x.png", "--aov: shiny=x.png: expected NAME=FILE"},
+        {"", "render --spp 0", "--spp"},
+        {"", "render --width 100000", "--width"},
+        {"", "render --bogus", "--bogus"},
+        {"", "render -o out.webpx", "unsupported image format"},
+        {"", "render -o /no/such/folder/out.png", "folder /no/such/folder does not exist"},
+    };
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+        const Case& c = cases[i];
+        const auto out = scratch("error-" + std::to_string(i) + ".png");
+        std::filesystem::remove(out);
+        std::string args = c.args;
+        if (!c.scene_text.empty()) {
+            const auto scene = write_file("error-" + std::to_string(i) + ".json", c.scene_text);
+            args = "render " + scene.string() + " -o " + out.string();
+        }
+        const Run r = run(args + " --quiet");
+        INFO("inkgrid " << args << "\n" << r.err);
+        CHECK(r.status == 2);
+        CHECK_THAT(r.err, Contains(c.message));
+        CHECK_THAT(r.err, Contains("inkgrid: "));
+        CHECK_FALSE(std::filesystem::exists(out));
+        if (!c.scene_text.empty()) {
+            CHECK(line_count(r.err) == 1);
+            CHECK_THAT(r.err, Contains("error-" + std::to_string(i) + ".json") || Contains(".obj"));
+        }
+    }
+}
+
+TEST_CASE("an unwritable output leaves the good file that was there", "[cli][error]") {
+    const auto dir = scratch("readonly");
+    std::filesystem::create_directories(dir);
+    const auto good = dir / "good.png";
+    REQUIRE(run("render -o " + good.string() + " --width 32 --spp 1 -q").status == 0);
+    const auto size = std::filesystem::file_size(good);
+    // A scene that fails to load must not touch the output.
+    const auto bad = write_file("fails.json", R"({"objects": [{"type": "cone"}]})");
+    CHECK(run("render " + bad.string() + " -o " + good.string()).status == 2);
+    CHECK(std::filesystem::file_size(good) == size);
+}

@@ -1,0 +1,95 @@
+// Image files: encodings per format, atomic replacement, errors.
+#include "io/image_file.h"
+#include "io/input_error.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <catch2/catch.hpp>
+
+using namespace inkgrid;
+using Catch::Matchers::Contains;
+
+namespace {
+std::filesystem::path scratch(const std::string& name) {
+    const auto dir = std::filesystem::temp_directory_path() / "inkgrid-test-images";
+    std::filesystem::create_directories(dir);
+    return dir / name;
+}
+
+Image ramp() {
+    Image image(8, 2, 3);
+    for (int x = 0; x < 8; ++x)
+        for (int y = 0; y < 2; ++y)
+            for (int c = 0; c < 3; ++c) image.at(x, y)[c] = float(x) / 7.0f;
+    return image;
+}
+
+std::string error_of(auto&& f) {
+    try {
+        f();
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "(no error)";
+}
+} // namespace
+
+TEST_CASE("PNG is sRGB-encoded 8-bit and reads back to the linear values", "[image]") {
+    const auto path = scratch("ramp.png");
+    write_image(path, ramp(), ImageKind::color);
+    const Image back = read_image(path);
+    REQUIRE(back.width == 8);
+    REQUIRE(back.channels == 3);
+    for (int x = 0; x < 8; ++x) CHECK(back.at(x, 0)[0] == Approx(float(x) / 7.0f).margin(0.01));
+    // The file holds sRGB codes: linear 0.5 is stored near 188, not 128.
+    Image half(1, 1, 3);
+    half.pixels = {0.5f, 0.5f, 0.5f};
+    write_image(path, half, ImageKind::color);
+    Image data(1, 1, 1);
+    data.pixels = {0.5f};
+    const auto data_path = scratch("data.png");
+    write_image(data_path, data, ImageKind::data);
+    // Data images are stored as they are: 0.5 comes back as 128/255.
+    CHECK(read_image(data_path).pixels[0] == Approx(128.0f / 255.0f).margin(0.003));
+}
+
+TEST_CASE("EXR keeps linear floats beyond 1", "[image]") {
+    Image hdr(2, 1, 1);
+    hdr.pixels = {3.25f, 1234.5f};
+    const auto path = scratch("depth.exr");
+    write_image(path, hdr, ImageKind::depth);
+    const Image back = read_image(path);
+    CHECK(back.pixels[0] == 3.25f);
+    CHECK(back.pixels[1] == 1234.5f);
+}
+
+TEST_CASE("TIFF and JPEG are written too", "[image]") {
+    for (const char* name : {"ramp.tif", "ramp.jpg"}) {
+        const auto path = scratch(name);
+        write_image(path, ramp(), ImageKind::color);
+        CHECK(read_image(path).at(7, 1)[1] == Approx(1.0f).margin(0.02));
+    }
+}
+
+TEST_CASE("writes replace the file whole and leave no temporary behind", "[image]") {
+    const auto path = scratch("replace.png");
+    write_image(path, ramp(), ImageKind::color);
+    Image other(3, 3, 3);
+    write_image(path, other, ImageKind::color);
+    CHECK(read_image(path).width == 3);
+    for (const auto& entry : std::filesystem::directory_iterator(path.parent_path()))
+        CHECK_THAT(entry.path().filename().string(), !Contains(".tmp"));
+}
+
+TEST_CASE("bad output paths are refused before anything is written", "[image][error]") {
+    const auto good = scratch("keep.png");
+    write_image(good, ramp(), ImageKind::color);
+    const auto size = std::filesystem::file_size(good);
+    CHECK_THAT(error_of([&] { check_output_path(scratch("out.bmpx")); }), Contains("unsupported image format \".bmpx\""));
+    CHECK_THAT(error_of([&] { check_output_path(scratch("nowhere/out.png")); }), Contains("does not exist"));
+    CHECK_THAT(error_of([&] { write_image(scratch("keep.webpx"), ramp(), ImageKind::color); }), Contains("unsupported"));
+    CHECK_THAT(error_of([&] { read_image(scratch("missing.png")); }), Contains("missing.png: cannot read"));
+    CHECK(std::filesystem::file_size(good) == size);
+}

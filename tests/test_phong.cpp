@@ -1,0 +1,74 @@
+// Closed-form Phong: the lit colour of a sphere under a point light, against the formula
+// evaluated independently in double precision.
+#include "render_helpers.h"
+
+#include <cmath>
+
+#include <catch2/catch.hpp>
+#include <glm/geometric.hpp>
+#include <glm/vec3.hpp>
+
+using namespace inkgrid;
+using namespace inkgrid::test;
+
+namespace {
+using dvec3 = glm::dvec3;
+
+/// The camera ray through the centre of pixel (x, y), as the scene format defines the camera.
+dvec3 pixel_direction(dvec3 eye, dvec3 target, dvec3 up, double fov_degrees, int w, int h, int x, int y) {
+    const dvec3 f = glm::normalize(target - eye);
+    const dvec3 r = glm::normalize(glm::cross(f, up));
+    const dvec3 u = glm::cross(r, f);
+    const double half = std::tan(0.5 * fov_degrees * M_PI / 180.0);
+    const double px = (x + 0.5 - 0.5 * w) * 2.0 * half / h;
+    const double py = (0.5 * h - (y + 0.5)) * 2.0 * half / h;
+    return glm::normalize(f + px * r + py * u);
+}
+} // namespace
+
+TEST_CASE("Phong on a sphere lit by a point light matches the closed form to 1e-5", "[phong][render]") {
+    const Scene scene = scene_from_json(R"({
+      "camera": { "position": [0, 0, 5], "look_at": [0, 0, 0], "up": [0, 1, 0], "fov": 30 },
+      "image": { "width": 41, "height": 41, "spp": 1, "jitter": false },
+      "background": [0, 0, 0],
+      "ambient": [0.05, 0.06, 0.07],
+      "lights": [ { "type": "point", "position": [2, 3, 4], "color": [1, 0.9, 0.8], "intensity": 1 } ],
+      "materials": { "m": { "diffuse": [0.7, 0.5, 0.3], "specular": [0.4, 0.4, 0.4], "shininess": 12 } },
+      "objects": [ { "type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "m", "style": { "pattern": "phong" } } ]
+    })");
+    const RenderResult result = render_with(scene, {Aov::phong});
+    const Image& phong = *result.aov(Aov::phong);
+
+    const dvec3 eye(0, 0, 5), light(2, 3, 4), light_color(1, 0.9, 0.8);
+    const dvec3 kd(0.7, 0.5, 0.3), ks(0.4), ambient(0.05, 0.06, 0.07);
+    int lit = 0, checked = 0;
+    double worst = 0;
+    for (int y = 0; y < 41; ++y)
+        for (int x = 0; x < 41; ++x) {
+            const dvec3 d = pixel_direction(eye, dvec3(0), dvec3(0, 1, 0), 30.0, 41, 41, x, y);
+            // |eye + t d|^2 = 1
+            const double b = glm::dot(eye, d), c = glm::dot(eye, eye) - 1.0;
+            const double disc = b * b - c;
+            if (disc < 0) continue;
+            const dvec3 p = eye + (-b - std::sqrt(disc)) * d;
+            const dvec3 n = glm::normalize(p), v = -d;
+            if (glm::dot(n, v) < 0.3) continue; // keep away from the silhouette's float error
+            const dvec3 l = glm::normalize(light - p);
+            dvec3 expected = ambient * kd;
+            const double nl = glm::dot(n, l);
+            if (nl > 0) {
+                const dvec3 r = 2.0 * nl * n - l;
+                expected += (kd * nl + ks * std::pow(std::max(0.0, glm::dot(r, v)), 12.0)) * light_color;
+                ++lit;
+            }
+            for (int ch = 0; ch < 3; ++ch) {
+                const double error = std::abs(double(phong.at(x, y)[ch]) - expected[ch]);
+                worst = std::max(worst, error);
+            }
+            ++checked;
+        }
+    INFO("largest error " << worst << " over " << checked << " pixels, " << lit << " lit");
+    CHECK(checked > 400);
+    CHECK(lit > 200);
+    CHECK(worst < 1e-5);
+}

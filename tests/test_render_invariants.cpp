@@ -1,0 +1,139 @@
+// METHOD.md's invariants measured on real renders.
+#include "render_helpers.h"
+
+#include "hatch/pattern.h"
+
+#include <cstring>
+
+#include <catch2/catch.hpp>
+
+using namespace inkgrid;
+using namespace inkgrid::test;
+
+namespace {
+void set_pattern(Scene& scene, const char* pattern) {
+    for (Style& style : scene.styles) style.hatch.pattern = *hatch::parse_pattern(pattern);
+}
+
+bool identical(const Image& a, const Image& b) {
+    return a.width == b.width && a.height == b.height && a.channels == b.channels &&
+           std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(float)) == 0;
+}
+} // namespace
+
+TEST_CASE("pattern 11111111 reproduces the Phong image pixel for pixel", "[invariant][render]") {
+    Scene scene = small_kitchen();
+    set_pattern(scene, "11111111");
+    const RenderResult r = render_with(scene, {Aov::phong, Aov::surface});
+    CHECK(identical(r.beauty, *r.aov(Aov::phong)));
+    CHECK_FALSE(identical(r.beauty, *r.aov(Aov::surface))); // the two colours do differ here
+}
+
+TEST_CASE("pattern 00000000 reproduces the surface-colour image pixel for pixel", "[invariant][render]") {
+    Scene scene = small_kitchen();
+    set_pattern(scene, "00000000");
+    const RenderResult r = render_with(scene, {Aov::phong, Aov::surface});
+    CHECK(identical(r.beauty, *r.aov(Aov::surface)));
+    CHECK_FALSE(identical(r.beauty, *r.aov(Aov::phong)));
+}
+
+TEST_CASE("the image is the same for 1 and 2 threads", "[render]") {
+    const Scene scene = small_kitchen(150, 101, 4); // not a multiple of the tile size
+    const RenderResult one = render_with(scene, {Aov::ink, Aov::depth}, 1);
+    const RenderResult two = render_with(scene, {Aov::ink, Aov::depth}, 2);
+    CHECK(identical(one.beauty, two.beauty));
+    CHECK(identical(*one.aov(Aov::ink), *two.aov(Aov::ink)));
+    CHECK(identical(*one.aov(Aov::depth), *two.aov(Aov::depth)));
+    CHECK(one.stats.primary_rays == 150 * 101 * 4);
+    CHECK(one.stats.shadow_rays == two.stats.shadow_rays);
+}
+
+TEST_CASE("nesting on a render: dimming the light never takes a pixel off the grid", "[invariant][render]") {
+    for (const char* pattern : {"01111111", "00010111", "01011111", "00111111"}) {
+        INFO("pattern " << pattern);
+        Scene bright = small_kitchen(96, 72, 1);
+        bright.image.jitter = false;
+        set_pattern(bright, pattern);
+        for (Style& s : bright.styles) s.hatch.antialias = hatch::Antialias::none;
+        Scene dim = bright;
+        for (Light& light : dim.lights) light.color *= 0.55f;
+        const Image bright_ink = *render_with(bright, {Aov::ink}).aov(Aov::ink);
+        const Image dim_ink = *render_with(dim, {Aov::ink}).aov(Aov::ink);
+        int on = 0, kept = 0, gained = 0;
+        for (std::size_t i = 0; i < bright_ink.pixels.size(); ++i) {
+            if (bright_ink.pixels[i] == 1.0f) {
+                ++on;
+                kept += dim_ink.pixels[i] == 1.0f;
+            } else {
+                gained += dim_ink.pixels[i] == 1.0f;
+            }
+        }
+        CHECK(on > 25);
+        CHECK(kept == on);
+        CHECK(gained > 0); // darker light does draw more
+    }
+}
+
+TEST_CASE("a cast shadow gets more ink than the lit floor around it", "[invariant][render]") {
+    // The ball's shadow: floor pixels whose lit colour drops when the ball is there.
+    Scene with_ball = small_kitchen(160, 120, 4);
+    Scene without_ball = with_ball;
+    std::size_t ball = 0, floor = 0;
+    for (std::size_t i = 0; i < with_ball.objects.size(); ++i) {
+        if (with_ball.objects[i].name == "ball") ball = i;
+        if (with_ball.objects[i].name == "floor") floor = i;
+    }
+    without_ball.objects[ball].sphere.center.x += 100.0f; // out of view and out of the light
+    const RenderResult a = render_with(with_ball, {Aov::ink, Aov::phong, Aov::object});
+    const RenderResult b = render_with(without_ball, {Aov::phong, Aov::object});
+    const Image& ink = *a.aov(Aov::ink);
+    const float* floor_id = nullptr;
+    // The floor's id colour, read at the bottom centre of the image (always floor).
+    floor_id = a.aov(Aov::object)->at(80, 118);
+    (void)floor;
+    double in_sum = 0, out_sum = 0;
+    int in_count = 0, out_count = 0;
+    for (int y = 0; y < 120; ++y)
+        for (int x = 0; x < 160; ++x) {
+            const float* id_a = a.aov(Aov::object)->at(x, y);
+            const float* id_b = b.aov(Aov::object)->at(x, y);
+            const bool is_floor = std::memcmp(id_a, floor_id, 3 * sizeof(float)) == 0 &&
+                                  std::memcmp(id_b, floor_id, 3 * sizeof(float)) == 0;
+            if (!is_floor) continue;
+            const float drop = b.aov(Aov::phong)->at(x, y)[0] - a.aov(Aov::phong)->at(x, y)[0];
+            if (drop > 0.2f) in_sum += ink.at(x, y)[0], ++in_count;
+            else if (drop == 0.0f) out_sum += ink.at(x, y)[0], ++out_count;
+        }
+    REQUIRE(in_count > 200);
+    REQUIRE(out_count > 2000);
+    const double inside = in_sum / in_count, outside = out_sum / out_count;
+    INFO("mean ink inside the shadow " << inside << ", outside " << outside);
+    CHECK(inside > 2.0 * outside);
+}
+
+TEST_CASE("a red light draws red lines", "[invariant][render]") {
+    const Scene scene = scene_from_json(R"({
+      "camera": { "position": [0, 0, 3], "look_at": [0, 0, 0], "fov": 40 },
+      "image": { "width": 64, "height": 64, "spp": 4 },
+      "ambient": [0, 0, 0],
+      "lights": [ { "type": "directional", "direction": [0, 0, -1], "color": [1, 0, 0], "intensity": 0.3 } ],
+      "materials": { "white": { "diffuse": [0.9, 0.9, 0.9] } },
+      "objects": [ { "type": "plane", "normal": [0, 0, 1], "size": [4, 4], "material": "white",
+                     "style": { "pattern": "crosshatch", "gap": 0.25, "width": 0.05, "k": 2,
+                                "grid": { "rotate": [0, 0, 30] } } } ]
+    })");
+    const RenderResult r = render_with(scene, {Aov::ink});
+    int lines = 0;
+    for (int y = 0; y < 64; ++y)
+        for (int x = 0; x < 64; ++x) {
+            if (r.aov(Aov::ink)->at(x, y)[0] < 0.99f) continue;
+            ++lines;
+            const float* c = r.beauty.at(x, y);
+            CHECK(c[0] > 0.2f);
+            // Up to 1% of the white surface colour may show at a line's edge.
+            CHECK(c[1] < 0.01f);
+            CHECK(c[2] < 0.01f);
+            CHECK(c[0] > 20.0f * c[1]);
+        }
+    CHECK(lines > 100);
+}

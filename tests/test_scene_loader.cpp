@@ -1,0 +1,174 @@
+// Scene files: the shipped scenes load, and every kind of bad input gives one clear message that
+// names the file, the place and the problem.
+#include "io/input_error.h"
+#include "io/obj_loader.h"
+#include "io/scene_loader.h"
+
+#include <filesystem>
+#include <fstream>
+
+#include <catch2/catch.hpp>
+
+using namespace inkgrid;
+using Catch::Matchers::Contains;
+
+namespace {
+const std::filesystem::path kScenes = std::filesystem::path(INKGRID_SOURCE_DIR) / "assets/scenes";
+
+std::string error_of(const std::string& json) {
+    try {
+        parse_scene(json, "bad.json", kScenes);
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "(no error)";
+}
+
+/// A scratch folder for files a test writes.
+std::filesystem::path scratch_dir() {
+    const auto dir = std::filesystem::temp_directory_path() / "inkgrid-test-loader";
+    std::filesystem::create_directories(dir);
+    return dir;
+}
+
+std::filesystem::path write_file(const std::string& name, const std::string& text) {
+    const auto path = scratch_dir() / name;
+    std::ofstream(path) << text;
+    return path;
+}
+
+std::string obj_error(const std::string& obj_text) {
+    const auto path = write_file("bad.obj", obj_text);
+    try {
+        load_obj(path);
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "(no error)";
+}
+} // namespace
+
+TEST_CASE("the shipped scenes load", "[scene]") {
+    const LoadedScene example = load_scene(kScenes / "example.json");
+    REQUIRE(example.scene.objects.size() == 3);
+    CHECK(example.scene.objects[0].kind == ShapeKind::sphere);
+    CHECK(example.scene.objects[2].mesh.triangles.size() > 3000);
+    CHECK(example.scene.lights.size() == 2);
+    CHECK(example.warnings.empty());
+    // The bunny is scaled by 0.1 and moved 1.5 along x.
+    float min_x = 1e9f, max_y = -1e9f;
+    for (const glm::vec3& p : example.scene.objects[2].mesh.positions) min_x = std::min(min_x, p.x), max_y = std::max(max_y, p.y);
+    CHECK(min_x > 0.9f);
+    CHECK(max_y < 1.1f);
+
+    const LoadedScene kitchen = load_default_scene();
+    CHECK(kitchen.scene.objects.size() >= 3);
+    CHECK(kitchen.scene.lights.size() == 1);
+}
+
+TEST_CASE("defaults: only objects are required", "[scene]") {
+    const Scene s = parse_scene(R"({"objects": [{"type": "sphere"}]})", "min.json", kScenes).scene;
+    CHECK(s.image.width == 640);
+    CHECK(s.image.height == 480);
+    CHECK(s.image.spp == 4);
+    CHECK(s.lights.size() == 1);
+    CHECK(s.objects[0].sphere.radius == 1.0f);
+    CHECK(s.styles[s.objects[0].style].hatch.pattern.table == 0xfe); // crosshatch
+    CHECK_THAT(error_of("{}"), Contains("bad.json") && Contains("missing required field \"objects\""));
+}
+
+TEST_CASE("malformed JSON names the line and column", "[scene][error]") {
+    CHECK_THAT(error_of("{\n  \"objects\": [\n    {\"type\": \"sphere\",}\n  ]\n}"),
+               Contains("bad.json: line 3") && Contains("malformed JSON"));
+    CHECK_THAT(error_of(""), Contains("bad.json") && Contains("malformed JSON"));
+}
+
+TEST_CASE("unknown keys are errors naming the key and its place", "[scene][error]") {
+    CHECK_THAT(error_of(R"({"objects": [], "camara": {}})"), Contains("bad.json: /camara: unknown key \"camara\""));
+    CHECK_THAT(error_of(R"({"objects": [{"type": "sphere", "radious": 2}]})"),
+               Contains("/objects/0/radious: unknown key"));
+    CHECK_THAT(error_of(R"({"objects": [], "styles": {"s": {"pattern": "crosshatch", "grid": {"rotation": [0,0,0]}}}})"),
+               Contains("/styles/s/grid/rotation: unknown key"));
+}
+
+TEST_CASE("wrong types and values name the JSON pointer", "[scene][error]") {
+    CHECK_THAT(error_of(R"({"objects": {}})"), Contains("/objects: expected an array"));
+    CHECK_THAT(error_of(R"({"objects": [], "image": {"width": "640"}})"),
+               Contains("/image/width: expected an integer, got a string"));
+    CHECK_THAT(error_of(R"({"objects": [], "image": {"width": 64.5}})"), Contains("/image/width"));
+    CHECK_THAT(error_of(R"({"objects": [], "camera": {"position": [0, 1]}})"),
+               Contains("/camera/position: expected an array of three numbers"));
+    CHECK_THAT(error_of(R"({"objects": [], "camera": {"position": [0, 1, "x"]}})"), Contains("/camera/position/2"));
+    CHECK_THAT(error_of(R"({"objects": [], "camera": {"position": [0, 0, 0], "look_at": [0, 0, 0]}})"),
+               Contains("/camera/look_at: must differ from position"));
+    CHECK_THAT(error_of(R"({"objects": [{"type": "teapot"}]})"), Contains("/objects/0/type: unknown object type \"teapot\""));
+    CHECK_THAT(error_of(R"({"objects": [{"type": "sphere", "material": "gold"}]})"),
+               Contains("/objects/0/material: no material named \"gold\""));
+    CHECK_THAT(error_of(R"({"objects": [{"type": "sphere", "style": "ink"}]})"),
+               Contains("/objects/0/style: no style named \"ink\""));
+    CHECK_THAT(error_of(R"({"objects": [{"type": "sphere", "style": {"pattern": "0101"}}]})"),
+               Contains("/objects/0/style/pattern: \"0101\" is not a pattern"));
+    CHECK_THAT(error_of(R"({"objects": [], "lights": [{"type": "spot", "position": [0,0,0]}]})"),
+               Contains("/lights/0/type: unknown light type"));
+    CHECK_THAT(error_of(R"({"objects": [], "lights": [{"type": "point"}]})"),
+               Contains("/lights/0: missing required field \"position\""));
+}
+
+TEST_CASE("zero, negative and absurd sizes are rejected", "[scene][error]") {
+    CHECK_THAT(error_of(R"({"objects": [{"type": "sphere", "radius": 0}]})"), Contains("/objects/0/radius: must be > 0"));
+    CHECK_THAT(error_of(R"({"objects": [{"type": "sphere", "radius": -1}]})"), Contains("/objects/0/radius"));
+    CHECK_THAT(error_of(R"({"objects": [{"type": "box", "size": [1, 0, 1]}]})"), Contains("/objects/0/size"));
+    CHECK_THAT(error_of(R"({"objects": [{"type": "plane", "size": [1, -2]}]})"), Contains("/objects/0/size"));
+    CHECK_THAT(error_of(R"({"objects": [{"type": "sphere", "transform": {"scale": 0}}]})"),
+               Contains("/objects/0/transform/scale"));
+    CHECK_THAT(error_of(R"({"objects": [{"type": "sphere", "transform": {"scale": [1, 2, 1]}}]})"),
+               Contains("a sphere takes a uniform scale only"));
+    CHECK_THAT(error_of(R"({"objects": [], "image": {"width": 100000}})"), Contains("/image/width: expected an integer from 1 to 16384"));
+    CHECK_THAT(error_of(R"({"objects": [], "image": {"width": 16000, "height": 16000}})"), Contains("/image: width x height"));
+    CHECK_THAT(error_of(R"({"objects": [], "image": {"spp": 0}})"), Contains("/image/spp"));
+    CHECK_THAT(error_of(R"({"objects": [{"type": "sphere", "style": {"gap": 0}}]})"), Contains("/objects/0/style/gap"));
+}
+
+TEST_CASE("missing and malformed OBJ files", "[scene][obj][error]") {
+    CHECK_THAT(error_of(R"({"objects": [{"type": "mesh", "file": "nowhere.obj"}]})"),
+               Contains("nowhere.obj: no such file"));
+    CHECK_THAT(obj_error("v 0 0 0\nv 1 0 0\nv 0 1 nan\nf 1 2 3\n"), Contains("bad.obj: line 3") && Contains("not finite"));
+    CHECK_THAT(obj_error("v 0 0 0\nv 1 0 0\nv 0 1 inf\nf 1 2 3\n"), Contains("line 3") && Contains("not finite"));
+    CHECK_THAT(obj_error("v 0 0 0\nv 1 0 zero\n"), Contains("line 2") && Contains("\"zero\" is not a number"));
+    CHECK_THAT(obj_error("v 0 0\n"), Contains("line 1") && Contains("three coordinates"));
+    CHECK_THAT(obj_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n"), Contains("line 4") && Contains("vertex 9"));
+    CHECK_THAT(obj_error("v 0 0 0\nv 1 0 0\nf 1 2\n"), Contains("line 3") && Contains("at least three"));
+    CHECK_THAT(obj_error("# nothing here\n"), Contains("no usable triangles"));
+    CHECK_THAT(obj_error("v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n"), Contains("no usable triangles"));
+}
+
+TEST_CASE("degenerate triangles are dropped with a warning", "[scene][obj]") {
+    const auto path = write_file("degenerate.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 2 0 0\nf 1 2 3\nf 1 2 4\nf 1 1 3\n");
+    const ObjMesh mesh = load_obj(path);
+    CHECK(mesh.mesh.triangles.size() == 1);
+    REQUIRE(mesh.warnings.size() == 1);
+    CHECK_THAT(mesh.warnings[0], Contains("dropped 2 degenerate triangles") && Contains("line 6"));
+}
+
+TEST_CASE("OBJ polygons, normals and MTL materials", "[scene][obj]") {
+    write_file("two.mtl", "newmtl red\nKd 0.8 0.1 0.1\nKs 0.5 0.5 0.5\nNs 50\nnewmtl blue\nKd 0.1 0.1 0.8\n");
+    const auto path = write_file("quad.obj",
+                                 "mtllib two.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nvn 0 0 1\n"
+                                 "usemtl red\nf 1//1 2//1 3//1 4//1\nusemtl blue\nf 2 5 3\n");
+    const ObjMesh mesh = load_obj(path);
+    CHECK(mesh.mesh.triangles.size() == 3); // the quad fanned into two
+    REQUIRE(mesh.materials.size() == 2);
+    CHECK(mesh.materials[0].name == "red");
+    CHECK(mesh.materials[0].shininess == 50.0f);
+    CHECK(mesh.mesh.materials == std::vector<std::uint32_t>{0, 0, 1});
+    for (const glm::vec3& n : mesh.mesh.normals) CHECK(n.z == Approx(1.0f));
+
+    // Objects that name no material take the MTL's; the others keep theirs.
+    const std::string dir = scratch_dir().string();
+    const Scene s = parse_scene(R"({"materials": {"m": {}}, "objects": [
+        {"type": "mesh", "file": "quad.obj"}, {"type": "mesh", "file": "quad.obj", "material": "m"}]})",
+                                "mtl.json", dir).scene;
+    CHECK(s.materials[s.objects[0].mesh.materials[2]].name == "blue");
+    CHECK(s.objects[1].mesh.materials.empty());
+    CHECK(s.materials[s.objects[1].material].name == "m");
+}
