@@ -43,10 +43,15 @@ struct SampleValues {
     float ink = 0.0f, energy = 0.0f, depth = 0.0f;
 };
 
+/// Distinct colours for neighbouring ids: hues spaced by the golden ratio.
 glm::vec3 object_id_color(std::size_t index) {
-    const std::uint32_t h = hash_u32(std::uint32_t(index) * 0x9e3779b9u + 0x7f4a7c15u);
-    return glm::vec3(0.2f) + 0.8f * glm::vec3(float(h & 0xff), float((h >> 8) & 0xff),
-                                              float((h >> 16) & 0xff)) / 255.0f;
+    const float hue = std::fmod(0.13f + 0.618034f * float(index), 1.0f) * 6.0f;
+    const float saturation = 0.65f, value = 0.95f;
+    const auto channel = [&](float n) {
+        const float k = std::fmod(n + hue, 6.0f);
+        return value - value * saturation * std::clamp(std::min(k, 4.0f - k), 0.0f, 1.0f);
+    };
+    return {channel(5.0f), channel(3.0f), channel(1.0f)};
 }
 
 /// Offsets a point off its surface along the geometric normal, scaled with its magnitude so that
