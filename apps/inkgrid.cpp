@@ -37,15 +37,19 @@ struct AovOutput {
 
 ImageKind kind_of(Aov aov) {
     switch (aov) {
-    case Aov::normal: return ImageKind::normal;
-    case Aov::depth: return ImageKind::depth;
-    default: return aov_info(aov).is_color ? ImageKind::color : ImageKind::data;
+    case Aov::normal:
+        return ImageKind::normal;
+    case Aov::depth:
+        return ImageKind::depth;
+    default:
+        return aov_info(aov).is_color ? ImageKind::color : ImageKind::data;
     }
 }
 
 std::string aov_name_list() {
     std::string names;
-    for (const AovInfo& info : aov_infos()) names += (names.empty() ? "" : ", ") + std::string(info.name);
+    for (const AovInfo& info : aov_infos())
+        names += (names.empty() ? "" : ", ") + std::string(info.name);
     return names;
 }
 
@@ -55,7 +59,8 @@ std::vector<AovOutput> parse_aov_args(const std::vector<std::string>& args) {
         const std::size_t eq = arg.find('=');
         const auto aov = eq == std::string::npos ? std::nullopt : parse_aov(arg.substr(0, eq));
         if (!aov || eq + 1 >= arg.size())
-            throw InputError("--aov", arg, "expected NAME=FILE with NAME one of " + aov_name_list());
+            throw InputError("--aov", arg,
+                             "expected NAME=FILE with NAME one of " + aov_name_list());
         outputs.push_back({*aov, arg.substr(eq + 1)});
     }
     return outputs;
@@ -74,14 +79,17 @@ void apply_overrides(Scene& scene, const RenderArgs& args) {
         image.height = args.height;
         image.width = std::max(1, int(std::lround(args.height * aspect)));
     }
-    if (image.width > 16384 || image.height > 16384 || double(image.width) * image.height > 8192.0 * 8192.0)
-        throw InputError("--width/--height", "", "the image must be at most 16384 on a side and 8192 x 8192 pixels in all");
+    if (image.width > 16384 || image.height > 16384 ||
+        double(image.width) * image.height > 8192.0 * 8192.0)
+        throw InputError("--width/--height", "",
+                         "the image must be at most 16384 on a side and 8192 x 8192 pixels in all");
     if (args.spp > 0) image.spp = args.spp;
     if (!args.pattern.empty()) {
         const auto pattern = hatch::parse_pattern(args.pattern);
         if (!pattern)
             throw InputError("--pattern", args.pattern,
-                             "not a pattern: give 8 characters of 0 and 1 or one of " + pattern_name_list());
+                             "not a pattern: give 8 characters of 0 and 1 or one of " +
+                                 pattern_name_list());
         for (Style& style : scene.styles) style.hatch.pattern = *pattern;
     }
 }
@@ -90,15 +98,17 @@ std::string summary_line(const Scene& scene, int threads, const RenderStats& sta
     const double rays = double(stats.primary_rays + stats.shadow_rays);
     const double seconds = stats.render_seconds;
     char line[256];
-    std::snprintf(line, sizeof line, "%dx%d, %d spp, %d thread%s: %.2f s, %.2f M rays, %.1f Mrays/s",
-                  scene.image.width, scene.image.height, scene.image.spp, threads, threads == 1 ? "" : "s",
-                  seconds, rays * 1e-6, seconds > 0 ? rays * 1e-6 / seconds : 0.0);
+    std::snprintf(
+        line, sizeof line, "%dx%d, %d spp, %d thread%s: %.2f s, %.2f M rays, %.1f Mrays/s",
+        scene.image.width, scene.image.height, scene.image.spp, threads, threads == 1 ? "" : "s",
+        seconds, rays * 1e-6, seconds > 0 ? rays * 1e-6 / seconds : 0.0);
     return line;
 }
 
 int run_render(const RenderArgs& args) {
     LoadedScene loaded = args.scene.empty() ? load_default_scene() : load_scene(args.scene);
-    for (const std::string& warning : loaded.warnings) std::fprintf(stderr, "inkgrid: warning: %s\n", warning.c_str());
+    for (const std::string& warning : loaded.warnings)
+        std::fprintf(stderr, "inkgrid: warning: %s\n", warning.c_str());
     Scene& scene = loaded.scene;
     apply_overrides(scene, args);
 
@@ -132,19 +142,29 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
 
     RenderArgs args;
-    CLI::App* render_cmd = app.add_subcommand("render", "Render a scene file (or the built-in kitchen) to an image");
-    render_cmd->add_option("scene", args.scene, "Scene JSON file (default: the built-in kitchen scene)");
+    CLI::App* render_cmd =
+        app.add_subcommand("render", "Render a scene file (or the built-in kitchen) to an image");
+    render_cmd->add_option("scene", args.scene,
+                           "Scene JSON file (default: the built-in kitchen scene)");
     render_cmd->add_option("-o,--output", args.output, "Output image: .png, .jpg, .tif or .exr")
         ->capture_default_str();
-    render_cmd->add_option("--spp", args.spp, "Samples per pixel (overrides the scene)")->check(CLI::Range(1, 4096));
-    render_cmd->add_option("--threads", args.threads, "Render threads (default: all cores)")->check(CLI::Range(1, 1024));
-    render_cmd->add_option("--width", args.width, "Image width in pixels (keeps the aspect ratio if alone)")
+    render_cmd->add_option("--spp", args.spp, "Samples per pixel (overrides the scene)")
+        ->check(CLI::Range(1, 4096));
+    render_cmd->add_option("--threads", args.threads, "Render threads (default: all cores)")
+        ->check(CLI::Range(1, 1024));
+    render_cmd
+        ->add_option("--width", args.width,
+                     "Image width in pixels (keeps the aspect ratio if alone)")
         ->check(CLI::Range(1, 16384));
-    render_cmd->add_option("--height", args.height, "Image height in pixels (keeps the aspect ratio if alone)")
+    render_cmd
+        ->add_option("--height", args.height,
+                     "Image height in pixels (keeps the aspect ratio if alone)")
         ->check(CLI::Range(1, 16384));
     render_cmd->add_option("--pattern", args.pattern,
-                           "Pattern for every object: 8 characters of 0/1 or one of " + pattern_name_list());
-    render_cmd->add_option("--aov", args.aovs, "Extra image NAME=FILE, NAME one of " + aov_name_list());
+                           "Pattern for every object: 8 characters of 0/1 or one of " +
+                               pattern_name_list());
+    render_cmd->add_option("--aov", args.aovs,
+                           "Extra image NAME=FILE, NAME one of " + aov_name_list());
     render_cmd->add_flag("-q,--quiet", args.quiet, "No progress output (the summary line stays)");
 
     try {

@@ -12,7 +12,9 @@ ProgressPrinter::ProgressPrinter(const RenderProgress& progress, bool quiet)
     if (!quiet) thread_ = std::thread([this] { run(); });
 }
 
-ProgressPrinter::~ProgressPrinter() { stop(); }
+ProgressPrinter::~ProgressPrinter() {
+    stop();
+}
 
 void ProgressPrinter::stop() {
     if (!thread_.joinable()) return;
@@ -34,12 +36,14 @@ void ProgressPrinter::run() {
         const double elapsed = std::chrono::duration<double>(clock::now() - start).count();
         const double eta = fraction > 0 ? elapsed * (1.0 - fraction) / fraction : 0.0;
         if (terminal_) {
-            std::fprintf(stderr, "\rrendering %3d%%  elapsed %.1f s  ETA %.1f s\033[K", int(100 * fraction),
-                         elapsed, eta);
-        } else if (next_plain_quarter < 4 && fraction >= 0.25 * next_plain_quarter && elapsed > 1.0) {
-            std::fprintf(stderr, "rendering %d%%, elapsed %.1f s, ETA %.1f s\n", 25 * next_plain_quarter,
-                         elapsed, eta);
-            while (next_plain_quarter < 4 && fraction >= 0.25 * next_plain_quarter) ++next_plain_quarter;
+            std::fprintf(stderr, "\rrendering %3d%%  elapsed %.1f s  ETA %.1f s\033[K",
+                         int(100 * fraction), elapsed, eta);
+        } else if (next_plain_quarter < 4 && fraction >= 0.25 * next_plain_quarter &&
+                   elapsed > 1.0) {
+            std::fprintf(stderr, "rendering %d%%, elapsed %.1f s, ETA %.1f s\n",
+                         25 * next_plain_quarter, elapsed, eta);
+            while (next_plain_quarter < 4 && fraction >= 0.25 * next_plain_quarter)
+                ++next_plain_quarter;
         }
         std::fflush(stderr);
     }

@@ -10,14 +10,14 @@
 namespace inkgrid {
 
 class ProgressPrinter {
-public:
+  public:
     /// Starts printing unless `quiet`.
     ProgressPrinter(const RenderProgress& progress, bool quiet);
     ~ProgressPrinter();
     /// Stops printing and clears the updating line.
     void stop();
 
-private:
+  private:
     void run();
 
     const RenderProgress& progress_;

@@ -5,8 +5,8 @@
 
 #include "hatch/pattern.h"
 
-#include <glm/vec3.hpp>
 #include <glm/mat3x3.hpp>
+#include <glm/vec3.hpp>
 
 namespace inkgrid::hatch {
 
@@ -18,10 +18,10 @@ enum class Antialias {
 
 /// One style's grid parameters (Hall's g0, w0, k), lengths in grid units.
 struct HatchParams {
-    Pattern pattern{0xfe};   ///< crosshatch, 01111111
-    float gap = 0.05f;       ///< g0: inter-plane gap in the darkest region
-    float width = 0.01f;     ///< w0: slab half-width in the darkest region (E = 0)
-    float k = 3.0f;          ///< rate of adaptation: one octave of gap per 1/k of energy
+    Pattern pattern{0xfe}; ///< crosshatch, 01111111
+    float gap = 0.05f;     ///< g0: inter-plane gap in the darkest region
+    float width = 0.01f;   ///< w0: slab half-width in the darkest region (E = 0)
+    float k = 3.0f;        ///< rate of adaptation: one octave of gap per 1/k of energy
     Antialias antialias = Antialias::coverage;
 };
 

@@ -19,7 +19,9 @@ constexpr std::array<NamedPattern, 10> kNamed{{
 }};
 } // namespace
 
-std::span<const NamedPattern> named_patterns() { return kNamed; }
+std::span<const NamedPattern> named_patterns() {
+    return kNamed;
+}
 
 std::optional<Pattern> parse_pattern(std::string_view text) {
     for (const NamedPattern& named : kNamed)

@@ -27,15 +27,18 @@ struct Format {
 
 std::string lower_extension(const std::filesystem::path& path) {
     std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return char(std::tolower(c)); });
     return ext;
 }
 
 Format format_of(const std::filesystem::path& path) {
     const std::string ext = lower_extension(path);
     if (ext == ".png") return {"png", OIIO::TypeDesc::UINT8, OIIO::TypeDesc::UINT8, true};
-    if (ext == ".jpg" || ext == ".jpeg") return {"jpeg", OIIO::TypeDesc::UINT8, OIIO::TypeDesc::UINT8, true};
-    if (ext == ".tif" || ext == ".tiff") return {"tiff", OIIO::TypeDesc::UINT16, OIIO::TypeDesc::UINT16, true};
+    if (ext == ".jpg" || ext == ".jpeg")
+        return {"jpeg", OIIO::TypeDesc::UINT8, OIIO::TypeDesc::UINT8, true};
+    if (ext == ".tif" || ext == ".tiff")
+        return {"tiff", OIIO::TypeDesc::UINT16, OIIO::TypeDesc::UINT16, true};
     if (ext == ".exr") return {"openexr", OIIO::TypeDesc::HALF, OIIO::TypeDesc::FLOAT, false};
     throw InputError(path.string(), "",
                      "unsupported image format \"" + ext + "\" (use .png, .jpg, .tif or .exr)");
@@ -55,11 +58,13 @@ void check_output_path(const std::filesystem::path& path) {
     const std::filesystem::path folder = path.parent_path().empty() ? "." : path.parent_path();
     std::error_code ec;
     if (!std::filesystem::is_directory(folder, ec))
-        throw InputError(path.string(), "", "cannot write: folder " + folder.string() + " does not exist");
+        throw InputError(path.string(), "",
+                         "cannot write: folder " + folder.string() + " does not exist");
     if (std::filesystem::is_directory(path, ec))
         throw InputError(path.string(), "", "cannot write: it is a folder");
     if (::access(folder.c_str(), W_OK) != 0)
-        throw InputError(path.string(), "", "cannot write: folder " + folder.string() + " is not writable");
+        throw InputError(path.string(), "",
+                         "cannot write: folder " + folder.string() + " is not writable");
 }
 
 void write_image(const std::filesystem::path& path, const Image& image, ImageKind kind) {
@@ -78,7 +83,8 @@ void write_image(const std::filesystem::path& path, const Image& image, ImageKin
     } else {
         encoded.copy(linear);
     }
-    if (encoded.has_error()) throw InputError(path.string(), "", "cannot encode: " + encoded.geterror());
+    if (encoded.has_error())
+        throw InputError(path.string(), "", "cannot encode: " + encoded.geterror());
 
     const std::filesystem::path temporary = temporary_beside(path);
     const OIIO::TypeDesc type = kind == ImageKind::color ? format.color_type : format.data_type;
@@ -104,9 +110,12 @@ Image read_image(const std::filesystem::path& path) {
     OIIO::ImageBuf linear;
     const OIIO::ImageSpec& spec = file.spec();
     const OIIO::TypeDesc stored = file.nativespec().format;
-    const bool integer = stored.basetype == OIIO::TypeDesc::UINT8 || stored.basetype == OIIO::TypeDesc::UINT16;
-    if (integer && spec.nchannels >= 3) OIIO::ImageBufAlgo::colorconvert(linear, file, "sRGB", "linear");
-    else linear.copy(file);
+    const bool integer =
+        stored.basetype == OIIO::TypeDesc::UINT8 || stored.basetype == OIIO::TypeDesc::UINT16;
+    if (integer && spec.nchannels >= 3)
+        OIIO::ImageBufAlgo::colorconvert(linear, file, "sRGB", "linear");
+    else
+        linear.copy(file);
     Image image(spec.width, spec.height, spec.nchannels);
     linear.get_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, image.pixels.data());
     return image;

@@ -9,7 +9,7 @@ namespace inkgrid {
 /// Bad input. what() is one line: "FILE: PLACE: PROBLEM" (PLACE a JSON pointer or "line N",
 /// omitted when the whole file is at fault). The CLI exits with status 2 on it.
 class InputError : public std::runtime_error {
-public:
+  public:
     InputError(const std::string& file, const std::string& place, const std::string& problem)
         : std::runtime_error(file + ": " + (place.empty() ? "" : place + ": ") + problem) {}
 };

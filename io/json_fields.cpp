@@ -4,8 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <vector>
 #include <sstream>
+#include <vector>
 
 namespace inkgrid {
 
@@ -34,27 +34,37 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
 
 std::string describe_json_type(const Json& value) {
     switch (value.type()) {
-    case Json::value_t::null: return "null";
-    case Json::value_t::object: return "an object";
-    case Json::value_t::array: return "an array";
-    case Json::value_t::string: return "a string";
-    case Json::value_t::boolean: return "a boolean";
-    default: return "a number";
+    case Json::value_t::null:
+        return "null";
+    case Json::value_t::object:
+        return "an object";
+    case Json::value_t::array:
+        return "an array";
+    case Json::value_t::string:
+        return "a string";
+    case Json::value_t::boolean:
+        return "a boolean";
+    default:
+        return "a number";
     }
 }
 
 JsonFields::JsonFields(const Json& value, std::string pointer, const std::string& file)
     : value_(value), pointer_(std::move(pointer)), file_(file) {
     if (!value.is_object())
-        fail(pointer_.empty() ? "/" : pointer_, "expected an object, got " + describe_json_type(value));
+        fail(pointer_.empty() ? "/" : pointer_,
+             "expected an object, got " + describe_json_type(value));
 }
 
 std::string JsonFields::pointer_to(std::string_view key) const {
     std::string escaped;
     for (char c : key) {
-        if (c == '~') escaped += "~0";
-        else if (c == '/') escaped += "~1";
-        else escaped += c;
+        if (c == '~')
+            escaped += "~0";
+        else if (c == '/')
+            escaped += "~1";
+        else
+            escaped += c;
     }
     return pointer_ + "/" + escaped;
 }
@@ -80,7 +90,8 @@ double JsonFields::number(std::string_view key, double fallback, double min, dou
 int JsonFields::integer(std::string_view key, int fallback, int min, int max) {
     const Json* v = get(key);
     if (!v) return fallback;
-    if (!v->is_number()) fail(pointer_to(key), "expected an integer, got " + describe_json_type(*v));
+    if (!v->is_number())
+        fail(pointer_to(key), "expected an integer, got " + describe_json_type(*v));
     const double x = v->get<double>();
     if (x != std::floor(x) || x < min || x > max)
         fail(pointer_to(key), "expected an integer from " + std::to_string(min) + " to " +
@@ -91,7 +102,8 @@ int JsonFields::integer(std::string_view key, int fallback, int min, int max) {
 bool JsonFields::boolean(std::string_view key, bool fallback) {
     const Json* v = get(key);
     if (!v) return fallback;
-    if (!v->is_boolean()) fail(pointer_to(key), "expected true or false, got " + describe_json_type(*v));
+    if (!v->is_boolean())
+        fail(pointer_to(key), "expected true or false, got " + describe_json_type(*v));
     return v->get<bool>();
 }
 
@@ -154,9 +166,10 @@ void JsonFields::fail(const std::string& pointer, const std::string& problem) co
 
 glm::vec3 read_vec3(const Json& value, const std::string& pointer, const std::string& file) {
     if (!value.is_array() || value.size() != 3)
-        throw InputError(file, pointer, "expected an array of three numbers, got " +
-                                            (value.is_array() ? "an array of " + std::to_string(value.size())
-                                                              : describe_json_type(value)));
+        throw InputError(file, pointer,
+                         "expected an array of three numbers, got " +
+                             (value.is_array() ? "an array of " + std::to_string(value.size())
+                                               : describe_json_type(value)));
     glm::vec3 out;
     for (int i = 0; i < 3; ++i) {
         if (!value[i].is_number())

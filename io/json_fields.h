@@ -19,7 +19,7 @@ using Json = nlohmann::json;
 /// One JSON object being read. Call finish() once every known field has been read: it rejects
 /// the keys that were not.
 class JsonFields {
-public:
+  public:
     /// Throws InputError unless `value` is an object.
     JsonFields(const Json& value, std::string pointer, const std::string& file);
 
@@ -52,7 +52,7 @@ public:
     /// Throws an InputError at `pointer` of this file.
     [[noreturn]] void fail(const std::string& pointer, const std::string& problem) const;
 
-private:
+  private:
     const Json& value_;
     std::string pointer_;
     std::string file_;

@@ -41,9 +41,11 @@ ObjLines check_obj_lines(const std::filesystem::path& path) {
                 char* end = nullptr;
                 const double x = std::strtod(token.c_str(), &end);
                 if (*end != '\0' || end == token.c_str())
-                    throw InputError(file, place, "vertex coordinate \"" + token + "\" is not a number");
+                    throw InputError(file, place,
+                                     "vertex coordinate \"" + token + "\" is not a number");
                 if (!std::isfinite(x) || errno == ERANGE)
-                    throw InputError(file, place, "vertex coordinate \"" + token + "\" is not finite");
+                    throw InputError(file, place,
+                                     "vertex coordinate \"" + token + "\" is not finite");
             }
             if (count < 3) throw InputError(file, place, "a vertex needs three coordinates");
             ++vertices;
@@ -55,9 +57,10 @@ ObjLines check_obj_lines(const std::filesystem::path& path) {
                 if (end == token.c_str() || (*end != '\0' && *end != '/'))
                     throw InputError(file, place, "face vertex \"" + token + "\" is not an index");
                 if (index == 0 || index > vertices || -index > vertices)
-                    throw InputError(file, place, "face refers to vertex " + std::to_string(index) +
-                                                      " but only " + std::to_string(vertices) +
-                                                      " are defined before it");
+                    throw InputError(file, place,
+                                     "face refers to vertex " + std::to_string(index) +
+                                         " but only " + std::to_string(vertices) +
+                                         " are defined before it");
             }
             if (corners < 3) throw InputError(file, place, "a face needs at least three vertices");
             lines.faces.push_back(number);
@@ -95,7 +98,8 @@ std::vector<glm::vec3> smooth_normals(const Mesh& mesh) {
 ObjMesh load_obj(const std::filesystem::path& path) {
     const std::string file = path.string();
     if (!std::filesystem::is_regular_file(path))
-        throw InputError(file, "", std::filesystem::exists(path) ? "not a regular file" : "no such file");
+        throw InputError(file, "",
+                         std::filesystem::exists(path) ? "not a regular file" : "no such file");
     const ObjLines lines = check_obj_lines(path);
 
     tinyobj::ObjReaderConfig config;
@@ -116,7 +120,8 @@ ObjMesh load_obj(const std::filesystem::path& path) {
             if (!line.empty()) out.warnings.push_back(file + ": " + line);
     }
     const tinyobj::attrib_t& attrib = reader.GetAttrib();
-    for (const tinyobj::material_t& m : reader.GetMaterials()) out.materials.push_back(to_material(m));
+    for (const tinyobj::material_t& m : reader.GetMaterials())
+        out.materials.push_back(to_material(m));
     const bool has_materials = !out.materials.empty();
     const std::uint32_t fallback_material = std::uint32_t(out.materials.size());
     bool uses_fallback = false;
@@ -129,7 +134,8 @@ ObjMesh load_obj(const std::filesystem::path& path) {
         const bool with_normal = has_normals && index.normal_index >= 0;
         const std::uint64_t key = (std::uint64_t(std::uint32_t(index.vertex_index)) << 32) |
                                   std::uint32_t(with_normal ? index.normal_index : -1);
-        const auto [it, inserted] = vertex_of.try_emplace(key, std::uint32_t(mesh.positions.size()));
+        const auto [it, inserted] =
+            vertex_of.try_emplace(key, std::uint32_t(mesh.positions.size()));
         if (inserted) {
             const float* p = &attrib.vertices[3 * std::size_t(index.vertex_index)];
             mesh.positions.emplace_back(p[0], p[1], p[2]);
@@ -149,7 +155,8 @@ ObjMesh load_obj(const std::filesystem::path& path) {
         std::size_t offset = 0;
         for (std::size_t f = 0; f < shape.mesh.num_face_vertices.size(); ++f, ++face) {
             const std::size_t corners = shape.mesh.num_face_vertices[f];
-            const int material_id = shape.mesh.material_ids.empty() ? -1 : shape.mesh.material_ids[f];
+            const int material_id =
+                shape.mesh.material_ids.empty() ? -1 : shape.mesh.material_ids[f];
             for (std::size_t c = 1; c + 1 < corners; ++c) {
                 const tinyobj::index_t& a = shape.mesh.indices[offset];
                 const tinyobj::index_t& b = shape.mesh.indices[offset + c];
@@ -157,17 +164,21 @@ ObjMesh load_obj(const std::filesystem::path& path) {
                 const float* pa = &attrib.vertices[3 * std::size_t(a.vertex_index)];
                 const float* pb = &attrib.vertices[3 * std::size_t(b.vertex_index)];
                 const float* pd = &attrib.vertices[3 * std::size_t(d.vertex_index)];
-                const glm::vec3 area = glm::cross(glm::vec3(pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]),
-                                                  glm::vec3(pd[0] - pa[0], pd[1] - pa[1], pd[2] - pa[2]));
+                const glm::vec3 area =
+                    glm::cross(glm::vec3(pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]),
+                               glm::vec3(pd[0] - pa[0], pd[1] - pa[1], pd[2] - pa[2]));
                 if (!(glm::dot(area, area) > 0.0f)) {
-                    if (degenerate++ == 0 && face < lines.faces.size()) first_degenerate_line = lines.faces[face];
+                    if (degenerate++ == 0 && face < lines.faces.size())
+                        first_degenerate_line = lines.faces[face];
                     continue;
                 }
                 mesh.triangles.emplace_back(vertex(a), vertex(b), vertex(d));
                 if (has_materials) {
-                    const bool valid = material_id >= 0 && std::size_t(material_id) < out.materials.size();
+                    const bool valid =
+                        material_id >= 0 && std::size_t(material_id) < out.materials.size();
                     uses_fallback |= !valid;
-                    mesh.materials.push_back(valid ? std::uint32_t(material_id) : fallback_material);
+                    mesh.materials.push_back(valid ? std::uint32_t(material_id)
+                                                   : fallback_material);
                 }
             }
             offset += corners;
@@ -176,9 +187,11 @@ ObjMesh load_obj(const std::filesystem::path& path) {
     if (degenerate > 0)
         out.warnings.push_back(file + ": dropped " + std::to_string(degenerate) +
                                " degenerate triangle" + (degenerate > 1 ? "s" : "") +
-                               " (zero area; the first at line " + std::to_string(first_degenerate_line) + ")");
+                               " (zero area; the first at line " +
+                               std::to_string(first_degenerate_line) + ")");
     if (mesh.triangles.empty()) throw InputError(file, "", "the file has no usable triangles");
-    if (uses_fallback) out.materials.push_back(Material{"default", glm::vec3(0.8f), glm::vec3(0.0f), 32.0f});
+    if (uses_fallback)
+        out.materials.push_back(Material{"default", glm::vec3(0.8f), glm::vec3(0.0f), 32.0f});
 
     // Smooth normals where the file gave none.
     bool missing_normals = !has_normals;
@@ -187,7 +200,8 @@ ObjMesh load_obj(const std::filesystem::path& path) {
     if (missing_normals) {
         const std::vector<glm::vec3> smooth = smooth_normals(mesh);
         for (std::size_t i = 0; i < mesh.normals.size(); ++i)
-            if (!has_normals || glm::dot(mesh.normals[i], mesh.normals[i]) == 0.0f) mesh.normals[i] = smooth[i];
+            if (!has_normals || glm::dot(mesh.normals[i], mesh.normals[i]) == 0.0f)
+                mesh.normals[i] = smooth[i];
     }
     for (glm::vec3& n : mesh.normals) {
         const float length = glm::length(n);

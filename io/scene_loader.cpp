@@ -32,7 +32,7 @@ struct Transform {
 };
 
 class SceneReader {
-public:
+  public:
     SceneReader(const std::string& file, std::filesystem::path base_dir)
         : file_(file), base_dir_(std::move(base_dir)) {}
 
@@ -43,14 +43,17 @@ public:
         scene_.background = top.color("background", glm::vec3(1.0f));
         scene_.ambient = top.color("ambient", glm::vec3(0.08f));
         if (const Json* v = top.get("materials")) read_materials(*v);
-        default_material_ = add_material(Material{"default", glm::vec3(0.8f), glm::vec3(0.0f), 32.0f});
+        default_material_ =
+            add_material(Material{"default", glm::vec3(0.8f), glm::vec3(0.0f), 32.0f});
         if (const Json* v = top.get("styles")) read_styles(*v);
         if (const Json* v = top.get("default_style"))
             default_style_ = style_index(*v, top.pointer_to("default_style"));
         else
             default_style_ = add_style(Style{"default", {}, {}, false, {}, {}});
-        if (const Json* v = top.get("lights")) read_lights(*v);
-        else add_default_light();
+        if (const Json* v = top.get("lights"))
+            read_lights(*v);
+        else
+            add_default_light();
         const Json* objects = top.get("objects");
         if (!objects) top.require("objects");
         read_objects(*objects);
@@ -58,7 +61,7 @@ public:
         return {std::move(scene_), std::move(warnings_)};
     }
 
-private:
+  private:
     void read_camera(const Json& value) {
         JsonFields f(value, "/camera", file_);
         Camera& c = scene_.camera;
@@ -87,9 +90,11 @@ private:
     }
 
     void read_materials(const Json& value) {
-        if (!value.is_object()) throw InputError(file_, "/materials", "expected an object of named materials");
+        if (!value.is_object())
+            throw InputError(file_, "/materials", "expected an object of named materials");
         for (const auto& [name, material] : value.items())
-            material_names_[name] = add_material(read_material(material, "/materials/" + name, name));
+            material_names_[name] =
+                add_material(read_material(material, "/materials/" + name, name));
     }
 
     Material read_material(const Json& value, const std::string& pointer, const std::string& name) {
@@ -108,18 +113,22 @@ private:
         return std::uint32_t(scene_.materials.size() - 1);
     }
 
-    std::uint32_t material_index(const Json& value, const std::string& pointer, const std::string& object) {
+    std::uint32_t material_index(const Json& value, const std::string& pointer,
+                                 const std::string& object) {
         if (value.is_string()) {
             const auto it = material_names_.find(value.get<std::string>());
             if (it == material_names_.end())
-                throw InputError(file_, pointer, "no material named \"" + value.get<std::string>() + "\" in /materials");
+                throw InputError(file_, pointer,
+                                 "no material named \"" + value.get<std::string>() +
+                                     "\" in /materials");
             return it->second;
         }
         return add_material(read_material(value, pointer, object));
     }
 
     void read_styles(const Json& value) {
-        if (!value.is_object()) throw InputError(file_, "/styles", "expected an object of named styles");
+        if (!value.is_object())
+            throw InputError(file_, "/styles", "expected an object of named styles");
         for (const auto& [name, style] : value.items()) {
             Style s = read_style(style, "/styles/" + name, file_);
             s.name = name;
@@ -136,7 +145,8 @@ private:
         if (value.is_string()) {
             const auto it = style_names_.find(value.get<std::string>());
             if (it == style_names_.end())
-                throw InputError(file_, pointer, "no style named \"" + value.get<std::string>() + "\" in /styles");
+                throw InputError(file_, pointer,
+                                 "no style named \"" + value.get<std::string>() + "\" in /styles");
             return it->second;
         }
         return add_style(read_style(value, pointer, file_));
@@ -154,10 +164,12 @@ private:
             } else if (type == "directional") {
                 light.type = LightType::directional;
                 light.direction = f.required_vec3("direction");
-                if (!(glm::length(light.direction) > 0.0f)) f.fail(f.pointer_to("direction"), "must not be zero");
+                if (!(glm::length(light.direction) > 0.0f))
+                    f.fail(f.pointer_to("direction"), "must not be zero");
                 light.direction = glm::normalize(light.direction);
             } else {
-                f.fail(f.pointer_to("type"), "unknown light type \"" + type + "\" (expected point or directional)");
+                f.fail(f.pointer_to("type"),
+                       "unknown light type \"" + type + "\" (expected point or directional)");
             }
             const glm::vec3 color = f.color("color", glm::vec3(1.0f));
             const float intensity = float(f.number("intensity", 1.0, 0.0, 1e6));
@@ -174,7 +186,8 @@ private:
         const glm::vec3 right = glm::normalize(glm::cross(forward, c.up));
         const glm::vec3 up = glm::cross(right, forward);
         const float distance = glm::length(c.look_at - c.position);
-        scene_.lights.push_back({LightType::point, c.position + distance * (0.5f * right + 0.75f * up),
+        scene_.lights.push_back({LightType::point,
+                                 c.position + distance * (0.5f * right + 0.75f * up),
                                  glm::vec3(0, -1, 0), glm::vec3(1.0f)});
     }
 
@@ -184,8 +197,10 @@ private:
         t.translation = f.vec3("translate", t.translation);
         t.rotation = make_grid_frame_rotation(f.vec3("rotate", glm::vec3(0.0f)));
         if (const Json* s = f.get("scale")) {
-            if (s->is_number()) t.scale = glm::vec3(float(f.number("scale", 1.0, 1e-12, 1e12)));
-            else t.scale = read_vec3(*s, f.pointer_to("scale"), file_);
+            if (s->is_number())
+                t.scale = glm::vec3(float(f.number("scale", 1.0, 1e-12, 1e12)));
+            else
+                t.scale = read_vec3(*s, f.pointer_to("scale"), file_);
             if (!(t.scale.x > 0 && t.scale.y > 0 && t.scale.z > 0))
                 f.fail(f.pointer_to("scale"), "scale factors must be > 0");
         }
@@ -199,7 +214,8 @@ private:
 
     void read_objects(const Json& value) {
         if (!value.is_array()) throw InputError(file_, "/objects", "expected an array of objects");
-        for (std::size_t i = 0; i < value.size(); ++i) read_object(value[i], "/objects/" + std::to_string(i), i);
+        for (std::size_t i = 0; i < value.size(); ++i)
+            read_object(value[i], "/objects/" + std::to_string(i), i);
     }
 
     void read_object(const Json& value, const std::string& pointer, std::size_t index) {
@@ -207,13 +223,16 @@ private:
         Object object;
         const std::string type = f.required_string("type");
         object.name = f.string("name", type + " " + std::to_string(index));
-        const Transform transform = f.has("transform") ? read_transform(*f.get("transform"), f.pointer_to("transform"))
-                                                       : Transform{};
+        const Transform transform =
+            f.has("transform") ? read_transform(*f.get("transform"), f.pointer_to("transform"))
+                               : Transform{};
         object.rotation = transform.rotation;
         object.translation = transform.translation;
-        object.style = f.has("style") ? style_index(*f.get("style"), f.pointer_to("style")) : default_style_;
+        object.style =
+            f.has("style") ? style_index(*f.get("style"), f.pointer_to("style")) : default_style_;
         const bool names_material = f.has("material");
-        object.material = names_material ? material_index(*f.get("material"), f.pointer_to("material"), object.name)
+        object.material = names_material ? material_index(*f.get("material"),
+                                                          f.pointer_to("material"), object.name)
                                          : default_material_;
 
         if (type == "sphere") {
@@ -233,7 +252,8 @@ private:
         } else if (type == "box") {
             const glm::vec3 center = f.vec3("center", glm::vec3(0.0f));
             const glm::vec3 size = f.vec3("size", glm::vec3(1.0f));
-            if (!(size.x > 0 && size.y > 0 && size.z > 0)) f.fail(f.pointer_to("size"), "all sizes must be > 0");
+            if (!(size.x > 0 && size.y > 0 && size.z > 0))
+                f.fail(f.pointer_to("size"), "all sizes must be > 0");
             object.mesh = make_box(center, size);
         } else if (type == "mesh") {
             const std::string relative = f.required_string("file");
@@ -249,7 +269,8 @@ private:
                 object.mesh.materials.clear();
             }
         } else {
-            f.fail(f.pointer_to("type"), "unknown object type \"" + type + "\" (expected mesh, sphere, plane or box)");
+            f.fail(f.pointer_to("type"),
+                   "unknown object type \"" + type + "\" (expected mesh, sphere, plane or box)");
         }
         f.finish();
 
@@ -263,7 +284,8 @@ private:
     static Mesh make_plane(glm::vec3 point, glm::vec3 normal, glm::vec2 size) {
         // size[0] runs along t1, size[1] along t2; for a floor (normal +y) that is x and z, for a
         // wall facing +z it is x and y.
-        const glm::vec3 reference = std::abs(normal.y) < 0.999f ? glm::vec3(0, 1, 0) : glm::vec3(0, 0, 1);
+        const glm::vec3 reference =
+            std::abs(normal.y) < 0.999f ? glm::vec3(0, 1, 0) : glm::vec3(0, 0, 1);
         const glm::vec3 t1 = glm::normalize(glm::cross(reference, normal)) * (0.5f * size.x);
         const glm::vec3 t2 = glm::normalize(glm::cross(normal, t1)) * (0.5f * size.y);
         Mesh mesh;
@@ -309,8 +331,10 @@ private:
 std::string line_and_column(std::string_view text, std::size_t offset) {
     std::size_t line = 1, column = 1;
     for (std::size_t i = 0; i < offset && i < text.size(); ++i) {
-        if (text[i] == '\n') ++line, column = 1;
-        else ++column;
+        if (text[i] == '\n')
+            ++line, column = 1;
+        else
+            ++column;
     }
     return "line " + std::to_string(line) + ", column " + std::to_string(column);
 }
@@ -327,7 +351,8 @@ LoadedScene parse_scene(std::string_view text, const std::string& file,
         std::string what = e.what();
         const std::size_t colon = what.find(": ", what.find("parse error"));
         if (colon != std::string::npos) what = what.substr(colon + 2);
-        throw InputError(file, line_and_column(text, e.byte == 0 ? 0 : e.byte - 1), "malformed JSON: " + what);
+        throw InputError(file, line_and_column(text, e.byte == 0 ? 0 : e.byte - 1),
+                         "malformed JSON: " + what);
     }
     return SceneReader(file, base_dir).read(root);
 }
@@ -344,7 +369,8 @@ LoadedScene load_scene(const std::filesystem::path& path) {
 }
 
 LoadedScene load_default_scene() {
-    return parse_scene(default_scene_json(), "<built-in kitchen scene>", std::filesystem::current_path());
+    return parse_scene(default_scene_json(), "<built-in kitchen scene>",
+                       std::filesystem::current_path());
 }
 
 } // namespace inkgrid

@@ -14,13 +14,14 @@ std::string pattern_name_list() {
 namespace {
 
 /// A colour field that may also be a keyword meaning "the method's own colour".
-std::optional<glm::vec3> read_color_choice(JsonFields& f, std::string_view key, std::string_view keyword) {
+std::optional<glm::vec3> read_color_choice(JsonFields& f, std::string_view key,
+                                           std::string_view keyword) {
     const Json* v = f.get(key);
     if (!v) return std::nullopt;
     if (v->is_string()) {
         if (v->get<std::string>() == keyword) return std::nullopt;
-        f.fail(f.pointer_to(key), "expected \"" + std::string(keyword) + "\" or an RGB colour, got \"" +
-                                      v->get<std::string>() + "\"");
+        f.fail(f.pointer_to(key), "expected \"" + std::string(keyword) +
+                                      "\" or an RGB colour, got \"" + v->get<std::string>() + "\"");
     }
     const glm::vec3 c = read_vec3(*v, f.pointer_to(key), f.file());
     if (c.r < 0 || c.g < 0 || c.b < 0) f.fail(f.pointer_to(key), "colour components must be >= 0");
@@ -37,17 +38,23 @@ Style read_style(const Json& value, const std::string& pointer, const std::strin
         const std::string text = f.string("pattern", "");
         const auto pattern = hatch::parse_pattern(text);
         if (!pattern)
-            f.fail(f.pointer_to("pattern"), "\"" + text + "\" is not a pattern: give 8 characters of 0 and 1 "
-                                            "(first for b_u b_v b_w = 000) or one of " + pattern_name_list());
+            f.fail(f.pointer_to("pattern"), "\"" + text +
+                                                "\" is not a pattern: give 8 characters of 0 and 1 "
+                                                "(first for b_u b_v b_w = 000) or one of " +
+                                                pattern_name_list());
         h.pattern = *pattern;
     }
     h.gap = float(f.number("gap", h.gap, 1e-9, 1e9));
     h.width = float(f.number("width", h.width, 0.0, 1e9));
     h.k = float(f.number("k", h.k, 0.0, 30.0));
     const std::string antialias = f.string("antialias", "coverage");
-    if (antialias == "coverage") h.antialias = hatch::Antialias::coverage;
-    else if (antialias == "none") h.antialias = hatch::Antialias::none;
-    else f.fail(f.pointer_to("antialias"), "expected \"coverage\" or \"none\", got \"" + antialias + "\"");
+    if (antialias == "coverage")
+        h.antialias = hatch::Antialias::coverage;
+    else if (antialias == "none")
+        h.antialias = hatch::Antialias::none;
+    else
+        f.fail(f.pointer_to("antialias"),
+               "expected \"coverage\" or \"none\", got \"" + antialias + "\"");
 
     if (const Json* grid = f.get("grid")) {
         JsonFields g(*grid, f.pointer_to("grid"), file);
@@ -56,7 +63,8 @@ Style read_style(const Json& value, const std::string& pointer, const std::strin
         const glm::vec3 offset = g.vec3("offset", glm::vec3(0.0f));
         const std::string anchor = g.string("anchor", "world");
         if (anchor != "world" && anchor != "object")
-            g.fail(g.pointer_to("anchor"), "expected \"world\" or \"object\", got \"" + anchor + "\"");
+            g.fail(g.pointer_to("anchor"),
+                   "expected \"world\" or \"object\", got \"" + anchor + "\"");
         g.finish();
         style.grid = hatch::make_grid_frame(rotate, scale, offset);
         style.anchor_to_object = anchor == "object";

@@ -10,7 +10,7 @@ namespace inkgrid {
 /// Generates primary rays for continuous pixel coordinates (x right, y down, pixel (0,0) covering
 /// [0,1)^2). Directions are unit length, so hit distance is depth along the ray.
 class PinholeCamera {
-public:
+  public:
     PinholeCamera(const Camera& camera, int width, int height);
 
     glm::vec3 origin() const { return origin_; }
@@ -19,12 +19,12 @@ public:
     /// Derivatives of the unit direction with respect to x and y (per pixel) at direction `d`.
     void direction_differentials(glm::vec3 d, glm::vec3& ddx, glm::vec3& ddy) const;
 
-private:
+  private:
     glm::vec3 origin_;
-    glm::vec3 forward_;   ///< unit view axis
-    glm::vec3 top_left_;  ///< unnormalised direction to image point (0, 0)
-    glm::vec3 step_x_;    ///< change of the unnormalised direction per pixel to the right
-    glm::vec3 step_y_;    ///< ... per pixel down
+    glm::vec3 forward_;  ///< unit view axis
+    glm::vec3 top_left_; ///< unnormalised direction to image point (0, 0)
+    glm::vec3 step_x_;   ///< change of the unnormalised direction per pixel to the right
+    glm::vec3 step_y_;   ///< ... per pixel down
 };
 
 } // namespace inkgrid

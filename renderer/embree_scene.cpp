@@ -35,20 +35,22 @@ struct EmbreeScene::Impl {
 
     void throw_if_failed(const char* what) {
         std::lock_guard lock(error_mutex);
-        if (!first_error.empty()) throw std::runtime_error(std::string("Embree: ") + what + ": " + first_error);
+        if (!first_error.empty())
+            throw std::runtime_error(std::string("Embree: ") + what + ": " + first_error);
     }
 
     void add_mesh(const Mesh& mesh, unsigned geom_id) {
         RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-        auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
-            geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-            mesh.positions.size()));
-        auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-            geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
-            mesh.triangles.size()));
+        auto* vertices = static_cast<float*>(
+            rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                    3 * sizeof(float), mesh.positions.size()));
+        auto* indices = static_cast<unsigned*>(
+            rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                    3 * sizeof(unsigned), mesh.triangles.size()));
         if (vertices && indices) {
             std::memcpy(vertices, mesh.positions.data(), mesh.positions.size() * 3 * sizeof(float));
-            std::memcpy(indices, mesh.triangles.data(), mesh.triangles.size() * 3 * sizeof(unsigned));
+            std::memcpy(indices, mesh.triangles.data(),
+                        mesh.triangles.size() * 3 * sizeof(unsigned));
         }
         attach(geom, geom_id);
     }
@@ -99,14 +101,16 @@ EmbreeScene::~EmbreeScene() {
 void EmbreeScene::intersect(const LaneMask& active, RayHitPacket& rays, bool coherent) const {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
-    context.flags = coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+    context.flags =
+        coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
     rtcIntersect16(active.lane, impl_->scene, &context, reinterpret_cast<RTCRayHit16*>(&rays));
 }
 
 void EmbreeScene::occluded(const LaneMask& active, RayPacket& rays, bool coherent) const {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
-    context.flags = coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+    context.flags =
+        coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
     rtcOccluded16(active.lane, impl_->scene, &context, reinterpret_cast<RTCRay16*>(&rays));
 }
 

@@ -11,7 +11,7 @@ namespace inkgrid {
 /// Owns an Embree device and a committed scene built from a Scene's objects. Geometry id g is
 /// object g. Thread-safe for tracing once constructed.
 class EmbreeScene {
-public:
+  public:
     /// Builds the BVH. `threads` limits Embree's build threads (0: all cores). Throws
     /// std::runtime_error with Embree's message when Embree refuses the scene.
     explicit EmbreeScene(const Scene& scene, int threads = 0);
@@ -24,7 +24,7 @@ public:
     /// Occlusion for the active lanes: occluded lanes get tfar = -infinity.
     void occluded(const LaneMask& active, RayPacket& rays, bool coherent = true) const;
 
-private:
+  private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };

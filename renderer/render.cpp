@@ -83,7 +83,7 @@ struct Scratch {
 };
 
 class FrameRenderer {
-public:
+  public:
     FrameRenderer(const Scene& scene, const EmbreeScene& embree, const RenderOptions& options)
         : scene_(scene), embree_(embree),
           camera_(scene.camera, scene.image.width, scene.image.height),
@@ -107,8 +107,7 @@ public:
         const int x1 = std::min(x0 + kTileSize, scene_.image.width);
         const int y1 = std::min(y0 + kTileSize, scene_.image.height);
         for (int by = y0; by < y1; by += kBlockSize)
-            for (int bx = x0; bx < x1; bx += kBlockSize)
-                render_block(bx, by, x1, y1, scratch);
+            for (int bx = x0; bx < x1; bx += kBlockSize) render_block(bx, by, x1, y1, scratch);
         const float weight = 1.0f / float(scene_.image.spp);
         for (int y = y0; y < y1; ++y)
             for (int x = x0; x < x1; ++x) {
@@ -122,7 +121,7 @@ public:
     int tiles_y() const { return (scene_.image.height + kTileSize - 1) / kTileSize; }
     RenderResult take_result() { return {std::move(beauty_), std::move(aovs_), {}}; }
 
-private:
+  private:
     void render_block(int bx, int by, int x1, int y1, Scratch& scratch) {
         const ImageSettings& settings = scene_.image;
         for (int s = 0; s < settings.spp; ++s) {
@@ -134,7 +133,8 @@ private:
                 const bool inside = x < x1 && y < y1;
                 active.lane[lane] = inside ? -1 : 0;
                 count += inside;
-                const glm::vec2 offset = sample_offset(strata_, s, x, y, settings.seed, settings.jitter);
+                const glm::vec2 offset =
+                    sample_offset(strata_, s, x, y, settings.seed, settings.jitter);
                 const glm::vec3 d = camera_.direction(float(x) + offset.x, float(y) + offset.y);
                 const glm::vec3 o = camera_.origin();
                 RayPacket& r = scratch.rays.ray;
@@ -230,8 +230,10 @@ private:
             if (glm::dot(hit.ng, to_light) <= 0.0f || glm::dot(hit.n, to_light) <= 0.0f) continue;
             cosine = glm::dot(hit.n, to_light);
             const glm::vec3 origin = offset_point(hit.position, hit.ng);
-            shadow.org_x[lane] = origin.x, shadow.org_y[lane] = origin.y, shadow.org_z[lane] = origin.z;
-            shadow.dir_x[lane] = to_light.x, shadow.dir_y[lane] = to_light.y, shadow.dir_z[lane] = to_light.z;
+            shadow.org_x[lane] = origin.x, shadow.org_y[lane] = origin.y,
+            shadow.org_z[lane] = origin.z;
+            shadow.dir_x[lane] = to_light.x, shadow.dir_y[lane] = to_light.y,
+            shadow.dir_z[lane] = to_light.z;
             shadow.tnear[lane] = 0.0f;
             shadow.tfar[lane] = std::isinf(distance) ? distance : distance * (1.0f - 1e-4f);
             shadow.time[lane] = 0.0f;
@@ -268,7 +270,8 @@ private:
             const glm::vec3 to_light = scratch.to_light[l][lane];
             const glm::vec3 reflected = 2.0f * cosine * hit.n - to_light;
             const float rv = std::max(0.0f, glm::dot(reflected, view));
-            const glm::vec3 specular = rv > 0.0f ? m.specular * std::pow(rv, m.shininess) : glm::vec3(0.0f);
+            const glm::vec3 specular =
+                rv > 0.0f ? m.specular * std::pow(rv, m.shininess) : glm::vec3(0.0f);
             lit += (m.diffuse * cosine + specular) * scene_.lights[l].color;
         }
         const glm::vec3 shadow_color = style.shadow_color.value_or(lit);
@@ -309,13 +312,27 @@ private:
         for (auto& [aov, image] : aovs_) {
             float* p = image.at(x, y);
             switch (aov) {
-            case Aov::phong: p[0] += v.phong.r, p[1] += v.phong.g, p[2] += v.phong.b; break;
-            case Aov::surface: p[0] += v.surface.r, p[1] += v.surface.g, p[2] += v.surface.b; break;
-            case Aov::ink: p[0] += v.ink; break;
-            case Aov::energy: p[0] += v.energy; break;
-            case Aov::depth: p[0] += v.depth; break;
-            case Aov::normal: p[0] += v.normal.x, p[1] += v.normal.y, p[2] += v.normal.z; break;
-            case Aov::object: p[0] += v.id_color.r, p[1] += v.id_color.g, p[2] += v.id_color.b; break;
+            case Aov::phong:
+                p[0] += v.phong.r, p[1] += v.phong.g, p[2] += v.phong.b;
+                break;
+            case Aov::surface:
+                p[0] += v.surface.r, p[1] += v.surface.g, p[2] += v.surface.b;
+                break;
+            case Aov::ink:
+                p[0] += v.ink;
+                break;
+            case Aov::energy:
+                p[0] += v.energy;
+                break;
+            case Aov::depth:
+                p[0] += v.depth;
+                break;
+            case Aov::normal:
+                p[0] += v.normal.x, p[1] += v.normal.y, p[2] += v.normal.z;
+                break;
+            case Aov::object:
+                p[0] += v.id_color.r, p[1] += v.id_color.g, p[2] += v.id_color.b;
+                break;
             }
         }
     }
@@ -331,7 +348,9 @@ private:
 
 } // namespace
 
-int default_thread_count() { return tbb::this_task_arena::max_concurrency(); }
+int default_thread_count() {
+    return tbb::this_task_arena::max_concurrency();
+}
 
 RenderResult render(const Scene& scene, const RenderOptions& options) {
     using clock = std::chrono::steady_clock;

@@ -18,21 +18,21 @@ struct RenderProgress {
 };
 
 struct RenderOptions {
-    int threads = 0;            ///< 0: all cores
-    std::vector<Aov> aovs;      ///< extra images to produce
+    int threads = 0;       ///< 0: all cores
+    std::vector<Aov> aovs; ///< extra images to produce
     RenderProgress* progress = nullptr;
 };
 
 struct RenderStats {
-    double build_seconds = 0;   ///< Embree BVH build
-    double render_seconds = 0;  ///< tracing and shading
+    double build_seconds = 0;  ///< Embree BVH build
+    double render_seconds = 0; ///< tracing and shading
     std::int64_t primary_rays = 0;
     std::int64_t shadow_rays = 0;
 };
 
 struct RenderResult {
-    Image beauty;                                ///< linear RGB
-    std::vector<std::pair<Aov, Image>> aovs;     ///< in the order requested
+    Image beauty;                            ///< linear RGB
+    std::vector<std::pair<Aov, Image>> aovs; ///< in the order requested
     RenderStats stats;
 
     /// The image of an AOV that was requested, or nullptr.

@@ -26,9 +26,9 @@ struct Camera {
 struct ImageSettings {
     int width = 640;
     int height = 480;
-    int spp = 4;             ///< samples per pixel on a stratified grid, averaged with a box filter
-    std::uint32_t seed = 0;  ///< jitter seed; the image depends on it, not on threads or tiling
-    bool jitter = true;      ///< false puts every sample at the centre of its stratum
+    int spp = 4;            ///< samples per pixel on a stratified grid, averaged with a box filter
+    std::uint32_t seed = 0; ///< jitter seed; the image depends on it, not on threads or tiling
+    bool jitter = true;     ///< false puts every sample at the centre of its stratum
 };
 
 enum class LightType { point, directional };
@@ -36,9 +36,9 @@ enum class LightType { point, directional };
 /// A light without falloff, as in the classic Phong model.
 struct Light {
     LightType type = LightType::point;
-    glm::vec3 position{0.0f};                 ///< point lights, world space
-    glm::vec3 direction{0.0f, -1.0f, 0.0f};   ///< directional lights: where the light travels
-    glm::vec3 color{1.0f};                    ///< linear RGB, already multiplied by intensity
+    glm::vec3 position{0.0f};               ///< point lights, world space
+    glm::vec3 direction{0.0f, -1.0f, 0.0f}; ///< directional lights: where the light travels
+    glm::vec3 color{1.0f};                  ///< linear RGB, already multiplied by intensity
 };
 
 /// Phong coefficients, linear RGB.
@@ -53,7 +53,7 @@ struct Material {
 struct Style {
     std::string name;
     hatch::HatchParams hatch;
-    hatch::GridFrame grid;          ///< relative to the world, or to the object when anchored
+    hatch::GridFrame grid; ///< relative to the world, or to the object when anchored
     bool anchor_to_object = false;
     std::optional<glm::vec3> shadow_color;  ///< unset: the lit colour C_shd
     std::optional<glm::vec3> surface_color; ///< unset: the diffuse colour kd
@@ -62,9 +62,9 @@ struct Style {
 /// A triangle mesh in world space.
 struct Mesh {
     std::vector<glm::vec3> positions;
-    std::vector<glm::vec3> normals;          ///< per vertex, or empty for flat shading
+    std::vector<glm::vec3> normals; ///< per vertex, or empty for flat shading
     std::vector<glm::uvec3> triangles;
-    std::vector<std::uint32_t> materials;    ///< per triangle, or empty: the object's material
+    std::vector<std::uint32_t> materials; ///< per triangle, or empty: the object's material
 };
 
 /// An analytic sphere in world space.
@@ -80,9 +80,9 @@ struct Object {
     ShapeKind kind = ShapeKind::mesh;
     Mesh mesh;
     Sphere sphere;
-    std::uint32_t material = 0;       ///< index into Scene::materials
-    std::uint32_t style = 0;          ///< index into Scene::styles
-    glm::mat3 rotation{1.0f};         ///< rigid part of the object's transform, for anchored grids
+    std::uint32_t material = 0; ///< index into Scene::materials
+    std::uint32_t style = 0;    ///< index into Scene::styles
+    glm::mat3 rotation{1.0f};   ///< rigid part of the object's transform, for anchored grids
     glm::vec3 translation{0.0f};
 };
 
@@ -92,8 +92,8 @@ struct Scene {
     glm::vec3 background{1.0f};
     glm::vec3 ambient{0.08f};
     std::vector<Light> lights;
-    std::vector<Material> materials;  ///< never empty once loaded
-    std::vector<Style> styles;        ///< never empty once loaded
+    std::vector<Material> materials; ///< never empty once loaded
+    std::vector<Style> styles;       ///< never empty once loaded
     std::vector<Object> objects;
 };
 

@@ -6,7 +6,8 @@
 namespace inkgrid::test {
 
 Scene scene_from_json(const std::string& json) {
-    return parse_scene(json, "<test scene>", std::string(INKGRID_SOURCE_DIR) + "/assets/scenes").scene;
+    return parse_scene(json, "<test scene>", std::string(INKGRID_SOURCE_DIR) + "/assets/scenes")
+        .scene;
 }
 
 Scene small_kitchen(int width, int height, int spp) {
@@ -28,7 +29,8 @@ float max_abs_difference(const Image& a, const Image& b) {
     if (a.width != b.width || a.height != b.height || a.channels != b.channels)
         return std::numeric_limits<float>::infinity();
     float worst = 0.0f;
-    for (std::size_t i = 0; i < a.pixels.size(); ++i) worst = std::max(worst, std::abs(a.pixels[i] - b.pixels[i]));
+    for (std::size_t i = 0; i < a.pixels.size(); ++i)
+        worst = std::max(worst, std::abs(a.pixels[i] - b.pixels[i]));
     return worst;
 }
 

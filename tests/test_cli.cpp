@@ -27,7 +27,8 @@ Run run(const std::string& args) {
     FILE* pipe = ::popen((kExe + " " + args + " 2>&1").c_str(), "r");
     REQUIRE(pipe);
     std::array<char, 4096> buffer;
-    while (std::size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe)) r.err.append(buffer.data(), n);
+    while (std::size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe))
+        r.err.append(buffer.data(), n);
     const int raw = ::pclose(pipe);
     r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
     return r;
@@ -66,15 +67,17 @@ TEST_CASE("inkgrid --version and --help", "[cli]") {
 TEST_CASE("render the built-in scene with AOVs and a summary line", "[cli]") {
     const auto out = scratch("default.png"), ink = scratch("ink.png"), depth = scratch("depth.exr");
     std::filesystem::remove(out);
-    const Run r = run("render -o " + out.string() + " --width 96 --spp 1 --threads 2 --quiet --aov ink=" +
-                      ink.string() + " --aov depth=" + depth.string());
+    const Run r = run("render -o " + out.string() +
+                      " --width 96 --spp 1 --threads 2 --quiet --aov ink=" + ink.string() +
+                      " --aov depth=" + depth.string());
     INFO(r.err);
     CHECK(r.status == 0);
     CHECK(std::filesystem::exists(out));
     CHECK(std::filesystem::exists(ink));
     CHECK(std::filesystem::exists(depth));
     // --width alone keeps the 4:3 aspect; the summary is the one line printed with --quiet.
-    CHECK_THAT(r.err, Matches("96x72, 1 spp, 2 threads: [0-9.]+ s, [0-9.]+ M rays, [0-9.]+ Mrays/s\n"));
+    CHECK_THAT(r.err,
+               Matches("96x72, 1 spp, 2 threads: [0-9.]+ s, [0-9.]+ M rays, [0-9.]+ Mrays/s\n"));
 }
 
 TEST_CASE("render a scene file with a pattern override", "[cli]") {
@@ -82,14 +85,15 @@ TEST_CASE("render a scene file with a pattern override", "[cli]") {
     const Run r = run((kSource / "assets/scenes/example.json").string() + " -o " + out.string() +
                       " --width 80 --spp 1 --pattern halftone -q");
     CHECK(r.status == 2); // "render" is missing: the scene is not a subcommand
-    const Run ok = run("render " + (kSource / "assets/scenes/example.json").string() + " -o " + out.string() +
-                       " --width 80 --spp 1 --pattern halftone -q");
+    const Run ok = run("render " + (kSource / "assets/scenes/example.json").string() + " -o " +
+                       out.string() + " --width 80 --spp 1 --pattern halftone -q");
     INFO(ok.err);
     CHECK(ok.status == 0);
     CHECK(std::filesystem::exists(out));
 }
 
-TEST_CASE("bad input: exit status 2, one line naming the file and the problem, no output", "[cli][error]") {
+TEST_CASE("bad input: exit status 2, one line naming the file and the problem, no output",
+          "[cli][error]") {
     struct Case {
         std::string scene_text; ///< empty: use `args` alone
         std::string args;
@@ -99,12 +103,18 @@ TEST_CASE("bad input: exit status 2, one line naming the file and the problem, n
     const auto obj_bad = write_file("broken.obj", "v 0 0 0\nv 1 0 0\nf 1 2 7\n");
     const std::vector<Case> cases = {
         {"{ \"objects\": [ ", "", "malformed JSON"},
-        {R"({"objects": [], "lights": [{"type": "point", "positon": [0, 1, 0]}]})", "", "/lights/0: missing required field \"position\" (unknown key \"positon\" is a typo for it?)"},
-        {R"({"objects": [{"type": "sphere", "radius": "big"}]})", "", "/objects/0/radius: expected a number, got a string"},
+        {R"({"objects": [], "lights": [{"type": "point", "positon": [0, 1, 0]}]})", "",
+         "/lights/0: missing required field \"position\" (unknown key \"positon\" is a typo for "
+         "it?)"},
+        {R"({"objects": [{"type": "sphere", "radius": "big"}]})", "",
+         "/objects/0/radius: expected a number, got a string"},
         {R"({"objects": [{"type": "sphere", "radius": -2}]})", "", "/objects/0/radius"},
-        {R"({"objects": [{"type": "mesh", "file": "missing.obj"}]})", "", "missing.obj: no such file"},
-        {R"({"objects": [{"type": "mesh", "file": "nan.obj"}]})", "", "nan.obj: line 3: vertex coordinate \"nan\" is not finite"},
-        {R"({"objects": [{"type": "mesh", "file": "broken.obj"}]})", "", "broken.obj: line 3: face refers to vertex 7"},
+        {R"({"objects": [{"type": "mesh", "file": "missing.obj"}]})", "",
+         "missing.obj: no such file"},
+        {R"({"objects": [{"type": "mesh", "file": "nan.obj"}]})", "",
+         "nan.obj: line 3: vertex coordinate \"nan\" is not finite"},
+        {R"({"objects": [{"type": "mesh", "file": "broken.obj"}]})", "",
+         "broken.obj: line 3: face refers to vertex 7"},
         {R"({"objects": [], "image": {"width": 99999999}})", "", "/image/width"},
         {"", "render /no/such/scene.json", "/no/such/scene.json: no such file"},
         {"", "render --pattern 0101", "--pattern: 0101: not a pattern"},

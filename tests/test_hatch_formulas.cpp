@@ -136,12 +136,13 @@ TEST_CASE("grid frames: rotation, scale, offset and attaching to an object", "[f
     const GridFrame f = make_grid_frame(glm::vec3(0, 90, 0), 2.0f, glm::vec3(1, 0, 0));
     // Rotating 90 degrees about y takes the u axis (x) to -z.
     CHECK(f.axes[0].z == Approx(-1.0f));
-    const SlabSample s = make_slab_sample(f, glm::vec3(1, 0, -4), glm::vec3(0, 1, 0), glm::vec3(0.2f, 0, 0),
-                                          glm::vec3(0));
+    const SlabSample s = make_slab_sample(f, glm::vec3(1, 0, -4), glm::vec3(0, 1, 0),
+                                          glm::vec3(0.2f, 0, 0), glm::vec3(0));
     CHECK(s.grid.x == Approx(2.0f)); // 4 world units along -z, grid scale 2
-    CHECK(s.half_extent.z == Approx(0.05f)); // 0.2 along x is along the rotated w axis, halved, scaled
+    CHECK(s.half_extent.z ==
+          Approx(0.05f)); // 0.2 along x is along the rotated w axis, halved, scaled
     const GridFrame moved = attach_grid_frame(GridFrame{}, glm::mat3(1.0f), glm::vec3(0, 5, 0));
-    const SlabSample m = make_slab_sample(moved, glm::vec3(0, 5.25f, 0), glm::vec3(1, 0, 0), glm::vec3(0),
-                                          glm::vec3(0));
+    const SlabSample m = make_slab_sample(moved, glm::vec3(0, 5.25f, 0), glm::vec3(1, 0, 0),
+                                          glm::vec3(0), glm::vec3(0));
     CHECK(m.grid.y == Approx(0.25f));
 }

@@ -87,9 +87,13 @@ TEST_CASE("bad output paths are refused before anything is written", "[image][er
     const auto good = scratch("keep.png");
     write_image(good, ramp(), ImageKind::color);
     const auto size = std::filesystem::file_size(good);
-    CHECK_THAT(error_of([&] { check_output_path(scratch("out.bmpx")); }), Contains("unsupported image format \".bmpx\""));
-    CHECK_THAT(error_of([&] { check_output_path(scratch("nowhere/out.png")); }), Contains("does not exist"));
-    CHECK_THAT(error_of([&] { write_image(scratch("keep.webpx"), ramp(), ImageKind::color); }), Contains("unsupported"));
-    CHECK_THAT(error_of([&] { read_image(scratch("missing.png")); }), Contains("missing.png: cannot read"));
+    CHECK_THAT(error_of([&] { check_output_path(scratch("out.bmpx")); }),
+               Contains("unsupported image format \".bmpx\""));
+    CHECK_THAT(error_of([&] { check_output_path(scratch("nowhere/out.png")); }),
+               Contains("does not exist"));
+    CHECK_THAT(error_of([&] { write_image(scratch("keep.webpx"), ramp(), ImageKind::color); }),
+               Contains("unsupported"));
+    CHECK_THAT(error_of([&] { read_image(scratch("missing.png")); }),
+               Contains("missing.png: cannot read"));
     CHECK(std::filesystem::file_size(good) == size);
 }

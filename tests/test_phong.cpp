@@ -15,7 +15,8 @@ namespace {
 using dvec3 = glm::dvec3;
 
 /// The camera ray through the centre of pixel (x, y), as the scene format defines the camera.
-dvec3 pixel_direction(dvec3 eye, dvec3 target, dvec3 up, double fov_degrees, int w, int h, int x, int y) {
+dvec3 pixel_direction(dvec3 eye, dvec3 target, dvec3 up, double fov_degrees, int w, int h, int x,
+                      int y) {
     const dvec3 f = glm::normalize(target - eye);
     const dvec3 r = glm::normalize(glm::cross(f, up));
     const dvec3 u = glm::cross(r, f);
@@ -26,7 +27,8 @@ dvec3 pixel_direction(dvec3 eye, dvec3 target, dvec3 up, double fov_degrees, int
 }
 } // namespace
 
-TEST_CASE("Phong on a sphere lit by a point light matches the closed form to 1e-5", "[phong][render]") {
+TEST_CASE("Phong on a sphere lit by a point light matches the closed form to 1e-5",
+          "[phong][render]") {
     const Scene scene = scene_from_json(R"({
       "camera": { "position": [0, 0, 5], "look_at": [0, 0, 0], "up": [0, 1, 0], "fov": 30 },
       "image": { "width": 41, "height": 41, "spp": 1, "jitter": false },
@@ -58,7 +60,8 @@ TEST_CASE("Phong on a sphere lit by a point light matches the closed form to 1e-
             const double nl = glm::dot(n, l);
             if (nl > 0) {
                 const dvec3 r = 2.0 * nl * n - l;
-                expected += (kd * nl + ks * std::pow(std::max(0.0, glm::dot(r, v)), 12.0)) * light_color;
+                expected +=
+                    (kd * nl + ks * std::pow(std::max(0.0, glm::dot(r, v)), 12.0)) * light_color;
                 ++lit;
             }
             for (int ch = 0; ch < 3; ++ch) {

@@ -29,7 +29,8 @@ TEST_CASE("pattern 11111111 reproduces the Phong image pixel for pixel", "[invar
     CHECK_FALSE(identical(r.beauty, *r.aov(Aov::surface))); // the two colours do differ here
 }
 
-TEST_CASE("pattern 00000000 reproduces the surface-colour image pixel for pixel", "[invariant][render]") {
+TEST_CASE("pattern 00000000 reproduces the surface-colour image pixel for pixel",
+          "[invariant][render]") {
     Scene scene = small_kitchen();
     set_pattern(scene, "00000000");
     const RenderResult r = render_with(scene, {Aov::phong, Aov::surface});
@@ -48,7 +49,8 @@ TEST_CASE("the image is the same for 1 and 2 threads", "[render]") {
     CHECK(one.stats.shadow_rays == two.stats.shadow_rays);
 }
 
-TEST_CASE("nesting on a render: dimming the light never takes a pixel off the grid", "[invariant][render]") {
+TEST_CASE("nesting on a render: dimming the light never takes a pixel off the grid",
+          "[invariant][render]") {
     for (const char* pattern : {"01111111", "00010111", "01011111", "00111111"}) {
         INFO("pattern " << pattern);
         Scene bright = small_kitchen(96, 72, 1);
@@ -101,8 +103,10 @@ TEST_CASE("a cast shadow gets more ink than the lit floor around it", "[invarian
                                   std::memcmp(id_b, floor_id, 3 * sizeof(float)) == 0;
             if (!is_floor) continue;
             const float drop = b.aov(Aov::phong)->at(x, y)[0] - a.aov(Aov::phong)->at(x, y)[0];
-            if (drop > 0.2f) in_sum += ink.at(x, y)[0], ++in_count;
-            else if (drop == 0.0f) out_sum += ink.at(x, y)[0], ++out_count;
+            if (drop > 0.2f)
+                in_sum += ink.at(x, y)[0], ++in_count;
+            else if (drop == 0.0f)
+                out_sum += ink.at(x, y)[0], ++out_count;
         }
     REQUIRE(in_count > 200);
     REQUIRE(out_count > 2000);

@@ -57,7 +57,8 @@ TEST_CASE("the shipped scenes load", "[scene]") {
     CHECK(example.warnings.empty());
     // The bunny is scaled by 0.1 and moved 1.5 along x.
     float min_x = 1e9f, max_y = -1e9f;
-    for (const glm::vec3& p : example.scene.objects[2].mesh.positions) min_x = std::min(min_x, p.x), max_y = std::max(max_y, p.y);
+    for (const glm::vec3& p : example.scene.objects[2].mesh.positions)
+        min_x = std::min(min_x, p.x), max_y = std::max(max_y, p.y);
     CHECK(min_x > 0.9f);
     CHECK(max_y < 1.1f);
 
@@ -74,7 +75,8 @@ TEST_CASE("defaults: only objects are required", "[scene]") {
     CHECK(s.lights.size() == 1);
     CHECK(s.objects[0].sphere.radius == 1.0f);
     CHECK(s.styles[s.objects[0].style].hatch.pattern.table == 0xfe); // crosshatch
-    CHECK_THAT(error_of("{}"), Contains("bad.json") && Contains("missing required field \"objects\""));
+    CHECK_THAT(error_of("{}"),
+               Contains("bad.json") && Contains("missing required field \"objects\""));
 }
 
 TEST_CASE("malformed JSON names the line and column", "[scene][error]") {
@@ -84,11 +86,14 @@ TEST_CASE("malformed JSON names the line and column", "[scene][error]") {
 }
 
 TEST_CASE("unknown keys are errors naming the key and its place", "[scene][error]") {
-    CHECK_THAT(error_of(R"({"objects": [], "camara": {}})"), Contains("bad.json: /camara: unknown key \"camara\""));
+    CHECK_THAT(error_of(R"({"objects": [], "camara": {}})"),
+               Contains("bad.json: /camara: unknown key \"camara\""));
     CHECK_THAT(error_of(R"({"objects": [{"type": "sphere", "radious": 2}]})"),
                Contains("/objects/0/radious: unknown key"));
-    CHECK_THAT(error_of(R"({"objects": [], "styles": {"s": {"pattern": "crosshatch", "grid": {"rotation": [0,0,0]}}}})"),
-               Contains("/styles/s/grid/rotation: unknown key"));
+    CHECK_THAT(
+        error_of(
+            R"({"objects": [], "styles": {"s": {"pattern": "crosshatch", "grid": {"rotation": [0,0,0]}}}})"),
+        Contains("/styles/s/grid/rotation: unknown key"));
 }
 
 TEST_CASE("wrong types and values name the JSON pointer", "[scene][error]") {
@@ -98,10 +103,13 @@ TEST_CASE("wrong types and values name the JSON pointer", "[scene][error]") {
     CHECK_THAT(error_of(R"({"objects": [], "image": {"width": 64.5}})"), Contains("/image/width"));
     CHECK_THAT(error_of(R"({"objects": [], "camera": {"position": [0, 1]}})"),
                Contains("/camera/position: expected an array of three numbers"));
-    CHECK_THAT(error_of(R"({"objects": [], "camera": {"position": [0, 1, "x"]}})"), Contains("/camera/position/2"));
-    CHECK_THAT(error_of(R"({"objects": [], "camera": {"position": [0, 0, 0], "look_at": [0, 0, 0]}})"),
-               Contains("/camera/look_at: must differ from position"));
-    CHECK_THAT(error_of(R"({"objects": [{"type": "teapot"}]})"), Contains("/objects/0/type: unknown object type \"teapot\""));
+    CHECK_THAT(error_of(R"({"objects": [], "camera": {"position": [0, 1, "x"]}})"),
+               Contains("/camera/position/2"));
+    CHECK_THAT(
+        error_of(R"({"objects": [], "camera": {"position": [0, 0, 0], "look_at": [0, 0, 0]}})"),
+        Contains("/camera/look_at: must differ from position"));
+    CHECK_THAT(error_of(R"({"objects": [{"type": "teapot"}]})"),
+               Contains("/objects/0/type: unknown object type \"teapot\""));
     CHECK_THAT(error_of(R"({"objects": [{"type": "sphere", "material": "gold"}]})"),
                Contains("/objects/0/material: no material named \"gold\""));
     CHECK_THAT(error_of(R"({"objects": [{"type": "sphere", "style": "ink"}]})"),
@@ -115,35 +123,48 @@ TEST_CASE("wrong types and values name the JSON pointer", "[scene][error]") {
 }
 
 TEST_CASE("zero, negative and absurd sizes are rejected", "[scene][error]") {
-    CHECK_THAT(error_of(R"({"objects": [{"type": "sphere", "radius": 0}]})"), Contains("/objects/0/radius: must be > 0"));
-    CHECK_THAT(error_of(R"({"objects": [{"type": "sphere", "radius": -1}]})"), Contains("/objects/0/radius"));
-    CHECK_THAT(error_of(R"({"objects": [{"type": "box", "size": [1, 0, 1]}]})"), Contains("/objects/0/size"));
-    CHECK_THAT(error_of(R"({"objects": [{"type": "plane", "size": [1, -2]}]})"), Contains("/objects/0/size"));
+    CHECK_THAT(error_of(R"({"objects": [{"type": "sphere", "radius": 0}]})"),
+               Contains("/objects/0/radius: must be > 0"));
+    CHECK_THAT(error_of(R"({"objects": [{"type": "sphere", "radius": -1}]})"),
+               Contains("/objects/0/radius"));
+    CHECK_THAT(error_of(R"({"objects": [{"type": "box", "size": [1, 0, 1]}]})"),
+               Contains("/objects/0/size"));
+    CHECK_THAT(error_of(R"({"objects": [{"type": "plane", "size": [1, -2]}]})"),
+               Contains("/objects/0/size"));
     CHECK_THAT(error_of(R"({"objects": [{"type": "sphere", "transform": {"scale": 0}}]})"),
                Contains("/objects/0/transform/scale"));
     CHECK_THAT(error_of(R"({"objects": [{"type": "sphere", "transform": {"scale": [1, 2, 1]}}]})"),
                Contains("a sphere takes a uniform scale only"));
-    CHECK_THAT(error_of(R"({"objects": [], "image": {"width": 100000}})"), Contains("/image/width: expected an integer from 1 to 16384"));
-    CHECK_THAT(error_of(R"({"objects": [], "image": {"width": 16000, "height": 16000}})"), Contains("/image: width x height"));
+    CHECK_THAT(error_of(R"({"objects": [], "image": {"width": 100000}})"),
+               Contains("/image/width: expected an integer from 1 to 16384"));
+    CHECK_THAT(error_of(R"({"objects": [], "image": {"width": 16000, "height": 16000}})"),
+               Contains("/image: width x height"));
     CHECK_THAT(error_of(R"({"objects": [], "image": {"spp": 0}})"), Contains("/image/spp"));
-    CHECK_THAT(error_of(R"({"objects": [{"type": "sphere", "style": {"gap": 0}}]})"), Contains("/objects/0/style/gap"));
+    CHECK_THAT(error_of(R"({"objects": [{"type": "sphere", "style": {"gap": 0}}]})"),
+               Contains("/objects/0/style/gap"));
 }
 
 TEST_CASE("missing and malformed OBJ files", "[scene][obj][error]") {
     CHECK_THAT(error_of(R"({"objects": [{"type": "mesh", "file": "nowhere.obj"}]})"),
                Contains("nowhere.obj: no such file"));
-    CHECK_THAT(obj_error("v 0 0 0\nv 1 0 0\nv 0 1 nan\nf 1 2 3\n"), Contains("bad.obj: line 3") && Contains("not finite"));
-    CHECK_THAT(obj_error("v 0 0 0\nv 1 0 0\nv 0 1 inf\nf 1 2 3\n"), Contains("line 3") && Contains("not finite"));
-    CHECK_THAT(obj_error("v 0 0 0\nv 1 0 zero\n"), Contains("line 2") && Contains("\"zero\" is not a number"));
+    CHECK_THAT(obj_error("v 0 0 0\nv 1 0 0\nv 0 1 nan\nf 1 2 3\n"),
+               Contains("bad.obj: line 3") && Contains("not finite"));
+    CHECK_THAT(obj_error("v 0 0 0\nv 1 0 0\nv 0 1 inf\nf 1 2 3\n"),
+               Contains("line 3") && Contains("not finite"));
+    CHECK_THAT(obj_error("v 0 0 0\nv 1 0 zero\n"),
+               Contains("line 2") && Contains("\"zero\" is not a number"));
     CHECK_THAT(obj_error("v 0 0\n"), Contains("line 1") && Contains("three coordinates"));
-    CHECK_THAT(obj_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n"), Contains("line 4") && Contains("vertex 9"));
-    CHECK_THAT(obj_error("v 0 0 0\nv 1 0 0\nf 1 2\n"), Contains("line 3") && Contains("at least three"));
+    CHECK_THAT(obj_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n"),
+               Contains("line 4") && Contains("vertex 9"));
+    CHECK_THAT(obj_error("v 0 0 0\nv 1 0 0\nf 1 2\n"),
+               Contains("line 3") && Contains("at least three"));
     CHECK_THAT(obj_error("# nothing here\n"), Contains("no usable triangles"));
     CHECK_THAT(obj_error("v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n"), Contains("no usable triangles"));
 }
 
 TEST_CASE("degenerate triangles are dropped with a warning", "[scene][obj]") {
-    const auto path = write_file("degenerate.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 2 0 0\nf 1 2 3\nf 1 2 4\nf 1 1 3\n");
+    const auto path = write_file("degenerate.obj",
+                                 "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 2 0 0\nf 1 2 3\nf 1 2 4\nf 1 1 3\n");
     const ObjMesh mesh = load_obj(path);
     CHECK(mesh.mesh.triangles.size() == 1);
     REQUIRE(mesh.warnings.size() == 1);
@@ -151,10 +172,11 @@ TEST_CASE("degenerate triangles are dropped with a warning", "[scene][obj]") {
 }
 
 TEST_CASE("OBJ polygons, normals and MTL materials", "[scene][obj]") {
-    write_file("two.mtl", "newmtl red\nKd 0.8 0.1 0.1\nKs 0.5 0.5 0.5\nNs 50\nnewmtl blue\nKd 0.1 0.1 0.8\n");
-    const auto path = write_file("quad.obj",
-                                 "mtllib two.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nvn 0 0 1\n"
-                                 "usemtl red\nf 1//1 2//1 3//1 4//1\nusemtl blue\nf 2 5 3\n");
+    write_file("two.mtl",
+               "newmtl red\nKd 0.8 0.1 0.1\nKs 0.5 0.5 0.5\nNs 50\nnewmtl blue\nKd 0.1 0.1 0.8\n");
+    const auto path = write_file(
+        "quad.obj", "mtllib two.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nvn 0 0 1\n"
+                    "usemtl red\nf 1//1 2//1 3//1 4//1\nusemtl blue\nf 2 5 3\n");
     const ObjMesh mesh = load_obj(path);
     CHECK(mesh.mesh.triangles.size() == 3); // the quad fanned into two
     REQUIRE(mesh.materials.size() == 2);
@@ -167,7 +189,8 @@ TEST_CASE("OBJ polygons, normals and MTL materials", "[scene][obj]") {
     const std::string dir = scratch_dir().string();
     const Scene s = parse_scene(R"({"materials": {"m": {}}, "objects": [
         {"type": "mesh", "file": "quad.obj"}, {"type": "mesh", "file": "quad.obj", "material": "m"}]})",
-                                "mtl.json", dir).scene;
+                                "mtl.json", dir)
+                        .scene;
     CHECK(s.materials[s.objects[0].mesh.materials[2]].name == "blue");
     CHECK(s.objects[1].mesh.materials.empty());
     CHECK(s.materials[s.objects[1].material].name == "m");
