@@ -99,14 +99,54 @@ float pattern_coverage(Pattern pattern, glm::vec3 c) {
     return lerp(u0, u1, c.x);
 }
 
+float paper_blend(float u, float gap, float half_width) {
+    if (!(half_width > 0.0f)) return 0.0f;
+    return std::max(0.0f, 1.0f - nearest_plane_distance(u, gap) / half_width);
+}
+
+namespace {
+/// One slab set's value in [0, 1] under the chosen anti-aliasing.
+float slab_value(Antialias mode, float u, float gap, float half_width, float half_extent) {
+    switch (mode) {
+    case Antialias::coverage:
+        return slab_coverage(u, gap, half_width, half_extent);
+    case Antialias::paper:
+        return paper_blend(u, gap, half_width);
+    case Antialias::none:
+        break;
+    }
+    return slab_coverage(u, gap, half_width, 0.0f);
+}
+} // namespace
+
 float ink(const HatchParams& params, float energy, const SlabSample& sample) {
-    const float gap = adapted_gap(params.gap, params.k, energy);
-    const float width = adapted_width(params.width, params.k, energy);
-    const bool filtered = params.antialias == Antialias::coverage;
+    const float x = params.k * energy;
     glm::vec3 c;
-    for (int a = 0; a < 3; ++a)
-        c[a] = slab_coverage(sample.grid[a], gap, width * sample.width_factor[a],
-                             filtered ? sample.half_extent[a] : 0.0f);
+    if (params.tone == Tone::stepped) {
+        const float gap = adapted_gap(params.gap, params.k, energy);
+        const float width = adapted_width(params.width, params.k, energy);
+        for (int a = 0; a < 3; ++a)
+            c[a] = slab_value(params.antialias, sample.grid[a], gap, width * sample.width_factor[a],
+                              sample.half_extent[a]);
+    } else {
+        // Octave n = floor(x) with fraction f: the planes of octave n + 1 (every other plane,
+        // gap 2 g) keep a width that shrinks continuously as w0 2^-x; the planes in between fade
+        // from that width to nothing as f goes to 1. At f = 0 this is the stepped grid of octave
+        // n, at f -> 1 that of octave n + 1, and lighter lines always continue into darker areas.
+        const float octave = std::floor(x);
+        const float f = x - octave;
+        const float fine_gap = std::ldexp(params.gap, int(octave));
+        const float coarse_gap = 2.0f * fine_gap;
+        const float width = params.width * std::exp2(-x);
+        for (int a = 0; a < 3; ++a) {
+            const float w = width * sample.width_factor[a];
+            const float kept =
+                slab_value(params.antialias, sample.grid[a], coarse_gap, w, sample.half_extent[a]);
+            const float fading = slab_value(params.antialias, sample.grid[a] - fine_gap, coarse_gap,
+                                            w * (1.0f - f), sample.half_extent[a]);
+            c[a] = std::min(1.0f, kept + fading);
+        }
+    }
     return pattern_coverage(params.pattern, c);
 }
 

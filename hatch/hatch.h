@@ -13,7 +13,15 @@ namespace inkgrid::hatch {
 /// How the slab decisions become ink.
 enum class Antialias {
     coverage, ///< fraction of the sample footprint inside each slab set, combined through the table
+    paper,    ///< Hall's cheap blend: linear in the distance to the nearest plane, per slab set
     none,     ///< hard 0/1 decisions at the sample point (Hall's b_a)
+};
+
+/// How energy maps to the grid.
+enum class Tone {
+    stepped, ///< Hall's floor(k E): the grid changes in octaves at E = n / k
+    smooth,  ///< cross-fades between octaves: the planes that the next lighter octave drops thin
+             ///< out gradually, so tone follows E without bands
 };
 
 /// One style's grid parameters (Hall's g0, w0, k), lengths in grid units.
@@ -23,6 +31,7 @@ struct HatchParams {
     float width = 0.01f;   ///< w0: slab half-width in the darkest region (E = 0)
     float k = 3.0f;        ///< rate of adaptation: one octave of gap per 1/k of energy
     Antialias antialias = Antialias::coverage;
+    Tone tone = Tone::stepped;
 };
 
 /// A grid placed in world space: three orthonormal slab normals, an origin and a uniform scale.
@@ -72,6 +81,10 @@ float nearest_plane_distance(float u, float gap);
 /// (half-width `half_width`, gap `gap`): the box-filtered pulse train. With half_extent 0 it is
 /// Hall's b: 1 when the nearest plane is within half_width, and 0 whenever half_width is 0.
 float slab_coverage(float u, float gap, float half_width, float half_extent);
+
+/// Hall's blend for one set, made symmetric: 1 on a plane, falling linearly to 0 at the slab's
+/// edge (the distance d normalised by the half-width), 0 outside and wherever half_width is 0.
+float paper_blend(float u, float gap, float half_width);
 
 /// The pattern's table interpolated at per-set coverages c (multilinear, so 0/1 inputs give the
 /// table entry and a constant table gives its constant exactly).

@@ -5,6 +5,9 @@
 set(default_scene ${PROJECT_SOURCE_DIR}/assets/scenes/kitchen.json)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${default_scene})
 file(READ ${default_scene} INKGRID_DEFAULT_SCENE_JSON)
+include(GNUInstallDirs)
+set(INKGRID_SOURCE_SCENES ${PROJECT_SOURCE_DIR}/assets/scenes)
+set(INKGRID_INSTALLED_SCENES ${CMAKE_INSTALL_FULL_DATADIR}/inkgrid/scenes)
 configure_file(default_scene.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp @ONLY)
 
 add_library(inkgrid_io
@@ -16,3 +19,5 @@ target_link_libraries(inkgrid_io
   PUBLIC inkgrid::renderer
   PRIVATE nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader OpenImageIO::OpenImageIO
           inkgrid_warnings)
+
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/assets/ DESTINATION ${CMAKE_INSTALL_DATADIR}/inkgrid)

@@ -103,6 +103,15 @@ void write_image(const std::filesystem::path& path, const Image& image, ImageKin
     }
 }
 
+bool image_file_readable(const std::filesystem::path& path) {
+    auto input = OIIO::ImageInput::open(path.string());
+    if (!input) {
+        OIIO::geterror(); // clear the message for later calls
+        return false;
+    }
+    return true;
+}
+
 Image read_image(const std::filesystem::path& path) {
     OIIO::ImageBuf file(path.string());
     if (!file.read(0, 0, true, OIIO::TypeDesc::FLOAT))

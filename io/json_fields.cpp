@@ -56,7 +56,7 @@ JsonFields::JsonFields(const Json& value, std::string pointer, const std::string
              "expected an object, got " + describe_json_type(value));
 }
 
-std::string JsonFields::pointer_to(std::string_view key) const {
+std::string escape_json_pointer(std::string_view key) {
     std::string escaped;
     for (char c : key) {
         if (c == '~')
@@ -66,7 +66,17 @@ std::string JsonFields::pointer_to(std::string_view key) const {
         else
             escaped += c;
     }
-    return pointer_ + "/" + escaped;
+    return escaped;
+}
+
+std::string JsonFields::pointer_to(std::string_view key) const {
+    return pointer_ + "/" + escape_json_pointer(key);
+}
+
+void JsonFields::expect_only(std::initializer_list<std::string_view> keys) const {
+    for (const auto& [key, member] : value_.items())
+        if (std::find(keys.begin(), keys.end(), key) == keys.end())
+            fail(pointer_to(key), "unknown key \"" + key + "\"");
 }
 
 const Json* JsonFields::get(std::string_view key) {

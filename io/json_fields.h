@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <initializer_list>
 #include <optional>
 #include <set>
 #include <string>
@@ -46,6 +47,10 @@ class JsonFields {
     /// Throws unless `key` is present, suggesting a misspelt key if there is one.
     void require(std::string_view key) const;
 
+    /// Throws at once for a member not in `keys` (so that a typo is reported before any error
+    /// further down).
+    void expect_only(std::initializer_list<std::string_view> keys) const;
+
     /// Throws for the first member that was never read.
     void finish() const;
 
@@ -58,6 +63,9 @@ class JsonFields {
     std::string file_;
     std::set<std::string, std::less<>> read_;
 };
+
+/// A key escaped for use in a JSON pointer (RFC 6901: ~ as ~0, / as ~1).
+std::string escape_json_pointer(std::string_view key);
 
 /// Reads a JSON array of three finite numbers (at `pointer` of `file`, for messages).
 glm::vec3 read_vec3(const Json& value, const std::string& pointer, const std::string& file);

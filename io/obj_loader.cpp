@@ -120,20 +120,39 @@ ObjMesh load_obj(const std::filesystem::path& path) {
             if (!line.empty()) out.warnings.push_back(file + ": " + line);
     }
     const tinyobj::attrib_t& attrib = reader.GetAttrib();
-    for (const tinyobj::material_t& m : reader.GetMaterials())
+    for (const tinyobj::material_t& m : reader.GetMaterials()) {
         out.materials.push_back(to_material(m));
+        // Texture paths in an MTL file are relative to the OBJ's folder (tinyobjloader's
+        // search path for the MTL itself).
+        out.material_textures.push_back(m.diffuse_texname.empty()
+                                            ? std::string()
+                                            : (path.parent_path() / m.diffuse_texname).string());
+    }
     const bool has_materials = !out.materials.empty();
     const std::uint32_t fallback_material = std::uint32_t(out.materials.size());
     bool uses_fallback = false;
 
-    // Vertices are (position, normal) pairs: OBJ indexes them separately, Embree cannot.
+    // Vertices are (position, normal, uv) triples: OBJ indexes them separately, Embree cannot.
     Mesh& mesh = out.mesh;
     const bool has_normals = !attrib.normals.empty();
-    std::unordered_map<std::uint64_t, std::uint32_t> vertex_of;
+    const bool has_uvs = !attrib.texcoords.empty();
+    struct Key {
+        int v, n, t;
+        bool operator==(const Key&) const = default;
+    };
+    struct KeyHash {
+        std::size_t operator()(const Key& k) const {
+            return std::hash<std::uint64_t>()((std::uint64_t(std::uint32_t(k.v)) << 32) ^
+                                              (std::uint64_t(std::uint32_t(k.n)) << 16) ^
+                                              std::uint32_t(k.t));
+        }
+    };
+    std::unordered_map<Key, std::uint32_t, KeyHash> vertex_of;
     const auto vertex = [&](const tinyobj::index_t& index) -> std::uint32_t {
         const bool with_normal = has_normals && index.normal_index >= 0;
-        const std::uint64_t key = (std::uint64_t(std::uint32_t(index.vertex_index)) << 32) |
-                                  std::uint32_t(with_normal ? index.normal_index : -1);
+        const bool with_uv = has_uvs && index.texcoord_index >= 0;
+        const Key key{index.vertex_index, with_normal ? index.normal_index : -1,
+                      with_uv ? index.texcoord_index : -1};
         const auto [it, inserted] =
             vertex_of.try_emplace(key, std::uint32_t(mesh.positions.size()));
         if (inserted) {
@@ -144,6 +163,11 @@ ObjMesh load_obj(const std::filesystem::path& path) {
                 mesh.normals.emplace_back(n[0], n[1], n[2]);
             } else {
                 mesh.normals.emplace_back(0.0f);
+            }
+            if (has_uvs) {
+                const float* t =
+                    with_uv ? &attrib.texcoords[2 * std::size_t(index.texcoord_index)] : nullptr;
+                mesh.uvs.emplace_back(t ? t[0] : 0.0f, t ? t[1] : 0.0f);
             }
         }
         return it->second;
@@ -190,6 +214,7 @@ ObjMesh load_obj(const std::filesystem::path& path) {
                                " (zero area; the first at line " +
                                std::to_string(first_degenerate_line) + ")");
     if (mesh.triangles.empty()) throw InputError(file, "", "the file has no usable triangles");
+    if (uses_fallback) out.material_textures.emplace_back();
     if (uses_fallback)
         out.materials.push_back(Material{"default", glm::vec3(0.8f), glm::vec3(0.0f), 32.0f});
 

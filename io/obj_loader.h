@@ -13,7 +13,8 @@ namespace inkgrid {
 /// A mesh in its own coordinates, with the materials its MTL files define.
 struct ObjMesh {
     Mesh mesh; ///< smooth normals computed where the file has none; materials index `materials`
-    std::vector<Material> materials; ///< empty when the file uses no MTL material
+    std::vector<Material> materials;            ///< empty when the file uses no MTL material
+    std::vector<std::string> material_textures; ///< map_Kd path per material, or empty
     std::vector<std::string> warnings;
 };
 

@@ -1,5 +1,6 @@
 #include "io/scene_loader.h"
 
+#include "io/image_file.h"
 #include "io/input_error.h"
 #include "io/json_fields.h"
 #include "io/obj_loader.h"
@@ -31,6 +32,14 @@ struct Transform {
     glm::vec3 normal(glm::vec3 n) const { return glm::normalize(rotation * (n / scale)); }
 };
 
+/// Throws unless OpenImageIO can open the image at `path`.
+void check_texture_file(const std::string& path, const std::string& owner) {
+    if (!std::filesystem::is_regular_file(path))
+        throw InputError(owner, "", "texture " + path + ": no such file");
+    if (!image_file_readable(path))
+        throw InputError(owner, "", "texture " + path + ": not a readable image");
+}
+
 class SceneReader {
   public:
     SceneReader(const std::string& file, std::filesystem::path base_dir)
@@ -38,6 +47,8 @@ class SceneReader {
 
     LoadedScene read(const Json& root) {
         JsonFields top(root, "", file_);
+        top.expect_only({"camera", "image", "background", "ambient", "lights", "materials",
+                         "styles", "default_style", "objects"});
         if (const Json* v = top.get("camera")) read_camera(*v);
         if (const Json* v = top.get("image")) read_image(*v);
         scene_.background = top.color("background", glm::vec3(1.0f));
@@ -48,8 +59,11 @@ class SceneReader {
         if (const Json* v = top.get("styles")) read_styles(*v);
         if (const Json* v = top.get("default_style"))
             default_style_ = style_index(*v, top.pointer_to("default_style"));
-        else
-            default_style_ = add_style(Style{"default", {}, {}, false, {}, {}});
+        else {
+            Style fallback;
+            fallback.name = "default";
+            default_style_ = add_style(std::move(fallback));
+        }
         if (const Json* v = top.get("lights"))
             read_lights(*v);
         else
@@ -93,8 +107,8 @@ class SceneReader {
         if (!value.is_object())
             throw InputError(file_, "/materials", "expected an object of named materials");
         for (const auto& [name, material] : value.items())
-            material_names_[name] =
-                add_material(read_material(material, "/materials/" + name, name));
+            material_names_[name] = add_material(
+                read_material(material, "/materials/" + escape_json_pointer(name), name));
     }
 
     Material read_material(const Json& value, const std::string& pointer, const std::string& name) {
@@ -104,8 +118,44 @@ class SceneReader {
         m.diffuse = f.color("diffuse", m.diffuse);
         m.specular = f.color("specular", m.specular);
         m.shininess = float(f.number("shininess", m.shininess, 0.0, 1e6));
+        if (const Json* t = f.get("diffuse_texture"))
+            read_texture(*t, f.pointer_to("diffuse_texture"), m);
         f.finish();
         return m;
+    }
+
+    /// "diffuse_texture": "file.png" or {"file": ..., "filter": "mipmap" | "sat", "scale": [su,
+    /// sv]}.
+    void read_texture(const Json& value, const std::string& pointer, Material& m) {
+        std::string file;
+        TextureFilter filter = TextureFilter::mipmap;
+        if (value.is_string()) {
+            file = value.get<std::string>();
+        } else {
+            JsonFields f(value, pointer, file_);
+            file = f.required_string("file");
+            const std::string name = f.string("filter", "mipmap");
+            if (name == "sat")
+                filter = TextureFilter::sat;
+            else if (name != "mipmap")
+                f.fail(f.pointer_to("filter"),
+                       "expected \"mipmap\" or \"sat\", got \"" + name + "\"");
+            m.uv_scale = f.positive_vec2("scale", m.uv_scale);
+            f.finish();
+        }
+        m.diffuse_texture = add_texture((base_dir_ / file).string(), filter,
+                                        file_ + ": " + pointer + ": material \"" + m.name + "\"");
+    }
+
+    /// Registers a texture once per (path, filter); `owner` names who asked, for messages.
+    std::int32_t add_texture(const std::string& path, TextureFilter filter,
+                             const std::string& owner) {
+        for (std::size_t i = 0; i < scene_.textures.size(); ++i)
+            if (scene_.textures[i].path == path && scene_.textures[i].filter == filter)
+                return std::int32_t(i);
+        check_texture_file(path, owner);
+        scene_.textures.push_back({path, filter});
+        return std::int32_t(scene_.textures.size() - 1);
     }
 
     std::uint32_t add_material(Material m) {
@@ -130,7 +180,7 @@ class SceneReader {
         if (!value.is_object())
             throw InputError(file_, "/styles", "expected an object of named styles");
         for (const auto& [name, style] : value.items()) {
-            Style s = read_style(style, "/styles/" + name, file_);
+            Style s = read_style(style, "/styles/" + escape_json_pointer(name), file_);
             s.name = name;
             style_names_[name] = add_style(std::move(s));
         }
@@ -243,18 +293,21 @@ class SceneReader {
             if (transform.scale.x != transform.scale.y || transform.scale.y != transform.scale.z)
                 f.fail(f.pointer_to("transform") + "/scale", "a sphere takes a uniform scale only");
             object.sphere = {transform.point(center), radius * transform.scale.x};
+            object.translation = object.sphere.center; // an anchored grid follows the centre
         } else if (type == "plane") {
             const glm::vec3 point = f.vec3("point", glm::vec3(0.0f));
             glm::vec3 normal = f.vec3("normal", glm::vec3(0, 1, 0));
             if (!(glm::length(normal) > 0)) f.fail(f.pointer_to("normal"), "must not be zero");
             const glm::vec2 size = f.positive_vec2("size", glm::vec2(10.0f));
             object.mesh = make_plane(point, glm::normalize(normal), size);
+            object.translation = transform.point(point);
         } else if (type == "box") {
             const glm::vec3 center = f.vec3("center", glm::vec3(0.0f));
             const glm::vec3 size = f.vec3("size", glm::vec3(1.0f));
             if (!(size.x > 0 && size.y > 0 && size.z > 0))
                 f.fail(f.pointer_to("size"), "all sizes must be > 0");
             object.mesh = make_box(center, size);
+            object.translation = transform.point(center);
         } else if (type == "mesh") {
             const std::string relative = f.required_string("file");
             const std::filesystem::path path = base_dir_ / relative;
@@ -263,7 +316,14 @@ class SceneReader {
             object.mesh = std::move(obj.mesh);
             if (!names_material && !obj.materials.empty()) {
                 const std::uint32_t first = std::uint32_t(scene_.materials.size());
-                for (Material& m : obj.materials) add_material(std::move(m));
+                for (std::size_t i = 0; i < obj.materials.size(); ++i) {
+                    Material& m = obj.materials[i];
+                    if (!obj.material_textures[i].empty())
+                        m.diffuse_texture =
+                            add_texture(obj.material_textures[i], TextureFilter::mipmap,
+                                        path.string() + ": material \"" + m.name + "\"");
+                    add_material(std::move(m));
+                }
                 for (std::uint32_t& m : object.mesh.materials) m += first;
             } else {
                 object.mesh.materials.clear();
@@ -282,15 +342,16 @@ class SceneReader {
     }
 
     static Mesh make_plane(glm::vec3 point, glm::vec3 normal, glm::vec2 size) {
-        // size[0] runs along t1, size[1] along t2; for a floor (normal +y) that is x and z, for a
-        // wall facing +z it is x and y.
+        // size[0] and u run along t1, size[1] and v along t2: for a floor (normal +y) that is +x
+        // and -z (away from a camera looking down -z), for a wall facing +z it is +x and +y.
         const glm::vec3 reference =
-            std::abs(normal.y) < 0.999f ? glm::vec3(0, 1, 0) : glm::vec3(0, 0, 1);
+            std::abs(normal.y) < 0.999f ? glm::vec3(0, 1, 0) : glm::vec3(0, 0, -1);
         const glm::vec3 t1 = glm::normalize(glm::cross(reference, normal)) * (0.5f * size.x);
         const glm::vec3 t2 = glm::normalize(glm::cross(normal, t1)) * (0.5f * size.y);
         Mesh mesh;
         mesh.positions = {point - t1 - t2, point + t1 - t2, point + t1 + t2, point - t1 + t2};
         mesh.normals.assign(4, normal);
+        mesh.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
         mesh.triangles = {{0, 1, 2}, {0, 2, 3}};
         return mesh;
     }
@@ -310,6 +371,8 @@ class SceneReader {
                     p[b] = (corner >= 2 ? 1.0f : -1.0f) * h[b] * float(sign);
                     mesh.positions.push_back(center + p);
                     mesh.normals.push_back(n);
+                    mesh.uvs.emplace_back(corner == 1 || corner == 2 ? 1.0f : 0.0f,
+                                          corner >= 2 ? 1.0f : 0.0f);
                 }
                 mesh.triangles.push_back({base, base + 1, base + 2});
                 mesh.triangles.push_back({base, base + 2, base + 3});
@@ -353,6 +416,12 @@ LoadedScene parse_scene(std::string_view text, const std::string& file,
         if (colon != std::string::npos) what = what.substr(colon + 2);
         throw InputError(file, line_and_column(text, e.byte == 0 ? 0 : e.byte - 1),
                          "malformed JSON: " + what);
+    } catch (const Json::exception& e) {
+        // For example a number too large for a double.
+        std::string what = e.what();
+        const std::size_t bracket = what.find("] ");
+        if (bracket != std::string::npos) what = what.substr(bracket + 2);
+        throw InputError(file, "", "malformed JSON: " + what);
     }
     return SceneReader(file, base_dir).read(root);
 }
@@ -369,8 +438,7 @@ LoadedScene load_scene(const std::filesystem::path& path) {
 }
 
 LoadedScene load_default_scene() {
-    return parse_scene(default_scene_json(), "<built-in kitchen scene>",
-                       std::filesystem::current_path());
+    return parse_scene(default_scene_json(), "<built-in kitchen scene>", default_scene_dir());
 }
 
 } // namespace inkgrid

@@ -25,6 +25,10 @@ LoadedScene parse_scene(std::string_view text, const std::string& file,
 /// The built-in default scene (the report's kitchen), as JSON text.
 std::string_view default_scene_json();
 
+/// Where the built-in scene's files (textures) are: the source tree's or the installed
+/// assets/scenes.
+std::filesystem::path default_scene_dir();
+
 /// The built-in default scene, parsed.
 LoadedScene load_default_scene();
 

@@ -50,11 +50,25 @@ Style read_style(const Json& value, const std::string& pointer, const std::strin
     const std::string antialias = f.string("antialias", "coverage");
     if (antialias == "coverage")
         h.antialias = hatch::Antialias::coverage;
+    else if (antialias == "paper")
+        h.antialias = hatch::Antialias::paper;
     else if (antialias == "none")
         h.antialias = hatch::Antialias::none;
     else
         f.fail(f.pointer_to("antialias"),
-               "expected \"coverage\" or \"none\", got \"" + antialias + "\"");
+               "expected \"coverage\", \"paper\" or \"none\", got \"" + antialias + "\"");
+    const std::string tone = f.string("tone", "stepped");
+    if (tone == "stepped")
+        h.tone = hatch::Tone::stepped;
+    else if (tone == "smooth")
+        h.tone = hatch::Tone::smooth;
+    else
+        f.fail(f.pointer_to("tone"), "expected \"stepped\" or \"smooth\", got \"" + tone + "\"");
+    const std::string units = f.string("width_units", "world");
+    if (units != "world" && units != "pixels")
+        f.fail(f.pointer_to("width_units"),
+               "expected \"world\" or \"pixels\", got \"" + units + "\"");
+    style.width_in_pixels = units == "pixels";
 
     if (const Json* grid = f.get("grid")) {
         JsonFields g(*grid, f.pointer_to("grid"), file);

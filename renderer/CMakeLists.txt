@@ -1,7 +1,7 @@
 # The renderer: Embree scene, camera, Phong integrator with the hatch grid, tile-parallel on TBB.
-add_library(inkgrid_renderer aov.cpp camera.cpp embree_scene.cpp render.cpp)
+add_library(inkgrid_renderer aov.cpp camera.cpp embree_scene.cpp render.cpp texture_sampler.cpp)
 add_library(inkgrid::renderer ALIAS inkgrid_renderer)
 target_include_directories(inkgrid_renderer PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(inkgrid_renderer
   PUBLIC inkgrid::hatch glm::glm
-  PRIVATE embree TBB::tbb inkgrid_warnings)
+  PRIVATE embree TBB::tbb OpenImageIO::OpenImageIO inkgrid_warnings)

@@ -3,6 +3,7 @@
 #include "renderer/camera.h"
 #include "renderer/embree_scene.h"
 #include "renderer/sampling.h"
+#include "renderer/texture_sampler.h"
 
 #include <algorithm>
 #include <array>
@@ -68,7 +69,39 @@ struct Hit {
     const Material* material = nullptr;
     glm::vec3 position{0.0f}, dir{0.0f}, ng{0.0f}, n{0.0f};
     float t = 0.0f;
+    glm::vec2 uv{0.0f};
+    // Texture-coordinate differentials come from the triangle's edges and their uv deltas (for
+    // spheres, from the analytic mapping).
+    glm::vec3 edge1{0.0f}, edge2{0.0f};
+    glm::vec2 duv1{0.0f}, duv2{0.0f};
 };
+
+/// Longitude-latitude coordinates of a unit direction in an object's frame: u around the y
+/// axis from +z, v from the bottom pole (0) to the top (1).
+glm::vec2 sphere_uv(glm::vec3 local) {
+    constexpr float kPi = 3.14159265358979f;
+    return {0.5f + std::atan2(local.x, local.z) / (2.0f * kPi),
+            0.5f + std::asin(std::clamp(local.y, -1.0f, 1.0f)) / kPi};
+}
+
+/// The change of texture coordinates across a surface displacement dp (in the tangent plane).
+glm::vec2 uv_differential(const Hit& hit, glm::vec3 dp) {
+    if (hit.object->object->kind == ShapeKind::sphere) {
+        const Object& o = *hit.object->object;
+        const glm::vec3 moved = glm::normalize(hit.position + dp - o.sphere.center);
+        glm::vec2 d = sphere_uv(glm::transpose(o.rotation) * moved) - hit.uv;
+        d.x -= std::round(d.x); // across the seam
+        return d;
+    }
+    // dp = a edge1 + b edge2 in the least-squares sense; uv changes by a duv1 + b duv2.
+    const float e11 = glm::dot(hit.edge1, hit.edge1), e12 = glm::dot(hit.edge1, hit.edge2);
+    const float e22 = glm::dot(hit.edge2, hit.edge2);
+    const float det = e11 * e22 - e12 * e12;
+    if (!(std::abs(det) > 0.0f)) return glm::vec2(0.0f);
+    const float p1 = glm::dot(dp, hit.edge1), p2 = glm::dot(dp, hit.edge2);
+    const float a = (p1 * e22 - p2 * e12) / det, b = (p2 * e11 - p1 * e12) / det;
+    return a * hit.duv1 + b * hit.duv2;
+}
 
 /// One worker's packets and per-lane state for a 4x4 block; reused across the blocks of a tile.
 struct Scratch {
@@ -80,12 +113,14 @@ struct Scratch {
     std::vector<std::array<glm::vec3, kPacketSize>> to_light; ///< unit direction per light
     std::int64_t primary_rays = 0;
     std::int64_t shadow_rays = 0;
+    TextureSampler::ThreadStatePtr texture_state{nullptr, nullptr};
 };
 
 class FrameRenderer {
   public:
-    FrameRenderer(const Scene& scene, const EmbreeScene& embree, const RenderOptions& options)
-        : scene_(scene), embree_(embree),
+    FrameRenderer(const Scene& scene, const EmbreeScene& embree, const TextureSampler& textures,
+                  const RenderOptions& options)
+        : scene_(scene), embree_(embree), textures_(textures),
           camera_(scene.camera, scene.image.width, scene.image.height),
           strata_(stratum_grid(scene.image.spp)) {
         for (std::size_t i = 0; i < scene.objects.size(); ++i) {
@@ -182,16 +217,30 @@ class FrameRenderer {
         if (object.kind == ShapeKind::sphere) {
             ng = glm::normalize(hit.position - object.sphere.center);
             hit.n = ng;
+            hit.uv = sphere_uv(glm::transpose(object.rotation) * ng);
         } else {
             ng = glm::normalize(glm::vec3(rays.ng_x[lane], rays.ng_y[lane], rays.ng_z[lane]));
             const Mesh& mesh = object.mesh;
             if (!mesh.normals.empty()) {
                 const glm::uvec3 tri = mesh.triangles[prim];
                 const float u = rays.u[lane], v = rays.v[lane];
-                hit.n = glm::normalize((1.0f - u - v) * mesh.normals[tri.x] +
-                                       u * mesh.normals[tri.y] + v * mesh.normals[tri.z]);
+                const glm::vec3 n = (1.0f - u - v) * mesh.normals[tri.x] + u * mesh.normals[tri.y] +
+                                    v * mesh.normals[tri.z];
+                // Opposing vertex normals can cancel: fall back to the facet's normal.
+                const float length = glm::length(n);
+                hit.n = length > 1e-6f ? n / length : ng;
             } else {
                 hit.n = ng;
+            }
+            if (!mesh.uvs.empty()) {
+                const glm::uvec3 tri = mesh.triangles[prim];
+                const float u = rays.u[lane], v = rays.v[lane];
+                hit.uv =
+                    (1.0f - u - v) * mesh.uvs[tri.x] + u * mesh.uvs[tri.y] + v * mesh.uvs[tri.z];
+                hit.edge1 = mesh.positions[tri.y] - mesh.positions[tri.x];
+                hit.edge2 = mesh.positions[tri.z] - mesh.positions[tri.x];
+                hit.duv1 = mesh.uvs[tri.y] - mesh.uvs[tri.x];
+                hit.duv2 = mesh.uvs[tri.z] - mesh.uvs[tri.x];
             }
         }
         // Two-sided surfaces: both normals face the viewer.
@@ -262,8 +311,28 @@ class FrameRenderer {
         const Style& style = *hit.object->style;
         const glm::vec3 view = -hit.dir;
 
+        // The sample's footprint on the surface: the camera's ray differentials, one stratum
+        // wide, carried to the tangent plane (Igehy 1999).
+        glm::vec3 ddx, ddy;
+        camera_.direction_differentials(hit.dir, ddx, ddy);
+        const float cos_incidence = std::min(glm::dot(hit.dir, hit.ng), -1e-4f);
+        const auto to_surface = [&](glm::vec3 dd) {
+            const glm::vec3 dp = hit.t * dd;
+            return dp - (glm::dot(dp, hit.ng) / cos_incidence) * hit.dir;
+        };
+        const glm::vec3 dpdx = to_surface(ddx / float(strata_.x));
+        const glm::vec3 dpdy = to_surface(ddy / float(strata_.y));
+
+        glm::vec3 kd = m.diffuse;
+        if (m.diffuse_texture != kNoTexture) {
+            const glm::vec2 duvdx = uv_differential(hit, dpdx) * m.uv_scale;
+            const glm::vec2 duvdy = uv_differential(hit, dpdy) * m.uv_scale;
+            kd *= textures_.lookup(*scratch.texture_state, m.diffuse_texture, hit.uv * m.uv_scale,
+                                   duvdx, duvdy);
+        }
+
         // Phong: ambient + per visible light (kd N.L + ks (R.V)^n) x light colour.
-        glm::vec3 lit = scene_.ambient * m.diffuse;
+        glm::vec3 lit = scene_.ambient * kd;
         for (std::size_t l = 0; l < scene_.lights.size(); ++l) {
             const float cosine = scratch.cosine[l][lane];
             if (cosine <= 0.0f) continue;
@@ -272,25 +341,18 @@ class FrameRenderer {
             const float rv = std::max(0.0f, glm::dot(reflected, view));
             const glm::vec3 specular =
                 rv > 0.0f ? m.specular * std::pow(rv, m.shininess) : glm::vec3(0.0f);
-            lit += (m.diffuse * cosine + specular) * scene_.lights[l].color;
+            lit += (kd * cosine + specular) * scene_.lights[l].color;
         }
         const glm::vec3 shadow_color = style.shadow_color.value_or(lit);
-        const glm::vec3 surface_color = style.surface_color.value_or(m.diffuse);
+        const glm::vec3 surface_color = style.surface_color.value_or(kd);
 
-        // The sample's footprint on the surface: the camera's ray differentials, one stratum
-        // wide, carried to the tangent plane (Igehy 1999).
-        glm::vec3 ddx, ddy;
-        camera_.direction_differentials(hit.dir, ddx, ddy);
-        ddx /= float(strata_.x);
-        ddy /= float(strata_.y);
-        float cos_incidence = glm::dot(hit.dir, hit.ng);
-        cos_incidence = std::min(cos_incidence, -1e-4f);
-        const auto to_surface = [&](glm::vec3 dd) {
-            const glm::vec3 dp = hit.t * dd;
-            return dp - (glm::dot(dp, hit.ng) / cos_incidence) * hit.dir;
-        };
-        const hatch::SlabSample slab = hatch::make_slab_sample(
-            hit.object->grid, hit.position, hit.n, to_surface(ddx), to_surface(ddy));
+        hatch::SlabSample slab =
+            hatch::make_slab_sample(hit.object->grid, hit.position, hit.n, dpdx, dpdy);
+        if (style.width_in_pixels) {
+            // One pixel at this depth, in grid units: widths given in pixels keep their size on
+            // screen while the gaps (and so the nesting of planes) stay in grid units.
+            slab.width_factor *= hit.t * glm::length(ddx) / hit.object->grid.scale;
+        }
 
         const float e = hatch::energy(lit);
         const float ink = hatch::ink(style.hatch, e, slab);
@@ -339,6 +401,7 @@ class FrameRenderer {
 
     const Scene& scene_;
     const EmbreeScene& embree_;
+    const TextureSampler& textures_;
     PinholeCamera camera_;
     glm::ivec2 strata_;
     std::vector<ObjectShading> objects_;
@@ -359,7 +422,8 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
     const EmbreeScene embree(scene, options.threads);
     const auto built = clock::now();
 
-    FrameRenderer frame(scene, embree, options);
+    const TextureSampler textures(scene);
+    FrameRenderer frame(scene, embree, textures, options);
     const int tiles_x = frame.tiles_x();
     const int tile_count = tiles_x * frame.tiles_y();
     if (options.progress) {
@@ -374,6 +438,7 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
             tbb::blocked_range<int>(0, tile_count, 1),
             [&](const tbb::blocked_range<int>& range) {
                 Scratch scratch(scene.lights.size());
+                scratch.texture_state = textures.make_thread_state();
                 for (int tile = range.begin(); tile != range.end(); ++tile) {
                     frame.render_tile(tile % tiles_x, tile / tiles_x, scratch);
                     if (options.progress) options.progress->tiles_done.fetch_add(1);

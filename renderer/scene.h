@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <glm/mat3x3.hpp>
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
 namespace inkgrid {
@@ -41,12 +42,28 @@ struct Light {
     glm::vec3 color{1.0f};                  ///< linear RGB, already multiplied by intensity
 };
 
+/// How a texture is filtered over a sample's footprint.
+enum class TextureFilter {
+    mipmap, ///< OpenImageIO's TextureSystem: MIP-mapped, anisotropic
+    sat,    ///< summed-area table box filter (Crow 1984), as in the report
+};
+
+/// An image file mapped over surfaces, wrapping periodically.
+struct Texture {
+    std::string path;
+    TextureFilter filter = TextureFilter::mipmap;
+};
+
+inline constexpr std::int32_t kNoTexture = -1;
+
 /// Phong coefficients, linear RGB.
 struct Material {
     std::string name;
     glm::vec3 diffuse{0.8f};
     glm::vec3 specular{0.0f};
     float shininess = 32.0f;
+    std::int32_t diffuse_texture = kNoTexture; ///< index into Scene::textures; multiplies diffuse
+    glm::vec2 uv_scale{1.0f};                  ///< texture repeats per unit of (u, v)
 };
 
 /// How an object is drawn: the grid, its placement, and the two colours of Hall's method.
@@ -55,6 +72,7 @@ struct Style {
     hatch::HatchParams hatch;
     hatch::GridFrame grid; ///< relative to the world, or to the object when anchored
     bool anchor_to_object = false;
+    bool width_in_pixels = false;           ///< hatch.width is in pixels on screen, not grid units
     std::optional<glm::vec3> shadow_color;  ///< unset: the lit colour C_shd
     std::optional<glm::vec3> surface_color; ///< unset: the diffuse colour kd
 };
@@ -63,6 +81,7 @@ struct Style {
 struct Mesh {
     std::vector<glm::vec3> positions;
     std::vector<glm::vec3> normals; ///< per vertex, or empty for flat shading
+    std::vector<glm::vec2> uvs;     ///< per vertex texture coordinates, or empty
     std::vector<glm::uvec3> triangles;
     std::vector<std::uint32_t> materials; ///< per triangle, or empty: the object's material
 };
@@ -93,7 +112,8 @@ struct Scene {
     glm::vec3 ambient{0.08f};
     std::vector<Light> lights;
     std::vector<Material> materials; ///< never empty once loaded
-    std::vector<Style> styles;       ///< never empty once loaded
+    std::vector<Texture> textures;
+    std::vector<Style> styles; ///< never empty once loaded
     std::vector<Object> objects;
 };
 

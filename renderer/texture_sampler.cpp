@@ -1,0 +1,175 @@
+#include "renderer/texture_sampler.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/texture.h>
+
+namespace inkgrid {
+
+namespace OIIO = OIIO_NAMESPACE;
+
+namespace {
+
+float srgb_to_linear(float c) {
+    return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
+}
+
+/// Integer files hold sRGB unless they say otherwise; float files hold linear values.
+bool is_srgb(const OIIO::ImageSpec& spec) {
+    const std::string space = spec.get_string_attribute("oiio:ColorSpace");
+    if (!space.empty()) return space == "sRGB" || space == "srgb_rec709_scene";
+    return !spec.format.is_floating_point();
+}
+
+/// A summed-area table over one image, repeating periodically, in double precision so that
+/// large tables keep small box averages accurate.
+class SummedAreaTable {
+  public:
+    explicit SummedAreaTable(const std::string& path) {
+        OIIO::ImageBuf file(path);
+        if (!file.read(0, 0, true, OIIO::TypeDesc::FLOAT))
+            throw std::runtime_error(path + ": cannot read texture: " + file.geterror());
+        const OIIO::ImageSpec& spec = file.spec();
+        const bool srgb = is_srgb(file.nativespec());
+        width_ = spec.width, height_ = spec.height;
+        std::vector<float> texels(std::size_t(width_) * height_ * spec.nchannels);
+        file.get_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, texels.data());
+        // sums_ has a zero row and column in front: sums_(x, y) is the sum over [0,x) x [0,y).
+        sums_.assign(std::size_t(width_ + 1) * (height_ + 1), glm::dvec3(0.0));
+        for (int y = 0; y < height_; ++y) {
+            glm::dvec3 row(0.0);
+            for (int x = 0; x < width_; ++x) {
+                const float* t = &texels[(std::size_t(y) * width_ + x) * spec.nchannels];
+                glm::vec3 c(t[0], spec.nchannels > 1 ? t[1] : t[0],
+                            spec.nchannels > 2 ? t[2] : t[0]);
+                if (srgb)
+                    c = glm::vec3(srgb_to_linear(c.r), srgb_to_linear(c.g), srgb_to_linear(c.b));
+                row += glm::dvec3(c);
+                at(x + 1, y + 1) = at(x + 1, y) + row;
+            }
+        }
+    }
+
+    /// Mean over the texel-space box [x0, x1] x [y0, y1] (y down), wrapping.
+    glm::vec3 box_mean(double x0, double y0, double x1, double y1) const {
+        const glm::dvec3 sum =
+            integral(x1, y1) - integral(x0, y1) - integral(x1, y0) + integral(x0, y0);
+        return glm::vec3(sum / ((x1 - x0) * (y1 - y0)));
+    }
+
+    int width() const { return width_; }
+    int height() const { return height_; }
+
+  private:
+    glm::dvec3& at(int x, int y) { return sums_[std::size_t(y) * (width_ + 1) + x]; }
+    const glm::dvec3& at(int x, int y) const { return sums_[std::size_t(y) * (width_ + 1) + x]; }
+
+    /// The table at a real position inside one period, bilinear between texel corners.
+    glm::dvec3 inside(double x, double y) const {
+        const int ix = std::min(int(x), width_ - 1), iy = std::min(int(y), height_ - 1);
+        const double fx = x - ix, fy = y - iy;
+        const glm::dvec3 top = at(ix, iy) * (1 - fx) + at(ix + 1, iy) * fx;
+        const glm::dvec3 bottom = at(ix, iy + 1) * (1 - fx) + at(ix + 1, iy + 1) * fx;
+        return top * (1 - fy) + bottom * fy;
+    }
+
+    /// Integral of the periodic image over [0, x) x [0, y), for any real x and y.
+    glm::dvec3 integral(double x, double y) const {
+        const double qx = std::floor(x / width_), qy = std::floor(y / height_);
+        const double rx = x - qx * width_, ry = y - qy * height_;
+        return qx * qy * at(width_, height_) + qx * inside(width_, ry) + qy * inside(rx, height_) +
+               inside(rx, ry);
+    }
+
+    int width_ = 0, height_ = 0;
+    std::vector<glm::dvec3> sums_;
+};
+
+} // namespace
+
+class TextureSampler::ThreadState {
+  public:
+    OIIO::TextureSystem* system = nullptr;
+    OIIO::TextureSystem::Perthread* oiio = nullptr;
+    ~ThreadState() {
+        if (system && oiio) system->destroy_thread_info(oiio);
+    }
+};
+
+struct TextureSampler::Impl {
+    OIIO::TextureSystem* system = nullptr;
+    struct Entry {
+        TextureFilter filter;
+        OIIO::TextureSystem::TextureHandle* handle = nullptr;
+        bool srgb = false;
+        std::unique_ptr<SummedAreaTable> sat;
+    };
+    std::vector<Entry> entries;
+};
+
+TextureSampler::TextureSampler(const Scene& scene) : impl_(std::make_unique<Impl>()) {
+    for (const Texture& texture : scene.textures) {
+        Impl::Entry entry{texture.filter, nullptr, false, nullptr};
+        if (texture.filter == TextureFilter::sat) {
+            entry.sat = std::make_unique<SummedAreaTable>(texture.path);
+        } else {
+            if (!impl_->system) {
+                impl_->system = OIIO::TextureSystem::create(false);
+                impl_->system->attribute("automip", 1); // MIP levels in memory for plain images
+            }
+            const OIIO::ustring name(texture.path);
+            entry.handle = impl_->system->get_texture_handle(name);
+            OIIO::ImageSpec spec;
+            if (!entry.handle || !impl_->system->get_imagespec(name, 0, spec))
+                throw std::runtime_error(texture.path +
+                                         ": cannot read texture: " + impl_->system->geterror());
+            entry.srgb = is_srgb(spec);
+        }
+        impl_->entries.push_back(std::move(entry));
+    }
+}
+
+TextureSampler::~TextureSampler() {
+    if (impl_->system) OIIO::TextureSystem::destroy(impl_->system);
+}
+
+TextureSampler::ThreadStatePtr TextureSampler::make_thread_state() const {
+    auto* state = new ThreadState;
+    state->system = impl_->system;
+    if (impl_->system) state->oiio = impl_->system->create_thread_info();
+    return {state, [](ThreadState* s) { delete s; }};
+}
+
+glm::vec3 TextureSampler::lookup(ThreadState& state, int index, glm::vec2 uv, glm::vec2 duvdx,
+                                 glm::vec2 duvdy) const {
+    const Impl::Entry& entry = impl_->entries[std::size_t(index)];
+    // Texture space has t down the image; OBJ-style uv has v up.
+    const float s = uv.x, t = 1.0f - uv.y;
+    if (entry.filter == TextureFilter::sat) {
+        const SummedAreaTable& sat = *entry.sat;
+        const double w = sat.width(), h = sat.height();
+        // The footprint's bounding box, at least one texel wide.
+        const double hx = std::max(0.5, 0.5 * (std::abs(duvdx.x) + std::abs(duvdy.x)) * w);
+        const double hy = std::max(0.5, 0.5 * (std::abs(duvdx.y) + std::abs(duvdy.y)) * h);
+        const double cx = double(s) * w, cy = double(t) * h;
+        return sat.box_mean(cx - hx, cy - hy, cx + hx, cy + hy);
+    }
+    OIIO::TextureOpt options;
+    options.swrap = OIIO::TextureOpt::WrapPeriodic;
+    options.twrap = OIIO::TextureOpt::WrapPeriodic;
+    float rgb[3] = {0, 0, 0};
+    impl_->system->texture(entry.handle, state.oiio, options, s, t, duvdx.x, -duvdx.y, duvdy.x,
+                           -duvdy.y, 3, rgb);
+    glm::vec3 c(rgb[0], rgb[1], rgb[2]);
+    // Tricky: the TextureSystem filters the stored (sRGB) values; decoding after filtering is
+    // close but not exact. Linear .tx files from maketx are filtered exactly.
+    if (entry.srgb) c = glm::vec3(srgb_to_linear(c.r), srgb_to_linear(c.g), srgb_to_linear(c.b));
+    return c;
+}
+
+} // namespace inkgrid
