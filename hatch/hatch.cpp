@@ -40,8 +40,10 @@ SlabSample make_slab_sample(const GridFrame& frame, glm::vec3 point, glm::vec3 n
         const glm::vec3 axis = frame.axes[a];
         s.grid[a] = glm::dot(axis, rel) * inv_scale;
         s.width_factor[a] = width_factor(axis, normal);
-        s.half_extent[a] =
-            0.5f * (std::abs(glm::dot(axis, dpdx)) + std::abs(glm::dot(axis, dpdy))) * inv_scale;
+        // The footprint parallelogram projected on the axis, replaced by the box of the same
+        // variance: tighter than the projection's full extent, which over-blurs.
+        const float ax = glm::dot(axis, dpdx), ay = glm::dot(axis, dpdy);
+        s.half_extent[a] = 0.5f * std::sqrt(ax * ax + ay * ay) * inv_scale;
     }
     return s;
 }

@@ -54,7 +54,7 @@ GridFrame attach_grid_frame(const GridFrame& frame, const glm::mat3& rotation,
 struct SlabSample {
     glm::vec3 grid{0.0f};         ///< (u, v, w)
     glm::vec3 width_factor{1.0f}; ///< |n_a x m| per slab set, m the shading normal
-    glm::vec3 half_extent{0.0f};  ///< half the sample footprint's extent along each axis
+    glm::vec3 half_extent{0.0f};  ///< half-width of the footprint's box filter along each axis
 };
 
 /// Builds the SlabSample of a world-space point with unit shading normal `normal` and sample

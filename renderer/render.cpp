@@ -114,6 +114,7 @@ struct Scratch {
     std::int64_t primary_rays = 0;
     std::int64_t shadow_rays = 0;
     TextureSampler::ThreadStatePtr texture_state{nullptr, nullptr};
+    std::array<glm::vec2, kPacketSize> jitter{}; ///< sample offset from its stratum's centre
 };
 
 class FrameRenderer {
@@ -171,6 +172,12 @@ class FrameRenderer {
                 const glm::vec2 offset =
                     sample_offset(strata_, s, x, y, settings.seed, settings.jitter);
                 const glm::vec3 d = camera_.direction(float(x) + offset.x, float(y) + offset.y);
+                // Where the sample sits in its stratum (-0.5..0.5 per axis): the footprint box
+                // is centred on the stratum so that the boxes of a pixel tile it exactly.
+                scratch.jitter[lane] = glm::vec2(offset.x * float(strata_.x), offset.y * float(strata_.y)) -
+                                       glm::floor(glm::vec2(offset.x * float(strata_.x),
+                                                            offset.y * float(strata_.y))) -
+                                       glm::vec2(0.5f);
                 const glm::vec3 o = camera_.origin();
                 RayPacket& r = scratch.rays.ray;
                 r.org_x[lane] = o.x, r.org_y[lane] = o.y, r.org_z[lane] = o.z;
@@ -327,8 +334,9 @@ class FrameRenderer {
         if (m.diffuse_texture != kNoTexture) {
             const glm::vec2 duvdx = uv_differential(hit, dpdx) * m.uv_scale;
             const glm::vec2 duvdy = uv_differential(hit, dpdy) * m.uv_scale;
-            kd *= textures_.lookup(*scratch.texture_state, m.diffuse_texture, hit.uv * m.uv_scale,
-                                   duvdx, duvdy);
+            const glm::vec2 centre =
+                hit.uv * m.uv_scale - scratch.jitter[lane].x * duvdx - scratch.jitter[lane].y * duvdy;
+            kd *= textures_.lookup(*scratch.texture_state, m.diffuse_texture, centre, duvdx, duvdy);
         }
 
         // Phong: ambient + per visible light (kd N.L + ks (R.V)^n) x light colour.
@@ -347,7 +355,10 @@ class FrameRenderer {
         const glm::vec3 surface_color = style.surface_color.value_or(kd);
 
         hatch::SlabSample slab =
-            hatch::make_slab_sample(hit.object->grid, hit.position, hit.n, dpdx, dpdy);
+            hatch::make_slab_sample(hit.object->grid,
+                                    hit.position - scratch.jitter[lane].x * dpdx -
+                                        scratch.jitter[lane].y * dpdy,
+                                    hit.n, dpdx, dpdy);
         if (style.width_in_pixels) {
             // One pixel at this depth, in grid units: widths given in pixels keep their size on
             // screen while the gaps (and so the nesting of planes) stay in grid units.

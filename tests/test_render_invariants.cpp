@@ -102,10 +102,10 @@ TEST_CASE("a cast shadow gets more ink than the lit floor around it", "[invarian
             const bool is_floor = std::memcmp(id_a, floor_id, 3 * sizeof(float)) == 0 &&
                                   std::memcmp(id_b, floor_id, 3 * sizeof(float)) == 0;
             if (!is_floor) continue;
-            const float drop = b.aov(Aov::phong)->at(x, y)[0] - a.aov(Aov::phong)->at(x, y)[0];
-            if (drop > 0.2f)
-                in_sum += ink.at(x, y)[0], ++in_count;
-            else if (drop == 0.0f)
+            const float lit_with = a.aov(Aov::phong)->at(x, y)[0];
+            const float lit_without = b.aov(Aov::phong)->at(x, y)[0];
+            if (lit_with < 0.5f * lit_without) in_sum += ink.at(x, y)[0], ++in_count;
+            else if (lit_with == lit_without) out_sum += ink.at(x, y)[0], ++out_count;
                 out_sum += ink.at(x, y)[0], ++out_count;
         }
     REQUIRE(in_count > 200);
