@@ -1,0 +1,1 @@
+#include "apps/pattern_chart.h"

@@ -1,0 +1,1 @@
+// Image regression: small renders of the reference scenes against stored references.
