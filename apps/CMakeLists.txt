@@ -3,3 +3,8 @@ target_link_libraries(inkgrid PRIVATE inkgrid::io inkgrid::renderer CLI11::CLI11
                                       inkgrid_warnings)
 target_compile_definitions(inkgrid PRIVATE INKGRID_VERSION="${PROJECT_VERSION}")
 install(TARGETS inkgrid)
+
+# The benchmark harness (docs/benchmarks.md).
+add_executable(inkgrid-bench inkgrid_bench.cpp bench_workloads.cpp)
+target_link_libraries(inkgrid-bench PRIVATE inkgrid::io inkgrid::renderer CLI11::CLI11
+                                            nlohmann_json::nlohmann_json inkgrid_warnings)

@@ -20,10 +20,6 @@ PinholeCamera::PinholeCamera(const Camera& camera, int width, int height) {
     top_left_ = forward - step_x_ * (0.5f * float(width)) - step_y_ * (0.5f * float(height));
 }
 
-glm::vec3 PinholeCamera::direction(float x, float y) const {
-    return glm::normalize(top_left_ + step_x_ * x + step_y_ * y);
-}
-
 void PinholeCamera::direction_differentials(glm::vec3 d, glm::vec3& ddx, glm::vec3& ddy) const {
     // d = q / |q| with q linear in (x, y), so dd = (dq - d (d . dq)) / |q|. The steps are
     // perpendicular to the forward axis f and q . f = 1, hence 1 / |q| = d . f.

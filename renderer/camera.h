@@ -3,6 +3,8 @@
 
 #include "renderer/scene.h"
 
+#include <cmath>
+
 #include <glm/vec3.hpp>
 
 namespace inkgrid {
@@ -15,7 +17,10 @@ class PinholeCamera {
 
     glm::vec3 origin() const { return origin_; }
     /// Unit direction through image point (x, y).
-    glm::vec3 direction(float x, float y) const;
+    glm::vec3 direction(float x, float y) const {
+        const glm::vec3 q = top_left_ + step_x_ * x + step_y_ * y;
+        return q * (1.0f / std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z));
+    }
     /// Derivatives of the unit direction with respect to x and y (per pixel) at direction `d`.
     void direction_differentials(glm::vec3 d, glm::vec3& ddx, glm::vec3& ddy) const;
 

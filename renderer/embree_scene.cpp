@@ -114,4 +114,43 @@ void EmbreeScene::occluded(const LaneMask& active, RayPacket& rays, bool coheren
     rtcOccluded16(active.lane, impl_->scene, &context, reinterpret_cast<RTCRay16*>(&rays));
 }
 
+namespace {
+RTCRay lane_ray(const RayPacket& p, int i) {
+    RTCRay r;
+    r.org_x = p.org_x[i], r.org_y = p.org_y[i], r.org_z = p.org_z[i], r.tnear = p.tnear[i];
+    r.dir_x = p.dir_x[i], r.dir_y = p.dir_y[i], r.dir_z = p.dir_z[i], r.time = p.time[i];
+    r.tfar = p.tfar[i], r.mask = p.mask[i], r.id = p.id[i], r.flags = p.flags[i];
+    return r;
+}
+} // namespace
+
+void EmbreeScene::intersect_each(const LaneMask& active, RayHitPacket& rays) const {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    for (int i = 0; i < kPacketSize; ++i) {
+        if (!active.lane[i]) continue;
+        RTCRayHit hit;
+        hit.ray = lane_ray(rays.ray, i);
+        hit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        hit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+        rtcIntersect1(impl_->scene, &context, &hit);
+        rays.ray.tfar[i] = hit.ray.tfar;
+        rays.ng_x[i] = hit.hit.Ng_x, rays.ng_y[i] = hit.hit.Ng_y, rays.ng_z[i] = hit.hit.Ng_z;
+        rays.u[i] = hit.hit.u, rays.v[i] = hit.hit.v;
+        rays.prim_id[i] = hit.hit.primID, rays.geom_id[i] = hit.hit.geomID;
+        rays.inst_id[i] = hit.hit.instID[0];
+    }
+}
+
+void EmbreeScene::occluded_each(const LaneMask& active, RayPacket& rays) const {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    for (int i = 0; i < kPacketSize; ++i) {
+        if (!active.lane[i]) continue;
+        RTCRay ray = lane_ray(rays, i);
+        rtcOccluded1(impl_->scene, &context, &ray);
+        rays.tfar[i] = ray.tfar;
+    }
+}
+
 } // namespace inkgrid

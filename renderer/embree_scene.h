@@ -24,6 +24,10 @@ class EmbreeScene {
     /// Occlusion for the active lanes: occluded lanes get tfar = -infinity.
     void occluded(const LaneMask& active, RayPacket& rays, bool coherent = true) const;
 
+    /// The same, one ray at a time (rtcIntersect1 / rtcOccluded1), for comparison.
+    void intersect_each(const LaneMask& active, RayHitPacket& rays) const;
+    void occluded_each(const LaneMask& active, RayPacket& rays) const;
+
   private:
     struct Impl;
     std::unique_ptr<Impl> impl_;

@@ -121,7 +121,7 @@ class FrameRenderer {
   public:
     FrameRenderer(const Scene& scene, const EmbreeScene& embree, const TextureSampler& textures,
                   const RenderOptions& options)
-        : scene_(scene), embree_(embree), textures_(textures),
+        : scene_(scene), embree_(embree), textures_(textures), options_(options),
           camera_(scene.camera, scene.image.width, scene.image.height),
           strata_(stratum_grid(scene.image.spp)) {
         for (std::size_t i = 0; i < scene.objects.size(); ++i) {
@@ -174,10 +174,11 @@ class FrameRenderer {
                 const glm::vec3 d = camera_.direction(float(x) + offset.x, float(y) + offset.y);
                 // Where the sample sits in its stratum (-0.5..0.5 per axis): the footprint box
                 // is centred on the stratum so that the boxes of a pixel tile it exactly.
-                scratch.jitter[lane] = glm::vec2(offset.x * float(strata_.x), offset.y * float(strata_.y)) -
-                                       glm::floor(glm::vec2(offset.x * float(strata_.x),
-                                                            offset.y * float(strata_.y))) -
-                                       glm::vec2(0.5f);
+                scratch.jitter[lane] =
+                    glm::vec2(offset.x * float(strata_.x), offset.y * float(strata_.y)) -
+                    glm::floor(
+                        glm::vec2(offset.x * float(strata_.x), offset.y * float(strata_.y))) -
+                    glm::vec2(0.5f);
                 const glm::vec3 o = camera_.origin();
                 RayPacket& r = scratch.rays.ray;
                 r.org_x[lane] = o.x, r.org_y[lane] = o.y, r.org_z[lane] = o.z;
@@ -192,7 +193,10 @@ class FrameRenderer {
                 scratch.rays.inst_id[lane] = kNoHit;
             }
             scratch.primary_rays += count;
-            embree_.intersect(active, scratch.rays);
+            if (options_.packets)
+                embree_.intersect(active, scratch.rays);
+            else
+                embree_.intersect_each(active, scratch.rays);
 
             // 2. Surface points of the hits, and shadow rays towards every light.
             for (int lane = 0; lane < kPacketSize; ++lane)
@@ -200,6 +204,7 @@ class FrameRenderer {
             for (std::size_t l = 0; l < scene_.lights.size(); ++l) trace_shadows(scratch, l);
 
             // 3. Shade and accumulate.
+            if (!options_.shade) continue;
             for (int lane = 0; lane < kPacketSize; ++lane) {
                 if (!active.lane[lane]) continue;
                 accumulate(bx + lane % kBlockSize, by + lane / kBlockSize, shade(scratch, lane));
@@ -301,7 +306,10 @@ class FrameRenderer {
         }
         scratch.shadow_rays += count;
         if (count == 0) return;
-        embree_.occluded(active, shadow, false);
+        if (options_.packets)
+            embree_.occluded(active, shadow, false);
+        else
+            embree_.occluded_each(active, shadow);
         for (int lane = 0; lane < kPacketSize; ++lane)
             if (active.lane[lane] && shadow.tfar[lane] == -std::numeric_limits<float>::infinity())
                 scratch.cosine[l][lane] = 0.0f;
@@ -334,8 +342,8 @@ class FrameRenderer {
         if (m.diffuse_texture != kNoTexture) {
             const glm::vec2 duvdx = uv_differential(hit, dpdx) * m.uv_scale;
             const glm::vec2 duvdy = uv_differential(hit, dpdy) * m.uv_scale;
-            const glm::vec2 centre =
-                hit.uv * m.uv_scale - scratch.jitter[lane].x * duvdx - scratch.jitter[lane].y * duvdy;
+            const glm::vec2 centre = hit.uv * m.uv_scale - scratch.jitter[lane].x * duvdx -
+                                     scratch.jitter[lane].y * duvdy;
             kd *= textures_.lookup(*scratch.texture_state, m.diffuse_texture, centre, duvdx, duvdy);
         }
 
@@ -354,11 +362,10 @@ class FrameRenderer {
         const glm::vec3 shadow_color = style.shadow_color.value_or(lit);
         const glm::vec3 surface_color = style.surface_color.value_or(kd);
 
-        hatch::SlabSample slab =
-            hatch::make_slab_sample(hit.object->grid,
-                                    hit.position - scratch.jitter[lane].x * dpdx -
-                                        scratch.jitter[lane].y * dpdy,
-                                    hit.n, dpdx, dpdy);
+        hatch::SlabSample slab = hatch::make_slab_sample(
+            hit.object->grid,
+            hit.position - scratch.jitter[lane].x * dpdx - scratch.jitter[lane].y * dpdy, hit.n,
+            dpdx, dpdy);
         if (style.width_in_pixels) {
             // One pixel at this depth, in grid units: widths given in pixels keep their size on
             // screen while the gaps (and so the nesting of planes) stay in grid units.
@@ -413,6 +420,7 @@ class FrameRenderer {
     const Scene& scene_;
     const EmbreeScene& embree_;
     const TextureSampler& textures_;
+    const RenderOptions& options_;
     PinholeCamera camera_;
     glm::ivec2 strata_;
     std::vector<ObjectShading> objects_;
@@ -426,15 +434,31 @@ int default_thread_count() {
     return tbb::this_task_arena::max_concurrency();
 }
 
+PreparedScene::PreparedScene(const Scene& scene, int threads) {
+    const auto start = std::chrono::steady_clock::now();
+    embree_ = std::make_unique<EmbreeScene>(scene, threads);
+    build_seconds_ =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    textures_ = std::make_unique<TextureSampler>(scene);
+}
+
+PreparedScene::~PreparedScene() = default;
+
 RenderResult render(const Scene& scene, const RenderOptions& options) {
+    const PreparedScene prepared(scene, options.threads);
+    RenderResult result = render(scene, prepared, options);
+    result.stats.build_seconds = prepared.build_seconds();
+    return result;
+}
+
+RenderResult render(const Scene& scene, const PreparedScene& prepared,
+                    const RenderOptions& options) {
     using clock = std::chrono::steady_clock;
     const auto seconds = [](clock::duration d) { return std::chrono::duration<double>(d).count(); };
-    const auto start = clock::now();
-    const EmbreeScene embree(scene, options.threads);
     const auto built = clock::now();
 
-    const TextureSampler textures(scene);
-    FrameRenderer frame(scene, embree, textures, options);
+    const TextureSampler& textures = prepared.textures();
+    FrameRenderer frame(scene, prepared.embree(), textures, options);
     const int tiles_x = frame.tiles_x();
     const int tile_count = tiles_x * frame.tiles_y();
     if (options.progress) {
@@ -461,7 +485,6 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
     });
 
     RenderResult result = frame.take_result();
-    result.stats.build_seconds = seconds(built - start);
     result.stats.render_seconds = seconds(clock::now() - built);
     result.stats.primary_rays = primary;
     result.stats.shadow_rays = shadow;

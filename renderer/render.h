@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace inkgrid {
@@ -21,6 +22,9 @@ struct RenderOptions {
     int threads = 0;       ///< 0: all cores
     std::vector<Aov> aovs; ///< extra images to produce
     RenderProgress* progress = nullptr;
+    bool packets = true; ///< trace 16-wide packets over 4x4 pixel blocks; false: one ray at a time
+    bool shade = true;   ///< false: trace exactly the same rays, but shade nothing (the limit
+                         ///< the benchmark measures); the images stay black
 };
 
 struct RenderStats {
@@ -46,5 +50,33 @@ int default_thread_count();
 /// scene (including its seed), never on the thread count or tiling. Throws std::runtime_error
 /// when Embree rejects the scene.
 RenderResult render(const Scene& scene, const RenderOptions& options = {});
+
+class EmbreeScene;
+class TextureSampler;
+
+/// What a scene needs before its first frame and keeps across frames: the BVH and the opened
+/// textures (whose MIP levels are built on first use).
+class PreparedScene {
+  public:
+    /// Builds the BVH with up to `threads` threads (0: all) and opens the textures. Throws
+    /// std::runtime_error when Embree or a texture fails.
+    explicit PreparedScene(const Scene& scene, int threads = 0);
+    ~PreparedScene();
+    PreparedScene(const PreparedScene&) = delete;
+    PreparedScene& operator=(const PreparedScene&) = delete;
+
+    const EmbreeScene& embree() const { return *embree_; }
+    const TextureSampler& textures() const { return *textures_; }
+    double build_seconds() const { return build_seconds_; }
+
+  private:
+    std::unique_ptr<EmbreeScene> embree_;
+    std::unique_ptr<TextureSampler> textures_;
+    double build_seconds_ = 0;
+};
+
+/// Renders a frame of `scene` with its prepared state (build_seconds in the result is 0).
+RenderResult render(const Scene& scene, const PreparedScene& prepared,
+                    const RenderOptions& options = {});
 
 } // namespace inkgrid

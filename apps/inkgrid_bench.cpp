@@ -1,0 +1,243 @@
+// inkgrid-bench: how fast, how big, how it grows. Renders each workload, traces exactly the same
+// rays through Embree with no shading (16-wide packets and one ray at a time), and reports the
+// renderer's throughput as a fraction of the fastest raw figure. See docs/benchmarks.md.
+#include "apps/bench_workloads.h"
+#include "io/obj_loader.h"
+#include "io/scene_loader.h"
+#include "renderer/render.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+using namespace inkgrid;
+using clock_type = std::chrono::steady_clock;
+
+double seconds_since(clock_type::time_point start) {
+    return std::chrono::duration<double>(clock_type::now() - start).count();
+}
+
+/// Resident memory from /proc/self/status, in bytes: "VmRSS" now or "VmHWM" (peak).
+long long status_bytes(const char* field) {
+    std::ifstream status("/proc/self/status");
+    std::string line;
+    const std::string prefix = std::string(field) + ":";
+    while (std::getline(status, line))
+        if (line.rfind(prefix, 0) == 0) return std::stoll(line.substr(prefix.size())) * 1024;
+    return 0;
+}
+
+/// Resets the peak (VmHWM) to the current resident size, so each workload gets its own peak.
+void reset_peak_memory() {
+    std::ofstream("/proc/self/clear_refs") << "5";
+}
+
+struct Timing {
+    double median = 0, min = 0, max = 0;
+};
+
+Timing summarise(std::vector<double> t) {
+    std::sort(t.begin(), t.end());
+    return {t[t.size() / 2], t.front(), t.back()};
+}
+
+struct Workload {
+    std::string name;
+    std::function<Scene()> load; ///< timed as "load"
+    bool scaling = true;         ///< run at 1 thread too
+};
+
+struct Result {
+    std::string name;
+    int width = 0, height = 0, spp = 0;
+    long long triangles = 0;
+    double load_s = 0, build_s = 0;
+    Timing render; ///< at the highest thread count
+    Timing render_1thread;
+    long long primary = 0, shadow = 0;
+    double mrays = 0, raw16_mrays = 0, raw1_mrays = 0;
+    double speedup = 0;
+    long long peak_bytes = 0, bytes_per_triangle = 0;
+};
+
+long long triangle_count(const Scene& scene) {
+    long long n = 0;
+    for (const Object& o : scene.objects)
+        n += o.kind == ShapeKind::sphere ? 1 : (long long)o.mesh.triangles.size();
+    return n;
+}
+
+Timing time_frames(const Scene& scene, const PreparedScene& embree, RenderOptions options,
+                   int warmup, int frames, RenderStats* stats) {
+    for (int i = 0; i < warmup; ++i) render(scene, embree, options);
+    std::vector<double> t;
+    for (int i = 0; i < frames; ++i) {
+        const RenderResult r = render(scene, embree, options);
+        t.push_back(r.stats.render_seconds);
+        if (stats) *stats = r.stats;
+    }
+    return summarise(t);
+}
+
+Result run(const Workload& w, int threads, int warmup, int frames) {
+    Result r;
+    r.name = w.name;
+    const long long baseline = status_bytes("VmRSS");
+    reset_peak_memory();
+    auto start = clock_type::now();
+    const Scene scene = w.load();
+    r.load_s = seconds_since(start);
+    start = clock_type::now();
+    const PreparedScene embree(scene, threads);
+    r.build_s = embree.build_seconds();
+    r.width = scene.image.width, r.height = scene.image.height, r.spp = scene.image.spp;
+    r.triangles = triangle_count(scene);
+
+    RenderOptions options;
+    options.threads = threads;
+    RenderStats stats;
+    r.render = time_frames(scene, embree, options, warmup, frames, &stats);
+    r.primary = stats.primary_rays, r.shadow = stats.shadow_rays;
+    const double rays = double(r.primary + r.shadow);
+    r.mrays = rays / r.render.median * 1e-6;
+
+    RenderOptions raw = options;
+    raw.shade = false;
+    r.raw16_mrays = rays / time_frames(scene, embree, raw, warmup, frames, nullptr).median * 1e-6;
+    raw.packets = false;
+    r.raw1_mrays = rays / time_frames(scene, embree, raw, warmup, frames, nullptr).median * 1e-6;
+
+    if (w.scaling && threads > 1) {
+        RenderOptions one = options;
+        one.threads = 1;
+        r.render_1thread = time_frames(scene, embree, one, warmup, frames, nullptr);
+        r.speedup = r.render_1thread.median / r.render.median;
+    }
+    r.peak_bytes = status_bytes("VmHWM") - baseline;
+    r.bytes_per_triangle = r.triangles > 1000 ? r.peak_bytes / r.triangles : 0;
+    return r;
+}
+
+void print_header() {
+    std::printf("%-18s %9s %4s %9s %7s %7s %22s %8s %8s %8s %6s %6s %8s %6s\n", "workload", "size",
+                "spp", "triangles", "load s", "build s", "render ms med [min-max]", "Mrays/s",
+                "raw16", "raw1", "ratio", "1->2", "peak MB", "B/tri");
+}
+
+void print_row(const Result& r) {
+    char size[32], timing[48];
+    std::snprintf(size, sizeof size, "%dx%d", r.width, r.height);
+    std::snprintf(timing, sizeof timing, "%.1f [%.1f-%.1f]", r.render.median * 1e3,
+                  r.render.min * 1e3, r.render.max * 1e3);
+    const double fastest = std::max(r.raw16_mrays, r.raw1_mrays);
+    std::printf("%-18s %9s %4d %9lld %7.3f %7.3f %22s %8.1f %8.1f %8.1f %6.2f %6.2f %8.1f %6lld\n",
+                r.name.c_str(), size, r.spp, r.triangles, r.load_s, r.build_s, timing, r.mrays,
+                r.raw16_mrays, r.raw1_mrays, r.mrays / fastest, r.speedup,
+                double(r.peak_bytes) / 1048576.0, r.bytes_per_triangle);
+    std::fflush(stdout);
+}
+
+nlohmann::json to_json(const Result& r) {
+    const auto timing = [](const Timing& t) {
+        return nlohmann::json{{"median", t.median}, {"min", t.min}, {"max", t.max}};
+    };
+    return {{"workload", r.name},
+            {"width", r.width},
+            {"height", r.height},
+            {"spp", r.spp},
+            {"triangles", r.triangles},
+            {"load_seconds", r.load_s},
+            {"bvh_build_seconds", r.build_s},
+            {"render_seconds", timing(r.render)},
+            {"render_seconds_1_thread", timing(r.render_1thread)},
+            {"primary_rays", r.primary},
+            {"shadow_rays", r.shadow},
+            {"mrays_per_second", r.mrays},
+            {"raw_packet16_mrays_per_second", r.raw16_mrays},
+            {"raw_single_mrays_per_second", r.raw1_mrays},
+            {"ratio_to_fastest_raw", r.mrays / std::max(r.raw16_mrays, r.raw1_mrays)},
+            {"speedup_1_to_2_threads", r.speedup},
+            {"peak_resident_bytes", r.peak_bytes},
+            {"bytes_per_triangle", r.bytes_per_triangle}};
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"inkgrid-bench: renderer throughput against raw Embree, scaling, memory"};
+    bool quick = false;
+    std::string json_path;
+    int threads = 2, warmup = 1, frames = 3;
+    std::string only;
+    app.add_flag("--quick", quick, "A subset that runs in under 30 seconds");
+    app.add_option("--json", json_path, "Also write the results as JSON to this file");
+    app.add_option("--threads", threads, "Threads for the main figures (default 2)")
+        ->check(CLI::Range(1, 1024));
+    app.add_option("--warmup", warmup, "Warm-up frames per measurement")->check(CLI::Range(0, 100));
+    app.add_option("--frames", frames, "Measured frames per measurement (median, min, max)")
+        ->check(CLI::Range(1, 1000));
+    app.add_option("--only", only, "Run only workloads whose name contains this text");
+    CLI11_PARSE(app, argc, argv);
+    if (quick) warmup = std::min(warmup, 1), frames = std::min(frames, 2);
+
+    const std::filesystem::path scenes = default_scene_dir();
+    const std::filesystem::path bunny = scenes / "../models/bunny.obj";
+    const std::filesystem::path scratch = std::filesystem::temp_directory_path() / "inkgrid-bench";
+    std::filesystem::create_directories(scratch);
+
+    const auto kitchen = [](int w, int h, int spp) {
+        return [w, h, spp] {
+            Scene s = load_default_scene().scene;
+            s.image.width = w, s.image.height = h, s.image.spp = spp;
+            return s;
+        };
+    };
+    const auto mesh_from_obj = [&](int levels, const char* name) {
+        const auto path = scratch / name;
+        if (!std::filesystem::exists(path))
+            bench::write_obj(bench::make_displaced_sphere(levels), path);
+        return [path] { return bench::make_mesh_scene(load_obj(path).mesh, 1024, 1024, 1); };
+    };
+
+    std::vector<Workload> workloads = {
+        {"kitchen 1spp", kitchen(640, 480, 1)},
+        {"kitchen 4spp", kitchen(640, 480, 4)},
+        {"bunny 1spp", [&] { return bench::make_bunny_scene(bunny, 1024, 1024, 1); }},
+        {"bunny 4spp", [&] { return bench::make_bunny_scene(bunny, 1024, 1024, 4); }},
+        {"mesh 82k (obj)", mesh_from_obj(6, "sphere-82k.obj")},
+        {"mesh 1.3M (obj)", mesh_from_obj(8, "sphere-1m.obj")},
+        {"mesh 5.2M (memory)",
+         [] { return bench::make_mesh_scene(bench::make_displaced_sphere(9), 1024, 1024, 1); }},
+        {"kitchen 0.25MP", kitchen(577, 433, 1)},
+        {"kitchen 1MP", kitchen(1155, 866, 1)},
+        {"kitchen 4MP", kitchen(2309, 1732, 1)},
+    };
+    if (quick)
+        workloads = {{"kitchen 1spp", kitchen(640, 480, 1)},
+                     {"bunny 1spp", [&] { return bench::make_bunny_scene(bunny, 512, 512, 1); }},
+                     {"mesh 82k (obj)", mesh_from_obj(6, "sphere-82k.obj")}};
+
+    std::printf(
+        "inkgrid-bench: %d threads, %d warm-up + %d measured frames per figure; ratio = renderer "
+        "Mrays/s / fastest raw Embree Mrays/s on the same rays\n",
+        threads, warmup, frames);
+    print_header();
+    nlohmann::json out = nlohmann::json::array();
+    for (const Workload& w : workloads) {
+        if (!only.empty() && w.name.find(only) == std::string::npos) continue;
+        const Result r = run(w, threads, warmup, frames);
+        print_row(r);
+        out.push_back(to_json(r));
+    }
+    if (!json_path.empty()) std::ofstream(json_path) << out.dump(2) << "\n";
+    return 0;
+}
