@@ -1,6 +1,5 @@
 #include "apps/bench_workloads.h"
 
-#include "io/obj_loader.h"
 
 #include <algorithm>
 #include <cmath>
@@ -107,13 +106,6 @@ Scene make_mesh_scene(Mesh mesh, int width, int height, int spp) {
     return scene_around(std::move(mesh), lo, hi, width, height, spp);
 }
 
-Scene make_bunny_scene(const std::filesystem::path& bunny_obj, int width, int height, int spp) {
-    ObjMesh bunny = load_obj(bunny_obj);
-    glm::vec3 lo, hi;
-    bounds(bunny.mesh, lo, hi);
-    bunny.mesh.materials.clear();
-    return scene_around(std::move(bunny.mesh), lo, hi, width, height, spp);
-}
 
 void write_obj(const Mesh& mesh, const std::filesystem::path& path) {
     FILE* out = std::fopen(path.c_str(), "w");

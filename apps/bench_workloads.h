@@ -15,9 +15,6 @@ Mesh make_displaced_sphere(int levels);
 /// it, crosshatch on the mesh and lines on the floor.
 Scene make_mesh_scene(Mesh mesh, int width, int height, int spp);
 
-/// The bunny on a floor quad, one point light (assets/models/bunny.obj).
-Scene make_bunny_scene(const std::filesystem::path& bunny_obj, int width, int height, int spp);
-
 /// Writes a mesh as a plain OBJ (v and f lines), for timing the loader.
 void write_obj(const Mesh& mesh, const std::filesystem::path& path);
 

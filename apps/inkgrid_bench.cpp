@@ -190,7 +190,15 @@ int main(int argc, char** argv) {
     if (quick) warmup = std::min(warmup, 1), frames = std::min(frames, 2);
 
     const std::filesystem::path scenes = default_scene_dir();
-    const std::filesystem::path bunny = scenes / "../models/bunny.obj";
+    // The bunny on a floor quad, one point light: the scene tools/povray-compare.sh converts.
+    const std::filesystem::path bunny = scenes / "bench-bunny.json";
+    const auto bunny_scene = [bunny](int w, int h, int spp) {
+        return [bunny, w, h, spp] {
+            Scene s = load_scene(bunny).scene;
+            s.image.width = w, s.image.height = h, s.image.spp = spp;
+            return s;
+        };
+    };
     const std::filesystem::path scratch = std::filesystem::temp_directory_path() / "inkgrid-bench";
     std::filesystem::create_directories(scratch);
 
@@ -211,8 +219,8 @@ int main(int argc, char** argv) {
     std::vector<Workload> workloads = {
         {"kitchen 1spp", kitchen(640, 480, 1)},
         {"kitchen 4spp", kitchen(640, 480, 4)},
-        {"bunny 1spp", [&] { return bench::make_bunny_scene(bunny, 1024, 1024, 1); }},
-        {"bunny 4spp", [&] { return bench::make_bunny_scene(bunny, 1024, 1024, 4); }},
+        {"bunny 1spp", bunny_scene(1024, 1024, 1)},
+        {"bunny 4spp", bunny_scene(1024, 1024, 4)},
         {"mesh 82k (obj)", mesh_from_obj(6, "sphere-82k.obj")},
         {"mesh 1.3M (obj)", mesh_from_obj(8, "sphere-1m.obj")},
         {"mesh 5.2M (memory)",
@@ -223,7 +231,7 @@ int main(int argc, char** argv) {
     };
     if (quick)
         workloads = {{"kitchen 1spp", kitchen(640, 480, 1)},
-                     {"bunny 1spp", [&] { return bench::make_bunny_scene(bunny, 512, 512, 1); }},
+                     {"bunny 1spp", bunny_scene(512, 512, 1)},
                      {"mesh 82k (obj)", mesh_from_obj(6, "sphere-82k.obj")}};
 
     std::printf(
