@@ -133,7 +133,6 @@ class SceneReader {
             file = value.get<std::string>();
         } else {
             JsonFields f(value, pointer, file_);
-            file = f.required_string("file");
             const std::string name = f.string("filter", "mipmap");
             if (name == "sat")
                 filter = TextureFilter::sat;
@@ -141,6 +140,7 @@ class SceneReader {
                 f.fail(f.pointer_to("filter"),
                        "expected \"mipmap\" or \"sat\", got \"" + name + "\"");
             m.uv_scale = f.positive_vec2("scale", m.uv_scale);
+            file = f.required_string("file"); // last, so that a misspelt key is the hint
             f.finish();
         }
         m.diffuse_texture = add_texture((base_dir_ / file).string(), filter,

@@ -225,6 +225,9 @@ class FrameRenderer {
         hit.object = &objects_[geom];
         const Object& object = *hit.object->object;
         const std::uint32_t prim = rays.prim_id[lane];
+        // Lanes are reused: clear what only some surfaces set.
+        hit.uv = glm::vec2(0.0f);
+        hit.duv1 = hit.duv2 = glm::vec2(0.0f);
         glm::vec3 ng;
         if (object.kind == ShapeKind::sphere) {
             ng = glm::normalize(hit.position - object.sphere.center);

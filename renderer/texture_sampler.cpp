@@ -22,7 +22,10 @@ float srgb_to_linear(float c) {
 /// Integer files hold sRGB unless they say otherwise; float files hold linear values.
 bool is_srgb(const OIIO::ImageSpec& spec) {
     const std::string space = spec.get_string_attribute("oiio:ColorSpace");
-    if (!space.empty()) return space == "sRGB" || space == "srgb_rec709_scene";
+    // Files tagged with a plain 2.2 gamma are close enough to sRGB to decode as such.
+    if (!space.empty())
+        return space == "sRGB" || space == "srgb_rec709_scene" || space == "Gamma2.2" ||
+               space == "GammaCorrected2.2";
     return !spec.format.is_floating_point();
 }
 
@@ -121,6 +124,7 @@ TextureSampler::TextureSampler(const Scene& scene) : impl_(std::make_unique<Impl
             if (!impl_->system) {
                 impl_->system = OIIO::TextureSystem::create(false);
                 impl_->system->attribute("automip", 1); // MIP levels in memory for plain images
+                impl_->system->attribute("gray_to_rgb", 1); // grey files fill all three channels
             }
             const OIIO::ustring name(texture.path);
             entry.handle = impl_->system->get_texture_handle(name);
