@@ -11,6 +11,16 @@ endif()
 
 option(INKGRID_BUILD_TESTS "Build the Catch2 test suite" ON)
 
+# Tricky: the x86-64 baseline has no SSE4.1, so every floor() in the hatch code would be a slow
+# emulation; x86-64-v2 (SSE4.2, every x86 CPU since about 2009) turns it into one instruction.
+# Embree picks its own ISA at run time either way.
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag(-march=x86-64-v2 INKGRID_HAS_X86_64_V2)
+option(INKGRID_X86_64_V2 "Compile for x86-64-v2 (SSE4.2) where the compiler supports it" ON)
+if(INKGRID_X86_64_V2 AND INKGRID_HAS_X86_64_V2)
+  add_compile_options(-march=x86-64-v2)
+endif()
+
 # Warnings for our own targets only, through an INTERFACE target.
 add_library(inkgrid_warnings INTERFACE)
 target_compile_options(inkgrid_warnings INTERFACE -Wall -Wextra -Wpedantic)

@@ -1,6 +1,8 @@
 #include "hatch/hatch.h"
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 
 #include <glm/geometric.hpp>
@@ -9,6 +11,12 @@
 namespace inkgrid::hatch {
 
 namespace {
+/// 2^n as a float, exactly, without a call into libm (n clamped to the normal range).
+float pow2i(int n) {
+    n = std::clamp(n, -126, 127);
+    return std::bit_cast<float>(std::uint32_t(n + 127) << 23);
+}
+
 glm::mat3 rotation_xyz(glm::vec3 degrees) {
     const glm::vec3 r = glm::radians(degrees);
     const float cx = std::cos(r.x), sx = std::sin(r.x);
@@ -54,11 +62,11 @@ float energy(glm::vec3 lit_color) {
 }
 
 float adapted_gap(float g0, float k, float energy) {
-    return std::ldexp(g0, int(std::floor(k * energy)));
+    return g0 * pow2i(int(std::floor(k * energy)));
 }
 
 float adapted_width(float w0, float k, float energy) {
-    return std::ldexp(w0, int(std::floor(-k * energy)));
+    return w0 * pow2i(int(std::floor(-k * energy)));
 }
 
 float width_factor(glm::vec3 slab_normal, glm::vec3 surface_normal) {
@@ -137,7 +145,7 @@ float ink(const HatchParams& params, float energy, const SlabSample& sample) {
         // n, at f -> 1 that of octave n + 1, and lighter lines always continue into darker areas.
         const float octave = std::floor(x);
         const float f = x - octave;
-        const float fine_gap = std::ldexp(params.gap, int(octave));
+        const float fine_gap = params.gap * pow2i(int(octave));
         const float coarse_gap = 2.0f * fine_gap;
         const float width = params.width * std::exp2(-x);
         for (int a = 0; a < 3; ++a) {
