@@ -229,6 +229,34 @@ int main(int argc, char** argv) {
         {"kitchen 1MP", kitchen(1155, 866, 1)},
         {"kitchen 4MP", kitchen(2309, 1732, 1)},
     };
+    // The cost of each anti-aliasing, tone and texture method on the kitchen at 1 MP, 4 spp.
+    const auto kitchen_with = [](std::function<void(Scene&)> change) {
+        return [change] {
+            Scene s = load_default_scene().scene;
+            s.image.width = 1155, s.image.height = 866, s.image.spp = 4;
+            change(s);
+            return s;
+        };
+    };
+    const auto each_style = [](auto f) { return [f](Scene& s) { for (Style& style : s.styles) f(style); }; };
+    const std::vector<Workload> methods = {
+        {"method coverage", kitchen_with([](Scene&) {}), false},
+        {"method paper", kitchen_with(each_style([](Style& st) { st.hatch.antialias = hatch::Antialias::paper; })), false},
+        {"method none", kitchen_with(each_style([](Style& st) { st.hatch.antialias = hatch::Antialias::none; })), false},
+        {"method smooth", kitchen_with(each_style([](Style& st) { st.hatch.tone = hatch::Tone::smooth; })), false},
+        {"method px widths", kitchen_with(each_style([](Style& st) {
+             st.width_in_pixels = true;
+             st.hatch.width = 1.0f;
+         })), false},
+        {"method phong", kitchen_with(each_style([](Style& st) { st.hatch.pattern = hatch::Pattern{0xff}; })), false},
+        {"method tex sat", kitchen_with([](Scene& s) {
+             for (Texture& t : s.textures) t.filter = TextureFilter::sat;
+         }), false},
+        {"method no tex", kitchen_with([](Scene& s) {
+             for (Material& m : s.materials) m.diffuse_texture = kNoTexture;
+         }), false},
+    };
+    workloads.insert(workloads.end(), methods.begin(), methods.end());
     if (quick)
         workloads = {{"kitchen 1spp", kitchen(640, 480, 1)},
                      {"bunny 1spp", bunny_scene(512, 512, 1)},
