@@ -1,4 +1,5 @@
 // The inkgrid command line: renders scene files (or the built-in kitchen) in comic-strip style.
+#include "apps/pattern_chart.h"
 #include "apps/progress.h"
 #include "io/image_file.h"
 #include "io/input_error.h"
@@ -6,6 +7,7 @@
 #include "io/style_reader.h"
 #include "renderer/render.h"
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -134,6 +136,36 @@ int run_render(const RenderArgs& args) {
     return 0;
 }
 
+struct PatternsArgs {
+    std::string output = "patterns.png";
+    int threads = 0, cell = 96;
+    bool quiet = false;
+};
+
+int run_patterns(const PatternsArgs& args) {
+    const std::filesystem::path output = args.output;
+    check_output_path(output);
+
+    RenderProgress progress;
+    PatternChartOptions options;
+    options.cell = args.cell;
+    options.threads = args.threads;
+    options.progress = &progress;
+
+    const auto start = std::chrono::steady_clock::now();
+    ProgressPrinter printer(progress, args.quiet);
+    const Image chart = render_pattern_chart(options);
+    printer.stop();
+    write_image(output, chart, ImageKind::color);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const int threads = args.threads > 0 ? args.threads : default_thread_count();
+    std::fprintf(stderr, "256 patterns in %dx%d cells, %dx%d, %d thread%s: %.2f s\n", args.cell,
+                 int(std::lround(args.cell * 0.75)), chart.width, chart.height, threads,
+                 threads == 1 ? "" : "s", seconds);
+    return 0;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -167,6 +199,23 @@ int main(int argc, char** argv) {
                            "Extra image NAME=FILE, NAME one of " + aov_name_list());
     render_cmd->add_flag("-q,--quiet", args.quiet, "No progress output (the summary line stays)");
 
+    PatternsArgs patterns_args;
+    CLI::App* patterns_cmd = app.add_subcommand(
+        "patterns", "Render a small scene in all 256 patterns as a labelled 16x16 chart");
+    patterns_cmd
+        ->add_option("-o,--output", patterns_args.output, "Output image: .png, .jpg, .tif or .exr")
+        ->capture_default_str();
+    patterns_cmd
+        ->add_option("--threads", patterns_args.threads, "Render threads (default: all cores)")
+        ->check(CLI::Range(1, 1024));
+    patterns_cmd
+        ->add_option("--cell", patterns_args.cell,
+                     "Width of one cell's picture in pixels (its height is 3/4 of it)")
+        ->check(CLI::Range(kChartMinCell, kChartMaxCell))
+        ->capture_default_str();
+    patterns_cmd->add_flag("-q,--quiet", patterns_args.quiet,
+                           "No progress output (the summary line stays)");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -177,6 +226,7 @@ int main(int argc, char** argv) {
     }
 
     try {
+        if (patterns_cmd->parsed()) return run_patterns(patterns_args);
         return run_render(args);
     } catch (const InputError& e) {
         std::fprintf(stderr, "inkgrid: %s\n", e.what());

@@ -11,7 +11,7 @@
 namespace inkgrid {
 
 /// Smallest and largest cell width `inkgrid patterns --cell` accepts, in pixels.
-inline constexpr int kChartMinCell = 32;
+inline constexpr int kChartMinCell = 48;
 inline constexpr int kChartMaxCell = 512;
 
 struct PatternChartOptions {
