@@ -221,7 +221,7 @@ int main(int argc, char** argv) {
     } catch (const CLI::ParseError& e) {
         if (e.get_exit_code() == 0) return app.exit(e);
         std::fprintf(stderr, "inkgrid: %s\n", e.what());
-        std::fprintf(stderr, "Run 'inkgrid --help' or 'inkgrid render --help' for usage.\n");
+        std::fprintf(stderr, "Run 'inkgrid --help' or 'inkgrid SUBCOMMAND --help' for usage.\n");
         return kExitBadInput;
     }
 

@@ -158,3 +158,21 @@ TEST_CASE("an unwritable output leaves the good file that was there", "[cli][err
     CHECK(run("render " + bad.string() + " -o " + good.string()).status == 2);
     CHECK(std::filesystem::file_size(good) == size);
 }
+
+TEST_CASE("inkgrid patterns writes the 16x16 chart; bad options exit 2", "[cli][patterns]") {
+    const auto out = scratch("chart.png");
+    std::filesystem::remove(out);
+    const Run ok = run("patterns -o " + out.string() + " --cell 48 --threads 2 -q");
+    INFO(ok.err);
+    REQUIRE(ok.status == 0);
+    REQUIRE(std::filesystem::exists(out));
+    for (const std::string& bad : {std::string("patterns --cell 5 -o ") + scratch("c1.png").string(),
+                                   "patterns -o " + scratch("c2.webpx").string(),
+                                   std::string("patterns -o /no/such/folder/chart.png")}) {
+        const Run r = run(bad);
+        INFO("inkgrid " << bad << "\n" << r.err);
+        CHECK(r.status == 2);
+        CHECK_THAT(r.err, Contains("inkgrid: "));
+    }
+    CHECK_FALSE(std::filesystem::exists(scratch("c1.png")));
+}
