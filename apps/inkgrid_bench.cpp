@@ -88,6 +88,15 @@ Timing time_frames(const Scene& scene, const PreparedScene& embree, RenderOption
     return summarise(t);
 }
 
+/// Median over frames of the time spent inside Embree when tracing without shading.
+double trace_time(const Scene& scene, const PreparedScene& prepared, const RenderOptions& options, int warmup,
+                  int frames) {
+    for (int i = 0; i < warmup; ++i) render(scene, prepared, options);
+    std::vector<double> t;
+    for (int i = 0; i < frames; ++i) t.push_back(render(scene, prepared, options).stats.trace_seconds);
+    return summarise(t).median;
+}
+
 Result run(const Workload& w, int threads, int warmup, int frames) {
     Result r;
     r.name = w.name;
@@ -110,11 +119,12 @@ Result run(const Workload& w, int threads, int warmup, int frames) {
     const double rays = double(r.primary + r.shadow);
     r.mrays = rays / r.render.median * 1e-6;
 
+    // The limit: the same rays, timed inside Embree's calls only (no ray set-up, no shading).
     RenderOptions raw = options;
     raw.shade = false;
-    r.raw16_mrays = rays / time_frames(scene, embree, raw, warmup, frames, nullptr).median * 1e-6;
+    r.raw16_mrays = rays / trace_time(scene, embree, raw, warmup, frames) * 1e-6;
     raw.packets = false;
-    r.raw1_mrays = rays / time_frames(scene, embree, raw, warmup, frames, nullptr).median * 1e-6;
+    r.raw1_mrays = rays / trace_time(scene, embree, raw, warmup, frames) * 1e-6;
 
     if (w.scaling && threads > 1) {
         RenderOptions one = options;

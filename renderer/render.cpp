@@ -14,7 +14,12 @@
 #include <glm/geometric.hpp>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/task_arena.h>
+
+#if defined(__x86_64__)
+#include <x86intrin.h>
+#endif
 
 namespace inkgrid {
 
@@ -60,6 +65,15 @@ glm::vec3 object_id_color(std::size_t index) {
 glm::vec3 offset_point(glm::vec3 p, glm::vec3 ng) {
     const float magnitude = std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z), 1.0f});
     return p + ng * (1e-4f * magnitude);
+}
+
+/// A cheap monotonic tick count for timing Embree calls inside the loop (the TSC on x86).
+std::uint64_t trace_ticks() {
+#if defined(__x86_64__)
+    return __rdtsc();
+#else
+    return std::uint64_t(std::chrono::steady_clock::now().time_since_epoch().count());
+#endif
 }
 
 /// Hit data of one lane, gathered from the packet for shading.
@@ -114,6 +128,7 @@ struct Scratch {
     std::int64_t primary_rays = 0;
     std::int64_t shadow_rays = 0;
     TextureSampler::ThreadStatePtr texture_state{nullptr, nullptr};
+    std::uint64_t trace_ticks = 0; ///< time inside Embree calls, counted when not shading
     std::array<glm::vec2, kPacketSize> jitter{}; ///< sample offset from its stratum's centre
 };
 
@@ -193,10 +208,12 @@ class FrameRenderer {
                 scratch.rays.inst_id[lane] = kNoHit;
             }
             scratch.primary_rays += count;
+            const std::uint64_t t0 = options_.shade ? 0 : trace_ticks();
             if (options_.packets)
                 embree_.intersect(active, scratch.rays);
             else
                 embree_.intersect_each(active, scratch.rays);
+            if (!options_.shade) scratch.trace_ticks += trace_ticks() - t0;
 
             // 2. Surface points of the hits, and shadow rays towards every light.
             for (int lane = 0; lane < kPacketSize; ++lane)
@@ -309,10 +326,12 @@ class FrameRenderer {
         }
         scratch.shadow_rays += count;
         if (count == 0) return;
+        const std::uint64_t t0 = options_.shade ? 0 : trace_ticks();
         if (options_.packets)
-            embree_.occluded(active, shadow, false);
+            embree_.occluded(active, shadow, true);
         else
             embree_.occluded_each(active, shadow);
+        if (!options_.shade) scratch.trace_ticks += trace_ticks() - t0;
         for (int lane = 0; lane < kPacketSize; ++lane)
             if (active.lane[lane] && shadow.tfar[lane] == -std::numeric_limits<float>::infinity())
                 scratch.cosine[l][lane] = 0.0f;
@@ -468,29 +487,47 @@ RenderResult render(const Scene& scene, const PreparedScene& prepared,
         options.progress->tiles_done = 0;
         options.progress->tiles_total = tile_count;
     }
-    std::atomic<std::int64_t> primary{0}, shadow{0};
+    // One scratch per worker thread, made on its first tile: packets, per-lane state and the
+    // texture system's per-thread data are reused across all the tiles it renders.
+    // Tricky: held through unique_ptr because the packets need 64-byte alignment, which aligned
+    // new guarantees and thread-local storage slots need not.
+    tbb::enumerable_thread_specific<std::unique_ptr<Scratch>> scratches([&] {
+        auto scratch = std::make_unique<Scratch>(scene.lights.size());
+        scratch->texture_state = textures.make_thread_state();
+        return scratch;
+    });
     const int threads = options.threads > 0 ? options.threads : tbb::task_arena::automatic;
     tbb::task_arena arena(threads);
+    const std::uint64_t ticks_start = trace_ticks();
     arena.execute([&] {
         tbb::parallel_for(
             tbb::blocked_range<int>(0, tile_count, 1),
             [&](const tbb::blocked_range<int>& range) {
-                Scratch scratch(scene.lights.size());
-                scratch.texture_state = textures.make_thread_state();
+                Scratch& scratch = *scratches.local();
                 for (int tile = range.begin(); tile != range.end(); ++tile) {
                     frame.render_tile(tile % tiles_x, tile / tiles_x, scratch);
                     if (options.progress) options.progress->tiles_done.fetch_add(1);
                 }
-                primary += scratch.primary_rays;
-                shadow += scratch.shadow_rays;
             },
             tbb::simple_partitioner());
     });
+    const std::uint64_t ticks_total = trace_ticks() - ticks_start;
 
     RenderResult result = frame.take_result();
     result.stats.render_seconds = seconds(clock::now() - built);
-    result.stats.primary_rays = primary;
-    result.stats.shadow_rays = shadow;
+    std::uint64_t traced = 0;
+    for (const auto& scratch : scratches) {
+        result.stats.primary_rays += scratch->primary_rays;
+        result.stats.shadow_rays += scratch->shadow_rays;
+        traced += scratch->trace_ticks;
+    }
+    if (!options.shade && ticks_total > 0) {
+        // Ticks convert to seconds through the frame's own wall time; dividing by the threads
+        // that shared the work gives the frame time tracing alone would take.
+        const int used = std::max(1, std::min(arena.max_concurrency(), int(scratches.size())));
+        result.stats.trace_seconds =
+            result.stats.render_seconds * double(traced) / double(ticks_total) / double(used);
+    }
     return result;
 }
 
