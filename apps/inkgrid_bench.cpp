@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include <malloc.h>
+
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -66,7 +68,7 @@ struct Result {
     long long primary = 0, shadow = 0;
     double mrays = 0, raw16_mrays = 0, raw1_mrays = 0;
     double speedup = 0;
-    long long peak_bytes = 0, bytes_per_triangle = 0;
+    long long peak_bytes = 0, bytes_per_triangle = 0, load_peak_bytes = 0;
 };
 
 long long triangle_count(const Scene& scene) {
@@ -89,11 +91,12 @@ Timing time_frames(const Scene& scene, const PreparedScene& embree, RenderOption
 }
 
 /// Median over frames of the time spent inside Embree when tracing without shading.
-double trace_time(const Scene& scene, const PreparedScene& prepared, const RenderOptions& options, int warmup,
-                  int frames) {
+double trace_time(const Scene& scene, const PreparedScene& prepared, const RenderOptions& options,
+                  int warmup, int frames) {
     for (int i = 0; i < warmup; ++i) render(scene, prepared, options);
     std::vector<double> t;
-    for (int i = 0; i < frames; ++i) t.push_back(render(scene, prepared, options).stats.trace_seconds);
+    for (int i = 0; i < frames; ++i)
+        t.push_back(render(scene, prepared, options).stats.trace_seconds);
     return summarise(t).median;
 }
 
@@ -105,6 +108,11 @@ Result run(const Workload& w, int threads, int warmup, int frames) {
     auto start = clock_type::now();
     const Scene scene = w.load();
     r.load_s = seconds_since(start);
+    // The loader's transient memory (parsers, hash maps) is reported apart from what the scene
+    // costs to hold and render: the peak is reset once the scene is loaded.
+    r.load_peak_bytes = status_bytes("VmHWM") - baseline;
+    ::malloc_trim(0); // hand the loader's freed memory back, so it does not count as the scene's
+    reset_peak_memory();
     start = clock_type::now();
     const PreparedScene embree(scene, threads);
     r.build_s = embree.build_seconds();
@@ -138,9 +146,9 @@ Result run(const Workload& w, int threads, int warmup, int frames) {
 }
 
 void print_header() {
-    std::printf("%-18s %9s %4s %9s %7s %7s %22s %8s %8s %8s %6s %6s %8s %6s\n", "workload", "size",
-                "spp", "triangles", "load s", "build s", "render ms med [min-max]", "Mrays/s",
-                "raw16", "raw1", "ratio", "1->2", "peak MB", "B/tri");
+    std::printf("%-18s %9s %4s %9s %7s %7s %22s %8s %8s %8s %6s %6s %8s %6s %8s\n", "workload",
+                "size", "spp", "triangles", "load s", "build s", "render ms med [min-max]",
+                "Mrays/s", "raw16", "raw1", "ratio", "1->2", "peak MB", "B/tri", "load MB");
 }
 
 void print_row(const Result& r) {
@@ -149,10 +157,11 @@ void print_row(const Result& r) {
     std::snprintf(timing, sizeof timing, "%.1f [%.1f-%.1f]", r.render.median * 1e3,
                   r.render.min * 1e3, r.render.max * 1e3);
     const double fastest = std::max(r.raw16_mrays, r.raw1_mrays);
-    std::printf("%-18s %9s %4d %9lld %7.3f %7.3f %22s %8.1f %8.1f %8.1f %6.2f %6.2f %8.1f %6lld\n",
-                r.name.c_str(), size, r.spp, r.triangles, r.load_s, r.build_s, timing, r.mrays,
-                r.raw16_mrays, r.raw1_mrays, r.mrays / fastest, r.speedup,
-                double(r.peak_bytes) / 1048576.0, r.bytes_per_triangle);
+    std::printf(
+        "%-18s %9s %4d %9lld %7.3f %7.3f %22s %8.1f %8.1f %8.1f %6.2f %6.2f %8.1f %6lld %8.1f\n",
+        r.name.c_str(), size, r.spp, r.triangles, r.load_s, r.build_s, timing, r.mrays,
+        r.raw16_mrays, r.raw1_mrays, r.mrays / fastest, r.speedup, double(r.peak_bytes) / 1048576.0,
+        r.bytes_per_triangle, double(r.load_peak_bytes) / 1048576.0);
     std::fflush(stdout);
 }
 
@@ -177,6 +186,7 @@ nlohmann::json to_json(const Result& r) {
             {"ratio_to_fastest_raw", r.mrays / std::max(r.raw16_mrays, r.raw1_mrays)},
             {"speedup_1_to_2_threads", r.speedup},
             {"peak_resident_bytes", r.peak_bytes},
+            {"load_peak_resident_bytes", r.load_peak_bytes},
             {"bytes_per_triangle", r.bytes_per_triangle}};
 }
 
@@ -248,23 +258,37 @@ int main(int argc, char** argv) {
             return s;
         };
     };
-    const auto each_style = [](auto f) { return [f](Scene& s) { for (Style& style : s.styles) f(style); }; };
+    const auto each_style = [](auto f) {
+        return [f](Scene& s) {
+            for (Style& style : s.styles) f(style);
+        };
+    };
     const std::vector<Workload> methods = {
         {"method coverage", kitchen_with([](Scene&) {}), false},
-        {"method paper", kitchen_with(each_style([](Style& st) { st.hatch.antialias = hatch::Antialias::paper; })), false},
-        {"method none", kitchen_with(each_style([](Style& st) { st.hatch.antialias = hatch::Antialias::none; })), false},
-        {"method smooth", kitchen_with(each_style([](Style& st) { st.hatch.tone = hatch::Tone::smooth; })), false},
+        {"method paper",
+         kitchen_with(each_style([](Style& st) { st.hatch.antialias = hatch::Antialias::paper; })),
+         false},
+        {"method none",
+         kitchen_with(each_style([](Style& st) { st.hatch.antialias = hatch::Antialias::none; })),
+         false},
+        {"method smooth",
+         kitchen_with(each_style([](Style& st) { st.hatch.tone = hatch::Tone::smooth; })), false},
         {"method px widths", kitchen_with(each_style([](Style& st) {
              st.width_in_pixels = true;
              st.hatch.width = 1.0f;
-         })), false},
-        {"method phong", kitchen_with(each_style([](Style& st) { st.hatch.pattern = hatch::Pattern{0xff}; })), false},
+         })),
+         false},
+        {"method phong",
+         kitchen_with(each_style([](Style& st) { st.hatch.pattern = hatch::Pattern{0xff}; })),
+         false},
         {"method tex sat", kitchen_with([](Scene& s) {
              for (Texture& t : s.textures) t.filter = TextureFilter::sat;
-         }), false},
+         }),
+         false},
         {"method no tex", kitchen_with([](Scene& s) {
              for (Material& m : s.materials) m.diffuse_texture = kNoTexture;
-         }), false},
+         }),
+         false},
     };
     workloads.insert(workloads.end(), methods.begin(), methods.end());
     if (quick)

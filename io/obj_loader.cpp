@@ -2,11 +2,13 @@
 
 #include "io/input_error.h"
 
-#include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <sstream>
+#include <string_view>
 #include <unordered_map>
 
 #include <glm/geometric.hpp>
@@ -22,47 +24,72 @@ struct ObjLines {
     std::vector<int> faces; ///< line of face k, in file order
 };
 
+/// Splits off the next whitespace-separated token of `rest`.
+std::string_view next_token(std::string_view& rest) {
+    std::size_t begin = 0;
+    while (begin < rest.size() &&
+           (rest[begin] == ' ' || rest[begin] == '\t' || rest[begin] == '\r'))
+        ++begin;
+    std::size_t end = begin;
+    while (end < rest.size() && rest[end] != ' ' && rest[end] != '\t' && rest[end] != '\r') ++end;
+    const std::string_view token = rest.substr(begin, end - begin);
+    rest.remove_prefix(end);
+    return token;
+}
+
 ObjLines check_obj_lines(const std::filesystem::path& path) {
     const std::string file = path.string();
-    std::ifstream in(path);
+    std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(file, "", "cannot open the file");
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto place = [](int number) { return "line " + std::to_string(number); };
     ObjLines lines;
-    std::string text;
     long vertices = 0;
-    for (int number = 1; std::getline(in, text); ++number) {
-        std::istringstream tokens(text);
-        std::string keyword;
-        if (!(tokens >> keyword)) continue;
-        const std::string place = "line " + std::to_string(number);
+    std::size_t start = 0;
+    for (int number = 1; start < text.size(); ++number) {
+        std::size_t stop = text.find('\n', start);
+        if (stop == std::string::npos) stop = text.size();
+        std::string_view rest(text.data() + start, stop - start);
+        start = stop + 1;
+        const std::string_view keyword = next_token(rest);
         if (keyword == "v") {
-            int count = 0;
-            for (std::string token; tokens >> token && count < 3; ++count) {
-                errno = 0;
-                char* end = nullptr;
-                const double x = std::strtod(token.c_str(), &end);
-                if (*end != '\0' || end == token.c_str())
-                    throw InputError(file, place,
-                                     "vertex coordinate \"" + token + "\" is not a number");
-                if (!std::isfinite(x) || errno == ERANGE)
-                    throw InputError(file, place,
-                                     "vertex coordinate \"" + token + "\" is not finite");
+            for (int count = 0; count < 3; ++count) {
+                std::string_view token = next_token(rest);
+                if (token.empty())
+                    throw InputError(file, place(number), "a vertex needs three coordinates");
+                const std::string_view digits = token[0] == '+' ? token.substr(1) : token;
+                double x = 0;
+                const auto [end, error] =
+                    std::from_chars(digits.data(), digits.data() + digits.size(), x);
+                if (error == std::errc::invalid_argument || end != digits.data() + digits.size())
+                    throw InputError(file, place(number),
+                                     "vertex coordinate \"" + std::string(token) +
+                                         "\" is not a number");
+                if (error == std::errc::result_out_of_range || !std::isfinite(x))
+                    throw InputError(file, place(number),
+                                     "vertex coordinate \"" + std::string(token) +
+                                         "\" is not finite");
             }
-            if (count < 3) throw InputError(file, place, "a vertex needs three coordinates");
             ++vertices;
         } else if (keyword == "f") {
             int corners = 0;
-            for (std::string token; tokens >> token; ++corners) {
-                char* end = nullptr;
-                const long index = std::strtol(token.c_str(), &end, 10);
-                if (end == token.c_str() || (*end != '\0' && *end != '/'))
-                    throw InputError(file, place, "face vertex \"" + token + "\" is not an index");
+            for (std::string_view token = next_token(rest); !token.empty();
+                 token = next_token(rest), ++corners) {
+                long index = 0;
+                const char* first = token.data() + (token[0] == '+' ? 1 : 0);
+                const auto [end, error] =
+                    std::from_chars(first, token.data() + token.size(), index);
+                if (error != std::errc() || (end != token.data() + token.size() && *end != '/'))
+                    throw InputError(file, place(number),
+                                     "face vertex \"" + std::string(token) + "\" is not an index");
                 if (index == 0 || index > vertices || -index > vertices)
-                    throw InputError(file, place,
+                    throw InputError(file, place(number),
                                      "face refers to vertex " + std::to_string(index) +
                                          " but only " + std::to_string(vertices) +
                                          " are defined before it");
             }
-            if (corners < 3) throw InputError(file, place, "a face needs at least three vertices");
+            if (corners < 3)
+                throw InputError(file, place(number), "a face needs at least three vertices");
             lines.faces.push_back(number);
         }
     }

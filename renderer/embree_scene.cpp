@@ -81,7 +81,16 @@ EmbreeScene::EmbreeScene(const Scene& scene, int threads) : impl_(std::make_uniq
     if (!impl_->device) throw std::runtime_error("Embree: cannot create a device");
     rtcSetDeviceErrorFunction(impl_->device, &Impl::on_error, impl_.get());
     impl_->scene = rtcNewScene(impl_->device);
-    rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
+    // High quality (spatial splits) pays off on small scenes; above a million triangles it
+    // costs more build time and memory than it saves in tracing.
+    std::size_t triangles = 0;
+    for (const Object& object : scene.objects) triangles += object.mesh.triangles.size();
+    const bool large = triangles > 1000000;
+    rtcSetSceneBuildQuality(impl_->scene,
+                            large ? RTC_BUILD_QUALITY_MEDIUM : RTC_BUILD_QUALITY_HIGH);
+    // Large meshes also get compact leaves (indices instead of vertex copies): less memory per
+    // triangle for a few percent of tracing speed.
+    if (large) rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_COMPACT);
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
         const Object& object = scene.objects[i];
         if (object.kind == ShapeKind::sphere)
