@@ -12,8 +12,9 @@ using namespace inkgrid;
 using Catch::Matchers::Contains;
 
 namespace {
-std::filesystem::path scratch(const std::string& name) {
-    const auto dir = std::filesystem::temp_directory_path() / "inkgrid-test-images";
+/// A file in a scratch folder; `folder` keeps tests that CTest runs in parallel apart.
+std::filesystem::path scratch(const std::string& name, const std::string& folder = "common") {
+    const auto dir = std::filesystem::temp_directory_path() / "inkgrid-test-images" / folder;
     std::filesystem::create_directories(dir);
     return dir / name;
 }
@@ -74,7 +75,7 @@ TEST_CASE("TIFF and JPEG are written too", "[image]") {
 }
 
 TEST_CASE("writes replace the file whole and leave no temporary behind", "[image]") {
-    const auto path = scratch("replace.png");
+    const auto path = scratch("replace.png", "replace");
     write_image(path, ramp(), ImageKind::color);
     Image other(3, 3, 3);
     write_image(path, other, ImageKind::color);
