@@ -37,19 +37,22 @@ install_missing() {
   "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends "${missing[@]}" >/dev/null
 }
 
+# build [TARGET...]: configure once, then build what changed (everything when no target is named).
 build() {
   install_missing
   if [ ! -f "$build_dir/build.ninja" ]; then
     cmake -S "$root" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
   fi
-  cmake --build "$build_dir" --parallel "${JOBS:-$(nproc)}"
+  local targets=()
+  for t in "$@"; do targets+=(--target "$t"); done
+  cmake --build "$build_dir" --parallel "${JOBS:-$(nproc)}" "${targets[@]}"
 }
 
 command=${1:-}
 [ $# -gt 0 ] && shift
 case $command in
   render)
-    build >&2
+    build inkgrid >&2
     if [ $# -eq 0 ]; then set -- -o inkgrid.png; fi
     exec "$build_dir/apps/inkgrid" render "$@"
     ;;
@@ -61,7 +64,7 @@ case $command in
     build
     ;;
   bench)
-    build >&2
+    build inkgrid-bench >&2
     exec "$build_dir/apps/inkgrid-bench" "$@"
     ;;
   *)
