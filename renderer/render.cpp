@@ -3,6 +3,7 @@
 #include "renderer/camera.h"
 #include "renderer/embree_scene.h"
 #include "renderer/sampling.h"
+#include "renderer/surface_hit.h"
 #include "renderer/texture_sampler.h"
 
 #include <algorithm>
@@ -35,37 +36,11 @@ constexpr int kTileSize = 16; ///< pixels; tiles are split into 4x4 blocks, one 
 constexpr int kBlockSize = 4;
 static_assert(kBlockSize * kBlockSize == kPacketSize);
 
-/// What shading needs of one object, gathered once per render.
-struct ObjectShading {
-    const Object* object;
-    const Style* style;
-    hatch::GridFrame grid; ///< in world space
-    glm::vec3 id_color;
-};
-
 /// Everything one sample produces; the beauty colour and each AOV are box-filtered alike.
 struct SampleValues {
     glm::vec3 beauty{0.0f}, phong{0.0f}, surface{0.0f}, normal{0.0f}, id_color{0.0f};
     float ink = 0.0f, energy = 0.0f, depth = 0.0f;
 };
-
-/// Distinct colours for neighbouring ids: hues spaced by the golden ratio.
-glm::vec3 object_id_color(std::size_t index) {
-    const float hue = std::fmod(0.13f + 0.618034f * float(index), 1.0f) * 6.0f;
-    const float saturation = 0.65f, value = 0.95f;
-    const auto channel = [&](float n) {
-        const float k = std::fmod(n + hue, 6.0f);
-        return value - value * saturation * std::clamp(std::min(k, 4.0f - k), 0.0f, 1.0f);
-    };
-    return {channel(5.0f), channel(3.0f), channel(1.0f)};
-}
-
-/// Offsets a point off its surface along the geometric normal, scaled with its magnitude so that
-/// shadow rays do not hit the surface they start on.
-glm::vec3 offset_point(glm::vec3 p, glm::vec3 ng) {
-    const float magnitude = std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z), 1.0f});
-    return p + ng * (1e-4f * magnitude);
-}
 
 /// A cheap monotonic tick count for timing Embree calls inside the loop (the TSC on x86).
 std::uint64_t trace_ticks() {
@@ -74,47 +49,6 @@ std::uint64_t trace_ticks() {
 #else
     return std::uint64_t(std::chrono::steady_clock::now().time_since_epoch().count());
 #endif
-}
-
-/// Hit data of one lane, gathered from the packet for shading.
-struct Hit {
-    bool valid = false;
-    const ObjectShading* object = nullptr;
-    const Material* material = nullptr;
-    glm::vec3 position{0.0f}, dir{0.0f}, ng{0.0f}, n{0.0f};
-    float t = 0.0f;
-    glm::vec2 uv{0.0f};
-    // Texture-coordinate differentials come from the triangle's edges and their uv deltas (for
-    // spheres, from the analytic mapping).
-    glm::vec3 edge1{0.0f}, edge2{0.0f};
-    glm::vec2 duv1{0.0f}, duv2{0.0f};
-};
-
-/// Longitude-latitude coordinates of a unit direction in an object's frame: u around the y
-/// axis from +z, v from the bottom pole (0) to the top (1).
-glm::vec2 sphere_uv(glm::vec3 local) {
-    constexpr float kPi = 3.14159265358979f;
-    return {0.5f + std::atan2(local.x, local.z) / (2.0f * kPi),
-            0.5f + std::asin(std::clamp(local.y, -1.0f, 1.0f)) / kPi};
-}
-
-/// The change of texture coordinates across a surface displacement dp (in the tangent plane).
-glm::vec2 uv_differential(const Hit& hit, glm::vec3 dp) {
-    if (hit.object->object->kind == ShapeKind::sphere) {
-        const Object& o = *hit.object->object;
-        const glm::vec3 moved = glm::normalize(hit.position + dp - o.sphere.center);
-        glm::vec2 d = sphere_uv(glm::transpose(o.rotation) * moved) - hit.uv;
-        d.x -= std::round(d.x); // across the seam
-        return d;
-    }
-    // dp = a edge1 + b edge2 in the least-squares sense; uv changes by a duv1 + b duv2.
-    const float e11 = glm::dot(hit.edge1, hit.edge1), e12 = glm::dot(hit.edge1, hit.edge2);
-    const float e22 = glm::dot(hit.edge2, hit.edge2);
-    const float det = e11 * e22 - e12 * e12;
-    if (!(std::abs(det) > 0.0f)) return glm::vec2(0.0f);
-    const float p1 = glm::dot(dp, hit.edge1), p2 = glm::dot(dp, hit.edge2);
-    const float a = (p1 * e22 - p2 * e12) / det, b = (p2 * e11 - p1 * e12) / det;
-    return a * hit.duv1 + b * hit.duv2;
 }
 
 /// One worker's packets and per-lane state for a 4x4 block; reused across the blocks of a tile.

@@ -1,0 +1,51 @@
+#include "renderer/surface_hit.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+#include <glm/matrix.hpp>
+
+namespace inkgrid {
+
+glm::vec3 object_id_color(std::size_t index) {
+    const float hue = std::fmod(0.13f + 0.618034f * float(index), 1.0f) * 6.0f;
+    const float saturation = 0.65f, value = 0.95f;
+    const auto channel = [&](float n) {
+        const float k = std::fmod(n + hue, 6.0f);
+        return value - value * saturation * std::clamp(std::min(k, 4.0f - k), 0.0f, 1.0f);
+    };
+    return {channel(5.0f), channel(3.0f), channel(1.0f)};
+}
+
+glm::vec3 offset_point(glm::vec3 p, glm::vec3 ng) {
+    const float magnitude = std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z), 1.0f});
+    return p + ng * (1e-4f * magnitude);
+}
+
+glm::vec2 sphere_uv(glm::vec3 local) {
+    constexpr float kPi = 3.14159265358979f;
+    return {0.5f + std::atan2(local.x, local.z) / (2.0f * kPi),
+            0.5f + std::asin(std::clamp(local.y, -1.0f, 1.0f)) / kPi};
+}
+
+glm::vec2 uv_differential(const Hit& hit, glm::vec3 dp) {
+    if (hit.object->object->kind == ShapeKind::sphere) {
+        const Object& o = *hit.object->object;
+        const glm::vec3 moved = glm::normalize(hit.position + dp - o.sphere.center);
+        glm::vec2 d = sphere_uv(glm::transpose(o.rotation) * moved) - hit.uv;
+        d.x -= std::round(d.x); // across the seam
+        return d;
+    }
+    // dp = a edge1 + b edge2 in the least-squares sense; uv changes by a duv1 + b duv2.
+    const float e11 = glm::dot(hit.edge1, hit.edge1), e12 = glm::dot(hit.edge1, hit.edge2);
+    const float e22 = glm::dot(hit.edge2, hit.edge2);
+    const float det = e11 * e22 - e12 * e12;
+    if (!(std::abs(det) > 0.0f)) return glm::vec2(0.0f);
+    const float p1 = glm::dot(dp, hit.edge1), p2 = glm::dot(dp, hit.edge2);
+    const float a = (p1 * e22 - p2 * e12) / det, b = (p2 * e11 - p1 * e12) / det;
+    return a * hit.duv1 + b * hit.duv2;
+}
+
+} // namespace inkgrid

@@ -1,0 +1,51 @@
+// What the renderer knows about one ray's hit while it shades it: the surface point, its normals
+// and texture coordinates, and the helpers that derive them. Internal to renderer/.
+#pragma once
+
+#include "hatch/hatch.h"
+#include "renderer/scene.h"
+
+#include <cstddef>
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+namespace inkgrid {
+
+/// What shading needs of one object, gathered once per render.
+struct ObjectShading {
+    const Object* object;
+    const Style* style;
+    hatch::GridFrame grid; ///< in world space
+    glm::vec3 id_color;
+};
+
+/// Hit data of one lane, gathered from the packet for shading.
+struct Hit {
+    bool valid = false;
+    const ObjectShading* object = nullptr;
+    const Material* material = nullptr;
+    glm::vec3 position{0.0f}, dir{0.0f}, ng{0.0f}, n{0.0f};
+    float t = 0.0f;
+    glm::vec2 uv{0.0f};
+    // Texture-coordinate differentials come from the triangle's edges and their uv deltas (for
+    // spheres, from the analytic mapping).
+    glm::vec3 edge1{0.0f}, edge2{0.0f};
+    glm::vec2 duv1{0.0f}, duv2{0.0f};
+};
+
+/// Distinct colours for neighbouring ids: hues spaced by the golden ratio.
+glm::vec3 object_id_color(std::size_t index);
+
+/// Offsets a point off its surface along the geometric normal, scaled with its magnitude so that
+/// shadow rays do not hit the surface they start on.
+glm::vec3 offset_point(glm::vec3 p, glm::vec3 ng);
+
+/// Longitude-latitude coordinates of a unit direction in an object's frame: u around the y
+/// axis from +z, v from the bottom pole (0) to the top (1).
+glm::vec2 sphere_uv(glm::vec3 local);
+
+/// The change of texture coordinates across a surface displacement dp (in the tangent plane).
+glm::vec2 uv_differential(const Hit& hit, glm::vec3 dp);
+
+} // namespace inkgrid
