@@ -67,6 +67,7 @@ struct Result {
     Timing render_1thread;
     long long primary = 0, shadow = 0;
     double mrays = 0, raw16_mrays = 0, raw1_mrays = 0;
+    double unshaded_s = 0; ///< frame time with ray set-up and tracing but no shading
     double speedup = 0;
     long long peak_bytes = 0, bytes_per_triangle = 0, load_peak_bytes = 0;
 };
@@ -91,12 +92,18 @@ Timing time_frames(const Scene& scene, const PreparedScene& embree, RenderOption
 }
 
 /// Median over frames of the time spent inside Embree when tracing without shading.
+/// `frame_seconds`, if given, gets the median whole frame time of the same unshaded frames
+/// (ray set-up and tracing, no shading).
 double trace_time(const Scene& scene, const PreparedScene& prepared, const RenderOptions& options,
-                  int warmup, int frames) {
+                  int warmup, int frames, double* frame_seconds = nullptr) {
     for (int i = 0; i < warmup; ++i) render(scene, prepared, options);
-    std::vector<double> t;
-    for (int i = 0; i < frames; ++i)
-        t.push_back(render(scene, prepared, options).stats.trace_seconds);
+    std::vector<double> t, whole;
+    for (int i = 0; i < frames; ++i) {
+        const RenderStats stats = render(scene, prepared, options).stats;
+        t.push_back(stats.trace_seconds);
+        whole.push_back(stats.render_seconds);
+    }
+    if (frame_seconds) *frame_seconds = summarise(whole).median;
     return summarise(t).median;
 }
 
@@ -130,7 +137,7 @@ Result run(const Workload& w, int threads, int warmup, int frames) {
     // The limit: the same rays, timed inside Embree's calls only (no ray set-up, no shading).
     RenderOptions raw = options;
     raw.shade = false;
-    r.raw16_mrays = rays / trace_time(scene, embree, raw, warmup, frames) * 1e-6;
+    r.raw16_mrays = rays / trace_time(scene, embree, raw, warmup, frames, &r.unshaded_s) * 1e-6;
     raw.packets = false;
     r.raw1_mrays = rays / trace_time(scene, embree, raw, warmup, frames) * 1e-6;
 
@@ -146,9 +153,9 @@ Result run(const Workload& w, int threads, int warmup, int frames) {
 }
 
 void print_header() {
-    std::printf("%-18s %9s %4s %9s %7s %7s %22s %8s %8s %8s %6s %6s %8s %6s %8s\n", "workload",
+    std::printf("%-18s %9s %4s %9s %7s %7s %22s %8s %8s %8s %6s %6s %8s %6s %8s %11s\n", "workload",
                 "size", "spp", "triangles", "load s", "build s", "render ms med [min-max]",
-                "Mrays/s", "raw16", "raw1", "ratio", "1->2", "peak MB", "B/tri", "load MB");
+                "Mrays/s", "raw16", "raw1", "ratio", "1->2", "peak MB", "B/tri", "load MB", "unshaded ms");
 }
 
 void print_row(const Result& r) {
@@ -158,10 +165,10 @@ void print_row(const Result& r) {
                   r.render.min * 1e3, r.render.max * 1e3);
     const double fastest = std::max(r.raw16_mrays, r.raw1_mrays);
     std::printf(
-        "%-18s %9s %4d %9lld %7.3f %7.3f %22s %8.1f %8.1f %8.1f %6.2f %6.2f %8.1f %6lld %8.1f\n",
+        "%-18s %9s %4d %9lld %7.3f %7.3f %22s %8.1f %8.1f %8.1f %6.2f %6.2f %8.1f %6lld %8.1f %11.1f\n",
         r.name.c_str(), size, r.spp, r.triangles, r.load_s, r.build_s, timing, r.mrays,
         r.raw16_mrays, r.raw1_mrays, r.mrays / fastest, r.speedup, double(r.peak_bytes) / 1048576.0,
-        r.bytes_per_triangle, double(r.load_peak_bytes) / 1048576.0);
+        r.bytes_per_triangle, double(r.load_peak_bytes) / 1048576.0, r.unshaded_s * 1e3);
     std::fflush(stdout);
 }
 
@@ -183,6 +190,7 @@ nlohmann::json to_json(const Result& r) {
             {"mrays_per_second", r.mrays},
             {"raw_packet16_mrays_per_second", r.raw16_mrays},
             {"raw_single_mrays_per_second", r.raw1_mrays},
+            {"unshaded_frame_seconds", r.unshaded_s},
             {"ratio_to_fastest_raw", r.mrays / std::max(r.raw16_mrays, r.raw1_mrays)},
             {"speedup_1_to_2_threads", r.speedup},
             {"peak_resident_bytes", r.peak_bytes},
