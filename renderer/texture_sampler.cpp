@@ -166,6 +166,9 @@ glm::vec3 TextureSampler::lookup(ThreadState& state, int index, glm::vec2 uv, gl
     OIIO::TextureOpt options;
     options.swrap = OIIO::TextureOpt::WrapPeriodic;
     options.twrap = OIIO::TextureOpt::WrapPeriodic;
+    // Bilinear within each MIP level: OIIO's default "smart bicubic" took 40% of the kitchen's
+    // frame when magnifying, for a difference hatching hides.
+    options.interpmode = OIIO::TextureOpt::InterpBilinear;
     float rgb[3] = {0, 0, 0};
     impl_->system->texture(entry.handle, state.oiio, options, s, t, duvdx.x, -duvdx.y, duvdy.x,
                            -duvdy.y, 3, rgb);

@@ -120,10 +120,10 @@ TEST_CASE("filtered textures on a receding checker floor converge to the supersa
                                                      << "; mipmap@1 " << describe(compare_images(mip1, truth))
                                                      << "; sat@1 " << describe(compare_images(sat1, truth)));
     // No shimmer: one filtered sample per pixel is already close to the 1024-spp truth
-    // (measured: MIP-map 0.058, SAT 0.068). Thresholds 0.07 and 0.08, under a tenth of the
+    // (measured: MIP-map 0.065, SAT 0.055). Thresholds 0.075 and 0.08, under a tenth of the
     // checker's contrast (0.85): what remains is the filters' extra blur (both are wider than the
-    // pixel's box, SAT most), not aliasing, which would cost several times more near the horizon.
-    CHECK(rmse(mip1, truth) < 0.07);
+    // pixel's box), not aliasing, which would cost several times more near the horizon.
+    CHECK(rmse(mip1, truth) < 0.075);
     CHECK(rmse(sat1, truth) < 0.08);
     CHECK(rmse(mip4, truth) < 0.05);
     CHECK(rmse(sat4, truth) < 0.07);
