@@ -54,14 +54,14 @@ std::filesystem::path temporary_beside(const std::filesystem::path& path) {
 } // namespace
 
 void check_output_path(const std::filesystem::path& path) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec))
+        throw InputError(path.string(), "", "cannot write: it is a folder, not a file name");
     format_of(path);
     const std::filesystem::path folder = path.parent_path().empty() ? "." : path.parent_path();
-    std::error_code ec;
     if (!std::filesystem::is_directory(folder, ec))
         throw InputError(path.string(), "",
                          "cannot write: folder " + folder.string() + " does not exist");
-    if (std::filesystem::is_directory(path, ec))
-        throw InputError(path.string(), "", "cannot write: it is a folder");
     if (::access(folder.c_str(), W_OK) != 0)
         throw InputError(path.string(), "",
                          "cannot write: folder " + folder.string() + " is not writable");
