@@ -109,7 +109,8 @@ TEST_CASE("coverage of constant patterns is exact, whatever the footprint", "[fo
     }
 }
 
-TEST_CASE("nesting: for monotone patterns a point on the grid stays on it in darker light",
+TEST_CASE("nesting: for monotone patterns a point on the grid stays on it in darker light, in "
+          "stepped and smooth tone",
           "[formula][invariant]") {
     std::mt19937 rng(11);
     std::uniform_real_distribution<float> any(-3.0f, 3.0f), unit(0.0f, 1.0f);
@@ -117,15 +118,18 @@ TEST_CASE("nesting: for monotone patterns a point on the grid stays on it in dar
     for (int table = 0; table < 256; ++table) {
         const Pattern p{std::uint8_t(table)};
         if (!is_monotone(p)) continue;
-        const HatchParams params{p, 0.05f, 0.012f, 4.0f, Antialias::none};
-        for (int i = 0; i < 2000; ++i) {
-            SlabSample s;
-            s.grid = glm::vec3(any(rng), any(rng), any(rng));
-            s.width_factor = glm::vec3(unit(rng), unit(rng), unit(rng));
-            const float e1 = unit(rng), e2 = e1 * unit(rng);
-            if (ink(params, e1, s) == 1.0f) {
-                ++checked;
-                REQUIRE(ink(params, e2, s) == 1.0f);
+        for (Tone tone : {Tone::stepped, Tone::smooth}) {
+            const HatchParams params{p, 0.05f, 0.012f, 4.0f, Antialias::none, tone};
+            for (int i = 0; i < 1000; ++i) {
+                SlabSample s;
+                s.grid = glm::vec3(any(rng), any(rng), any(rng));
+                s.width_factor = glm::vec3(unit(rng), unit(rng), unit(rng));
+                const float e1 = unit(rng), e2 = e1 * unit(rng);
+                if (ink(params, e1, s) == 1.0f) {
+                    ++checked;
+                    INFO("tone " << int(tone));
+                    REQUIRE(ink(params, e2, s) == 1.0f);
+                }
             }
         }
     }

@@ -57,6 +57,9 @@ TEST_CASE("nesting on a render: dimming the light never takes a pixel off the gr
         bright.image.jitter = false;
         set_pattern(bright, pattern);
         for (Style& s : bright.styles) s.hatch.antialias = hatch::Antialias::none;
+        // Lines a pixel wide on screen: the width scales with depth, the nesting must not care.
+        if (pattern[2] == '1')
+            for (Style& s : bright.styles) s.width_in_pixels = true, s.hatch.width = 1.2f;
         Scene dim = bright;
         for (Light& light : dim.lights) light.color *= 0.55f;
         const Image bright_ink = *render_with(bright, {Aov::ink}).aov(Aov::ink);
@@ -104,9 +107,11 @@ TEST_CASE("a cast shadow gets more ink than the lit floor around it", "[invarian
             if (!is_floor) continue;
             const float lit_with = a.aov(Aov::phong)->at(x, y)[0];
             const float lit_without = b.aov(Aov::phong)->at(x, y)[0];
-            if (lit_with < 0.5f * lit_without) in_sum += ink.at(x, y)[0], ++in_count;
-            else if (lit_with == lit_without) out_sum += ink.at(x, y)[0], ++out_count;
+            if (lit_with < 0.5f * lit_without)
+                in_sum += ink.at(x, y)[0], ++in_count;
+            else if (lit_with == lit_without)
                 out_sum += ink.at(x, y)[0], ++out_count;
+            out_sum += ink.at(x, y)[0], ++out_count;
         }
     REQUIRE(in_count > 200);
     REQUIRE(out_count > 2000);
