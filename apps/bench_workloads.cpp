@@ -1,6 +1,5 @@
 #include "apps/bench_workloads.h"
 
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -105,7 +104,6 @@ Scene make_mesh_scene(Mesh mesh, int width, int height, int spp) {
     bounds(mesh, lo, hi);
     return scene_around(std::move(mesh), lo, hi, width, height, spp);
 }
-
 
 void write_obj(const Mesh& mesh, const std::filesystem::path& path) {
     FILE* out = std::fopen(path.c_str(), "w");

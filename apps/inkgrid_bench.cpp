@@ -155,7 +155,8 @@ Result run(const Workload& w, int threads, int warmup, int frames) {
 void print_header() {
     std::printf("%-18s %9s %4s %9s %7s %7s %22s %8s %8s %8s %6s %6s %8s %6s %8s %11s\n", "workload",
                 "size", "spp", "triangles", "load s", "build s", "render ms med [min-max]",
-                "Mrays/s", "raw16", "raw1", "ratio", "1->2", "peak MB", "B/tri", "load MB", "unshaded ms");
+                "Mrays/s", "raw16", "raw1", "ratio", "1->2", "peak MB", "B/tri", "load MB",
+                "unshaded ms");
 }
 
 void print_row(const Result& r) {
@@ -164,11 +165,12 @@ void print_row(const Result& r) {
     std::snprintf(timing, sizeof timing, "%.1f [%.1f-%.1f]", r.render.median * 1e3,
                   r.render.min * 1e3, r.render.max * 1e3);
     const double fastest = std::max(r.raw16_mrays, r.raw1_mrays);
-    std::printf(
-        "%-18s %9s %4d %9lld %7.3f %7.3f %22s %8.1f %8.1f %8.1f %6.2f %6.2f %8.1f %6lld %8.1f %11.1f\n",
-        r.name.c_str(), size, r.spp, r.triangles, r.load_s, r.build_s, timing, r.mrays,
-        r.raw16_mrays, r.raw1_mrays, r.mrays / fastest, r.speedup, double(r.peak_bytes) / 1048576.0,
-        r.bytes_per_triangle, double(r.load_peak_bytes) / 1048576.0, r.unshaded_s * 1e3);
+    std::printf("%-18s %9s %4d %9lld %7.3f %7.3f %22s %8.1f %8.1f %8.1f %6.2f %6.2f %8.1f %6lld "
+                "%8.1f %11.1f\n",
+                r.name.c_str(), size, r.spp, r.triangles, r.load_s, r.build_s, timing, r.mrays,
+                r.raw16_mrays, r.raw1_mrays, r.mrays / fastest, r.speedup,
+                double(r.peak_bytes) / 1048576.0, r.bytes_per_triangle,
+                double(r.load_peak_bytes) / 1048576.0, r.unshaded_s * 1e3);
     std::fflush(stdout);
 }
 

@@ -123,7 +123,7 @@ TextureSampler::TextureSampler(const Scene& scene) : impl_(std::make_unique<Impl
         } else {
             if (!impl_->system) {
                 impl_->system = OIIO::TextureSystem::create(false);
-                impl_->system->attribute("automip", 1); // MIP levels in memory for plain images
+                impl_->system->attribute("automip", 1);     // MIP levels in memory for plain images
                 impl_->system->attribute("gray_to_rgb", 1); // grey files fill all three channels
             }
             const OIIO::ustring name(texture.path);

@@ -21,8 +21,8 @@ Comparison compare_images(const Image& a, const Image& b, double fail_threshold)
 
 std::string describe(const Comparison& c) {
     char text[160];
-    std::snprintf(text, sizeof text, "rmse %.5f, max %.4f, %lld of %lld pixels above threshold", c.rmse,
-                  c.max_error, c.fail_count, c.pixels);
+    std::snprintf(text, sizeof text, "rmse %.5f, max %.4f, %lld of %lld pixels above threshold",
+                  c.rmse, c.max_error, c.fail_count, c.pixels);
     return text;
 }
 

@@ -8,8 +8,8 @@
 namespace inkgrid::test {
 
 struct Comparison {
-    double rmse = 0;       ///< over all pixels and channels
-    double max_error = 0;  ///< largest absolute channel difference
+    double rmse = 0;          ///< over all pixels and channels
+    double max_error = 0;     ///< largest absolute channel difference
     long long fail_count = 0; ///< pixels above the fail threshold
     long long pixels = 0;
 };

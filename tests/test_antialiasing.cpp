@@ -32,7 +32,7 @@ Scene receding_floor(const char* antialias, int spp) {
         "style": { "pattern": "crosshatch", "gap": 0.15, "width": 0.02, "k": 0,
                    "grid": { "rotate": [0, 25, 0] },
                    "shadow_color": [0, 0, 0], "surface_color": [1, 1, 1], "antialias": ")") +
-                                       antialias + R"(" } } ]
+                                  antialias + R"(" } } ]
     })");
     scene.image.spp = spp;
     return scene;
@@ -52,12 +52,13 @@ std::filesystem::path checker_texture() {
 }
 
 Scene textured_floor(const std::string& texture, const char* filter, int spp) {
-    Scene scene = scene_from_json(R"({
+    Scene scene =
+        scene_from_json(R"({
       "camera": { "position": [0, 1, 2], "look_at": [0, 0.55, -4], "fov": 50 },
       "image": { "width": 96, "height": 64, "spp": 4 },
       "ambient": [1, 1, 1], "lights": [],
       "materials": { "checker": { "diffuse": [1, 1, 1], "diffuse_texture": { "file": ")" +
-                                  texture + R"(", "filter": ")" + filter + R"(", "scale": [60, 60] } } },
+                        texture + R"(", "filter": ")" + filter + R"(", "scale": [60, 60] } } },
       "objects": [ { "type": "plane", "normal": [0, 1, 0], "size": [400, 400], "material": "checker",
                      "style": { "pattern": "flat" } } ]
     })");
@@ -66,7 +67,9 @@ Scene textured_floor(const std::string& texture, const char* filter, int spp) {
     return scene;
 }
 
-double rmse(const Image& a, const Image& b) { return compare_images(a, b).rmse; }
+double rmse(const Image& a, const Image& b) {
+    return compare_images(a, b).rmse;
+}
 
 void save(const Image& image, const std::string& name) {
     std::filesystem::create_directories(kOut);
@@ -91,8 +94,8 @@ TEST_CASE("coverage at 4 spp converges closer to the 1024-spp truth than the pap
     const Comparison c = compare_images(coverage, truth), p = compare_images(paper, truth);
     const Comparison n4 = compare_images(none4, truth), n16 = compare_images(none16, truth);
     WARN("hatched floor against 1024 spp: coverage@4 " << describe(c) << "; paper@4 " << describe(p)
-                                                       << "; none@4 " << describe(n4) << "; none@16 "
-                                                       << describe(n16));
+                                                       << "; none@4 " << describe(n4)
+                                                       << "; none@16 " << describe(n16));
     CHECK(c.rmse < p.rmse);
     CHECK(c.rmse < n16.rmse);
     CHECK(c.rmse < n4.rmse);
@@ -115,10 +118,11 @@ TEST_CASE("filtered textures on a receding checker floor converge to the supersa
     save(truth, "checker-truth-1024spp.png");
     save(mip1, "checker-mipmap-1spp.png");
     save(sat1, "checker-sat-1spp.png");
-    WARN("checker floor against 1024 spp: mipmap@4 " << describe(compare_images(mip4, truth))
-                                                     << "; sat@4 " << describe(compare_images(sat4, truth))
-                                                     << "; mipmap@1 " << describe(compare_images(mip1, truth))
-                                                     << "; sat@1 " << describe(compare_images(sat1, truth)));
+    WARN("checker floor against 1024 spp: mipmap@4 "
+         << describe(compare_images(mip4, truth)) << "; sat@4 "
+         << describe(compare_images(sat4, truth)) << "; mipmap@1 "
+         << describe(compare_images(mip1, truth)) << "; sat@1 "
+         << describe(compare_images(sat1, truth)));
     // No shimmer: one filtered sample per pixel is already close to the 1024-spp truth
     // (measured: MIP-map 0.065, SAT 0.055). Thresholds 0.075 and 0.08, under a tenth of the
     // checker's contrast (0.85): what remains is the filters' extra blur (both are wider than the
@@ -129,8 +133,10 @@ TEST_CASE("filtered textures on a receding checker floor converge to the supersa
     CHECK(rmse(sat4, truth) < 0.07);
 }
 
-TEST_CASE("constant patterns stay exact in every anti-aliasing and tone mode", "[antialias][invariant]") {
-    for (auto antialias : {hatch::Antialias::coverage, hatch::Antialias::paper, hatch::Antialias::none})
+TEST_CASE("constant patterns stay exact in every anti-aliasing and tone mode",
+          "[antialias][invariant]") {
+    for (auto antialias :
+         {hatch::Antialias::coverage, hatch::Antialias::paper, hatch::Antialias::none})
         for (auto tone : {hatch::Tone::stepped, hatch::Tone::smooth}) {
             for (const char* pattern : {"11111111", "00000000"}) {
                 Scene scene = small_kitchen(64, 48, 4);
@@ -141,7 +147,8 @@ TEST_CASE("constant patterns stay exact in every anti-aliasing and tone mode", "
                 }
                 const RenderResult r = render_with(scene, {Aov::phong, Aov::surface});
                 const Image& expected = *r.aov(pattern[0] == '1' ? Aov::phong : Aov::surface);
-                INFO("pattern " << pattern << ", mode " << int(antialias) << ", tone " << int(tone));
+                INFO("pattern " << pattern << ", mode " << int(antialias) << ", tone "
+                                << int(tone));
                 CHECK(std::memcmp(r.beauty.pixels.data(), expected.pixels.data(),
                                   expected.pixels.size() * sizeof(float)) == 0);
             }
@@ -212,8 +219,10 @@ TEST_CASE("tone: smooth tone falls monotonically with E, without the stepped mod
         smooth_jump = std::max(smooth_jump, smooth[b - 1] - smooth[b]);
         stepped_jump = std::max(stepped_jump, stepped[b - 1] - stepped[b]);
     }
-    INFO("largest drop between neighbouring E bins: stepped " << stepped_jump << ", smooth " << smooth_jump);
-    WARN("tone curve (build/tests/antialiasing/tone-curve.csv): largest drop between neighbouring bins "
+    INFO("largest drop between neighbouring E bins: stepped " << stepped_jump << ", smooth "
+                                                              << smooth_jump);
+    WARN("tone curve (build/tests/antialiasing/tone-curve.csv): largest drop between neighbouring "
+         "bins "
          << "stepped " << stepped_jump << ", smooth " << smooth_jump);
     CHECK(compared > 25);
     CHECK(smooth_jump < 0.3 * stepped_jump);

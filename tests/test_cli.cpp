@@ -166,9 +166,10 @@ TEST_CASE("inkgrid patterns writes the 16x16 chart; bad options exit 2", "[cli][
     INFO(ok.err);
     REQUIRE(ok.status == 0);
     REQUIRE(std::filesystem::exists(out));
-    for (const std::string& bad : {std::string("patterns --cell 5 -o ") + scratch("c1.png").string(),
-                                   "patterns -o " + scratch("c2.webpx").string(),
-                                   std::string("patterns -o /no/such/folder/chart.png")}) {
+    for (const std::string& bad :
+         {std::string("patterns --cell 5 -o ") + scratch("c1.png").string(),
+          "patterns -o " + scratch("c2.webpx").string(),
+          std::string("patterns -o /no/such/folder/chart.png")}) {
         const Run r = run(bad);
         INFO("inkgrid " << bad << "\n" << r.err);
         CHECK(r.status == 2);

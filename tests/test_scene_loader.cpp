@@ -204,10 +204,12 @@ TEST_CASE("textures: JSON and MTL maps load, a missing file names the material a
         ppm << "P6\n2 2\n255\n";
         for (int i = 0; i < 4; ++i) ppm.put(char(200)).put(char(100)).put(char(50));
     }
-    const Scene s = parse_scene(R"({"materials": {"wood": {"diffuse_texture": {"file": "tiny.ppm", "filter": "sat", "scale": [2, 3]}}},
+    const Scene s =
+        parse_scene(
+            R"({"materials": {"wood": {"diffuse_texture": {"file": "tiny.ppm", "filter": "sat", "scale": [2, 3]}}},
                                    "objects": [{"type": "plane", "material": "wood"}]})",
-                                "tex.json", dir)
-                        .scene;
+            "tex.json", dir)
+            .scene;
     const Material& wood = s.materials[s.objects[0].material];
     REQUIRE(wood.diffuse_texture >= 0);
     CHECK(s.textures[std::size_t(wood.diffuse_texture)].filter == TextureFilter::sat);
@@ -215,24 +217,30 @@ TEST_CASE("textures: JSON and MTL maps load, a missing file names the material a
     CHECK(s.objects[0].mesh.uvs.size() == 4);
 
     try {
-        parse_scene(R"({"materials": {"wood": {"diffuse_texture": "nowhere.png"}}, "objects": []})", "tex.json", dir);
+        parse_scene(R"({"materials": {"wood": {"diffuse_texture": "nowhere.png"}}, "objects": []})",
+                    "tex.json", dir);
         FAIL("no error for a missing texture");
     } catch (const InputError& e) {
-        CHECK_THAT(e.what(), Contains("tex.json") && Contains("material \"wood\"") && Contains("nowhere.png") &&
-                                 Contains("no such file"));
+        CHECK_THAT(e.what(), Contains("tex.json") && Contains("material \"wood\"") &&
+                                 Contains("nowhere.png") && Contains("no such file"));
     }
 
-    write_file("mapped.mtl", "newmtl skin\nKd 1 1 1\nmap_Kd tiny.ppm\nnewmtl lost\nmap_Kd gone.png\n");
-    write_file("mapped.obj", "mtllib mapped.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\n"
-                             "usemtl skin\nf 1/1 2/2 3/3\n");
+    write_file("mapped.mtl",
+               "newmtl skin\nKd 1 1 1\nmap_Kd tiny.ppm\nnewmtl lost\nmap_Kd gone.png\n");
+    write_file("mapped.obj",
+               "mtllib mapped.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\n"
+               "usemtl skin\nf 1/1 2/2 3/3\n");
     try {
         parse_scene(R"({"objects": [{"type": "mesh", "file": "mapped.obj"}]})", "mtl.json", dir);
         FAIL("no error for the MTL's missing map");
     } catch (const InputError& e) {
-        CHECK_THAT(e.what(), Contains("mapped.obj") && Contains("material \"lost\"") && Contains("gone.png"));
+        CHECK_THAT(e.what(),
+                   Contains("mapped.obj") && Contains("material \"lost\"") && Contains("gone.png"));
     }
     write_file("mapped.mtl", "newmtl skin\nKd 1 1 1\nmap_Kd tiny.ppm\n");
-    const Scene m = parse_scene(R"({"objects": [{"type": "mesh", "file": "mapped.obj"}]})", "mtl.json", dir).scene;
+    const Scene m =
+        parse_scene(R"({"objects": [{"type": "mesh", "file": "mapped.obj"}]})", "mtl.json", dir)
+            .scene;
     const Material& skin = m.materials[m.objects[0].mesh.materials[0]];
     REQUIRE(skin.diffuse_texture >= 0);
     CHECK_THAT(m.textures[std::size_t(skin.diffuse_texture)].path, Contains("tiny.ppm"));
