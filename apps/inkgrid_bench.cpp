@@ -258,6 +258,10 @@ int main(int argc, char** argv) {
         {"kitchen 0.25MP", kitchen(577, 433, 1)},
         {"kitchen 1MP", kitchen(1155, 866, 1)},
         {"kitchen 4MP", kitchen(2309, 1732, 1)},
+        // The same sweep without textures, whose filtering cost changes with the footprint.
+        {"bunny 0.25MP", bunny_scene(512, 512, 1)},
+        {"bunny 1MP", bunny_scene(1024, 1024, 1)},
+        {"bunny 4MP", bunny_scene(2048, 2048, 1)},
     };
     // The cost of each anti-aliasing, tone and texture method on the kitchen at 1 MP, 4 spp.
     const auto kitchen_with = [](std::function<void(Scene&)> change) {
