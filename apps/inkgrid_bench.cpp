@@ -278,7 +278,7 @@ int main(int argc, char** argv) {
         };
     };
     const std::vector<Workload> methods = {
-        {"method coverage", kitchen_with([](Scene&) {}), false},
+        {"method coverage", kitchen_with([](Scene&) {}), true},
         {"method paper",
          kitchen_with(each_style([](Style& st) { st.hatch.antialias = hatch::Antialias::paper; })),
          false},
@@ -298,11 +298,11 @@ int main(int argc, char** argv) {
         {"method tex sat", kitchen_with([](Scene& s) {
              for (Texture& t : s.textures) t.filter = TextureFilter::sat;
          }),
-         false},
+         true},
         {"method no tex", kitchen_with([](Scene& s) {
              for (Material& m : s.materials) m.diffuse_texture = kNoTexture;
          }),
-         false},
+         true},
     };
     workloads.insert(workloads.end(), methods.begin(), methods.end());
     if (quick)
