@@ -147,7 +147,8 @@ Result run(const Workload& w, int threads, int warmup, int frames) {
         r.render_1thread = time_frames(scene, embree, one, warmup, frames, nullptr);
         r.speedup = r.render_1thread.median / r.render.median;
     }
-    r.peak_bytes = status_bytes("VmHWM") - baseline;
+    // Allocator noise can leave a small scene below the baseline: that reads as 0.
+    r.peak_bytes = std::max(0LL, status_bytes("VmHWM") - baseline);
     r.bytes_per_triangle = r.triangles > 1000 ? r.peak_bytes / r.triangles : 0;
     return r;
 }
