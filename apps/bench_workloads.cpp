@@ -1,5 +1,7 @@
 #include "apps/bench_workloads.h"
 
+#include "io/obj_loader.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -46,14 +48,7 @@ Mesh make_displaced_sphere(int levels) {
             0.02f * std::sin(41.0f * p.x + 37.0f * p.z);
         p *= 1.0f + bump;
     }
-    // Smooth normals: area-weighted face normals.
-    mesh.normals.assign(mesh.positions.size(), glm::vec3(0.0f));
-    for (const glm::uvec3& tri : mesh.triangles) {
-        const glm::vec3 n = glm::cross(mesh.positions[tri.y] - mesh.positions[tri.x],
-                                       mesh.positions[tri.z] - mesh.positions[tri.x]);
-        mesh.normals[tri.x] += n, mesh.normals[tri.y] += n, mesh.normals[tri.z] += n;
-    }
-    for (glm::vec3& n : mesh.normals) n = glm::normalize(n);
+    mesh.normals = smooth_normals(mesh);
     return mesh;
 }
 

@@ -131,8 +131,7 @@ float slab_value(Antialias mode, float u, float gap, float half_width, float hal
 
 float ink(const HatchParams& params, float energy, const SlabSample& sample) {
     // Constant patterns need no grid (and give exactly what the table would).
-    if (params.pattern.table == 0xff) return 1.0f;
-    if (params.pattern.table == 0x00) return 0.0f;
+    if (params.pattern.constant()) return params.pattern.table ? 1.0f : 0.0f;
     const float x = params.k * energy;
     glm::vec3 c;
     if (params.tone == Tone::stepped) {

@@ -18,6 +18,8 @@ struct Pattern {
     constexpr bool on(bool bu, bool bv, bool bw) const {
         return (table >> (4 * int(bu) + 2 * int(bv) + int(bw))) & 1u;
     }
+    /// True for 00000000 and 11111111, which ignore the grid.
+    constexpr bool constant() const { return table == 0x00 || table == 0xff; }
     friend constexpr bool operator==(Pattern, Pattern) = default;
 };
 

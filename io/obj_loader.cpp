@@ -105,7 +105,8 @@ Material to_material(const tinyobj::material_t& m) {
     return out;
 }
 
-/// Area-weighted vertex normals.
+} // namespace
+
 std::vector<glm::vec3> smooth_normals(const Mesh& mesh) {
     std::vector<glm::vec3> normals(mesh.positions.size(), glm::vec3(0.0f));
     for (const glm::uvec3& t : mesh.triangles) {
@@ -119,8 +120,6 @@ std::vector<glm::vec3> smooth_normals(const Mesh& mesh) {
     }
     return normals;
 }
-
-} // namespace
 
 ObjMesh load_obj(const std::filesystem::path& path) {
     const std::string file = path.string();

@@ -18,6 +18,9 @@ struct ObjMesh {
     std::vector<std::string> warnings;
 };
 
+/// Area-weighted vertex normals of a mesh (zero where no triangle has area).
+std::vector<glm::vec3> smooth_normals(const Mesh& mesh);
+
 /// Loads and validates an OBJ file. Polygons are fanned into triangles; degenerate triangles are
 /// dropped with a warning. Throws InputError naming the file and line of the first problem.
 ObjMesh load_obj(const std::filesystem::path& path);

@@ -118,16 +118,13 @@ class FrameRenderer {
                 const bool inside = x < x1 && y < y1;
                 active.lane[lane] = inside ? -1 : 0;
                 count += inside;
-                const glm::vec2 offset =
+                const PixelSample sample =
                     sample_offset(strata_, s, x, y, settings.seed, settings.jitter);
-                const glm::vec3 d = camera_.direction(float(x) + offset.x, float(y) + offset.y);
-                // Where the sample sits in its stratum (-0.5..0.5 per axis): the footprint box
-                // is centred on the stratum so that the boxes of a pixel tile it exactly.
-                scratch.jitter[lane] =
-                    glm::vec2(offset.x * float(strata_.x), offset.y * float(strata_.y)) -
-                    glm::floor(
-                        glm::vec2(offset.x * float(strata_.x), offset.y * float(strata_.y))) -
-                    glm::vec2(0.5f);
+                const glm::vec3 d =
+                    camera_.direction(float(x) + sample.offset.x, float(y) + sample.offset.y);
+                // The footprint box is centred on the stratum, not on the jittered sample, so
+                // that the boxes of a pixel tile it exactly.
+                scratch.jitter[lane] = sample.jitter;
                 const glm::vec3 o = camera_.origin();
                 RayPacket& r = scratch.rays.ray;
                 r.org_x[lane] = o.x, r.org_y[lane] = o.y, r.org_z[lane] = o.z;
@@ -142,12 +139,12 @@ class FrameRenderer {
                 scratch.rays.inst_id[lane] = kNoHit;
             }
             scratch.primary_rays += count;
-            const std::uint64_t t0 = options_.shade ? 0 : trace_ticks();
-            if (options_.packets)
-                embree_.intersect(active, scratch.rays);
-            else
-                embree_.intersect_each(active, scratch.rays);
-            if (!options_.shade) scratch.trace_ticks += trace_ticks() - t0;
+            traced(scratch, [&] {
+                if (options_.packets)
+                    embree_.intersect(active, scratch.rays);
+                else
+                    embree_.intersect_each(active, scratch.rays);
+            });
 
             // 2. Surface points of the hits, and shadow rays towards every light.
             for (int lane = 0; lane < kPacketSize; ++lane)
@@ -163,11 +160,20 @@ class FrameRenderer {
         }
     }
 
-    void prepare_hit(Scratch& scratch, int lane, bool traced) const {
+    /// Runs an Embree call; when not shading, its time counts towards the raw trace time.
+    template <class Trace>
+    void traced(Scratch& scratch, Trace&& trace) const {
+        if (options_.shade) return trace();
+        const std::uint64_t start = trace_ticks();
+        trace();
+        scratch.trace_ticks += trace_ticks() - start;
+    }
+
+    void prepare_hit(Scratch& scratch, int lane, bool was_traced) const {
         const RayHitPacket& rays = scratch.rays;
         Hit& hit = scratch.hits[lane];
         const std::uint32_t geom = rays.geom_id[lane];
-        hit.valid = traced && geom != kNoHit;
+        hit.valid = was_traced && geom != kNoHit;
         if (!hit.valid) return;
         const RayPacket& r = scratch.rays.ray;
         hit.dir = glm::vec3(r.dir_x[lane], r.dir_y[lane], r.dir_z[lane]);
@@ -260,12 +266,12 @@ class FrameRenderer {
         }
         scratch.shadow_rays += count;
         if (count == 0) return;
-        const std::uint64_t t0 = options_.shade ? 0 : trace_ticks();
-        if (options_.packets)
-            embree_.occluded(active, shadow, true);
-        else
-            embree_.occluded_each(active, shadow);
-        if (!options_.shade) scratch.trace_ticks += trace_ticks() - t0;
+        traced(scratch, [&] {
+            if (options_.packets)
+                embree_.occluded(active, shadow, true);
+            else
+                embree_.occluded_each(active, shadow);
+        });
         for (int lane = 0; lane < kPacketSize; ++lane)
             if (active.lane[lane] && shadow.tfar[lane] == -std::numeric_limits<float>::infinity())
                 scratch.cosine[l][lane] = 0.0f;
@@ -318,18 +324,20 @@ class FrameRenderer {
         const glm::vec3 shadow_color = style.shadow_color.value_or(lit);
         const glm::vec3 surface_color = style.surface_color.value_or(kd);
 
-        hatch::SlabSample slab = hatch::make_slab_sample(
-            hit.object->grid,
-            hit.position - scratch.jitter[lane].x * dpdx - scratch.jitter[lane].y * dpdy, hit.n,
-            dpdx, dpdy);
-        if (style.width_in_pixels) {
-            // One pixel at this depth, in grid units: widths given in pixels keep their size on
-            // screen while the gaps (and so the nesting of planes) stay in grid units.
-            slab.width_factor *= hit.t * glm::length(ddx) / hit.object->grid.scale;
-        }
-
         const float e = hatch::energy(lit);
-        const float ink = hatch::ink(style.hatch, e, slab);
+        float ink = style.hatch.pattern.on(true, true, true) ? 1.0f : 0.0f;
+        if (!style.hatch.pattern.constant()) { // a constant table needs no grid
+            hatch::SlabSample slab = hatch::make_slab_sample(
+                hit.object->grid,
+                hit.position - scratch.jitter[lane].x * dpdx - scratch.jitter[lane].y * dpdy, hit.n,
+                dpdx, dpdy);
+            if (style.width_in_pixels) {
+                // One pixel at this depth, in grid units: widths given in pixels keep their size
+                // on screen while the gaps (and so the nesting of planes) stay in grid units.
+                slab.width_factor *= hit.t * glm::length(ddx) / hit.object->grid.scale;
+            }
+            ink = hatch::ink(style.hatch, e, slab);
+        }
         // Tricky: this form keeps ink = 1 exactly the shadow colour and ink = 0 the surface colour.
         out.beauty = ink * shadow_color + (1.0f - ink) * surface_color;
         out.phong = lit;

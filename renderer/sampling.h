@@ -25,10 +25,16 @@ inline glm::ivec2 stratum_grid(int spp) {
     return {spp / ny, ny};
 }
 
-/// Position of sample s inside pixel (x, y), in [0, 1)^2: stratum s of the grid, jittered
-/// within it by a hash of (x, y, s, seed) unless `jitter` is false (then the stratum centre).
-inline glm::vec2 sample_offset(glm::ivec2 strata, int s, int x, int y, std::uint32_t seed,
-                               bool jitter) {
+/// Where sample s of pixel (x, y) falls.
+struct PixelSample {
+    glm::vec2 offset; ///< inside the pixel, [0, 1)^2
+    glm::vec2 jitter; ///< from the centre of its stratum, in stratum units, [-0.5, 0.5)^2
+};
+
+/// Sample s inside pixel (x, y): stratum s of the grid, jittered within it by a hash of
+/// (x, y, s, seed) unless `jitter` is false (then the stratum centre).
+inline PixelSample sample_offset(glm::ivec2 strata, int s, int x, int y, std::uint32_t seed,
+                                 bool jitter) {
     glm::vec2 within(0.5f);
     if (jitter) {
         std::uint32_t h = hash_u32(std::uint32_t(x) * 0x8da6b343u ^ std::uint32_t(y) * 0xd8163841u ^
@@ -37,8 +43,9 @@ inline glm::vec2 sample_offset(glm::ivec2 strata, int s, int x, int y, std::uint
         h = hash_u32(h);
         within.y = float(h >> 8) * 0x1p-24f;
     }
-    return {(float(s % strata.x) + within.x) / float(strata.x),
-            (float(s / strata.x) + within.y) / float(strata.y)};
+    const glm::vec2 offset((float(s % strata.x) + within.x) / float(strata.x),
+                           (float(s / strata.x) + within.y) / float(strata.y));
+    return {offset, within - glm::vec2(0.5f)};
 }
 
 } // namespace inkgrid

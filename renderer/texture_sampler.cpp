@@ -126,7 +126,8 @@ TextureSampler::TextureSampler(const Scene& scene) : impl_(std::make_unique<Impl
                 impl_->system->attribute("automip", 1);     // MIP levels in memory for plain images
                 impl_->system->attribute("gray_to_rgb", 1); // grey files fill all three channels
                 // Untiled images are cut into 64-pixel tiles: threads then seldom share one tile
-                // (and its reference count), which kept the textured kitchen below 1.85x on 2 threads.
+                // (and its reference count), which kept the textured kitchen below 1.85x on 2
+                // threads.
                 impl_->system->attribute("autotile", 64);
             }
             const OIIO::ustring name(texture.path);
