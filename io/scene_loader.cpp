@@ -4,6 +4,7 @@
 #include "io/input_error.h"
 #include "io/json_fields.h"
 #include "io/obj_loader.h"
+#include "io/outline_reader.h"
 #include "io/style_reader.h"
 
 #include <cmath>
@@ -48,9 +49,13 @@ class SceneReader {
     LoadedScene read(const Json& root) {
         JsonFields top(root, "", file_);
         top.expect_only({"camera", "image", "background", "ambient", "lights", "materials",
-                         "styles", "default_style", "objects"});
+                         "styles", "default_style", "objects", "outline"});
         if (const Json* v = top.get("camera")) read_camera(*v);
         if (const Json* v = top.get("image")) read_image(*v);
+        // Relative outline widths are pixels at the height this file asks for.
+        scene_.outline.reference_height = scene_.image.height;
+        if (const Json* v = top.get("outline"))
+            read_scene_outline(*v, "/outline", file_, outline_defaults_, scene_.outline);
         scene_.background = top.color("background", glm::vec3(1.0f));
         scene_.ambient = top.color("ambient", glm::vec3(0.08f));
         if (const Json* v = top.get("materials")) read_materials(*v);
@@ -62,6 +67,7 @@ class SceneReader {
         else {
             Style fallback;
             fallback.name = "default";
+            fallback.outline = outline_defaults_;
             default_style_ = add_style(std::move(fallback));
         }
         if (const Json* v = top.get("lights"))
@@ -180,7 +186,8 @@ class SceneReader {
         if (!value.is_object())
             throw InputError(file_, "/styles", "expected an object of named styles");
         for (const auto& [name, style] : value.items()) {
-            Style s = read_style(style, "/styles/" + escape_json_pointer(name), file_);
+            Style s =
+                read_style(style, "/styles/" + escape_json_pointer(name), file_, outline_defaults_);
             s.name = name;
             style_names_[name] = add_style(std::move(s));
         }
@@ -199,7 +206,7 @@ class SceneReader {
                                  "no style named \"" + value.get<std::string>() + "\" in /styles");
             return it->second;
         }
-        return add_style(read_style(value, pointer, file_));
+        return add_style(read_style(value, pointer, file_, outline_defaults_));
     }
 
     void read_lights(const Json& value) {
@@ -280,6 +287,12 @@ class SceneReader {
         object.translation = transform.translation;
         object.style =
             f.has("style") ? style_index(*f.get("style"), f.pointer_to("style")) : default_style_;
+        if (const Json* outline = f.get("outline")) {
+            // An object's own outline makes it a private copy of its style.
+            Style own = scene_.styles[object.style];
+            own.outline = read_outline(*outline, f.pointer_to("outline"), file_, own.outline);
+            object.style = add_style(std::move(own));
+        }
         const bool names_material = f.has("material");
         object.material = names_material ? material_index(*f.get("material"),
                                                           f.pointer_to("material"), object.name)
@@ -388,6 +401,7 @@ class SceneReader {
     std::map<std::string, std::uint32_t> style_names_;
     std::uint32_t default_material_ = 0;
     std::uint32_t default_style_ = 0;
+    Outline outline_defaults_; ///< the scene's "outline" block, which styles start from
 };
 
 /// "line L, column C" of a byte offset, for JSON syntax errors.

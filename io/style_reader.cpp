@@ -1,6 +1,7 @@
 #include "io/style_reader.h"
 
 #include "io/input_error.h"
+#include "io/outline_reader.h"
 
 namespace inkgrid {
 
@@ -30,9 +31,13 @@ std::optional<glm::vec3> read_color_choice(JsonFields& f, std::string_view key,
 
 } // namespace
 
-Style read_style(const Json& value, const std::string& pointer, const std::string& file) {
+Style read_style(const Json& value, const std::string& pointer, const std::string& file,
+                 const Outline& outline_defaults) {
     JsonFields f(value, pointer, file);
     Style style;
+    style.outline = outline_defaults;
+    if (const Json* outline = f.get("outline"))
+        style.outline = read_outline(*outline, f.pointer_to("outline"), file, outline_defaults);
     hatch::HatchParams& h = style.hatch;
     if (f.has("pattern")) {
         const std::string text = f.string("pattern", "");

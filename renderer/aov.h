@@ -7,7 +7,7 @@
 
 namespace inkgrid {
 
-enum class Aov { phong, surface, ink, energy, depth, normal, object };
+enum class Aov { phong, surface, ink, energy, depth, normal, object, outline };
 
 struct AovInfo {
     Aov aov;

@@ -2,6 +2,7 @@
 
 #include "renderer/camera.h"
 #include "renderer/embree_scene.h"
+#include "renderer/outline_tracer.h"
 #include "renderer/sampling.h"
 #include "renderer/surface_hit.h"
 #include "renderer/texture_sampler.h"
@@ -39,7 +40,7 @@ static_assert(kBlockSize * kBlockSize == kPacketSize);
 /// Everything one sample produces; the beauty colour and each AOV are box-filtered alike.
 struct SampleValues {
     glm::vec3 beauty{0.0f}, phong{0.0f}, surface{0.0f}, normal{0.0f}, id_color{0.0f};
-    float ink = 0.0f, energy = 0.0f, depth = 0.0f;
+    float ink = 0.0f, energy = 0.0f, depth = 0.0f, outline = 0.0f;
 };
 
 /// A cheap monotonic tick count for timing Embree calls inside the loop (the TSC on x86).
@@ -64,6 +65,10 @@ struct Scratch {
     TextureSampler::ThreadStatePtr texture_state{nullptr, nullptr};
     std::uint64_t trace_ticks = 0; ///< time inside Embree calls, counted when not shading
     std::array<glm::vec2, kPacketSize> jitter{}; ///< sample offset from its stratum's centre
+    /// The centre of each sample's stratum, from its pixel's centre: outline coverage is that of
+    /// the stratum's box, so that the boxes of a pixel tile it.
+    std::array<glm::vec2, kPacketSize> stratum_centre{};
+    ProbeRings rings; ///< the block's outline probes
 };
 
 class FrameRenderer {
@@ -72,7 +77,7 @@ class FrameRenderer {
                   const RenderOptions& options)
         : scene_(scene), embree_(embree), textures_(textures), options_(options),
           camera_(scene.camera, scene.image.width, scene.image.height),
-          strata_(stratum_grid(scene.image.spp)) {
+          strata_(stratum_grid(scene.image.spp)), outlines_(scene, camera_) {
         for (std::size_t i = 0; i < scene.objects.size(); ++i) {
             const Object& object = scene.objects[i];
             const Style& style = scene.styles[object.style];
@@ -102,6 +107,7 @@ class FrameRenderer {
             }
     }
 
+    ProbeRings outline_rings() const { return outlines_.make_rings(); }
     int tiles_x() const { return (scene_.image.width + kTileSize - 1) / kTileSize; }
     int tiles_y() const { return (scene_.image.height + kTileSize - 1) / kTileSize; }
     RenderResult take_result() { return {std::move(beauty_), std::move(aovs_), {}}; }
@@ -109,15 +115,23 @@ class FrameRenderer {
   private:
     void render_block(int bx, int by, int x1, int y1, Scratch& scratch) {
         const ImageSettings& settings = scene_.image;
+        LaneMask active{};
+        int count = 0;
+        for (int lane = 0; lane < kPacketSize; ++lane) {
+            const bool inside = bx + lane % kBlockSize < x1 && by + lane / kBlockSize < y1;
+            active.lane[lane] = inside ? -1 : 0;
+            count += inside;
+        }
+        // 0. The outline probes around each pixel, shared by all its samples.
+        if (outlines_.active())
+            outlines_.trace_block(bx, by, active, scratch.rings, options_.shade,
+                                  [&](RayHitPacket& probes, const LaneMask& mask) {
+                                      traced(scratch, [&] { intersect(mask, probes); });
+                                  });
         for (int s = 0; s < settings.spp; ++s) {
             // 1. One primary ray per pixel of the 4x4 block, all for sample s.
-            LaneMask active{};
-            int count = 0;
             for (int lane = 0; lane < kPacketSize; ++lane) {
                 const int x = bx + lane % kBlockSize, y = by + lane / kBlockSize;
-                const bool inside = x < x1 && y < y1;
-                active.lane[lane] = inside ? -1 : 0;
-                count += inside;
                 const PixelSample sample =
                     sample_offset(strata_, s, x, y, settings.seed, settings.jitter);
                 const glm::vec3 d =
@@ -125,6 +139,8 @@ class FrameRenderer {
                 // The footprint box is centred on the stratum, not on the jittered sample, so
                 // that the boxes of a pixel tile it exactly.
                 scratch.jitter[lane] = sample.jitter;
+                scratch.stratum_centre[lane] =
+                    sample.offset - glm::vec2(0.5f) - sample.jitter / glm::vec2(strata_);
                 const glm::vec3 o = camera_.origin();
                 RayPacket& r = scratch.rays.ray;
                 r.org_x[lane] = o.x, r.org_y[lane] = o.y, r.org_z[lane] = o.z;
@@ -139,23 +155,26 @@ class FrameRenderer {
                 scratch.rays.inst_id[lane] = kNoHit;
             }
             scratch.primary_rays += count;
-            traced(scratch, [&] {
-                if (options_.packets)
-                    embree_.intersect(active, scratch.rays);
-                else
-                    embree_.intersect_each(active, scratch.rays);
-            });
+            traced(scratch, [&] { intersect(active, scratch.rays); });
 
             // 2. Surface points of the hits, and shadow rays towards every light.
             for (int lane = 0; lane < kPacketSize; ++lane)
                 prepare_hit(scratch, lane, active.lane[lane] != 0);
             for (std::size_t l = 0; l < scene_.lights.size(); ++l) trace_shadows(scratch, l);
 
-            // 3. Shade and accumulate.
+            // 3. Shade, ink the outlines over the hatching, and accumulate.
             if (!options_.shade) continue;
             for (int lane = 0; lane < kPacketSize; ++lane) {
                 if (!active.lane[lane]) continue;
-                accumulate(bx + lane % kBlockSize, by + lane / kBlockSize, shade(scratch, lane));
+                SampleValues v = shade(scratch, lane);
+                if (outlines_.active()) {
+                    const OutlineSample line =
+                        outlines_.sample(scratch.rings, lane, outlines_.surface(scratch.rays, lane),
+                                         scratch.stratum_centre[lane], embree_);
+                    v.beauty += line.coverage * (line.color - v.beauty);
+                    v.outline = line.coverage;
+                }
+                accumulate(bx + lane % kBlockSize, by + lane / kBlockSize, v);
             }
         }
     }
@@ -222,6 +241,13 @@ class FrameRenderer {
         const std::uint32_t material =
             object.mesh.materials.empty() ? object.material : object.mesh.materials[prim];
         hit.material = &scene_.materials[material];
+    }
+
+    void intersect(const LaneMask& active, RayHitPacket& rays) const {
+        if (options_.packets)
+            embree_.intersect(active, rays);
+        else
+            embree_.intersect_each(active, rays);
     }
 
     /// Fills the shadow packet for light `l`, traces it and records each lane's lighting.
@@ -377,6 +403,9 @@ class FrameRenderer {
             case Aov::object:
                 p[0] += v.id_color.r, p[1] += v.id_color.g, p[2] += v.id_color.b;
                 break;
+            case Aov::outline:
+                p[0] += v.outline;
+                break;
             }
         }
     }
@@ -388,6 +417,7 @@ class FrameRenderer {
     PinholeCamera camera_;
     glm::ivec2 strata_;
     std::vector<ObjectShading> objects_;
+    OutlineTracer outlines_;
     Image beauty_;
     std::vector<std::pair<Aov, Image>> aovs_;
 };
@@ -435,6 +465,7 @@ RenderResult render(const Scene& scene, const PreparedScene& prepared,
     // new guarantees and thread-local storage slots need not.
     tbb::enumerable_thread_specific<std::unique_ptr<Scratch>> scratches([&] {
         auto scratch = std::make_unique<Scratch>(scene.lights.size());
+        scratch->rings = frame.outline_rings();
         scratch->texture_state = textures.make_thread_state();
         return scratch;
     });
@@ -461,6 +492,7 @@ RenderResult render(const Scene& scene, const PreparedScene& prepared,
     for (const auto& scratch : scratches) {
         result.stats.primary_rays += scratch->primary_rays;
         result.stats.shadow_rays += scratch->shadow_rays;
+        result.stats.probe_rays += scratch->rings.rays;
         traced += scratch->trace_ticks;
     }
     if (!options.shade && ticks_total > 0) {

@@ -32,6 +32,7 @@ struct RenderStats {
     double render_seconds = 0; ///< tracing and shading
     std::int64_t primary_rays = 0;
     std::int64_t shadow_rays = 0;
+    std::int64_t probe_rays = 0; ///< outline probes: primary rays that are not shaded
     /// With RenderOptions::shade false: the time spent inside Embree's trace calls, summed over
     /// threads and divided by their number (the frame time of tracing alone). Otherwise 0.
     double trace_seconds = 0;

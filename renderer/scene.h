@@ -66,6 +66,36 @@ struct Material {
     glm::vec2 uv_scale{1.0f};                  ///< texture repeats per unit of (u, v)
 };
 
+/// Ink lines drawn where the image changes from one surface to another (feature lines found by
+/// probe rays, as in Choudhury and Parker's "Ray tracing NPR-style feature lines").
+struct Outline {
+    bool enabled = false;
+    /// Full line width in pixels. Relative widths are pixels at the scene's reference height and
+    /// scale with the rendered height; absolute ones stay the same at any resolution.
+    float width = 2.0f;
+    bool width_relative = true;
+    glm::vec3 color{0.0f};    ///< linear RGB
+    bool silhouette = true;   ///< against the background, or a surface well behind
+    bool boundary = true;     ///< between two materials of one object
+    bool crease = true;       ///< between mesh facets meeting at more than crease_degrees
+    bool intersection = true; ///< where two objects meet or cross
+    float crease_degrees = 60.0f;
+    /// Width taper with depth: scale 1 up to taper_near, taper_scale from taper_far on, linear in
+    /// between. taper_far <= taper_near turns the taper off.
+    float taper_near = 0.0f, taper_far = 0.0f, taper_scale = 1.0f;
+};
+
+/// How outlines are searched for; one setting for the whole image.
+struct OutlineSettings {
+    int probes = 8; ///< probe rays per ring
+    int rings = 1;  ///< rings of probes, evenly spaced out to the widest line's radius
+    int refine = 6; /// bisection steps that place an edge between two probes more exactly
+    /// Two surfaces are one continuous surface when each one's tangent plane predicts the other's
+    /// depth to within this fraction.
+    float depth_threshold = 0.02f;
+    int reference_height = 0; ///< image height at which relative widths are pixels; 0: any
+};
+
 /// How an object is drawn: the grid, its placement, and the two colours of Hall's method.
 struct Style {
     std::string name;
@@ -75,6 +105,7 @@ struct Style {
     bool width_in_pixels = false;           ///< hatch.width is in pixels on screen, not grid units
     std::optional<glm::vec3> shadow_color;  ///< unset: the lit colour C_shd
     std::optional<glm::vec3> surface_color; ///< unset: the diffuse colour kd
+    Outline outline;
 };
 
 /// A triangle mesh in world space.
@@ -115,6 +146,7 @@ struct Scene {
     std::vector<Texture> textures;
     std::vector<Style> styles; ///< never empty once loaded
     std::vector<Object> objects;
+    OutlineSettings outline;
 };
 
 } // namespace inkgrid

@@ -1,0 +1,98 @@
+// Ink outlines from probe rays (Choudhury and Parker, "Ray tracing NPR-style feature lines",
+// 2009): around each camera sample, rays on rings in the image plane are compared with the
+// sample's own surface; where they differ, a line runs between them. This file holds the pure
+// part: comparing two surfaces, deciding whose line it is, and turning the fraction of differing
+// probes into anti-aliased coverage. Internal to renderer/.
+#pragma once
+
+#include "renderer/packet.h"
+#include "renderer/scene.h"
+
+#include <cstdint>
+#include <span>
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+namespace inkgrid {
+
+/// What a camera sample or a probe ray found, as outline detection compares it.
+struct ProbeSurface {
+    std::uint32_t object = kNoHit; ///< kNoHit: the background
+    std::uint32_t material = 0;
+    bool curved = false;      ///< an analytic surface, whose normal never creases
+    glm::vec3 position{0.0f}; ///< world space
+    glm::vec3 ng{0.0f};       ///< unit geometric normal, facing the camera
+    glm::vec3 dir{0.0f};      ///< unit ray direction from the eye
+    float t = 0.0f;           ///< distance along the ray
+};
+
+/// One object's outline, ready for the inner loop: the kinds it draws and its width in pixels
+/// of this render.
+struct OutlineRule {
+    bool silhouette = false, boundary = false, crease = false, intersection = false;
+    float cos_crease = 0.5f;
+    float width = 0.0f; ///< pixels, before the taper
+    glm::vec3 color{0.0f};
+    float taper_near = 0.0f, taper_far = 0.0f, taper_scale = 1.0f;
+
+    bool draws_any() const { return silhouette || boundary || crease || intersection; }
+    /// Line width in pixels at distance `depth` from the eye.
+    float width_at(float depth) const;
+    /// The widest this line gets at any depth.
+    float max_width() const;
+};
+
+/// The rule for `outline` in an image `image_height` pixels high, relative widths scaled from
+/// `reference_height` (0: no scaling).
+OutlineRule make_outline_rule(const Outline& outline, int image_height, int reference_height);
+
+/// Whose line lies between a sample's surface and a probe's: the object whose style draws it.
+struct LineOwner {
+    std::uint32_t object = kNoHit; ///< kNoHit: no line
+    float depth = 0.0f;            ///< where the owner was seen, for its width taper
+};
+
+/// Relative error with which the tangent plane of `a` predicts the depth along `b`'s ray
+/// (infinite when the plane does not face that ray).
+float plane_depth_error(const ProbeSurface& a, const ProbeSurface& b, glm::vec3 eye);
+
+/// Compares a probe with its sample's centre. Lines, in order of precedence:
+/// - silhouette: one side is background, or the depths are not continuous; the nearer surface's
+///   object owns it;
+/// - intersection: two objects meet with continuous depth; owned by the centre's object if its
+///   style draws intersections, else by the probe's;
+/// - boundary: one object, two materials;
+/// - crease: one object, facet normals further apart than its crease angle (meshes only).
+/// `rules` holds one rule per object.
+LineOwner line_owner(const ProbeSurface& centre, const ProbeSurface& probe,
+                     std::span<const OutlineRule> rules, glm::vec3 eye, float depth_threshold);
+
+/// A straight edge fitted to probes around a point.
+struct Edge {
+    glm::vec2 normal{0.0f}; ///< unit, pointing across the edge, towards the differing probes
+    /// The edge lies between these distances from the probes' centre, along `normal`: the
+    /// farthest probe on the near side and the nearest one across. Every probe across: near is
+    /// -infinity.
+    float near = 0.0f, across = 0.0f;
+};
+
+/// Fits a straight edge to probes at `offsets` from a centre, bit i of `differing` set where
+/// probe i lies across the edge. The normal is the direction of the differing probes' offsets
+/// minus the others'. No differing probe, or no direction: a zero edge.
+Edge fit_edge(std::span<const glm::vec2> offsets, std::uint64_t differing);
+
+/// Distance from `p` to the line through `a` and `b` (to `a` when they coincide).
+float distance_to_line(glm::vec2 p, glm::vec2 a, glm::vec2 b);
+
+/// Fraction of a sample's footprint (a box `footprint` pixels wide, across the line) that a line
+/// of `width` pixels covers when its centre line lies `distance` pixels away. Summed across a
+/// line, it gives the line's width exactly.
+float line_coverage(float distance, float width, float footprint);
+
+/// The ring radius, in pixels, that finds every line up to `max_width` for samples of the given
+/// footprint: half the width plus half the footprint, so that a ring with no differing probe
+/// means zero coverage.
+float probe_radius(float max_width, float footprint);
+
+} // namespace inkgrid

@@ -1,0 +1,199 @@
+#include "renderer/outline_tracer.h"
+
+#include "renderer/embree_scene.h"
+#include "renderer/sampling.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <glm/geometric.hpp>
+
+namespace inkgrid {
+
+OutlineTracer::OutlineTracer(const Scene& scene, const PinholeCamera& camera)
+    : scene_(scene), camera_(camera), settings_(scene.outline) {
+    float max_width = 0.0f;
+    for (const Object& object : scene.objects) {
+        rules_.push_back(make_outline_rule(scene.styles[object.style].outline, scene.image.height,
+                                           settings_.reference_height));
+        if (rules_.back().draws_any()) max_width = std::max(max_width, rules_.back().max_width());
+    }
+    active_ = max_width > 0.0f;
+    const ImageSettings& image = scene.image;
+    footprint_ = 1.0f / std::sqrt(float(image.spp));
+    // The ring is centred on the pixel, so it must also reach the lines of samples in the pixel's
+    // corners: half a diagonal further out.
+    const bool centred = image.spp == 1 && !image.jitter;
+    radius_ = probe_radius(max_width, footprint_) + (centred ? 0.0f : 0.70710678f);
+    count_ = settings_.rings * settings_.probes;
+}
+
+ProbeRings OutlineTracer::make_rings() const {
+    ProbeRings rings;
+    rings.hits.resize(std::size_t(count_ * kPacketSize));
+    rings.offsets.resize(std::size_t(count_ * kPacketSize));
+    rings.angles.resize(std::size_t(count_ * kPacketSize));
+    return rings;
+}
+
+void OutlineTracer::fill_packet(int bx, int by, int ring, int k, ProbeRings& rings) const {
+    constexpr float kTwoPi = 6.28318530718f;
+    const float radius = radius_ * float(ring + 1) / float(settings_.rings);
+    const glm::vec3 eye = camera_.origin();
+    RayPacket& r = rings.packet.ray;
+    for (int lane = 0; lane < kPacketSize; ++lane) {
+        const int x = bx + lane % 4, y = by + lane / 4;
+        rings.pixel_centre[std::size_t(lane)] = glm::vec2(float(x) + 0.5f, float(y) + 0.5f);
+        // Each pixel turns its rings by a hash of its own, so that the probes' directions do not
+        // alias with the lines they look for; rings are staggered by half a probe.
+        const std::uint32_t h = hash_u32(std::uint32_t(x) * 0x9e3779b1u ^
+                                         std::uint32_t(y) * 0x85ebca77u ^ scene_.image.seed);
+        const float turn = float(h >> 8) * 0x1p-24f;
+        const float angle =
+            kTwoPi * (float(k) + turn + 0.5f * float(ring)) / float(settings_.probes);
+        const glm::vec2 offset = radius * glm::vec2(std::cos(angle), std::sin(angle));
+        rings.angles[std::size_t(lane * count_ + ring * settings_.probes + k)] = angle;
+        rings.offsets[std::size_t(lane * count_ + ring * settings_.probes + k)] = offset;
+        const glm::vec3 d =
+            camera_.direction(float(x) + 0.5f + offset.x, float(y) + 0.5f + offset.y);
+        r.org_x[lane] = eye.x, r.org_y[lane] = eye.y, r.org_z[lane] = eye.z;
+        r.dir_x[lane] = d.x, r.dir_y[lane] = d.y, r.dir_z[lane] = d.z;
+        r.tnear[lane] = 0.0f;
+        r.tfar[lane] = std::numeric_limits<float>::infinity();
+        r.time[lane] = 0.0f;
+        r.mask[lane] = 0xffffffffu;
+        r.id[lane] = std::uint32_t(lane);
+        r.flags[lane] = 0;
+        rings.packet.geom_id[lane] = kNoHit;
+        rings.packet.inst_id[lane] = kNoHit;
+    }
+}
+
+void OutlineTracer::store_hits(int ring, int k, ProbeRings& rings) const {
+    const int i = ring * settings_.probes + k;
+    for (int lane = 0; lane < kPacketSize; ++lane)
+        rings.hits[std::size_t(lane * count_ + i)] = surface(rings.packet, lane);
+}
+
+ProbeSurface OutlineTracer::surface(const RayHitPacket& rays, int lane) const {
+    ProbeSurface s;
+    const RayPacket& r = rays.ray;
+    s.dir = glm::vec3(r.dir_x[lane], r.dir_y[lane], r.dir_z[lane]);
+    s.object = rays.geom_id[lane];
+    if (s.object == kNoHit) return s;
+    s.t = r.tfar[lane];
+    s.position = camera_.origin() + s.t * s.dir;
+    const Object& object = scene_.objects[s.object];
+    const std::uint32_t prim = rays.prim_id[lane];
+    s.material = object.mesh.materials.empty() ? object.material : object.mesh.materials[prim];
+    if (object.kind == ShapeKind::sphere) {
+        s.curved = true;
+        s.ng = glm::normalize(s.position - object.sphere.center);
+    } else {
+        s.ng = glm::normalize(glm::vec3(rays.ng_x[lane], rays.ng_y[lane], rays.ng_z[lane]));
+    }
+    if (glm::dot(s.ng, s.dir) > 0.0f) s.ng = -s.ng;
+    return s;
+}
+
+ProbeSurface OutlineTracer::trace_one(glm::vec2 at, ProbeRings& rings,
+                                      const EmbreeScene& embree) const {
+    RayHitPacket& packet = rings.packet;
+    RayPacket& r = packet.ray;
+    const glm::vec3 eye = camera_.origin(), d = camera_.direction(at.x, at.y);
+    r.org_x[0] = eye.x, r.org_y[0] = eye.y, r.org_z[0] = eye.z;
+    r.dir_x[0] = d.x, r.dir_y[0] = d.y, r.dir_z[0] = d.z;
+    r.tnear[0] = 0.0f;
+    r.tfar[0] = std::numeric_limits<float>::infinity();
+    r.time[0] = 0.0f;
+    r.mask[0] = 0xffffffffu;
+    r.id[0] = 0;
+    r.flags[0] = 0;
+    packet.geom_id[0] = kNoHit;
+    packet.inst_id[0] = kNoHit;
+    LaneMask first{};
+    first.lane[0] = -1;
+    embree.intersect_each(first, packet);
+    ++rings.rays;
+    return surface(packet, 0);
+}
+
+OutlineSample OutlineTracer::sample(ProbeRings& rings, int lane, const ProbeSurface& centre,
+                                    glm::vec2 offset, const EmbreeScene& embree) const {
+    const glm::vec3 eye = camera_.origin();
+    const std::size_t first = std::size_t(lane * count_);
+    LineOwner owner;
+    std::uint64_t differing = 0;
+    for (int i = 0; i < count_; ++i) {
+        const LineOwner found = line_owner(centre, rings.hits[first + std::size_t(i)], rules_, eye,
+                                           settings_.depth_threshold);
+        if (found.object == kNoHit) continue;
+        differing |= std::uint64_t(1) << i;
+        // Where lines of several objects meet, the nearest object's line wins.
+        if (owner.object == kNoHit || found.depth < owner.depth) owner = found;
+    }
+    if (differing == 0) return {};
+    const OutlineRule& rule = rules_[owner.object];
+    const float width = rule.width_at(owner.depth);
+
+    // A straight edge crosses the outer ring twice. Bisecting the two arcs where the probes
+    // change side places both crossings exactly; the chord between them is the edge. Other
+    // configurations (corners, slivers) fall back to the edge fitted to all probes.
+    const int probes = settings_.probes;
+    const std::size_t outer = first + std::size_t((settings_.rings - 1) * probes);
+    const auto differs_at = [&](int k) {
+        return (differing >> (outer - first + std::size_t(k)) & 1u) != 0;
+    };
+    int transitions = 0, starts[2] = {0, 0};
+    for (int k = 0; k < probes; ++k)
+        if (differs_at(k) != differs_at((k + 1) % probes)) {
+            if (transitions < 2) starts[transitions] = k;
+            ++transitions;
+        }
+    if (transitions != 2) {
+        const Edge edge = fit_edge({&rings.offsets[first], std::size_t(count_)}, differing);
+        if (std::isinf(edge.near) || !(edge.across > edge.near))
+            return {line_coverage(0.0f, width, footprint_), rule.color};
+        const float shift = glm::dot(offset, edge.normal);
+        const float distance = 0.5f * (std::max(0.0f, edge.near - shift) + edge.across - shift);
+        return {line_coverage(distance, width, footprint_), rule.color};
+    }
+    const float radius = radius_;
+    const float step_angle = 6.28318530718f / float(probes);
+    // Each arc runs from an angle on the sample's side (same) to one across the edge (other).
+    float same[2], other[2];
+    for (int j = 0; j < 2; ++j) {
+        const float a = rings.angles[outer + std::size_t(starts[j])];
+        const bool first_differs = differs_at(starts[j]);
+        same[j] = first_differs ? a + step_angle : a;
+        other[j] = first_differs ? a : a + step_angle;
+    }
+    const auto on_ring = [&](float angle) {
+        return radius * glm::vec2(std::cos(angle), std::sin(angle));
+    };
+    const auto coverage_between = [&](float a0, float a1) {
+        return line_coverage(distance_to_line(offset, on_ring(a0), on_ring(a1)), width, footprint_);
+    };
+    const glm::vec2 centre_point = rings.pixel_centre[std::size_t(lane)];
+    for (int step = 0; step < settings_.refine; ++step) {
+        // Stop once the crossings are pinned down as far as the coverage can tell.
+        float lowest = 1.0f, highest = 0.0f;
+        for (float a0 : {same[0], other[0]})
+            for (float a1 : {same[1], other[1]}) {
+                const float c = coverage_between(a0, a1);
+                lowest = std::min(lowest, c), highest = std::max(highest, c);
+            }
+        if (highest - lowest < 0.02f) break;
+        for (int j = 0; j < 2; ++j) {
+            const float middle = 0.5f * (same[j] + other[j]);
+            const ProbeSurface probe = trace_one(centre_point + on_ring(middle), rings, embree);
+            const bool across =
+                line_owner(centre, probe, rules_, eye, settings_.depth_threshold).object != kNoHit;
+            (across ? other[j] : same[j]) = middle;
+        }
+    }
+    return {coverage_between(0.5f * (same[0] + other[0]), 0.5f * (same[1] + other[1])), rule.color};
+}
+
+} // namespace inkgrid
