@@ -1,0 +1,410 @@
+// Outlines on real renders: where the lines fall (against geometry projected analytically), which
+// kinds appear, how wide they are, and what they leave alone.
+#include "render_helpers.h"
+
+#include "hatch/pattern.h"
+#include "renderer/outline.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
+
+#include <catch2/catch.hpp>
+
+using namespace inkgrid;
+using namespace inkgrid::test;
+
+namespace {
+
+/// Projects world points to pixel coordinates exactly as the renderer's pinhole camera does.
+struct Projector {
+    glm::vec3 eye, forward, right, up;
+    float pixel;
+    int width, height;
+
+    explicit Projector(const Scene& scene)
+        : eye(scene.camera.position), width(scene.image.width), height(scene.image.height) {
+        forward = glm::normalize(scene.camera.look_at - eye);
+        right = glm::normalize(glm::cross(forward, scene.camera.up));
+        up = glm::cross(right, forward);
+        pixel = 2.0f * std::tan(0.5f * glm::radians(scene.camera.fov_degrees)) / float(height);
+    }
+    glm::vec2 operator()(glm::vec3 p) const {
+        const glm::vec3 v = p - eye;
+        const float z = glm::dot(v, forward);
+        return {0.5f * float(width) + glm::dot(v, right) / (z * pixel),
+                0.5f * float(height) - glm::dot(v, up) / (z * pixel)};
+    }
+};
+
+struct Segment {
+    glm::vec2 a, b;
+};
+
+float distance_to_segment(glm::vec2 p, const Segment& s) {
+    const glm::vec2 d = s.b - s.a;
+    const float t = std::clamp(glm::dot(p - s.a, d) / glm::dot(d, d), 0.0f, 1.0f);
+    return glm::length(p - (s.a + t * d));
+}
+
+float distance_to_any(glm::vec2 p, const std::vector<Segment>& segments) {
+    float best = std::numeric_limits<float>::infinity();
+    for (const Segment& s : segments) best = std::min(best, distance_to_segment(p, s));
+    return best;
+}
+
+/// The edges of an axis-aligned box, each with whether it is on the silhouette (one adjacent
+/// face towards the eye, one away) or inside the outline (both towards it); hidden edges left out.
+struct BoxEdges {
+    std::vector<Segment> silhouette, inner;
+};
+
+BoxEdges box_edges(glm::vec3 center, glm::vec3 size, glm::vec3 eye, const Projector& project) {
+    BoxEdges edges;
+    const glm::vec3 half = 0.5f * size;
+    const auto faces_eye = [&](glm::vec3 n) {
+        return glm::dot(n, eye - (center + n * half)) > 0.0f;
+    };
+    for (int i = 0; i < 3; ++i)
+        for (int j = i + 1; j < 3; ++j)
+            for (float si : {-1.0f, 1.0f})
+                for (float sj : {-1.0f, 1.0f}) {
+                    glm::vec3 a(0.0f), b(0.0f);
+                    a[i] = si, b[j] = sj;
+                    const int k = 3 - i - j;
+                    glm::vec3 p = center + a * half + b * half, q = p;
+                    p[k] -= half[k], q[k] += half[k];
+                    const bool fa = faces_eye(a), fb = faces_eye(b);
+                    if (!fa && !fb) continue;
+                    (fa && fb ? edges.inner : edges.silhouette).push_back({project(p), project(q)});
+                }
+    return edges;
+}
+
+float sum(const Image& image) {
+    double total = 0;
+    for (float v : image.pixels) total += v;
+    return float(total);
+}
+
+bool identical(const Image& a, const Image& b) {
+    return a.width == b.width && a.height == b.height && a.channels == b.channels &&
+           std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(float)) == 0;
+}
+
+/// A unit cube on a plain floor, a wall far behind, seen from above one corner.
+std::string cube_scene(const std::string& outline, int width = 200, int height = 150) {
+    return R"({
+      "camera": { "position": [2.2, 1.9, 3.1], "look_at": [0, 0.45, 0], "fov": 35 },
+      "image": { "width": )" +
+           std::to_string(width) + R"(, "height": )" + std::to_string(height) +
+           R"(, "spp": 4 },
+      "outline": )" +
+           outline +
+           R"(,
+      "objects": [
+        { "type": "box", "center": [0, 0.5, 0], "size": [1, 1, 1] },
+        { "type": "plane", "point": [0, 0, -4], "normal": [0, 0, 1], "size": [40, 40] }
+      ]
+    })";
+}
+
+} // namespace
+
+TEST_CASE("silhouette pixels of a cube lie within a pixel of its projected outline",
+          "[outline][render]") {
+    const Scene scene = scene_from_json(cube_scene(
+        R"({ "width": 1, "units": "pixels", "crease": false, "boundary": false,
+             "intersection": false })"));
+    const RenderResult r = render_with(scene, {Aov::outline});
+    const Image& outline = *r.aov(Aov::outline);
+    const Projector project(scene);
+    const BoxEdges edges = box_edges({0, 0.5f, 0}, glm::vec3(1.0f), scene.camera.position, project);
+    REQUIRE(edges.silhouette.size() == 6);
+    REQUIRE(edges.inner.size() == 3);
+
+    float perimeter = 0, worst = 0;
+    for (const Segment& s : edges.silhouette) perimeter += glm::length(s.b - s.a);
+    for (int y = 0; y < outline.height; ++y)
+        for (int x = 0; x < outline.width; ++x) {
+            const float ink = outline.at(x, y)[0];
+            if (ink < 0.25f) continue;
+            const float d = distance_to_any({x + 0.5f, y + 0.5f}, edges.silhouette);
+            worst = std::max(worst, d);
+        }
+    INFO("farthest inked pixel centre from the projected silhouette: " << worst << " px");
+    CHECK(worst <= 1.0f);
+    // And the line is all there: the ink adds up to its length times its width.
+    INFO("ink " << sum(outline) << " for a perimeter of " << perimeter << " px");
+    CHECK(sum(outline) == Approx(perimeter * 1.0f).epsilon(0.05));
+}
+
+TEST_CASE("a box's visible edges are creased at 90 degrees; its flat faces stay clean",
+          "[outline][render]") {
+    const Scene scene = scene_from_json(cube_scene(R"({ "width": 2, "units": "pixels" })"));
+    const RenderResult r = render_with(scene, {Aov::outline});
+    const Image& outline = *r.aov(Aov::outline);
+    const Projector project(scene);
+    const BoxEdges edges = box_edges({0, 0.5f, 0}, glm::vec3(1.0f), scene.camera.position, project);
+
+    // Along each inner edge, away from its ends, the line is solid.
+    for (const Segment& s : edges.inner)
+        for (float t = 0.2f; t <= 0.8f; t += 0.05f) {
+            const glm::vec2 p = s.a + t * (s.b - s.a);
+            float darkest = 0;
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx)
+                    darkest = std::max(darkest, outline.at(int(p.x) + dx, int(p.y) + dy)[0]);
+            INFO("inner edge at (" << p.x << ", " << p.y << ")");
+            CHECK(darkest > 0.9f);
+        }
+    // Pixels of the faces more than 1.5 px from any visible edge carry no ink at all; the
+    // floor-less wall behind is clean too, except where the cube meets nothing.
+    std::vector<Segment> all = edges.silhouette;
+    all.insert(all.end(), edges.inner.begin(), edges.inner.end());
+    int inked_away = 0, checked = 0;
+    for (int y = 0; y < outline.height; ++y)
+        for (int x = 0; x < outline.width; ++x) {
+            if (distance_to_any({x + 0.5f, y + 0.5f}, all) <= 1.5f + 0.71f) continue;
+            ++checked;
+            inked_away += outline.at(x, y)[0] > 0.0f;
+        }
+    CHECK(checked > 20000);
+    CHECK(inked_away == 0);
+
+    // With creases off, the inner edges carry no line.
+    Scene no_crease = scene;
+    for (Style& style : no_crease.styles) style.outline.crease = false;
+    const Image plain = *render_with(no_crease, {Aov::outline}).aov(Aov::outline);
+    for (const Segment& s : edges.inner) {
+        const glm::vec2 p = s.a + 0.5f * (s.b - s.a);
+        CHECK(plain.at(int(p.x), int(p.y))[0] == 0.0f);
+    }
+}
+
+namespace {
+/// A latitude-longitude sphere of `rings` x 2 `rings` quads, flat-faceted.
+Mesh tessellated_sphere(glm::vec3 center, float radius, int rings) {
+    Mesh mesh;
+    const int segments = 2 * rings;
+    for (int i = 0; i <= rings; ++i)
+        for (int j = 0; j <= segments; ++j) {
+            const float theta = 3.14159265f * float(i) / float(rings);
+            const float phi = 2.0f * 3.14159265f * float(j) / float(segments);
+            mesh.positions.push_back(center + radius * glm::vec3(std::sin(theta) * std::cos(phi),
+                                                                 std::cos(theta),
+                                                                 std::sin(theta) * std::sin(phi)));
+        }
+    const auto at = [&](int i, int j) { return std::uint32_t(i * (segments + 1) + j); };
+    for (int i = 0; i < rings; ++i)
+        for (int j = 0; j < segments; ++j) {
+            if (i > 0) mesh.triangles.push_back({at(i, j), at(i + 1, j), at(i, j + 1)});
+            if (i < rings - 1)
+                mesh.triangles.push_back({at(i, j + 1), at(i + 1, j), at(i + 1, j + 1)});
+        }
+    return mesh;
+}
+
+Scene sphere_scene(int rings) {
+    Scene scene = scene_from_json(R"({
+      "camera": { "position": [0, 0, 4], "look_at": [0, 0, 0], "fov": 40 },
+      "image": { "width": 160, "height": 120, "spp": 4 },
+      "outline": { "width": 2, "units": "pixels" },
+      "objects": [ { "type": "sphere", "radius": 1 } ]
+    })");
+    scene.objects[0].kind = ShapeKind::mesh;
+    scene.objects[0].mesh = tessellated_sphere(glm::vec3(0.0f), 1.0f, rings);
+    return scene;
+}
+} // namespace
+
+TEST_CASE("a finely tessellated sphere has no line but its silhouette", "[outline][render]") {
+    // 48 x 96 quads: neighbouring facets meet at under 8 degrees, far below the 60 default.
+    const Scene scene = sphere_scene(48);
+    const RenderResult r = render_with(scene, {Aov::outline, Aov::object});
+    const Image& outline = *r.aov(Aov::outline);
+    const Image& object = *r.aov(Aov::object);
+    const auto on_sphere = [&](int x, int y) { return object.at(x, y)[0] > 0.0f; };
+    int interior = 0, inked_interior = 0;
+    for (int y = 4; y < outline.height - 4; ++y)
+        for (int x = 4; x < outline.width - 4; ++x) {
+            bool deep = true; // every pixel within 3 px sees only the sphere
+            for (int dy = -3; dy <= 3 && deep; ++dy)
+                for (int dx = -3; dx <= 3 && deep; ++dx)
+                    deep = on_sphere(x + dx, y + dy) &&
+                           object.at(x + dx, y + dy)[0] == object.at(x, y)[0];
+            if (!deep) continue;
+            ++interior;
+            inked_interior += outline.at(x, y)[0] > 0.0f;
+        }
+    CHECK(interior > 3000);
+    CHECK(inked_interior == 0);
+    // The silhouette is there: a circle of radius about 1 / (4 tan 20 deg) of the half height.
+    const float radius_px = 60.0f / (std::tan(glm::radians(20.0f)) * std::sqrt(15.0f));
+    const float circumference = 2.0f * 3.14159265f * radius_px;
+    INFO("ink " << sum(outline) << ", circumference " << circumference);
+    CHECK(sum(outline) == Approx(2.0f * circumference).epsilon(0.1));
+
+    // A coarse sphere (8 x 16 quads, 22.5 degrees between facets) creases at a 20 degree angle.
+    Scene coarse = sphere_scene(8);
+    for (Style& style : coarse.styles) style.outline.crease_degrees = 20.0f;
+    const Image creased = *render_with(coarse, {Aov::outline}).aov(Aov::outline);
+    CHECK(sum(creased) > 2.0f * sum(outline));
+}
+
+TEST_CASE("line width matches the request at two resolutions, relative or in pixels",
+          "[outline][render]") {
+    // A wall's left edge, seen straight on, in front of the background: a vertical silhouette.
+    const auto measure = [](const std::string& units, int height) {
+        Scene scene = scene_from_json(R"({
+          "camera": { "position": [0, 0, 5], "look_at": [0, 0, 0], "fov": 40 },
+          "image": { "width": 128, "height": 128, "spp": 4 },
+          "outline": { "width": 3, "units": ")" +
+                                      units + R"(" },
+          "objects": [ { "type": "plane", "point": [2, 0, 0], "normal": [0, 0, 1],
+                         "size": [4, 10] } ]
+        })");
+        scene.image.width = scene.image.height = height; // as --width/--height would
+        const Image outline = *render_with(scene, {Aov::outline}).aov(Aov::outline);
+        // Integrated ink across the edge, averaged over the middle rows.
+        double total = 0;
+        int rows = 0;
+        for (int y = height / 4; y < 3 * height / 4; ++y, ++rows)
+            for (int x = 0; x < outline.width; ++x) total += outline.at(x, y)[0];
+        return float(total / rows);
+    };
+    const float relative_128 = measure("relative", 128), relative_256 = measure("relative", 256);
+    const float pixels_128 = measure("pixels", 128), pixels_256 = measure("pixels", 256);
+    INFO("relative: " << relative_128 << " px at 128, " << relative_256 << " px at 256");
+    INFO("pixels: " << pixels_128 << " px at 128, " << pixels_256 << " px at 256");
+    CHECK(relative_128 == Approx(3.0f).epsilon(0.05));
+    CHECK(relative_256 == Approx(6.0f).epsilon(0.05));
+    CHECK(pixels_128 == Approx(3.0f).epsilon(0.05));
+    CHECK(pixels_256 == Approx(3.0f).epsilon(0.05));
+}
+
+TEST_CASE("two crossing boxes get a line along their intersection", "[outline][render]") {
+    // A thin slab through the middle of a cube: its top face meets the cube's front face along
+    // y = 0.6, z = 0.5.
+    const std::string json = R"({
+      "camera": { "position": [0.6, 2.0, 3.5], "look_at": [0, 0.5, 0], "fov": 35 },
+      "image": { "width": 200, "height": 150, "spp": 4 },
+      "outline": { "width": 2, "units": "pixels" },
+      "objects": [
+        { "type": "box", "center": [0, 0.5, 0], "size": [1, 1, 1] },
+        { "type": "box", "center": [0, 0.5, 0], "size": [2.4, 0.2, 2] }
+      ]
+    })";
+    Scene scene = scene_from_json(json);
+    const Projector project(scene);
+    const Segment crossing{project({-0.4f, 0.6f, 0.5f}), project({0.4f, 0.6f, 0.5f})};
+    const auto ink_along = [&](const Scene& s) {
+        const Image outline = *render_with(s, {Aov::outline}).aov(Aov::outline);
+        float weakest = 1.0f;
+        for (float t = 0.0f; t <= 1.0f; t += 0.05f) {
+            const glm::vec2 p = crossing.a + t * (crossing.b - crossing.a);
+            float darkest = 0;
+            for (int dy = -1; dy <= 1; ++dy)
+                darkest = std::max(darkest, outline.at(int(p.x), int(p.y) + dy)[0]);
+            weakest = std::min(weakest, darkest);
+        }
+        return weakest;
+    };
+    CHECK(ink_along(scene) > 0.9f);
+    for (Style& style : scene.styles) style.outline.intersection = false;
+    CHECK(ink_along(scene) == 0.0f);
+}
+
+TEST_CASE("outlines ink over the hatching and nothing else", "[outline][invariant][render]") {
+    Scene scene = small_kitchen(96, 72, 1);
+    scene.image.jitter = false;
+    for (Style& style : scene.styles) style.hatch.pattern = *hatch::parse_pattern("11111111");
+    const RenderResult plain = render_with(scene, {Aov::phong});
+
+    // Enabled with every kind switched off: the very same image.
+    Scene no_kinds = scene;
+    for (Style& style : no_kinds.styles) {
+        style.outline.enabled = true;
+        style.outline.silhouette = style.outline.boundary = false;
+        style.outline.crease = style.outline.intersection = false;
+    }
+    CHECK(identical(render_with(no_kinds, {}).beauty, plain.beauty));
+
+    // On: at one sample per pixel the beauty is the Phong colour mixed towards the ink colour
+    // by exactly the outline coverage.
+    Scene inked = scene;
+    for (Style& style : inked.styles) {
+        style.outline.enabled = true;
+        style.outline.width_relative = false;
+        style.outline.color = glm::vec3(0.1f, 0.2f, 0.9f);
+    }
+    const RenderResult r = render_with(inked, {Aov::phong, Aov::outline});
+    const Image& phong = *r.aov(Aov::phong);
+    const Image& outline = *r.aov(Aov::outline);
+    CHECK(sum(outline) > 100.0f);
+    float worst = 0;
+    for (int y = 0; y < r.beauty.height; ++y)
+        for (int x = 0; x < r.beauty.width; ++x)
+            for (int c = 0; c < 3; ++c) {
+                const float a = outline.at(x, y)[0];
+                const float expected =
+                    phong.at(x, y)[c] + a * (inked.styles[0].outline.color[c] - phong.at(x, y)[c]);
+                worst = std::max(worst, std::abs(r.beauty.at(x, y)[c] - expected));
+            }
+    CHECK(worst < 1e-5f);
+}
+
+TEST_CASE("outlined images are the same for 1 and 2 threads", "[outline][render]") {
+    Scene scene = small_kitchen(150, 101, 4);
+    for (Style& style : scene.styles) style.outline.enabled = true;
+    const RenderResult one = render_with(scene, {Aov::outline}, 1);
+    const RenderResult two = render_with(scene, {Aov::outline}, 2);
+    CHECK(identical(one.beauty, two.beauty));
+    CHECK(identical(*one.aov(Aov::outline), *two.aov(Aov::outline)));
+    CHECK(one.stats.probe_rays == two.stats.probe_rays);
+    CHECK(one.stats.probe_rays >= 150 * 101 * 8);
+}
+
+TEST_CASE("an edge fitted to ring probes and the coverage of a line", "[outline]") {
+    // Straight edges at random distances and angles through a ring of 8 probes of radius 2.
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+    for (int trial = 0; trial < 1000; ++trial) {
+        const float angle = 6.2831853f * unit(rng), distance = 1.9f * unit(rng);
+        const glm::vec2 normal(std::cos(angle), std::sin(angle));
+        std::array<glm::vec2, 8> offsets;
+        std::uint64_t differing = 0;
+        const float turn = unit(rng);
+        for (int k = 0; k < 8; ++k) {
+            const float a = 6.2831853f * (float(k) + turn) / 8.0f;
+            offsets[std::size_t(k)] = 2.0f * glm::vec2(std::cos(a), std::sin(a));
+            if (glm::dot(offsets[std::size_t(k)], normal) > distance)
+                differing |= std::uint64_t(1) << k;
+        }
+        if (differing == 0) continue;
+        const Edge edge = fit_edge(offsets, differing);
+        INFO("trial " << trial);
+        CHECK(glm::dot(edge.normal, normal) > std::cos(glm::radians(23.0f)));
+        CHECK(edge.near <= edge.across);
+    }
+    // Coverage of a box footprint by a line: exact values, and the integral is the width.
+    CHECK(line_coverage(0.0f, 2.0f, 1.0f) == 1.0f);
+    CHECK(line_coverage(1.0f, 2.0f, 1.0f) == Approx(0.5f));
+    CHECK(line_coverage(-1.0f, 2.0f, 1.0f) == Approx(0.5f));
+    CHECK(line_coverage(1.5f, 2.0f, 1.0f) == 0.0f);
+    CHECK(line_coverage(0.0f, 0.5f, 1.0f) == Approx(0.5f)); // thinner than the footprint
+    for (float width : {0.5f, 1.0f, 2.5f}) {
+        double integral = 0;
+        for (float d = -5.0f; d < 5.0f; d += 0.001f)
+            integral += 0.001 * line_coverage(d, width, 0.7f);
+        CHECK(integral == Approx(width).epsilon(0.002));
+    }
+    CHECK(distance_to_line({0, 0}, {1, -1}, {1, 1}) == Approx(1.0f));
+}
