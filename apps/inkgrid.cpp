@@ -97,7 +97,7 @@ void apply_overrides(Scene& scene, const RenderArgs& args) {
 }
 
 std::string summary_line(const Scene& scene, int threads, const RenderStats& stats) {
-    const double rays = double(stats.primary_rays + stats.shadow_rays);
+    const double rays = double(stats.primary_rays + stats.shadow_rays + stats.probe_rays);
     const double seconds = stats.render_seconds;
     char line[256];
     std::snprintf(

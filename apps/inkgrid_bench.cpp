@@ -65,7 +65,7 @@ struct Result {
     double load_s = 0, build_s = 0;
     Timing render; ///< at the highest thread count
     Timing render_1thread;
-    long long primary = 0, shadow = 0;
+    long long primary = 0, shadow = 0, probe = 0;
     double mrays = 0, raw16_mrays = 0, raw1_mrays = 0;
     double unshaded_s = 0; ///< frame time with ray set-up and tracing but no shading
     double speedup = 0;
@@ -130,8 +130,10 @@ Result run(const Workload& w, int threads, int warmup, int frames) {
     options.threads = threads;
     RenderStats stats;
     r.render = time_frames(scene, embree, options, warmup, frames, &stats);
-    r.primary = stats.primary_rays, r.shadow = stats.shadow_rays;
-    const double rays = double(r.primary + r.shadow);
+    r.primary = stats.primary_rays, r.shadow = stats.shadow_rays, r.probe = stats.probe_rays;
+    // Outline probes are rays too. The unshaded frames trace the probe rings but not the few
+    // bisection rays that refine edges, so the raw figures err on the fast side.
+    const double rays = double(r.primary + r.shadow + r.probe);
     r.mrays = rays / r.render.median * 1e-6;
 
     // The limit: the same rays, timed inside Embree's calls only (no ray set-up, no shading).
@@ -190,6 +192,7 @@ nlohmann::json to_json(const Result& r) {
             {"render_seconds_1_thread", timing(r.render_1thread)},
             {"primary_rays", r.primary},
             {"shadow_rays", r.shadow},
+            {"outline_probe_rays", r.probe},
             {"mrays_per_second", r.mrays},
             {"raw_packet16_mrays_per_second", r.raw16_mrays},
             {"raw_single_mrays_per_second", r.raw1_mrays},
@@ -264,7 +267,8 @@ int main(int argc, char** argv) {
         {"bunny 1MP", bunny_scene(1024, 1024, 1)},
         {"bunny 4MP", bunny_scene(2048, 2048, 1)},
     };
-    // The cost of each anti-aliasing, tone and texture method on the kitchen at 1 MP, 4 spp.
+    // The cost of each anti-aliasing, tone, texture and outline method on the kitchen at 1 MP,
+    // 4 spp.
     const auto kitchen_with = [](std::function<void(Scene&)> change) {
         return [change] {
             Scene s = load_default_scene().scene;
@@ -292,6 +296,10 @@ int main(int argc, char** argv) {
              st.width_in_pixels = true;
              st.hatch.width = 1.0f;
          })),
+         false},
+        {"method no outline", kitchen_with([](Scene& s) {
+             for (Style& st : s.styles) st.outline.enabled = false;
+         }),
          false},
         {"method phong",
          kitchen_with(each_style([](Style& st) { st.hatch.pattern = hatch::Pattern{0xff}; })),

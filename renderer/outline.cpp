@@ -37,42 +37,6 @@ OutlineRule make_outline_rule(const Outline& outline, int image_height, int refe
     return rule;
 }
 
-float plane_depth_error(const ProbeSurface& a, const ProbeSurface& b, glm::vec3 eye) {
-    const float facing = glm::dot(b.dir, a.ng);
-    if (!(facing < -1e-6f)) return std::numeric_limits<float>::infinity();
-    const float predicted = glm::dot(a.position - eye, a.ng) / facing;
-    return std::abs(b.t - predicted) / b.t;
-}
-
-LineOwner line_owner(const ProbeSurface& centre, const ProbeSurface& probe,
-                     std::span<const OutlineRule> rules, glm::vec3 eye, float depth_threshold) {
-    const auto owned_if = [](bool draws, const ProbeSurface& s) {
-        return draws ? LineOwner{s.object, s.t} : LineOwner{};
-    };
-    if (centre.object == kNoHit) {
-        if (probe.object == kNoHit) return {};
-        return owned_if(rules[probe.object].silhouette, probe);
-    }
-    if (probe.object == kNoHit) return owned_if(rules[centre.object].silhouette, centre);
-
-    // Continuous when either tangent plane predicts the other's depth: a crease or a contact
-    // bends the surface but does not break it, while an edge in front of a distant wall does.
-    const bool continuous = std::min(plane_depth_error(centre, probe, eye),
-                                     plane_depth_error(probe, centre, eye)) <= depth_threshold;
-    if (!continuous) {
-        const ProbeSurface& nearer = centre.t <= probe.t ? centre : probe;
-        return owned_if(rules[nearer.object].silhouette, nearer);
-    }
-    if (centre.object != probe.object) {
-        if (rules[centre.object].intersection) return {centre.object, centre.t};
-        return owned_if(rules[probe.object].intersection, probe);
-    }
-    const OutlineRule& rule = rules[centre.object];
-    if (centre.material != probe.material) return owned_if(rule.boundary, centre);
-    const bool creased = !centre.curved && glm::dot(centre.ng, probe.ng) < rule.cos_crease;
-    return owned_if(rule.crease && creased, centre);
-}
-
 Edge fit_edge(std::span<const glm::vec2> offsets, std::uint64_t differing) {
     glm::vec2 across(0.0f);
     for (std::size_t i = 0; i < offsets.size(); ++i)

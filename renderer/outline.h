@@ -8,9 +8,13 @@
 #include "renderer/packet.h"
 #include "renderer/scene.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <span>
 
+#include <glm/geometric.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
@@ -55,7 +59,12 @@ struct LineOwner {
 
 /// Relative error with which the tangent plane of `a` predicts the depth along `b`'s ray
 /// (infinite when the plane does not face that ray).
-float plane_depth_error(const ProbeSurface& a, const ProbeSurface& b, glm::vec3 eye);
+inline float plane_depth_error(const ProbeSurface& a, const ProbeSurface& b, glm::vec3 eye) {
+    const float facing = glm::dot(b.dir, a.ng);
+    if (!(facing < -1e-6f)) return std::numeric_limits<float>::infinity();
+    const float predicted = glm::dot(a.position - eye, a.ng) / facing;
+    return std::abs(b.t - predicted) / b.t;
+}
 
 /// Compares a probe with its sample's centre. Lines, in order of precedence:
 /// - silhouette: one side is background, or the depths are not continuous; the nearer surface's
@@ -65,8 +74,35 @@ float plane_depth_error(const ProbeSurface& a, const ProbeSurface& b, glm::vec3 
 /// - boundary: one object, two materials;
 /// - crease: one object, facet normals further apart than its crease angle (meshes only).
 /// `rules` holds one rule per object.
-LineOwner line_owner(const ProbeSurface& centre, const ProbeSurface& probe,
-                     std::span<const OutlineRule> rules, glm::vec3 eye, float depth_threshold);
+inline LineOwner line_owner(const ProbeSurface& centre, const ProbeSurface& probe,
+                            std::span<const OutlineRule> rules, glm::vec3 eye,
+                            float depth_threshold) {
+    const auto owned_if = [](bool draws, const ProbeSurface& s) {
+        return draws ? LineOwner{s.object, s.t} : LineOwner{};
+    };
+    if (centre.object == kNoHit) {
+        if (probe.object == kNoHit) return {};
+        return owned_if(rules[probe.object].silhouette, probe);
+    }
+    if (probe.object == kNoHit) return owned_if(rules[centre.object].silhouette, centre);
+
+    // Continuous when either tangent plane predicts the other's depth: a crease or a contact
+    // bends the surface but does not break it, while an edge in front of a distant wall does.
+    const bool continuous = plane_depth_error(centre, probe, eye) <= depth_threshold ||
+                            plane_depth_error(probe, centre, eye) <= depth_threshold;
+    if (!continuous) {
+        const ProbeSurface& nearer = centre.t <= probe.t ? centre : probe;
+        return owned_if(rules[nearer.object].silhouette, nearer);
+    }
+    if (centre.object != probe.object) {
+        if (rules[centre.object].intersection) return {centre.object, centre.t};
+        return owned_if(rules[probe.object].intersection, probe);
+    }
+    const OutlineRule& rule = rules[centre.object];
+    if (centre.material != probe.material) return owned_if(rule.boundary, centre);
+    const bool creased = !centre.curved && glm::dot(centre.ng, probe.ng) < rule.cos_crease;
+    return owned_if(rule.crease && creased, centre);
+}
 
 /// A straight edge fitted to probes around a point.
 struct Edge {

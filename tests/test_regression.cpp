@@ -150,3 +150,6 @@ TEST_CASE("regression: kitchen", "[regression]") {
 TEST_CASE("regression: example", "[regression]") {
     check_scene("example");
 }
+TEST_CASE("regression: outlines", "[regression]") {
+    check_scene("outlines");
+}
