@@ -15,6 +15,9 @@ Scene small_kitchen(int width, int height, int spp) {
     scene.image.width = width;
     scene.image.height = height;
     scene.image.spp = spp;
+    // The method's invariants are about the hatching: tests that want the kitchen's outlines
+    // switch them back on.
+    for (Style& style : scene.styles) style.outline.enabled = false;
     return scene;
 }
 

@@ -11,7 +11,7 @@ namespace inkgrid::test {
 /// Parses scene JSON written in a test (paths relative to the source tree's assets/scenes).
 Scene scene_from_json(const std::string& json);
 
-/// The built-in kitchen at a test-sized resolution.
+/// The built-in kitchen at a test-sized resolution, outlines off.
 Scene small_kitchen(int width = 128, int height = 96, int spp = 4);
 
 /// Renders with the given AOVs and thread count.
