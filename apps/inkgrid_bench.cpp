@@ -211,7 +211,7 @@ int main(int argc, char** argv) {
     bool quick = false;
     std::string json_path;
     int threads = 2, warmup = 1, frames = 3;
-    std::string only;
+    std::vector<std::string> only;
     app.add_flag("--quick", quick, "A subset that runs in under 30 seconds");
     app.add_option("--json", json_path, "Also write the results as JSON to this file");
     app.add_option("--threads", threads, "Threads for the main figures (default 2)")
@@ -219,7 +219,8 @@ int main(int argc, char** argv) {
     app.add_option("--warmup", warmup, "Warm-up frames per measurement")->check(CLI::Range(0, 100));
     app.add_option("--frames", frames, "Measured frames per measurement (median, min, max)")
         ->check(CLI::Range(1, 1000));
-    app.add_option("--only", only, "Run only workloads whose name contains this text");
+    app.add_option("--only", only,
+                   "Run only workloads whose name contains this text (repeatable: any of them)");
     CLI11_PARSE(app, argc, argv);
     if (quick) warmup = std::min(warmup, 1), frames = std::min(frames, 2);
 
@@ -326,7 +327,10 @@ int main(int argc, char** argv) {
     print_header();
     nlohmann::json out = nlohmann::json::array();
     for (const Workload& w : workloads) {
-        if (!only.empty() && w.name.find(only) == std::string::npos) continue;
+        const auto named = [&](const std::string& text) {
+            return w.name.find(text) != std::string::npos;
+        };
+        if (!only.empty() && std::none_of(only.begin(), only.end(), named)) continue;
         const Result r = run(w, threads, warmup, frames);
         print_row(r);
         out.push_back(to_json(r));
