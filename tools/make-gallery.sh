@@ -129,8 +129,24 @@ section "Showcase" showcase.png \
   "Every object in its own style: Suzanne cross-hatched in dark ink on an object-anchored, rotated
 grid; the bunny in navy lines; the ball half-toned; the cube in lines that follow its faces; the
 wall in large half-tone dots of red ink, bigger in the shadows; the floor in one family of lines.
-A warm key light and a blue fill." \
+A warm key light and a blue fill. Black ink outlines, 2 pixels wide at 480 lines." \
   "$(render showcase)"
+section "Ink outlines" outlines.png \
+  "A cube cross-hatched through a lined slab, a green half-toned ball with a green outline and a two-tone box, all outlined in black ink on a gridded floor" \
+  "Every kind of outline (see [the format](scene-format.md#outline) and [how they are found](outlines.md)):
+silhouettes against the background and against surfaces behind; creases on the boxes' edges,
+where faces meet at 90°; the intersection where the slab passes through the cube and where both
+stand on the floor; the material boundary around the two-tone box, across flat faces. The ball's
+style overrides the colour and width; the floor's object switches its own silhouette off, so its
+far edge stays open. Lines thin with distance (\`taper\`)." \
+  "$(render outlines)"
+"$inkgrid" render assets/scenes/outlines.json -o /tmp/inkgrid-gallery-beauty.png --aov "outline=$images/outlines-aov.png" --quiet 2>/dev/null
+rm -f /tmp/inkgrid-gallery-beauty.png
+section "The outline AOV" outlines-aov.png \
+  "The same scene's outlines alone, white on black" \
+  "The \`outline\` AOV of the same render: each pixel's ink coverage, anti-aliased (the lines are
+box-filtered over each sample's stratum, so a straight line's pixels add up to its width)." \
+  "$shown_inkgrid render assets/scenes/outlines.json -o outlines.png --aov outline=$images/outlines-aov.png"
 section "The bunny in coloured light" bunny.png \
   "The Stanford bunny cross-hatched, with orange lines on its left and blue lines on its right" \
   "The Stanford bunny (\`../models/bunny.obj\`, scaled to about one unit) cross-hatched, under an
