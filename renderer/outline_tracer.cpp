@@ -137,28 +137,49 @@ OutlineSample OutlineTracer::sample(ProbeRings& rings, int lane, const ProbeSurf
     const OutlineRule& rule = rules_[owner.object];
     const float width = rule.width_at(owner.depth);
 
+    const glm::vec2 centre_point = rings.pixel_centre[std::size_t(lane)];
+    const auto differs_at_point = [&](glm::vec2 at) {
+        const ProbeSurface probe = trace_one(centre_point + at, rings, embree);
+        return line_owner(centre, probe, rules_, eye, settings_.depth_threshold).object != kNoHit;
+    };
+    // Corners, slivers and junctions are no straight edge. Bisecting the segment from the sample
+    // to its nearest differing probe finds a point of the boundary, whose distance bounds the
+    // sample's distance to it.
+    const auto corner_coverage = [&] {
+        glm::vec2 across(0.0f);
+        float nearest = std::numeric_limits<float>::infinity();
+        for (int i = 0; i < count_; ++i) {
+            const glm::vec2 q = rings.offsets[first + std::size_t(i)];
+            const float d = glm::length(q - offset);
+            if ((differing >> i & 1u) && d < nearest) nearest = d, across = q;
+        }
+        glm::vec2 near = offset;
+        for (int step = 0; step < settings_.refine; ++step) {
+            const glm::vec2 middle = 0.5f * (near + across);
+            (differs_at_point(middle) ? across : near) = middle;
+        }
+        return OutlineSample{
+            line_coverage(glm::length(0.5f * (near + across) - offset), width, footprint_),
+            rule.color};
+    };
+
     // A straight edge crosses the outer ring twice. Bisecting the two arcs where the probes
-    // change side places both crossings exactly; the chord between them is the edge. Other
-    // configurations (corners, slivers) fall back to the edge fitted to all probes.
+    // change side places both crossings exactly; the chord between them is the edge.
     const int probes = settings_.probes;
     const std::size_t outer = first + std::size_t((settings_.rings - 1) * probes);
     const auto differs_at = [&](int k) {
         return (differing >> (outer - first + std::size_t(k)) & 1u) != 0;
     };
     int transitions = 0, starts[2] = {0, 0};
-    for (int k = 0; k < probes; ++k)
+    glm::vec2 differing_side(0.0f); // mean of the differing probes of the outer ring
+    for (int k = 0; k < probes; ++k) {
+        if (differs_at(k)) differing_side += rings.offsets[outer + std::size_t(k)];
         if (differs_at(k) != differs_at((k + 1) % probes)) {
             if (transitions < 2) starts[transitions] = k;
             ++transitions;
         }
-    if (transitions != 2) {
-        const Edge edge = fit_edge({&rings.offsets[first], std::size_t(count_)}, differing);
-        if (std::isinf(edge.near) || !(edge.across > edge.near))
-            return {line_coverage(0.0f, width, footprint_), rule.color};
-        const float shift = glm::dot(offset, edge.normal);
-        const float distance = 0.5f * (std::max(0.0f, edge.near - shift) + edge.across - shift);
-        return {line_coverage(distance, width, footprint_), rule.color};
     }
+    if (transitions != 2) return corner_coverage();
     const float radius = radius_;
     const float step_angle = 6.28318530718f / float(probes);
     // Each arc runs from an angle on the sample's side (same) to one across the edge (other).
@@ -175,7 +196,6 @@ OutlineSample OutlineTracer::sample(ProbeRings& rings, int lane, const ProbeSurf
     const auto coverage_between = [&](float a0, float a1) {
         return line_coverage(distance_to_line(offset, on_ring(a0), on_ring(a1)), width, footprint_);
     };
-    const glm::vec2 centre_point = rings.pixel_centre[std::size_t(lane)];
     for (int step = 0; step < settings_.refine; ++step) {
         // Stop once the crossings are pinned down as far as the coverage can tell.
         float lowest = 1.0f, highest = 0.0f;
@@ -187,13 +207,19 @@ OutlineSample OutlineTracer::sample(ProbeRings& rings, int lane, const ProbeSurf
         if (highest - lowest < 0.02f) break;
         for (int j = 0; j < 2; ++j) {
             const float middle = 0.5f * (same[j] + other[j]);
-            const ProbeSurface probe = trace_one(centre_point + on_ring(middle), rings, embree);
-            const bool across =
-                line_owner(centre, probe, rules_, eye, settings_.depth_threshold).object != kNoHit;
-            (across ? other[j] : same[j]) = middle;
+            (differs_at_point(on_ring(middle)) ? other[j] : same[j]) = middle;
         }
     }
-    return {coverage_between(0.5f * (same[0] + other[0]), 0.5f * (same[1] + other[1])), rule.color};
+    const glm::vec2 p0 = on_ring(0.5f * (same[0] + other[0]));
+    const glm::vec2 p1 = on_ring(0.5f * (same[1] + other[1]));
+    // A straight edge leaves the sample on the other side of the chord from the differing
+    // probes; the sample of a wedge narrower than the ring sits on their side.
+    const auto side = [&](glm::vec2 q) {
+        const glm::vec2 d = p1 - p0, r = q - p0;
+        return d.x * r.y - d.y * r.x;
+    };
+    if (side(offset) * side(differing_side) > 0.0f) return corner_coverage();
+    return {line_coverage(distance_to_line(offset, p0, p1), width, footprint_), rule.color};
 }
 
 } // namespace inkgrid
