@@ -3,6 +3,7 @@
 #include "apps/progress.h"
 #include "io/image_file.h"
 #include "io/input_error.h"
+#include "io/input_limits.h"
 #include "io/scene_loader.h"
 #include "io/style_reader.h"
 #include "renderer/render.h"
@@ -29,6 +30,7 @@ struct RenderArgs {
     int spp = 0, threads = 0, width = 0, height = 0;
     std::string pattern;
     std::vector<std::string> aovs;
+    std::string missing_texture = "error";
     bool quiet = false;
 };
 
@@ -81,11 +83,10 @@ void apply_overrides(Scene& scene, const RenderArgs& args) {
         image.height = args.height;
         image.width = std::max(1, int(std::lround(args.height * aspect)));
     }
-    if (image.width > 16384 || image.height > 16384 ||
-        double(image.width) * image.height > 8192.0 * 8192.0)
-        throw InputError("--width/--height", "",
-                         "the image must be at most 16384 on a side and 8192 x 8192 pixels in all");
     if (args.spp > 0) image.spp = args.spp;
+    if (args.width > 0 || args.height > 0 || args.spp > 0)
+        if (const auto problem = image_settings_problem(image))
+            throw InputError("--width/--height/--spp", "", *problem);
     if (!args.pattern.empty()) {
         const auto pattern = hatch::parse_pattern(args.pattern);
         if (!pattern)
@@ -108,7 +109,11 @@ std::string summary_line(const Scene& scene, int threads, const RenderStats& sta
 }
 
 int run_render(const RenderArgs& args) {
-    LoadedScene loaded = args.scene.empty() ? load_default_scene() : load_scene(args.scene);
+    LoadOptions load_options;
+    load_options.missing_texture =
+        args.missing_texture == "magenta" ? MissingTexture::magenta : MissingTexture::error;
+    LoadedScene loaded = args.scene.empty() ? load_default_scene(load_options)
+                                            : load_scene(args.scene, load_options);
     for (const std::string& warning : loaded.warnings)
         std::fprintf(stderr, "inkgrid: warning: %s\n", warning.c_str());
     Scene& scene = loaded.scene;
@@ -128,6 +133,11 @@ int run_render(const RenderArgs& args) {
     ProgressPrinter printer(progress, args.quiet);
     const RenderResult result = render(scene, options);
     printer.stop();
+    if (const std::size_t n = result.stats.dropped_triangles)
+        std::fprintf(stderr,
+                     "inkgrid: warning: Embree ignores %zu triangle%s (zero area in world space "
+                     "after the objects' transforms, or out of range)\n",
+                     n, n == 1 ? "" : "s");
 
     write_image(output, result.beauty, ImageKind::color);
     for (const AovOutput& a : aov_outputs) write_image(a.path, *result.aov(a.aov), kind_of(a.aov));
@@ -181,22 +191,28 @@ int main(int argc, char** argv) {
     render_cmd->add_option("-o,--output", args.output, "Output image: .png, .jpg, .tif or .exr")
         ->capture_default_str();
     render_cmd->add_option("--spp", args.spp, "Samples per pixel (overrides the scene)")
-        ->check(CLI::Range(1, 4096));
+        ->check(CLI::Range(1, limits::kMaxSpp));
     render_cmd->add_option("--threads", args.threads, "Render threads (default: all cores)")
         ->check(CLI::Range(1, 1024));
     render_cmd
         ->add_option("--width", args.width,
                      "Image width in pixels (keeps the aspect ratio if alone)")
-        ->check(CLI::Range(1, 16384));
+        ->check(CLI::Range(1, limits::kMaxImageSide));
     render_cmd
         ->add_option("--height", args.height,
                      "Image height in pixels (keeps the aspect ratio if alone)")
-        ->check(CLI::Range(1, 16384));
+        ->check(CLI::Range(1, limits::kMaxImageSide));
     render_cmd->add_option("--pattern", args.pattern,
                            "Pattern for every object: 8 characters of 0/1 or one of " +
                                pattern_name_list());
     render_cmd->add_option("--aov", args.aovs,
                            "Extra image NAME=FILE, NAME one of " + aov_name_list());
+    render_cmd
+        ->add_option("--missing-texture", args.missing_texture,
+                     "A texture file that does not exist: 'error' stops, 'magenta' warns and "
+                     "draws its material magenta")
+        ->check(CLI::IsMember({"error", "magenta"}))
+        ->capture_default_str();
     render_cmd->add_flag("-q,--quiet", args.quiet, "No progress output (the summary line stays)");
 
     PatternsArgs patterns_args;

@@ -1,6 +1,7 @@
 #include "io/image_file.h"
 
 #include "io/input_error.h"
+#include "io/texture_file.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -103,16 +104,8 @@ void write_image(const std::filesystem::path& path, const Image& image, ImageKin
     }
 }
 
-bool image_file_readable(const std::filesystem::path& path) {
-    auto input = OIIO::ImageInput::open(path.string());
-    if (!input) {
-        OIIO::geterror(); // clear the message for later calls
-        return false;
-    }
-    return true;
-}
-
 Image read_image(const std::filesystem::path& path) {
+    configure_image_reading();
     OIIO::ImageBuf file(path.string());
     if (!file.read(0, 0, true, OIIO::TypeDesc::FLOAT))
         throw InputError(path.string(), "", "cannot read: " + file.geterror());

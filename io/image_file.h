@@ -24,9 +24,6 @@ void check_output_path(const std::filesystem::path& path);
 /// that is renamed into place. Throws InputError.
 void write_image(const std::filesystem::path& path, const Image& image, ImageKind kind);
 
-/// True when OpenImageIO can open `path` as an image.
-bool image_file_readable(const std::filesystem::path& path);
-
 /// Reads an image file as linear float (sRGB-decoded for 8/16-bit files). Throws InputError.
 Image read_image(const std::filesystem::path& path);
 

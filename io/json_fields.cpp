@@ -1,6 +1,7 @@
 #include "io/json_fields.h"
 
 #include "io/input_error.h"
+#include "io/input_limits.h"
 
 #include <algorithm>
 #include <cmath>
@@ -76,7 +77,7 @@ std::string JsonFields::pointer_to(std::string_view key) const {
 void JsonFields::expect_only(std::initializer_list<std::string_view> keys) const {
     for (const auto& [key, member] : value_.items())
         if (std::find(keys.begin(), keys.end(), key) == keys.end())
-            fail(pointer_to(key), "unknown key \"" + key + "\"");
+            fail(pointer_to(key), "unknown key " + quote(key));
 }
 
 const Json* JsonFields::get(std::string_view key) {
@@ -126,10 +127,10 @@ std::string JsonFields::string(std::string_view key, const std::string& fallback
 
 void JsonFields::require(std::string_view key) const {
     if (has(key)) return;
-    std::string problem = "missing required field \"" + std::string(key) + "\"";
+    std::string problem = "missing required field " + quote(std::string(key));
     for (const auto& [other, member] : value_.items())
         if (!read_.contains(other) && edit_distance(other, key) <= 2)
-            problem += " (unknown key \"" + other + "\" is a typo for it?)";
+            problem += " (unknown key " + quote(other) + " is a typo for it?)";
     fail(pointer_, problem);
 }
 
@@ -159,15 +160,16 @@ glm::vec2 JsonFields::positive_vec2(std::string_view key, glm::vec2 fallback) {
     if (!v) return fallback;
     if (!v->is_array() || v->size() != 2 || !(*v)[0].is_number() || !(*v)[1].is_number())
         fail(pointer_to(key), "expected an array of two numbers");
-    const glm::vec2 x((*v)[0].get<double>(), (*v)[1].get<double>());
-    if (!(x.x > 0 && x.y > 0 && std::isfinite(x.x) && std::isfinite(x.y)))
-        fail(pointer_to(key), "both numbers must be finite and > 0");
-    return x;
+    // Checked as doubles: converting a double beyond the float range is undefined behaviour.
+    const double x = (*v)[0].get<double>(), y = (*v)[1].get<double>();
+    if (!(x > 0 && y > 0 && x <= limits::kMaxCoordinate && y <= limits::kMaxCoordinate))
+        fail(pointer_to(key), "both numbers must be > 0 and at most 1e15");
+    return glm::vec2(float(x), float(y));
 }
 
 void JsonFields::finish() const {
     for (const auto& [key, member] : value_.items())
-        if (!read_.contains(key)) fail(pointer_to(key), "unknown key \"" + key + "\"");
+        if (!read_.contains(key)) fail(pointer_to(key), "unknown key " + quote(key));
 }
 
 void JsonFields::fail(const std::string& pointer, const std::string& problem) const {

@@ -2,11 +2,14 @@
 
 #include "io/input_error.h"
 
+#include "io/input_file.h"
+#include "io/input_limits.h"
+
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
-#include <iterator>
+#include <map>
 #include <sstream>
 #include <string_view>
 #include <unordered_map>
@@ -18,8 +21,10 @@ namespace inkgrid {
 
 namespace {
 
-/// Line numbers of the `v` and `f` statements, from a strict pass over the file that tinyobjloader
-/// would be lenient about (it reads "1.0x" as 1 and "nan" as a number).
+/// Line numbers of the `f` statements, from a strict pass over the file that tinyobjloader
+/// would be lenient about: it reads "1.0x" as 1 and "nan" as a number, turns 1e39 into infinity,
+/// returns relative indices before the first vertex as negative indices and out-of-range ones
+/// with no more than a warning.
 struct ObjLines {
     std::vector<int> faces; ///< line of face k, in file order
 };
@@ -27,82 +32,194 @@ struct ObjLines {
 /// Splits off the next whitespace-separated token of `rest`.
 std::string_view next_token(std::string_view& rest) {
     std::size_t begin = 0;
-    while (begin < rest.size() &&
-           (rest[begin] == ' ' || rest[begin] == '\t' || rest[begin] == '\r'))
-        ++begin;
+    while (begin < rest.size() && (rest[begin] == ' ' || rest[begin] == '\t')) ++begin;
     std::size_t end = begin;
-    while (end < rest.size() && rest[end] != ' ' && rest[end] != '\t' && rest[end] != '\r') ++end;
+    while (end < rest.size() && rest[end] != ' ' && rest[end] != '\t') ++end;
     const std::string_view token = rest.substr(begin, end - begin);
     rest.remove_prefix(end);
     return token;
 }
 
-ObjLines check_obj_lines(const std::filesystem::path& path) {
-    const std::string file = path.string();
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(file, "", "cannot open the file");
-    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    const auto place = [](int number) { return "line " + std::to_string(number); };
-    ObjLines lines;
-    long vertices = 0;
-    std::size_t start = 0;
-    for (int number = 1; start < text.size(); ++number) {
-        std::size_t stop = text.find('\n', start);
-        if (stop == std::string::npos) stop = text.size();
-        std::string_view rest(text.data() + start, stop - start);
-        start = stop + 1;
-        const std::string_view keyword = next_token(rest);
-        if (keyword == "v") {
-            for (int count = 0; count < 3; ++count) {
-                std::string_view token = next_token(rest);
-                if (token.empty())
-                    throw InputError(file, place(number), "a vertex needs three coordinates");
-                const std::string_view digits = token[0] == '+' ? token.substr(1) : token;
-                double x = 0;
-                const auto [end, error] =
-                    std::from_chars(digits.data(), digits.data() + digits.size(), x);
-                if (error == std::errc::invalid_argument || end != digits.data() + digits.size())
-                    throw InputError(file, place(number),
-                                     "vertex coordinate \"" + std::string(token) +
-                                         "\" is not a number");
-                if (error == std::errc::result_out_of_range || !std::isfinite(x))
-                    throw InputError(file, place(number),
-                                     "vertex coordinate \"" + std::string(token) +
-                                         "\" is not finite");
-            }
-            ++vertices;
-        } else if (keyword == "f") {
-            int corners = 0;
-            for (std::string_view token = next_token(rest); !token.empty();
-                 token = next_token(rest), ++corners) {
-                long index = 0;
-                const char* first = token.data() + (token[0] == '+' ? 1 : 0);
-                const auto [end, error] =
-                    std::from_chars(first, token.data() + token.size(), index);
-                if (error != std::errc() || (end != token.data() + token.size() && *end != '/'))
-                    throw InputError(file, place(number),
-                                     "face vertex \"" + std::string(token) + "\" is not an index");
-                if (index == 0 || index > vertices || -index > vertices)
-                    throw InputError(file, place(number),
-                                     "face refers to vertex " + std::to_string(index) +
-                                         " but only " + std::to_string(vertices) +
-                                         " are defined before it");
-            }
-            if (corners < 3)
-                throw InputError(file, place(number), "a face needs at least three vertices");
-            lines.faces.push_back(number);
-        }
-    }
-    return lines;
+/// The next line of `text` from `start`, ended as tinyobjloader ends lines: "\n", "\r\n" or a
+/// lone "\r" (so that both passes count the same lines).
+std::string_view next_line(std::string_view text, std::size_t& start) {
+    std::size_t stop = start;
+    while (stop < text.size() && text[stop] != '\n' && text[stop] != '\r') ++stop;
+    const std::string_view line = text.substr(start, stop - start);
+    start = stop;
+    if (start < text.size())
+        start += text[start] == '\r' && start + 1 < text.size() && text[start + 1] == '\n' ? 2 : 1;
+    return line;
 }
 
-Material to_material(const tinyobj::material_t& m) {
+/// Counts of the attributes defined so far, which face indices refer to.
+struct AttributeCounts {
+    long positions = 0, texcoords = 0, normals = 0;
+};
+
+class ObjChecker {
+  public:
+    ObjChecker(std::string file) : file_(std::move(file)) {}
+
+    ObjLines check(std::string_view text) {
+        ObjLines lines;
+        std::size_t start = 0;
+        for (line_ = 1; start < text.size(); ++line_) {
+            std::string_view rest = next_line(text, start);
+            const std::string_view keyword = next_token(rest);
+            if (keyword == "v") {
+                numbers(rest, 3, 3, "a vertex needs three coordinates", "vertex coordinate");
+                ++counts_.positions;
+            } else if (keyword == "vt") {
+                numbers(rest, 1, 2, "a texture coordinate needs at least one number",
+                        "texture coordinate");
+                ++counts_.texcoords;
+            } else if (keyword == "vn") {
+                numbers(rest, 3, 3, "a normal needs three numbers", "normal coordinate");
+                ++counts_.normals;
+            } else if (keyword == "f") {
+                face(rest);
+                lines.faces.push_back(line_);
+            }
+        }
+        return lines;
+    }
+
+  private:
+    [[noreturn]] void fail(const std::string& problem) const {
+        throw InputError(file_, "line " + std::to_string(line_), problem);
+    }
+
+    /// Checks the first `checked` numbers of a statement (`required` of them must be there):
+    /// each a plain decimal number, finite, at most limits::kMaxCoordinate in magnitude.
+    void numbers(std::string_view rest, int required, int checked, const char* too_few,
+                 const char* what) const {
+        for (int count = 0; count < checked; ++count) {
+            const std::string_view token = next_token(rest);
+            if (token.empty()) {
+                if (count < required) fail(too_few);
+                return;
+            }
+            const std::string_view digits = token[0] == '+' ? token.substr(1) : token;
+            double x = 0;
+            const auto [end, error] =
+                std::from_chars(digits.data(), digits.data() + digits.size(), x);
+            if (error == std::errc::invalid_argument || end != digits.data() + digits.size())
+                fail(std::string(what) + " " + quote(token) + " is not a number");
+            if (error == std::errc::result_out_of_range || !std::isfinite(x))
+                fail(std::string(what) + " " + quote(token) + " is not finite");
+            if (std::abs(x) > limits::kMaxCoordinate)
+                fail(std::string(what) + " " + quote(token) + " is out of range (|x| > 1e15)");
+        }
+    }
+
+    /// Checks one index of a face corner against the count of what it refers to; OBJ indices
+    /// start at 1 and negative ones count back from the last defined.
+    void index(std::string_view token, std::string_view digits, long count,
+               const char* what) const {
+        long value = 0;
+        const char* first = digits.data() + (!digits.empty() && digits[0] == '+' ? 1 : 0);
+        const auto [end, error] = std::from_chars(first, digits.data() + digits.size(), value);
+        if (digits.empty() || error != std::errc() || end != digits.data() + digits.size())
+            fail("face vertex " + quote(token) + " is not an index");
+        if (value == 0) fail(std::string("face refers to ") + what + " 0 (OBJ indices start at 1)");
+        if (value > count || -value > count)
+            fail(std::string("face refers to ") + what + " " + std::to_string(value) +
+                 " but only " + std::to_string(count) + " are defined before it");
+    }
+
+    void face(std::string_view rest) const {
+        std::size_t corners = 0;
+        for (std::string_view probe = rest; !next_token(probe).empty();) ++corners;
+        // Before anything else looks at the face: counting is linear, triangulating may not be.
+        if (corners > limits::kMaxFaceVertices)
+            fail("a face has " + std::to_string(corners) + " vertices (at most " +
+                 std::to_string(limits::kMaxFaceVertices) + ")");
+        if (corners < 3) fail("a face needs at least three vertices");
+        for (std::string_view token = next_token(rest); !token.empty(); token = next_token(rest)) {
+            // v, v/t, v//n or v/t/n
+            const std::size_t slash1 = token.find('/');
+            const std::size_t slash2 =
+                slash1 == std::string_view::npos ? slash1 : token.find('/', slash1 + 1);
+            if (slash2 != std::string_view::npos && token.find('/', slash2 + 1) != token.npos)
+                fail("face vertex " + quote(token) + " is not an index");
+            index(token, token.substr(0, slash1), counts_.positions, "vertex");
+            if (slash1 == std::string_view::npos) continue;
+            const std::string_view uv = token.substr(slash1 + 1, slash2 - slash1 - 1);
+            if (!uv.empty()) index(token, uv, counts_.texcoords, "texture coordinate");
+            if (slash2 == std::string_view::npos) {
+                if (uv.empty()) fail("face vertex " + quote(token) + " is not an index");
+                continue;
+            }
+            index(token, token.substr(slash2 + 1), counts_.normals, "normal");
+        }
+    }
+
+    std::string file_;
+    int line_ = 0;
+    AttributeCounts counts_;
+};
+
+/// Reads the MTL files an OBJ names, from the OBJ's folder, only if they are plain files of a sane
+/// size (tinyobjloader would open "mtllib /dev/zero" and read it forever).
+class CheckedMtlReader : public tinyobj::MaterialReader {
+  public:
+    explicit CheckedMtlReader(std::filesystem::path folder) : folder_(std::move(folder)) {}
+
+    bool operator()(const std::string& name, std::vector<tinyobj::material_t>* materials,
+                    std::map<std::string, int>* names, std::string* warning,
+                    std::string* error) override {
+        const std::filesystem::path path = folder_ / name;
+        const auto problem = input_file_problem(path, limits::kMaxObjFileBytes);
+        if (problem && *problem == "no such file") {
+            // A missing MTL file is only a warning: the mesh renders in the default material.
+            if (warning)
+                *warning += "Material file [ " + name +
+                            " ] not found in a path : " + folder_.string() + "\n";
+            return false;
+        }
+        if (problem) {
+            if (failure_.empty()) failure_ = "material file " + path.string() + ": " + *problem;
+            return false;
+        }
+        std::ifstream in(path, std::ios::binary);
+        tinyobj::LoadMtl(names, materials, &in, warning, error);
+        return true;
+    }
+
+    /// Why an MTL file was refused, or empty.
+    const std::string& failure() const { return failure_; }
+
+  private:
+    std::filesystem::path folder_;
+    std::string failure_;
+};
+
+/// A material from an MTL file, with its numbers checked (tinyobjloader reads "Ns 1e39" as
+/// infinity).
+Material to_material(const tinyobj::material_t& m, const std::string& file) {
+    const auto check = [&](const char* key, const tinyobj::real_t* values, int count) {
+        for (int i = 0; i < count; ++i)
+            if (!std::isfinite(values[i]) || values[i] < 0 || values[i] > 1e6)
+                throw InputError(file, "",
+                                 "material " + quote(m.name) + ": " + key +
+                                     " must be finite, from 0 to 1e6");
+    };
+    check("Kd", m.diffuse, 3);
+    check("Ks", m.specular, 3);
+    check("Ns", &m.shininess, 1);
     Material out;
     out.name = m.name;
     out.diffuse = glm::vec3(m.diffuse[0], m.diffuse[1], m.diffuse[2]);
     out.specular = glm::vec3(m.specular[0], m.specular[1], m.specular[2]);
     out.shininess = m.shininess > 0 ? float(m.shininess) : 32.0f;
     return out;
+}
+
+/// tinyobjloader's warnings about indices would be silent garbage in the mesh: errors.
+bool is_index_warning(const std::string& line) {
+    return line.find("out of bounds") != std::string::npos ||
+           line.find("invalid vertex index") != std::string::npos;
 }
 
 } // namespace
@@ -123,31 +240,36 @@ std::vector<glm::vec3> smooth_normals(const Mesh& mesh) {
 
 ObjMesh load_obj(const std::filesystem::path& path) {
     const std::string file = path.string();
-    if (!std::filesystem::is_regular_file(path))
-        throw InputError(file, "",
-                         std::filesystem::exists(path) ? "not a regular file" : "no such file");
-    const ObjLines lines = check_obj_lines(path);
+    // One read: both passes see the same bytes, and tinyobjloader never opens the path itself.
+    const std::string text = read_input_file(path, limits::kMaxObjFileBytes);
+    const ObjLines lines = ObjChecker(file).check(text);
 
-    tinyobj::ObjReaderConfig config;
-    config.triangulate = false;
-    config.vertex_color = false;
-    config.mtl_search_path = path.parent_path().string();
-    tinyobj::ObjReader reader;
-    if (!reader.ParseFromFile(file, config)) {
-        std::string error = reader.Error();
+    tinyobj::attrib_t attrib;
+    std::vector<tinyobj::shape_t> shapes;
+    std::vector<tinyobj::material_t> materials;
+    std::string warning, error;
+    CheckedMtlReader mtl_reader(path.parent_path());
+    std::istringstream stream(text);
+    const bool parsed = tinyobj::LoadObj(&attrib, &shapes, &materials, &warning, &error, &stream,
+                                         &mtl_reader, /*triangulate=*/false,
+                                         /*default_vcols_fallback=*/false);
+    if (!mtl_reader.failure().empty()) throw InputError(file, "", mtl_reader.failure());
+    if (!parsed) {
         while (!error.empty() && (error.back() == '\n' || error.back() == '\r')) error.pop_back();
         throw InputError(file, "", "cannot parse: " + error);
     }
 
     ObjMesh out;
-    if (!reader.Warning().empty()) {
-        std::istringstream warnings(reader.Warning());
-        for (std::string line; std::getline(warnings, line);)
-            if (!line.empty()) out.warnings.push_back(file + ": " + line);
+    {
+        std::istringstream warnings(warning);
+        for (std::string line; std::getline(warnings, line);) {
+            if (line.empty()) continue;
+            if (is_index_warning(line)) throw InputError(file, "", line);
+            out.warnings.push_back(file + ": " + line);
+        }
     }
-    const tinyobj::attrib_t& attrib = reader.GetAttrib();
-    for (const tinyobj::material_t& m : reader.GetMaterials()) {
-        out.materials.push_back(to_material(m));
+    for (const tinyobj::material_t& m : materials) {
+        out.materials.push_back(to_material(m, file));
         // Texture paths in an MTL file are relative to the OBJ's folder (tinyobjloader's
         // search path for the MTL itself).
         out.material_textures.push_back(m.diffuse_texname.empty()
@@ -201,10 +323,30 @@ ObjMesh load_obj(const std::filesystem::path& path) {
 
     std::size_t face = 0, degenerate = 0;
     int first_degenerate_line = 0;
-    for (const tinyobj::shape_t& shape : reader.GetShapes()) {
+    // The strict pass checked every index; this checks again what tinyobjloader returned before
+    // anything is dereferenced, in case the two ever read a line differently.
+    const auto check_corner = [&](const tinyobj::index_t& index) {
+        const auto inside = [](int i, std::size_t size, std::size_t stride) {
+            return i >= 0 && std::size_t(i) < size / stride;
+        };
+        const bool valid =
+            inside(index.vertex_index, attrib.vertices.size(), 3) &&
+            (index.normal_index < 0 || inside(index.normal_index, attrib.normals.size(), 3)) &&
+            (index.texcoord_index < 0 || inside(index.texcoord_index, attrib.texcoords.size(), 2));
+        if (!valid)
+            throw InputError(file,
+                             face < lines.faces.size() ? "line " + std::to_string(lines.faces[face])
+                                                       : "face " + std::to_string(face + 1),
+                             "face refers to a vertex, normal or texture coordinate that does "
+                             "not exist");
+    };
+    for (const tinyobj::shape_t& shape : shapes) {
         std::size_t offset = 0;
         for (std::size_t f = 0; f < shape.mesh.num_face_vertices.size(); ++f, ++face) {
             const std::size_t corners = shape.mesh.num_face_vertices[f];
+            if (offset + corners > shape.mesh.indices.size())
+                throw InputError(file, "", "face " + std::to_string(face + 1) + " is truncated");
+            for (std::size_t c = 0; c < corners; ++c) check_corner(shape.mesh.indices[offset + c]);
             const int material_id =
                 shape.mesh.material_ids.empty() ? -1 : shape.mesh.material_ids[f];
             for (std::size_t c = 1; c + 1 < corners; ++c) {

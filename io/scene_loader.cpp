@@ -1,10 +1,13 @@
 #include "io/scene_loader.h"
 
-#include "io/image_file.h"
 #include "io/input_error.h"
+#include "io/input_file.h"
+#include "io/input_limits.h"
+#include "io/json_document.h"
 #include "io/json_fields.h"
 #include "io/obj_loader.h"
 #include "io/style_reader.h"
+#include "io/texture_file.h"
 
 #include <cmath>
 #include <fstream>
@@ -18,8 +21,9 @@ namespace inkgrid {
 
 namespace {
 
-constexpr int kMaxImageSide = 16384;
-constexpr long long kMaxPixels = 8192LL * 8192LL;
+/// The colour of a texture that is missing under --missing-texture=magenta: no real material is
+/// this colour, so the hole shows.
+constexpr glm::vec3 kMissingTextureColor{1.0f, 0.0f, 1.0f};
 
 /// An object's placement: scale, then rotation (degrees about x, then y, then z), then
 /// translation. Only the rigid part (rotation, translation) moves an anchored grid.
@@ -32,18 +36,10 @@ struct Transform {
     glm::vec3 normal(glm::vec3 n) const { return glm::normalize(rotation * (n / scale)); }
 };
 
-/// Throws unless OpenImageIO can open the image at `path`.
-void check_texture_file(const std::string& path, const std::string& owner) {
-    if (!std::filesystem::is_regular_file(path))
-        throw InputError(owner, "", "texture " + path + ": no such file");
-    if (!image_file_readable(path))
-        throw InputError(owner, "", "texture " + path + ": not a readable image");
-}
-
 class SceneReader {
   public:
-    SceneReader(const std::string& file, std::filesystem::path base_dir)
-        : file_(file), base_dir_(std::move(base_dir)) {}
+    SceneReader(const std::string& file, std::filesystem::path base_dir, LoadOptions options)
+        : file_(file), base_dir_(std::move(base_dir)), options_(options) {}
 
     LoadedScene read(const Json& root) {
         JsonFields top(root, "", file_);
@@ -93,14 +89,13 @@ class SceneReader {
     void read_image(const Json& value) {
         JsonFields f(value, "/image", file_);
         ImageSettings& im = scene_.image;
-        im.width = f.integer("width", im.width, 1, kMaxImageSide);
-        im.height = f.integer("height", im.height, 1, kMaxImageSide);
-        im.spp = f.integer("spp", im.spp, 1, 4096);
+        im.width = f.integer("width", im.width, 1, limits::kMaxImageSide);
+        im.height = f.integer("height", im.height, 1, limits::kMaxImageSide);
+        im.spp = f.integer("spp", im.spp, 1, limits::kMaxSpp);
         im.seed = std::uint32_t(f.integer("seed", 0, 0, 2147483647));
         im.jitter = f.boolean("jitter", im.jitter);
         f.finish();
-        if (static_cast<long long>(im.width) * im.height > kMaxPixels)
-            f.fail("/image", "width x height must be at most 8192 x 8192 pixels");
+        if (const auto problem = image_settings_problem(im)) f.fail("/image", *problem);
     }
 
     void read_materials(const Json& value) {
@@ -138,22 +133,30 @@ class SceneReader {
                 filter = TextureFilter::sat;
             else if (name != "mipmap")
                 f.fail(f.pointer_to("filter"),
-                       "expected \"mipmap\" or \"sat\", got \"" + name + "\"");
+                       "expected \"mipmap\" or \"sat\", got " + quote(name));
             m.uv_scale = f.positive_vec2("scale", m.uv_scale);
             file = f.required_string("file"); // last, so that a misspelt key is the hint
             f.finish();
         }
         m.diffuse_texture = add_texture((base_dir_ / file).string(), filter,
-                                        file_ + ": " + pointer + ": material \"" + m.name + "\"");
+                                        file_ + ": " + pointer + ": material " + quote(m.name));
+        if (m.diffuse_texture == kNoTexture) m.diffuse = kMissingTextureColor;
     }
 
     /// Registers a texture once per (path, filter); `owner` names who asked, for messages.
+    /// kNoTexture when the file is missing and options_ say to draw it magenta.
     std::int32_t add_texture(const std::string& path, TextureFilter filter,
                              const std::string& owner) {
         for (std::size_t i = 0; i < scene_.textures.size(); ++i)
             if (scene_.textures[i].path == path && scene_.textures[i].filter == filter)
                 return std::int32_t(i);
-        check_texture_file(path, owner);
+        if (const auto problem = texture_file_problem(path, filter, options_.texture_budget_mb)) {
+            const std::string message = owner + ": texture " + path + ": " + problem->what;
+            if (!problem->missing || options_.missing_texture == MissingTexture::error)
+                throw InputError(owner, "", "texture " + path + ": " + problem->what);
+            warnings_.push_back(printable(message) + "; drawn in magenta");
+            return kNoTexture;
+        }
         scene_.textures.push_back({path, filter});
         return std::int32_t(scene_.textures.size() - 1);
     }
@@ -169,8 +172,8 @@ class SceneReader {
             const auto it = material_names_.find(value.get<std::string>());
             if (it == material_names_.end())
                 throw InputError(file_, pointer,
-                                 "no material named \"" + value.get<std::string>() +
-                                     "\" in /materials");
+                                 "no material named " + quote(value.get<std::string>()) +
+                                     " in /materials");
             return it->second;
         }
         return add_material(read_material(value, pointer, object));
@@ -196,7 +199,8 @@ class SceneReader {
             const auto it = style_names_.find(value.get<std::string>());
             if (it == style_names_.end())
                 throw InputError(file_, pointer,
-                                 "no style named \"" + value.get<std::string>() + "\" in /styles");
+                                 "no style named " + quote(value.get<std::string>()) +
+                                     " in /styles");
             return it->second;
         }
         return add_style(read_style(value, pointer, file_));
@@ -219,7 +223,7 @@ class SceneReader {
                 light.direction = glm::normalize(light.direction);
             } else {
                 f.fail(f.pointer_to("type"),
-                       "unknown light type \"" + type + "\" (expected point or directional)");
+                       "unknown light type " + quote(type) + " (expected point or directional)");
             }
             const glm::vec3 color = f.color("color", glm::vec3(1.0f));
             const float intensity = float(f.number("intensity", 1.0, 0.0, 1e6));
@@ -318,10 +322,12 @@ class SceneReader {
                 const std::uint32_t first = std::uint32_t(scene_.materials.size());
                 for (std::size_t i = 0; i < obj.materials.size(); ++i) {
                     Material& m = obj.materials[i];
-                    if (!obj.material_textures[i].empty())
+                    if (!obj.material_textures[i].empty()) {
                         m.diffuse_texture =
                             add_texture(obj.material_textures[i], TextureFilter::mipmap,
-                                        path.string() + ": material \"" + m.name + "\"");
+                                        path.string() + ": material " + quote(m.name));
+                        if (m.diffuse_texture == kNoTexture) m.diffuse = kMissingTextureColor;
+                    }
                     add_material(std::move(m));
                 }
                 for (std::uint32_t& m : object.mesh.materials) m += first;
@@ -330,7 +336,7 @@ class SceneReader {
             }
         } else {
             f.fail(f.pointer_to("type"),
-                   "unknown object type \"" + type + "\" (expected mesh, sphere, plane or box)");
+                   "unknown object type " + quote(type) + " (expected mesh, sphere, plane or box)");
         }
         f.finish();
 
@@ -338,7 +344,30 @@ class SceneReader {
             for (glm::vec3& p : object.mesh.positions) p = transform.point(p);
             for (glm::vec3& n : object.mesh.normals) n = transform.normal(n);
         }
+        check_world_extent(object, pointer);
         scene_.objects.push_back(std::move(object));
+    }
+
+    /// Every file value is in range, but sizes, scales and translations multiply: what Embree
+    /// receives must be finite and within limits::kMaxCoordinate (it silently drops geometry
+    /// beyond about 1.8e18).
+    void check_world_extent(const Object& object, const std::string& pointer) const {
+        const auto inside = [](glm::vec3 p, float margin) {
+            for (int i = 0; i < 3; ++i)
+                if (!(std::abs(double(p[i])) + margin <= limits::kMaxCoordinate)) return false;
+            return true;
+        };
+        const char* problem = "reaches beyond 1e15 from the origin in world space (check its "
+                              "size, scale and translation)";
+        if (object.kind == ShapeKind::sphere) {
+            if (!(object.sphere.radius > 0) || !inside(object.sphere.center, object.sphere.radius))
+                throw InputError(file_, pointer,
+                                 object.sphere.radius > 0 ? problem
+                                                          : "the scaled radius is not > 0");
+            return;
+        }
+        for (const glm::vec3& p : object.mesh.positions)
+            if (!inside(p, 0.0f)) throw InputError(file_, pointer, problem);
     }
 
     static Mesh make_plane(glm::vec3 point, glm::vec3 normal, glm::vec2 size) {
@@ -382,6 +411,7 @@ class SceneReader {
 
     std::string file_;
     std::filesystem::path base_dir_;
+    LoadOptions options_;
     Scene scene_;
     std::vector<std::string> warnings_;
     std::map<std::string, std::uint32_t> material_names_;
@@ -390,55 +420,38 @@ class SceneReader {
     std::uint32_t default_style_ = 0;
 };
 
-/// "line L, column C" of a byte offset, for JSON syntax errors.
-std::string line_and_column(std::string_view text, std::size_t offset) {
-    std::size_t line = 1, column = 1;
-    for (std::size_t i = 0; i < offset && i < text.size(); ++i) {
-        if (text[i] == '\n')
-            ++line, column = 1;
-        else
-            ++column;
-    }
-    return "line " + std::to_string(line) + ", column " + std::to_string(column);
-}
-
 } // namespace
 
+std::optional<std::string> image_settings_problem(const ImageSettings& image) {
+    if (image.width < 1 || image.height < 1 || image.width > limits::kMaxImageSide ||
+        image.height > limits::kMaxImageSide)
+        return "width and height must be from 1 to " + std::to_string(limits::kMaxImageSide);
+    if (static_cast<long long>(image.width) * image.height > limits::kMaxImagePixels)
+        return "width x height must be at most 8192 x 8192 pixels";
+    if (image.spp < 1 || image.spp > limits::kMaxSpp)
+        return "spp must be from 1 to " + std::to_string(limits::kMaxSpp);
+    if (double(image.width) * image.height * image.spp > limits::kMaxSamples)
+        return "width x height x spp must be at most 10 billion samples (" +
+               std::to_string(image.width) + " x " + std::to_string(image.height) + " x " +
+               std::to_string(image.spp) + " is " +
+               std::to_string(static_cast<long long>(image.width) * image.height * image.spp) + ")";
+    return std::nullopt;
+}
+
 LoadedScene parse_scene(std::string_view text, const std::string& file,
-                        const std::filesystem::path& base_dir) {
-    Json root;
-    try {
-        root = Json::parse(text.begin(), text.end());
-    } catch (const Json::parse_error& e) {
-        // nlohmann's message repeats the position; keep only what went wrong.
-        std::string what = e.what();
-        const std::size_t colon = what.find(": ", what.find("parse error"));
-        if (colon != std::string::npos) what = what.substr(colon + 2);
-        throw InputError(file, line_and_column(text, e.byte == 0 ? 0 : e.byte - 1),
-                         "malformed JSON: " + what);
-    } catch (const Json::exception& e) {
-        // For example a number too large for a double.
-        std::string what = e.what();
-        const std::size_t bracket = what.find("] ");
-        if (bracket != std::string::npos) what = what.substr(bracket + 2);
-        throw InputError(file, "", "malformed JSON: " + what);
-    }
-    return SceneReader(file, base_dir).read(root);
+                        const std::filesystem::path& base_dir, const LoadOptions& options) {
+    const Json root = parse_json_document(text, file);
+    return SceneReader(file, base_dir, options).read(root);
 }
 
-LoadedScene load_scene(const std::filesystem::path& path) {
-    const std::string file = path.string();
-    if (!std::filesystem::exists(path)) throw InputError(file, "", "no such file");
-    if (!std::filesystem::is_regular_file(path)) throw InputError(file, "", "not a regular file");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(file, "", "cannot open the file");
-    std::ostringstream text;
-    text << in.rdbuf();
-    return parse_scene(text.str(), file, path.parent_path());
+LoadedScene load_scene(const std::filesystem::path& path, const LoadOptions& options) {
+    const std::string text = read_input_file(path, limits::kMaxSceneFileBytes);
+    return parse_scene(text, path.string(), path.parent_path(), options);
 }
 
-LoadedScene load_default_scene() {
-    return parse_scene(default_scene_json(), "<built-in kitchen scene>", default_scene_dir());
+LoadedScene load_default_scene(const LoadOptions& options) {
+    return parse_scene(default_scene_json(), "<built-in kitchen scene>", default_scene_dir(),
+                       options);
 }
 
 } // namespace inkgrid

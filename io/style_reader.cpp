@@ -21,7 +21,7 @@ std::optional<glm::vec3> read_color_choice(JsonFields& f, std::string_view key,
     if (v->is_string()) {
         if (v->get<std::string>() == keyword) return std::nullopt;
         f.fail(f.pointer_to(key), "expected \"" + std::string(keyword) +
-                                      "\" or an RGB colour, got \"" + v->get<std::string>() + "\"");
+                                      "\" or an RGB colour, got " + quote(v->get<std::string>()));
     }
     const glm::vec3 c = read_vec3(*v, f.pointer_to(key), f.file());
     if (c.r < 0 || c.g < 0 || c.b < 0) f.fail(f.pointer_to(key), "colour components must be >= 0");
@@ -38,8 +38,8 @@ Style read_style(const Json& value, const std::string& pointer, const std::strin
         const std::string text = f.string("pattern", "");
         const auto pattern = hatch::parse_pattern(text);
         if (!pattern)
-            f.fail(f.pointer_to("pattern"), "\"" + text +
-                                                "\" is not a pattern: give 8 characters of 0 and 1 "
+            f.fail(f.pointer_to("pattern"), quote(text) +
+                                                " is not a pattern: give 8 characters of 0 and 1 "
                                                 "(first for b_u b_v b_w = 000) or one of " +
                                                 pattern_name_list());
         h.pattern = *pattern;
@@ -56,18 +56,18 @@ Style read_style(const Json& value, const std::string& pointer, const std::strin
         h.antialias = hatch::Antialias::none;
     else
         f.fail(f.pointer_to("antialias"),
-               "expected \"coverage\", \"paper\" or \"none\", got \"" + antialias + "\"");
+               "expected \"coverage\", \"paper\" or \"none\", got " + quote(antialias));
     const std::string tone = f.string("tone", "stepped");
     if (tone == "stepped")
         h.tone = hatch::Tone::stepped;
     else if (tone == "smooth")
         h.tone = hatch::Tone::smooth;
     else
-        f.fail(f.pointer_to("tone"), "expected \"stepped\" or \"smooth\", got \"" + tone + "\"");
+        f.fail(f.pointer_to("tone"), "expected \"stepped\" or \"smooth\", got " + quote(tone));
     const std::string units = f.string("width_units", "world");
     if (units != "world" && units != "pixels")
         f.fail(f.pointer_to("width_units"),
-               "expected \"world\" or \"pixels\", got \"" + units + "\"");
+               "expected \"world\" or \"pixels\", got " + quote(units));
     style.width_in_pixels = units == "pixels";
 
     if (const Json* grid = f.get("grid")) {
@@ -78,7 +78,7 @@ Style read_style(const Json& value, const std::string& pointer, const std::strin
         const std::string anchor = g.string("anchor", "world");
         if (anchor != "world" && anchor != "object")
             g.fail(g.pointer_to("anchor"),
-                   "expected \"world\" or \"object\", got \"" + anchor + "\"");
+                   "expected \"world\" or \"object\", got " + quote(anchor));
         g.finish();
         style.grid = hatch::make_grid_frame(rotate, scale, offset);
         style.anchor_to_object = anchor == "object";

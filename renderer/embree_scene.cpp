@@ -1,5 +1,6 @@
 #include "renderer/embree_scene.h"
 
+#include <cmath>
 #include <cstddef>
 #include <cstring>
 #include <mutex>
@@ -7,6 +8,7 @@
 #include <string>
 
 #include <embree3/rtcore.h>
+#include <glm/geometric.hpp>
 
 namespace inkgrid {
 
@@ -26,11 +28,51 @@ struct EmbreeScene::Impl {
     RTCScene scene = nullptr;
     std::mutex error_mutex;
     std::string first_error; ///< Embree reports through a C callback, which must not throw
+    std::size_t dropped_triangles = 0;
 
-    static void on_error(void* user, RTCError, const char* message) {
+    /// Records the first error only: a C++ exception must never unwind through Embree's C frames.
+    static void on_error(void* user, RTCError code, const char* message) noexcept {
         auto* self = static_cast<Impl*>(user);
-        std::lock_guard lock(self->error_mutex);
-        if (self->first_error.empty()) self->first_error = message ? message : "unknown error";
+        try {
+            std::lock_guard lock(self->error_mutex);
+            if (self->first_error.empty())
+                self->first_error = std::string(message ? message : "unknown error") + " (" +
+                                    error_name(code) + ")";
+        } catch (...) { // out of memory for the message: keep the first one, if any
+        }
+    }
+
+    static const char* error_name(RTCError code) {
+        switch (code) {
+        case RTC_ERROR_INVALID_ARGUMENT:
+            return "invalid argument";
+        case RTC_ERROR_INVALID_OPERATION:
+            return "invalid operation";
+        case RTC_ERROR_OUT_OF_MEMORY:
+            return "out of memory";
+        case RTC_ERROR_UNSUPPORTED_CPU:
+            return "unsupported CPU";
+        case RTC_ERROR_CANCELLED:
+            return "cancelled";
+        default:
+            return "unknown error";
+        }
+    }
+
+    /// Embree skips, without a word, triangles with an index past the vertices or a vertex that
+    /// is not finite or beyond about 1.8e18 (its FLT_LARGE), and a triangle of zero area is
+    /// never hit. The loader rejects or drops all of these; this counts what still gets through
+    /// (a transform can flatten a triangle in float precision) so that it can be reported.
+    static bool embree_ignores(const Mesh& mesh, const glm::uvec3& t) {
+        constexpr float kEmbreeLarge = 1.844e18f;
+        const std::size_t n = mesh.positions.size();
+        if (t.x >= n || t.y >= n || t.z >= n) return true;
+        const glm::vec3 a = mesh.positions[t.x], b = mesh.positions[t.y], c = mesh.positions[t.z];
+        for (const glm::vec3& p : {a, b, c})
+            for (int i = 0; i < 3; ++i)
+                if (!(std::abs(p[i]) < kEmbreeLarge)) return true;
+        const glm::vec3 normal = glm::cross(b - a, c - a);
+        return !(glm::dot(normal, normal) > 0.0f);
     }
 
     void throw_if_failed(const char* what) {
@@ -40,6 +82,7 @@ struct EmbreeScene::Impl {
     }
 
     void add_mesh(const Mesh& mesh, unsigned geom_id) {
+        for (const glm::uvec3& t : mesh.triangles) dropped_triangles += embree_ignores(mesh, t);
         RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
         auto* vertices = static_cast<float*>(
             rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
@@ -100,6 +143,10 @@ EmbreeScene::EmbreeScene(const Scene& scene, int threads) : impl_(std::make_uniq
     }
     rtcCommitScene(impl_->scene);
     impl_->throw_if_failed("building the scene");
+}
+
+std::size_t EmbreeScene::dropped_triangles() const {
+    return impl_->dropped_triangles;
 }
 
 EmbreeScene::~EmbreeScene() {

@@ -4,6 +4,7 @@
 #include "renderer/packet.h"
 #include "renderer/scene.h"
 
+#include <cstddef>
 #include <memory>
 
 namespace inkgrid {
@@ -18,6 +19,10 @@ class EmbreeScene {
     ~EmbreeScene();
     EmbreeScene(const EmbreeScene&) = delete;
     EmbreeScene& operator=(const EmbreeScene&) = delete;
+
+    /// Triangles Embree ignores without a word (bad index, vertex not finite or beyond 1.8e18,
+    /// zero area in float precision): the caller reports them.
+    std::size_t dropped_triangles() const;
 
     /// Closest hits for the active lanes; `coherent` hints that the rays are neighbours.
     void intersect(const LaneMask& active, RayHitPacket& rays, bool coherent = true) const;

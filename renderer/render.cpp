@@ -457,6 +457,7 @@ RenderResult render(const Scene& scene, const PreparedScene& prepared,
 
     RenderResult result = frame.take_result();
     result.stats.render_seconds = seconds(clock::now() - built);
+    result.stats.dropped_triangles = prepared.embree().dropped_triangles();
     std::uint64_t traced = 0;
     for (const auto& scratch : scratches) {
         result.stats.primary_rays += scratch->primary_rays;

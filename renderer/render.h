@@ -35,6 +35,8 @@ struct RenderStats {
     /// With RenderOptions::shade false: the time spent inside Embree's trace calls, summed over
     /// threads and divided by their number (the frame time of tracing alone). Otherwise 0.
     double trace_seconds = 0;
+    /// Triangles Embree ignores (zero area in world space, or worse): see EmbreeScene.
+    std::size_t dropped_triangles = 0;
 };
 
 struct RenderResult {

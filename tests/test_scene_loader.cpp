@@ -1,5 +1,6 @@
 // Scene files: the shipped scenes load, and every kind of bad input gives one clear message that
 // names the file, the place and the problem.
+#include "io/image_file.h"
 #include "io/input_error.h"
 #include "io/obj_loader.h"
 #include "io/scene_loader.h"
@@ -200,13 +201,13 @@ TEST_CASE("textures: JSON and MTL maps load, a missing file names the material a
           "[scene][texture][error]") {
     const std::string dir = scratch_dir().string();
     {
-        std::ofstream ppm(scratch_dir() / "tiny.ppm", std::ios::binary);
-        ppm << "P6\n2 2\n255\n";
-        for (int i = 0; i < 4; ++i) ppm.put(char(200)).put(char(100)).put(char(50));
+        Image tiny(2, 2, 3);
+        for (std::size_t i = 0; i < tiny.pixels.size(); ++i) tiny.pixels[i] = 0.2f * float(i % 3);
+        write_image(scratch_dir() / "tiny.png", tiny, ImageKind::color);
     }
     const Scene s =
         parse_scene(
-            R"({"materials": {"wood": {"diffuse_texture": {"file": "tiny.ppm", "filter": "sat", "scale": [2, 3]}}},
+            R"({"materials": {"wood": {"diffuse_texture": {"file": "tiny.png", "filter": "sat", "scale": [2, 3]}}},
                                    "objects": [{"type": "plane", "material": "wood"}]})",
             "tex.json", dir)
             .scene;
@@ -226,7 +227,7 @@ TEST_CASE("textures: JSON and MTL maps load, a missing file names the material a
     }
 
     write_file("mapped.mtl",
-               "newmtl skin\nKd 1 1 1\nmap_Kd tiny.ppm\nnewmtl lost\nmap_Kd gone.png\n");
+               "newmtl skin\nKd 1 1 1\nmap_Kd tiny.png\nnewmtl lost\nmap_Kd gone.png\n");
     write_file("mapped.obj",
                "mtllib mapped.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\n"
                "usemtl skin\nf 1/1 2/2 3/3\n");
@@ -237,13 +238,13 @@ TEST_CASE("textures: JSON and MTL maps load, a missing file names the material a
         CHECK_THAT(e.what(),
                    Contains("mapped.obj") && Contains("material \"lost\"") && Contains("gone.png"));
     }
-    write_file("mapped.mtl", "newmtl skin\nKd 1 1 1\nmap_Kd tiny.ppm\n");
+    write_file("mapped.mtl", "newmtl skin\nKd 1 1 1\nmap_Kd tiny.png\n");
     const Scene m =
         parse_scene(R"({"objects": [{"type": "mesh", "file": "mapped.obj"}]})", "mtl.json", dir)
             .scene;
     const Material& skin = m.materials[m.objects[0].mesh.materials[0]];
     REQUIRE(skin.diffuse_texture >= 0);
-    CHECK_THAT(m.textures[std::size_t(skin.diffuse_texture)].path, Contains("tiny.ppm"));
+    CHECK_THAT(m.textures[std::size_t(skin.diffuse_texture)].path, Contains("tiny.png"));
     REQUIRE(m.objects[0].mesh.uvs.size() == 3);
     CHECK(m.objects[0].mesh.uvs[1] == glm::vec2(1, 0));
 }

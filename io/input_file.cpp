@@ -1,0 +1,50 @@
+#include "io/input_file.h"
+
+#include "io/input_error.h"
+
+#include <fstream>
+#include <sstream>
+#include <system_error>
+
+namespace inkgrid {
+
+std::optional<std::string> input_file_problem(const std::filesystem::path& path,
+                                              std::uintmax_t max_bytes) {
+    // A path from JSON may hold a NUL, after which the operating system would see another name.
+    if (path.native().find('\0') != std::string::npos) return "the path contains a NUL character";
+    if (path.empty()) return "the path is empty";
+    // The error_code overloads: the throwing ones turn a symbolic-link loop or a permission
+    // problem into an exception that is not an InputError.
+    std::error_code ec;
+    const std::filesystem::file_status status = std::filesystem::status(path, ec);
+    if (status.type() == std::filesystem::file_type::not_found) return "no such file";
+    if (ec) return "cannot open: " + ec.message();
+    switch (status.type()) {
+    case std::filesystem::file_type::regular:
+        break;
+    case std::filesystem::file_type::directory:
+        return "a folder, not a file";
+    default:
+        return "not a regular file (a device, FIFO or socket)";
+    }
+    const std::uintmax_t size = std::filesystem::file_size(path, ec);
+    if (ec) return "cannot open: " + ec.message();
+    if (size > max_bytes)
+        return "too large: " + std::to_string(size) + " bytes (at most " +
+               std::to_string(max_bytes) + ")";
+    return std::nullopt;
+}
+
+std::string read_input_file(const std::filesystem::path& path, std::uintmax_t max_bytes) {
+    const std::string file = path.string();
+    if (const auto problem = input_file_problem(path, max_bytes))
+        throw InputError(file, "", *problem);
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(file, "", "cannot open the file");
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (in.bad()) throw InputError(file, "", "cannot read the file");
+    return text.str();
+}
+
+} // namespace inkgrid

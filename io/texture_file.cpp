@@ -1,0 +1,112 @@
+#include "io/texture_file.h"
+
+#include "io/input_file.h"
+#include "io/input_limits.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <mutex>
+
+#include <OpenImageIO/imageio.h>
+
+namespace inkgrid {
+
+namespace OIIO = OIIO_NAMESPACE;
+
+namespace {
+
+struct TextureFormat {
+    const char* extension;
+    const char* reader; ///< OpenImageIO's format name
+};
+
+// Few formats, each common for textures: every reader is code that parses untrusted bytes.
+constexpr std::array kTextureFormats = {
+    TextureFormat{".png", "png"},     TextureFormat{".jpg", "jpeg"},
+    TextureFormat{".jpeg", "jpeg"},   TextureFormat{".tif", "tiff"},
+    TextureFormat{".tiff", "tiff"},   TextureFormat{".tx", "tiff"},
+    TextureFormat{".exr", "openexr"},
+};
+
+std::string lower_extension(const std::filesystem::path& path) {
+    std::string ext = path.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return char(std::tolower(c)); });
+    return ext;
+}
+
+std::string last_line(std::string text) {
+    while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
+    const std::size_t newline = text.rfind('\n');
+    return newline == std::string::npos ? text : text.substr(newline + 1);
+}
+
+} // namespace
+
+std::string texture_extension_list() {
+    std::string list;
+    for (const TextureFormat& f : kTextureFormats)
+        list += (list.empty() ? "" : ", ") + std::string(f.extension);
+    return list;
+}
+
+void configure_image_reading() {
+    static std::once_flag once;
+    std::call_once(once, [] {
+        // Else a Targa file named .png is decoded by the Targa reader.
+        OIIO::attribute("try_all_readers", 0);
+        OIIO::attribute("limits:channels", 16);
+        // OpenImageIO 2.4's readers ignore this; texture_file_problem() checks for itself.
+        OIIO::attribute("limits:imagesize_MB", int(limits::kDefaultTextureBudgetMB));
+    });
+}
+
+std::optional<TextureProblem> texture_file_problem(const std::filesystem::path& path,
+                                                   TextureFilter filter, std::size_t budget_mb) {
+    configure_image_reading();
+    // Texture files may be large; the budget below bounds what matters, the decoded size.
+    if (auto problem = input_file_problem(path, ~std::uintmax_t(0)))
+        return TextureProblem{*problem == "no such file", *problem};
+
+    const std::string ext = lower_extension(path);
+    const auto format = std::find_if(kTextureFormats.begin(), kTextureFormats.end(),
+                                     [&](const TextureFormat& f) { return ext == f.extension; });
+    if (format == kTextureFormats.end())
+        return TextureProblem{false, "unsupported texture format \"" + ext + "\" (use " +
+                                         texture_extension_list() + ")"};
+
+    // The reader of the extension's format, created by name and asked to open the file: nothing
+    // else gets to guess at the bytes.
+    auto input = OIIO::ImageInput::create(format->reader);
+    OIIO::ImageSpec spec;
+    if (!input || !input->open(path.string(), spec)) {
+        const std::string error = input ? input->geterror() : OIIO::geterror();
+        OIIO::geterror(); // leave no pending message for later calls
+        return TextureProblem{false, "not a readable " + std::string(format->reader) + " image" +
+                                         (error.empty() ? "" : ": " + last_line(error))};
+    }
+    input->close();
+
+    if (spec.width <= 0 || spec.height <= 0 || spec.depth <= 0)
+        return TextureProblem{false, "the image has no pixels (" + std::to_string(spec.width) +
+                                         " x " + std::to_string(spec.height) + ")"};
+    if (spec.depth > 1) return TextureProblem{false, "a volume image, not a 2D one"};
+    if (spec.nchannels < 1 || spec.nchannels > limits::kMaxTextureChannels)
+        return TextureProblem{false, "the image has " + std::to_string(spec.nchannels) +
+                                         " channels (1 to 4 are allowed)"};
+    // In double: 200000 x 200000 x 4 x 4 does not fit in 32 bits, and must not wrap.
+    const double pixels = double(spec.width) * double(spec.height);
+    double bytes = pixels * spec.nchannels * sizeof(float);
+    if (filter == TextureFilter::sat) bytes += (double(spec.width) + 1) * (spec.height + 1) * 24;
+    const double mb = bytes / double(1 << 20);
+    if (mb > double(budget_mb))
+        return TextureProblem{
+            false, std::to_string(spec.width) + " x " + std::to_string(spec.height) + " x " +
+                       std::to_string(spec.nchannels) + " channels needs " +
+                       std::to_string(std::llround(mb)) + " MB, more than the texture budget of " +
+                       std::to_string(budget_mb) + " MB"};
+    return std::nullopt;
+}
+
+} // namespace inkgrid

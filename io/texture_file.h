@@ -1,0 +1,34 @@
+// Texture files: which formats inkgrid reads, and whether a file is one it can afford, decided
+// from its header before any pixel is decoded.
+#pragma once
+
+#include "renderer/scene.h"
+
+#include <cstddef>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+namespace inkgrid {
+
+/// Why a file cannot be a texture.
+struct TextureProblem {
+    bool missing = false; ///< the file does not exist (the one problem --missing-texture covers)
+    std::string what;     ///< "no such file", "unsupported texture format ...", ...
+};
+
+/// The texture formats, by extension, for messages: ".png, .jpg, ...".
+std::string texture_extension_list();
+
+/// Checks `path` as a texture: a plain file whose extension is one of texture_extension_list(),
+/// opened by that format's reader only (never by another reader that happens to accept the
+/// bytes), with one 2D image of 1 to 4 channels whose decoded size (float texels, plus the
+/// summed-area table for `TextureFilter::sat`) is at most `budget_mb` MB.
+std::optional<TextureProblem> texture_file_problem(const std::filesystem::path& path,
+                                                   TextureFilter filter, std::size_t budget_mb);
+
+/// Sets OpenImageIO's process-wide reading options: a file is read only by the reader its
+/// extension names (try_all_readers 0), within OpenImageIO's own size limits. Idempotent.
+void configure_image_reading();
+
+} // namespace inkgrid
