@@ -138,9 +138,18 @@ class SceneReader {
             file = f.required_string("file"); // last, so that a misspelt key is the hint
             f.finish();
         }
+        check_path_text(file, value.is_string() ? pointer : pointer + "/file");
         m.diffuse_texture = add_texture((base_dir_ / file).string(), filter,
                                         file_ + ": " + pointer + ": material " + quote(m.name));
         if (m.diffuse_texture == kNoTexture) m.diffuse = kMissingTextureColor;
+    }
+
+    /// A path string must name something: "" would be the scene's folder, and the operating
+    /// system would read a path with a NUL as the part before it.
+    void check_path_text(const std::string& path, const std::string& pointer) const {
+        if (path.empty()) throw InputError(file_, pointer, "the path is empty");
+        if (path.find('\0') != std::string::npos)
+            throw InputError(file_, pointer, "the path contains a NUL character");
     }
 
     /// Registers a texture once per (path, filter); `owner` names who asked, for messages.
@@ -314,6 +323,7 @@ class SceneReader {
             object.translation = transform.point(center);
         } else if (type == "mesh") {
             const std::string relative = f.required_string("file");
+            check_path_text(relative, f.pointer_to("file"));
             const std::filesystem::path path = base_dir_ / relative;
             ObjMesh obj = load_obj(path);
             for (std::string& w : obj.warnings) warnings_.push_back(std::move(w));

@@ -6,7 +6,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <mutex>
+#include <vector>
+
+#include <fcntl.h>
+#include <unistd.h>
 
 #include <OpenImageIO/imageio.h>
 
@@ -40,6 +45,58 @@ std::string last_line(std::string text) {
     while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
     const std::size_t newline = text.rfind('\n');
     return newline == std::string::npos ? text : text.substr(newline + 1);
+}
+
+/// Keeps libpng quiet while it lives: OpenImageIO 2.4 leaves libpng's default error handler,
+/// which prints "libpng error: ..." on stderr besides the message OpenImageIO returns, and an
+/// error must stay one line. Only for the main thread's checks before rendering, when nothing
+/// else writes to stderr.
+class StderrSilenced {
+  public:
+    StderrSilenced() {
+        std::fflush(stderr);
+        saved_ = ::dup(STDERR_FILENO);
+        const int null = ::open("/dev/null", O_WRONLY);
+        if (saved_ >= 0 && null >= 0) ::dup2(null, STDERR_FILENO);
+        if (null >= 0) ::close(null);
+    }
+    ~StderrSilenced() {
+        std::fflush(stderr);
+        if (saved_ >= 0) {
+            ::dup2(saved_, STDERR_FILENO);
+            ::close(saved_);
+        }
+    }
+    StderrSilenced(const StderrSilenced&) = delete;
+    StderrSilenced& operator=(const StderrSilenced&) = delete;
+
+  private:
+    int saved_ = -1;
+};
+
+/// Decodes every pixel of the open image, a band of rows at a time (so the check needs little
+/// memory), and returns what is wrong: a truncated or corrupt file fails here, before the render
+/// rather than as black texels during it, and so do texels that are not finite.
+std::optional<std::string> pixel_problem(OIIO::ImageInput& input, const OIIO::ImageSpec& spec) {
+    const int rows_per_tile = spec.tile_width > 0 ? std::max(1, spec.tile_height) : 1;
+    const std::size_t row_floats = std::size_t(spec.width) * std::size_t(spec.nchannels);
+    const int band = std::max(rows_per_tile, int((std::size_t(4) << 20) / (row_floats * 4)) /
+                                                 rows_per_tile * rows_per_tile);
+    std::vector<float> texels;
+    for (int y = spec.y; y < spec.y + spec.height; y += band) {
+        const int end = std::min(y + band, spec.y + spec.height);
+        texels.resize(row_floats * std::size_t(end - y));
+        const bool read =
+            spec.tile_width > 0
+                ? input.read_tiles(0, 0, spec.x, spec.x + spec.width, y, end, spec.z, spec.z + 1, 0,
+                                   spec.nchannels, OIIO::TypeDesc::FLOAT, texels.data())
+                : input.read_scanlines(0, 0, y, end, spec.z, 0, spec.nchannels,
+                                       OIIO::TypeDesc::FLOAT, texels.data());
+        if (!read) return "cannot decode the pixels: " + last_line(input.geterror());
+        for (float t : texels)
+            if (!std::isfinite(t)) return "texel values must be finite";
+    }
+    return std::nullopt;
 }
 
 } // namespace
@@ -78,6 +135,7 @@ std::optional<TextureProblem> texture_file_problem(const std::filesystem::path& 
 
     // The reader of the extension's format, created by name and asked to open the file: nothing
     // else gets to guess at the bytes.
+    const StderrSilenced quiet;
     auto input = OIIO::ImageInput::create(format->reader);
     OIIO::ImageSpec spec;
     if (!input || !input->open(path.string(), spec)) {
@@ -86,7 +144,6 @@ std::optional<TextureProblem> texture_file_problem(const std::filesystem::path& 
         return TextureProblem{false, "not a readable " + std::string(format->reader) + " image" +
                                          (error.empty() ? "" : ": " + last_line(error))};
     }
-    input->close();
 
     if (spec.width <= 0 || spec.height <= 0 || spec.depth <= 0)
         return TextureProblem{false, "the image has no pixels (" + std::to_string(spec.width) +
@@ -106,6 +163,7 @@ std::optional<TextureProblem> texture_file_problem(const std::filesystem::path& 
                        std::to_string(spec.nchannels) + " channels needs " +
                        std::to_string(std::llround(mb)) + " MB, more than the texture budget of " +
                        std::to_string(budget_mb) + " MB"};
+    if (auto problem = pixel_problem(*input, spec)) return TextureProblem{false, *problem};
     return std::nullopt;
 }
 

@@ -1,5 +1,5 @@
-// Texture files: which formats inkgrid reads, and whether a file is one it can afford, decided
-// from its header before any pixel is decoded.
+// Texture files: which formats inkgrid reads, and whether a file is one it can afford (decided
+// from its header, before any pixel is decoded) and can decode.
 #pragma once
 
 #include "renderer/scene.h"
@@ -23,7 +23,9 @@ std::string texture_extension_list();
 /// Checks `path` as a texture: a plain file whose extension is one of texture_extension_list(),
 /// opened by that format's reader only (never by another reader that happens to accept the
 /// bytes), with one 2D image of 1 to 4 channels whose decoded size (float texels, plus the
-/// summed-area table for `TextureFilter::sat`) is at most `budget_mb` MB.
+/// summed-area table for `TextureFilter::sat`) is at most `budget_mb` MB; then every pixel is
+/// decoded, a band at a time, so that a truncated file or a texel that is not finite is found
+/// before the render.
 std::optional<TextureProblem> texture_file_problem(const std::filesystem::path& path,
                                                    TextureFilter filter, std::size_t budget_mb);
 

@@ -116,6 +116,9 @@ struct TextureSampler::Impl {
 };
 
 TextureSampler::TextureSampler(const Scene& scene) : impl_(std::make_unique<Impl>()) {
+    // A file is read by the reader its extension names, never by one that guesses (io/ sets the
+    // same before checking the files; a scene built in code comes here directly).
+    OIIO::attribute("try_all_readers", 0);
     for (const Texture& texture : scene.textures) {
         Impl::Entry entry{texture.filter, nullptr, false, nullptr};
         if (texture.filter == TextureFilter::sat) {

@@ -8,7 +8,7 @@ catch_discover_tests(test_hatch)
 
 # Renders, scene files and images in-process.
 add_executable(test_render main.cpp test_render_invariants.cpp test_phong.cpp test_scene_loader.cpp
-                           test_image_file.cpp test_antialiasing.cpp test_regression.cpp render_helpers.cpp image_compare.cpp)
+                           test_image_file.cpp test_input_validation.cpp test_antialiasing.cpp test_regression.cpp render_helpers.cpp image_compare.cpp)
 target_link_libraries(test_render PRIVATE inkgrid::io inkgrid::renderer OpenImageIO::OpenImageIO
                                           Catch2::Catch2 inkgrid_warnings)
 target_compile_definitions(test_render PRIVATE INKGRID_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
@@ -16,9 +16,11 @@ target_compile_definitions(test_render PRIVATE INKGRID_SOURCE_DIR="${PROJECT_SOU
 catch_discover_tests(test_render)
 
 # The command line as a user runs it: exit codes, messages, files written or not.
-add_executable(test_cli main.cpp test_cli.cpp)
+# ... and the bad-input corpus of tests/bad/ (cases.txt), through the same binary.
+add_executable(test_cli main.cpp test_cli.cpp test_bad_inputs.cpp)
 target_link_libraries(test_cli PRIVATE Catch2::Catch2 inkgrid_warnings)
 target_compile_definitions(test_cli PRIVATE INKGRID_EXE="$<TARGET_FILE:inkgrid>"
                                             INKGRID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_cli inkgrid)
-catch_discover_tests(test_cli)
+# Every run has its own 60 s timeout; this one is the whole corpus, should the binary hang.
+catch_discover_tests(test_cli PROPERTIES TIMEOUT 300)

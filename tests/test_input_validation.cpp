@@ -1,0 +1,260 @@
+// Input validation in-process: the checks the corpus of tests/bad/ leaves to fast unit tests
+// (variants of its cases), the texture budget and --missing-texture's magenta, Embree's count of
+// the triangles it would ignore, and messages that stay one printable line.
+#include "io/image_file.h"
+#include "io/input_error.h"
+#include "io/obj_loader.h"
+#include "io/printable_text.h"
+#include "io/scene_loader.h"
+#include "io/texture_file.h"
+#include "renderer/embree_scene.h"
+#include "renderer/render.h"
+
+#include <filesystem>
+#include <fstream>
+
+#include <catch2/catch.hpp>
+
+using namespace inkgrid;
+using Catch::Matchers::Contains;
+
+namespace {
+
+std::filesystem::path scratch_dir() {
+    const auto dir = std::filesystem::temp_directory_path() / "inkgrid-test-validation";
+    std::filesystem::create_directories(dir);
+    return dir;
+}
+
+std::filesystem::path write_file(const std::string& name, const std::string& text) {
+    const auto path = scratch_dir() / name;
+    std::ofstream(path, std::ios::binary) << text;
+    return path;
+}
+
+std::string error_of(const std::string& json, const LoadOptions& options = {}) {
+    try {
+        parse_scene(json, "bad.json", scratch_dir(), options);
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "(no error)";
+}
+
+std::string obj_error(const std::string& obj_text) {
+    const auto path = write_file("bad.obj", obj_text);
+    try {
+        load_obj(path);
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "(no error)";
+}
+
+constexpr const char* kTriangle = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+
+} // namespace
+
+TEST_CASE("JSON types and ranges are checked before any conversion", "[validation][scene]") {
+    CHECK_THAT(error_of(R"({"objects": [{"type": "sphere", "radius": NaN}]})"),
+               Contains("bad.json: line 1, column 43: malformed JSON"));
+    CHECK_THAT(error_of(R"({"objects": [{"type": "sphere", "radius": null}]})"),
+               Contains("/objects/0/radius: expected a number, got null"));
+    CHECK_THAT(error_of(R"({"objects": "sphere"})"),
+               Contains("/objects: expected an array of objects"));
+    CHECK_THAT(error_of(R"({"objects": [42]})"),
+               Contains("/objects/0: expected an object, got a number"));
+    CHECK_THAT(error_of(R"([{"type": "sphere"}])"), Contains("bad.json: /: expected an object"));
+    // nlohmann's get<int>() would wrap these silently.
+    CHECK_THAT(error_of(R"({"objects": [], "image": {"width": 1e10}})"),
+               Contains("/image/width: expected an integer from 1 to 16384, got 1e+10"));
+    CHECK_THAT(error_of(R"({"objects": [], "image": {"seed": -1}})"),
+               Contains("/image/seed: expected an integer from 0 to 2147483647, got -1"));
+    CHECK_THAT(error_of(R"({"objects": [], "image": {"seed": 18446744073709551615}})"),
+               Contains("/image/seed"));
+    CHECK_THAT(error_of(R"({"objects": [], "image": {"spp": 2.5}})"),
+               Contains("/image/spp: expected an integer from 1 to 4096, got 2.5"));
+    CHECK_THAT(error_of(R"({"objects": [], "image": {"spp": 100000}})"), Contains("/image/spp"));
+    CHECK_THAT(
+        error_of(R"({"objects": [], "image": {"width": 4096, "height": 4096, "spp": 1024}})"),
+        Contains("/image: width x height x spp must be at most 10 billion samples"));
+    CHECK_THAT(error_of(R"({"objects": [{"type": "plane", "size": []}]})"),
+               Contains("/objects/0/size: expected an array of two numbers"));
+    // A double beyond the float range must not be converted to float at all.
+    CHECK_THAT(error_of(R"({"objects": [{"type": "plane", "size": [1e300, 1]}]})"),
+               Contains("/objects/0/size: both numbers must be > 0 and at most 1e15"));
+    CHECK_THAT(error_of(R"({"objects": [{"type": "sphere", "style": "ink"}]})"),
+               Contains("/objects/0/style: no style named \"ink\""));
+}
+
+TEST_CASE("JSON nesting is limited while parsing, at the pointer of the first deep value",
+          "[validation][scene]") {
+    const std::string deep = std::string(40, '[') + std::string(40, ']');
+    CHECK_THAT(error_of(R"({"objects": [{"type": "sphere", "name": )" + deep + "}]}"),
+               Contains("bad.json: /objects/0/name/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/"
+                        "0/0/0/0/0/0: arrays and objects nested deeper than 32 levels"));
+    // Array indices and keys on the way count: the pointer is of the value that is too deep.
+    std::string object = "{\"objects\": [0, 1, {\"a~b/c\": ";
+    for (int i = 0; i < 29; ++i) object += "{\"k\": ";
+    object += "[]" + std::string(29, '}') + "}]}";
+    CHECK_THAT(error_of(object), Contains("bad.json: /objects/2/a~0b~1c/k/") &&
+                                     Contains("/k: arrays and objects nested deeper than 32"));
+    // 31 levels below the top one are fine.
+    std::string ok = R"({"objects": [], "materials": {"m": {"diffuse": [0, 0, 0]}}, "x": )";
+    CHECK_THAT(error_of(ok + std::string(29, '[') + std::string(29, ']') + "}"),
+               Contains("/x: unknown key"));
+}
+
+TEST_CASE("world-space extent: sizes, scales and translations multiply", "[validation][scene]") {
+    CHECK_THAT(
+        error_of(R"({"objects": [{"type": "box", "transform": {"translate": [0, 1e16, 0]}}]})"),
+        Contains("/objects/0: reaches beyond 1e15 from the origin in world space"));
+    CHECK_THAT(error_of(R"({"objects": [{"type": "sphere", "radius": 1e12,
+                                          "transform": {"scale": 1e4}}]})"),
+               Contains("/objects/0: reaches beyond 1e15"));
+    CHECK_THAT(error_of(R"({"objects": [{"type": "sphere", "radius": 1e-35,
+                                          "transform": {"scale": 1e-12}}]})"),
+               Contains("/objects/0: the scaled radius is not > 0"));
+    CHECK(error_of(R"({"objects": [{"type": "sphere", "center": [9e14, 0, 0], "radius": 1}]})") ==
+          "(no error)");
+}
+
+TEST_CASE("OBJ: every index, coordinate and face size is checked", "[validation][obj]") {
+    CHECK_THAT(obj_error(std::string(kTriangle) + "f 0 1 2\n"),
+               Contains("line 4: face refers to vertex 0 (OBJ indices start at 1)"));
+    CHECK_THAT(obj_error(std::string(kTriangle) + "f -1 -2 -4\n"),
+               Contains("line 4: face refers to vertex -4 but only 3 are defined before it"));
+    CHECK(obj_error(std::string(kTriangle) + "f -1 -2 -3\n") == "(no error)");
+    CHECK_THAT(obj_error(std::string(kTriangle) + "vn 0 0 1\nf 1//1 2//1 3//4\n"),
+               Contains("line 5: face refers to normal 4 but only 1 are defined before it"));
+    CHECK_THAT(obj_error(std::string(kTriangle) + "vt 0 0\nf 1/1 2/-2 3/1\n"),
+               Contains("line 5: face refers to texture coordinate -2 but only 1"));
+    CHECK_THAT(obj_error(std::string(kTriangle) + "f 1/1/1/1 2 3\n"),
+               Contains("line 4: face vertex \"1/1/1/1\" is not an index"));
+    CHECK_THAT(obj_error(std::string(kTriangle) + "f 1/ 2 3\n"),
+               Contains("line 4: face vertex \"1/\" is not an index"));
+    CHECK_THAT(obj_error(std::string(kTriangle) + "vn 0 0 nan\nf 1//1 2//1 3//1\n"),
+               Contains("line 4: normal coordinate \"nan\" is not finite"));
+    CHECK_THAT(obj_error(std::string(kTriangle) + "vt 0 -inf\nf 1/1 2/1 3/1\n"),
+               Contains("line 4: texture coordinate \"-inf\" is not finite"));
+    CHECK_THAT(obj_error("v 0 0 0\nv -2e15 0 0\n"),
+               Contains("line 2: vertex coordinate \"-2e15\" is out of range"));
+    CHECK(obj_error("v 0 0 0\nv 1e15 0 0\nv 0 1 0\nf 1 2 3\n") == "(no error)");
+    // Counted before anything triangulates: 1024 corners pass, 1025 do not.
+    std::string vertices, face = "f";
+    for (int i = 1; i <= 1025; ++i) {
+        vertices.append("v ").append(std::to_string(i % 7)).append(" ");
+        vertices.append(std::to_string(i % 5)).append(" 0\n");
+        if (i <= 1024) face.append(" ").append(std::to_string(i));
+    }
+    CHECK_THAT(obj_error(vertices + face + "\n"), !Contains("at most 1024"));
+    CHECK_THAT(obj_error(vertices + face + " 1025\n"),
+               Contains("line 1026: a face has 1025 vertices (at most 1024)"));
+    // Lines end at "\n", "\r\n" or a lone "\r", as tinyobjloader counts them.
+    CHECK_THAT(obj_error("v 0 0 0\r\nv 1 0 0\rv 0 1 0\nf 1 2 4\n"),
+               Contains("line 4: face refers to vertex 4"));
+}
+
+TEST_CASE("OBJ: MTL files are opened only when they are plain files, and checked",
+          "[validation][obj]") {
+    std::filesystem::create_directories(scratch_dir() / "folder.mtl");
+    CHECK_THAT(obj_error(std::string("mtllib folder.mtl\n") + kTriangle + "f 1 2 3\n"),
+               Contains("bad.obj: material file") && Contains("folder.mtl: a folder, not a file"));
+    write_file("nan.mtl", "newmtl red\nKd 0.5 -1 0\n");
+    CHECK_THAT(obj_error(std::string("mtllib nan.mtl\n") + kTriangle + "usemtl red\nf 1 2 3\n"),
+               Contains("material \"red\": Kd must be finite, from 0 to 1e6"));
+    // A missing MTL file stays a warning: the mesh is drawn in the default material.
+    const auto path =
+        write_file("nomtl.obj", std::string("mtllib nowhere.mtl\n") + kTriangle + "f 1 2 3\n");
+    const ObjMesh mesh = load_obj(path);
+    REQUIRE_FALSE(mesh.warnings.empty());
+    CHECK_THAT(mesh.warnings[0], Contains("nowhere.mtl ] not found"));
+}
+
+TEST_CASE("textures: format list, budget from the header, missing ones magenta on request",
+          "[validation][texture]") {
+    Image tiny(4, 2, 3);
+    write_image(scratch_dir() / "tiny.png", tiny, ImageKind::color);
+    const std::string scene =
+        R"({"materials": {"m": {"diffuse": [0.2, 0.3, 0.4], "diffuse_texture": "tiny.png"}},
+            "objects": [{"type": "plane", "material": "m"}]})";
+    CHECK(error_of(scene) == "(no error)");
+    // 4 x 2 x 3 floats are 96 bytes: over a budget of 0 MB, within 1 MB.
+    LoadOptions no_budget;
+    no_budget.texture_budget_mb = 0;
+    CHECK_THAT(error_of(scene, no_budget),
+               Contains("texture ") && Contains("tiny.png: 4 x 2 x 3 channels needs 0 MB, more "
+                                                "than the texture budget of 0 MB"));
+    // The extension picks the reader: a PNG named .exr is not read as a PNG.
+    std::filesystem::copy_file(scratch_dir() / "tiny.png", scratch_dir() / "tiny.exr",
+                               std::filesystem::copy_options::overwrite_existing);
+    const auto exr = texture_file_problem(scratch_dir() / "tiny.exr", TextureFilter::mipmap, 64);
+    REQUIRE(exr);
+    CHECK_THAT(exr->what, Contains("not a readable openexr image"));
+    CHECK_FALSE(exr->missing);
+    CHECK_THAT(texture_extension_list(), Contains(".png") && Contains(".exr"));
+
+    const std::string missing =
+        R"({"materials": {"m": {"diffuse": [0.2, 0.3, 0.4], "diffuse_texture": "gone.png"}},
+            "objects": [{"type": "plane", "material": "m"}]})";
+    CHECK_THAT(error_of(missing),
+               Contains("/materials/m/diffuse_texture: material \"m\": texture") &&
+                   Contains("gone.png: no such file"));
+    LoadOptions magenta;
+    magenta.missing_texture = MissingTexture::magenta;
+    const LoadedScene loaded = parse_scene(missing, "bad.json", scratch_dir(), magenta);
+    REQUIRE(loaded.warnings.size() == 1);
+    CHECK_THAT(loaded.warnings[0], Contains("gone.png: no such file; drawn in magenta"));
+    const Material& m = loaded.scene.materials[loaded.scene.objects[0].material];
+    CHECK(m.diffuse_texture == kNoTexture);
+    CHECK(m.diffuse == glm::vec3(1, 0, 1));
+    CHECK(loaded.scene.textures.empty());
+    // Magenta covers files that do not exist, not files that are broken.
+    write_file("broken.png", "not a png");
+    CHECK_THAT(error_of(R"({"materials": {"m": {"diffuse_texture": "broken.png"}}, "objects": []})",
+                        magenta),
+               Contains("broken.png: not a readable png image"));
+}
+
+TEST_CASE("the image budget and size limits of the command line's overrides",
+          "[validation][scene]") {
+    ImageSettings image;
+    CHECK_FALSE(image_settings_problem(image));
+    image.width = 8192, image.height = 8192, image.spp = 149;
+    CHECK_FALSE(image_settings_problem(image));
+    image.spp = 150;
+    CHECK_THAT(*image_settings_problem(image), Contains("at most 10 billion samples"));
+    image.width = 16384, image.spp = 1;
+    CHECK_THAT(*image_settings_problem(image), Contains("8192 x 8192"));
+    image.width = 0;
+    CHECK(image_settings_problem(image));
+}
+
+TEST_CASE("Embree: the triangles it would ignore are counted", "[validation][embree]") {
+    Scene scene;
+    Object object;
+    object.mesh.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {2, 0, 0}, {1e19f, 0, 0}};
+    object.mesh.triangles = {{0, 1, 2}, {0, 1, 3}, {0, 1, 4}, {0, 1, 9}};
+    scene.objects.push_back(object);
+    // Zero area, a vertex beyond Embree's 1.8e18, an index past the vertices.
+    const EmbreeScene embree(scene, 1);
+    CHECK(embree.dropped_triangles() == 3);
+    object.mesh.triangles.resize(1);
+    scene.objects[0] = object;
+    CHECK(EmbreeScene(scene, 1).dropped_triangles() == 0);
+}
+
+TEST_CASE("messages stay one printable line", "[validation]") {
+    CHECK(printable("a\nb\tc\x7f") == "a\\x0Ab\\x09c\\x7F");
+    CHECK(printable("caf\xc3\xa9 \xe2\x82\xac") == "caf\xc3\xa9 \xe2\x82\xac"); // UTF-8 stays
+    CHECK(printable("caf\xe9") == "caf\\xE9");                                  // Latin-1 does not
+    CHECK(printable("\xc0\xaf") == "\\xC0\\xAF");                               // overlong
+    CHECK(printable("\xed\xa0\x80") == "\\xED\\xA0\\x80");                      // a surrogate
+    CHECK(quote(std::string(100, 'k'), 8) == "\"kkkkkkkk...\"");
+    CHECK(quote("\xc3\xa9\xc3\xa9", 3) == "\"\xc3\xa9...\""); // cut between characters
+    const InputError error("f\nile", std::string(1000, 'p'), "what\r");
+    const std::string what = error.what();
+    CHECK(what.find('\n') == std::string::npos);
+    CHECK(what.find('\r') == std::string::npos);
+    CHECK(what.size() < 300);
+}
