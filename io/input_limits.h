@@ -12,6 +12,10 @@ namespace inkgrid::limits {
 /// drops geometry beyond about 1.8e18, and float precision is useless long before.
 inline constexpr double kMaxCoordinate = 1e15;
 
+/// Most lights in a scene: every camera sample traces a shadow ray to each, so a file of a
+/// million lights would stall the render, not light it.
+inline constexpr std::size_t kMaxLights = 1024;
+
 /// Deepest nesting of JSON arrays and objects in a scene file. A real scene needs 5
 /// (/objects/0/style/grid/rotate); nlohmann-json parses any depth but copies, compares and
 /// destroys deep values recursively, which overflows the stack.
@@ -33,8 +37,9 @@ inline constexpr int kMaxSpp = 4096;
 /// width x height x spp: 10 billion camera samples is an hours-long render, more is a typo.
 inline constexpr double kMaxSamples = 1e10;
 
-/// Default memory budget of one texture, MB (2^20 bytes): its decoded float texels, plus the
-/// summed-area table of a "sat" texture. Checked from the file's header, before any pixel is read.
+/// Default memory budget of a scene's textures together, MB (2^20 bytes): their decoded float
+/// texels, plus the summed-area table of a "sat" texture. Checked from each file's header, before
+/// any pixel is read (every texture is decoded once at load, so this also bounds the load time).
 inline constexpr std::size_t kDefaultTextureBudgetMB = 1024;
 /// Most channels of a texture file (the renderer uses three).
 inline constexpr int kMaxTextureChannels = 4;

@@ -188,8 +188,9 @@ glm::vec3 read_vec3(const Json& value, const std::string& pointer, const std::st
             throw InputError(file, pointer + "/" + std::to_string(i),
                              "expected a number, got " + describe_json_type(value[i]));
         const double x = value[i].get<double>();
-        if (!std::isfinite(x) || std::abs(x) > 1e30)
-            throw InputError(file, pointer + "/" + std::to_string(i), "number out of range");
+        if (!(std::abs(x) <= limits::kMaxCoordinate))
+            throw InputError(file, pointer + "/" + std::to_string(i),
+                             "expected a number from -1e15 to 1e15, got " + format_number(x));
         out[i] = float(x);
     }
     return out;

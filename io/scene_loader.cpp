@@ -159,7 +159,7 @@ class SceneReader {
         for (std::size_t i = 0; i < scene_.textures.size(); ++i)
             if (scene_.textures[i].path == path && scene_.textures[i].filter == filter)
                 return std::int32_t(i);
-        if (const auto problem = texture_file_problem(path, filter, options_.texture_budget_mb)) {
+        if (const auto problem = texture_file_problem(path, filter, texture_budget_)) {
             const std::string message = owner + ": texture " + path + ": " + problem->what;
             if (!problem->missing || options_.missing_texture == MissingTexture::error)
                 throw InputError(owner, "", "texture " + path + ": " + problem->what);
@@ -217,6 +217,10 @@ class SceneReader {
 
     void read_lights(const Json& value) {
         if (!value.is_array()) throw InputError(file_, "/lights", "expected an array of lights");
+        if (value.size() > limits::kMaxLights)
+            throw InputError(file_, "/lights",
+                             "at most " + std::to_string(limits::kMaxLights) + " lights, got " +
+                                 std::to_string(value.size()));
         for (std::size_t i = 0; i < value.size(); ++i) {
             JsonFields f(value[i], "/lights/" + std::to_string(i), file_);
             Light light;
@@ -422,6 +426,7 @@ class SceneReader {
     std::string file_;
     std::filesystem::path base_dir_;
     LoadOptions options_;
+    TextureBudget texture_budget_{options_.texture_budget_mb, 0.0};
     Scene scene_;
     std::vector<std::string> warnings_;
     std::map<std::string, std::uint32_t> material_names_;

@@ -26,7 +26,8 @@ enum class MissingTexture {
 
 struct LoadOptions {
     MissingTexture missing_texture = MissingTexture::error;
-    /// Largest decoded size of one texture, MB (see limits::kDefaultTextureBudgetMB).
+    /// Largest decoded size of the scene's textures together, MB (see
+    /// limits::kDefaultTextureBudgetMB).
     std::size_t texture_budget_mb = limits::kDefaultTextureBudgetMB;
 };
 

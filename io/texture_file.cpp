@@ -120,7 +120,7 @@ void configure_image_reading() {
 }
 
 std::optional<TextureProblem> texture_file_problem(const std::filesystem::path& path,
-                                                   TextureFilter filter, std::size_t budget_mb) {
+                                                   TextureFilter filter, TextureBudget& budget) {
     configure_image_reading();
     // Texture files may be large; the budget below bounds what matters, the decoded size.
     if (auto problem = input_file_problem(path, ~std::uintmax_t(0)))
@@ -156,14 +156,23 @@ std::optional<TextureProblem> texture_file_problem(const std::filesystem::path& 
     const double pixels = double(spec.width) * double(spec.height);
     double bytes = pixels * spec.nchannels * sizeof(float);
     if (filter == TextureFilter::sat) bytes += (double(spec.width) + 1) * (spec.height + 1) * 24;
-    const double mb = bytes / double(1 << 20);
-    if (mb > double(budget_mb))
-        return TextureProblem{
-            false, std::to_string(spec.width) + " x " + std::to_string(spec.height) + " x " +
-                       std::to_string(spec.nchannels) + " channels needs " +
-                       std::to_string(std::llround(mb)) + " MB, more than the texture budget of " +
-                       std::to_string(budget_mb) + " MB"};
+    const double megabyte = double(1 << 20);
+    const double left = double(budget.megabytes) * megabyte - budget.used_bytes;
+    if (bytes > left) {
+        const std::string needs = std::to_string(spec.width) + " x " + std::to_string(spec.height) +
+                                  " x " + std::to_string(spec.nchannels) + " channels needs " +
+                                  std::to_string(std::llround(bytes / megabyte)) +
+                                  " MB, more than ";
+        const std::string total =
+            "the texture budget of " + std::to_string(budget.megabytes) + " MB";
+        return TextureProblem{false,
+                              budget.used_bytes > 0
+                                  ? needs + "the " + std::to_string(std::llround(left / megabyte)) +
+                                        " MB left of " + total + " after the textures before it"
+                                  : needs + total};
+    }
     if (auto problem = pixel_problem(*input, spec)) return TextureProblem{false, *problem};
+    budget.used_bytes += bytes;
     return std::nullopt;
 }
 

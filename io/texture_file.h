@@ -17,17 +17,24 @@ struct TextureProblem {
     std::string what;     ///< "no such file", "unsupported texture format ...", ...
 };
 
+/// The memory a scene's textures may take together; each texture that passes the checks is
+/// charged to it.
+struct TextureBudget {
+    std::size_t megabytes = 0;
+    double used_bytes = 0; ///< by the textures checked so far
+};
+
 /// The texture formats, by extension, for messages: ".png, .jpg, ...".
 std::string texture_extension_list();
 
 /// Checks `path` as a texture: a plain file whose extension is one of texture_extension_list(),
 /// opened by that format's reader only (never by another reader that happens to accept the
 /// bytes), with one 2D image of 1 to 4 channels whose decoded size (float texels, plus the
-/// summed-area table for `TextureFilter::sat`) is at most `budget_mb` MB; then every pixel is
-/// decoded, a band at a time, so that a truncated file or a texel that is not finite is found
-/// before the render.
+/// summed-area table for `TextureFilter::sat`) fits in what is left of `budget`; then every pixel
+/// is decoded, a band at a time, so that a truncated file or a texel that is not finite is found
+/// before the render. A texture that passes is charged to `budget`.
 std::optional<TextureProblem> texture_file_problem(const std::filesystem::path& path,
-                                                   TextureFilter filter, std::size_t budget_mb);
+                                                   TextureFilter filter, TextureBudget& budget);
 
 /// Sets OpenImageIO's process-wide reading options: a file is read only by the reader its
 /// extension names (try_all_readers 0), within OpenImageIO's own size limits. Idempotent.

@@ -85,6 +85,14 @@ TEST_CASE("JSON types and ranges are checked before any conversion", "[validatio
                Contains("/objects/0/size: both numbers must be > 0 and at most 1e15"));
     CHECK_THAT(error_of(R"({"objects": [{"type": "sphere", "style": "ink"}]})"),
                Contains("/objects/0/style: no style named \"ink\""));
+    CHECK_THAT(error_of(R"({"objects": [], "camera": {"position": [0, 0, 2e15]}})"),
+               Contains("/camera/position/2: expected a number from -1e15 to 1e15, got 2e+15"));
+    CHECK(error_of(R"({"objects": [], "camera": {"position": [0, 0, 1e15]}})") == "(no error)");
+    std::string lights;
+    for (int i = 0; i < 1025; ++i)
+        lights.append(i ? ", " : "").append(R"({"type": "point", "position": [0, 1, 0]})");
+    CHECK_THAT(error_of(R"({"objects": [], "lights": [)" + lights + "]}"),
+               Contains("bad.json: /lights: at most 1024 lights, got 1025"));
 }
 
 TEST_CASE("JSON nesting is limited while parsing, at the pointer of the first deep value",
@@ -107,7 +115,8 @@ TEST_CASE("JSON nesting is limited while parsing, at the pointer of the first de
 
 TEST_CASE("world-space extent: sizes, scales and translations multiply", "[validation][scene]") {
     CHECK_THAT(
-        error_of(R"({"objects": [{"type": "box", "transform": {"translate": [0, 1e16, 0]}}]})"),
+        error_of(
+            R"({"objects": [{"type": "box", "size": [1, 1e15, 1], "transform": {"translate": [0, 1e15, 0]}}]})"),
         Contains("/objects/0: reaches beyond 1e15 from the origin in world space"));
     CHECK_THAT(error_of(R"({"objects": [{"type": "sphere", "radius": 1e12,
                                           "transform": {"scale": 1e4}}]})"),
@@ -188,11 +197,35 @@ TEST_CASE("textures: format list, budget from the header, missing ones magenta o
     // The extension picks the reader: a PNG named .exr is not read as a PNG.
     std::filesystem::copy_file(scratch_dir() / "tiny.png", scratch_dir() / "tiny.exr",
                                std::filesystem::copy_options::overwrite_existing);
-    const auto exr = texture_file_problem(scratch_dir() / "tiny.exr", TextureFilter::mipmap, 64);
+    TextureBudget budget{64, 0.0};
+    const auto exr =
+        texture_file_problem(scratch_dir() / "tiny.exr", TextureFilter::mipmap, budget);
     REQUIRE(exr);
     CHECK_THAT(exr->what, Contains("not a readable openexr image"));
     CHECK_FALSE(exr->missing);
     CHECK_THAT(texture_extension_list(), Contains(".png") && Contains(".exr"));
+    CHECK(budget.used_bytes == 0);
+    CHECK_FALSE(texture_file_problem(scratch_dir() / "tiny.png", TextureFilter::mipmap, budget));
+    CHECK(budget.used_bytes == 4 * 2 * 3 * 4);
+
+    // The budget is for the scene's textures together: 1 MB holds one 256 x 256 RGB texture in
+    // floats (768 KB) but not two.
+    Image quarter(256, 256, 3);
+    write_image(scratch_dir() / "a.png", quarter, ImageKind::color);
+    write_image(scratch_dir() / "b.png", quarter, ImageKind::color);
+    LoadOptions one_mb;
+    one_mb.texture_budget_mb = 1;
+    const std::string two =
+        R"({"materials": {"a": {"diffuse_texture": "a.png"}, "b": {"diffuse_texture": "b.png"}},
+            "objects": []})";
+    CHECK_THAT(error_of(two, one_mb),
+               Contains("/materials/b/diffuse_texture: material \"b\": texture") &&
+                   Contains("b.png: 256 x 256 x 3 channels needs 1 MB, more than the 0 MB left of "
+                            "the texture budget of 1 MB after the textures before it"));
+    // The same file twice is one texture, charged once.
+    CHECK(error_of(R"({"materials": {"a": {"diffuse_texture": "a.png"},
+                                     "b": {"diffuse_texture": "a.png"}}, "objects": []})",
+                   one_mb) == "(no error)");
 
     const std::string missing =
         R"({"materials": {"m": {"diffuse": [0.2, 0.3, 0.4], "diffuse_texture": "gone.png"}},
