@@ -3,7 +3,6 @@
 #include "io/input_error.h"
 
 #include <fstream>
-#include <sstream>
 #include <system_error>
 
 namespace inkgrid {
@@ -41,10 +40,18 @@ std::string read_input_file(const std::filesystem::path& path, std::uintmax_t ma
         throw InputError(file, "", *problem);
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(file, "", "cannot open the file");
-    std::ostringstream text;
-    text << in.rdbuf();
+    // Read at most one byte past the limit: a file can grow after its size was checked, and
+    // some (in /proc) say they are empty and are not.
+    std::string text;
+    char buffer[1 << 16];
+    while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
+        text.append(buffer, std::size_t(in.gcount()));
+        if (text.size() > max_bytes)
+            throw InputError(file, "",
+                             "too large: more than " + std::to_string(max_bytes) + " bytes");
+    }
     if (in.bad()) throw InputError(file, "", "cannot read the file");
-    return text.str();
+    return text;
 }
 
 } // namespace inkgrid

@@ -265,7 +265,7 @@ ObjMesh load_obj(const std::filesystem::path& path) {
         for (std::string line; std::getline(warnings, line);) {
             if (line.empty()) continue;
             if (is_index_warning(line)) throw InputError(file, "", line);
-            out.warnings.push_back(file + ": " + line);
+            out.warnings.push_back(printable(file + ": " + line)); // names come from the file
         }
     }
     for (const tinyobj::material_t& m : materials) {

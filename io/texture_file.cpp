@@ -171,6 +171,14 @@ std::optional<TextureProblem> texture_file_problem(const std::filesystem::path& 
                                         " MB left of " + total + " after the textures before it"
                                   : needs + total};
     }
+    // A tiled file is decoded a tile at a time: a header may claim tiles far larger than the
+    // image.
+    const double tile_bytes = double(std::max(1, spec.tile_width)) * std::max(1, spec.tile_height) *
+                              std::max(1, spec.tile_depth) * spec.nchannels * sizeof(float);
+    if (spec.tile_width > 0 && tile_bytes > std::max(bytes, left))
+        return TextureProblem{false, "tiles of " + std::to_string(spec.tile_width) + " x " +
+                                         std::to_string(spec.tile_height) +
+                                         " pixels are larger than the image and the budget"};
     if (auto problem = pixel_problem(*input, spec)) return TextureProblem{false, *problem};
     budget.used_bytes += bytes;
     return std::nullopt;
