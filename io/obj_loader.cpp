@@ -1,7 +1,6 @@
 #include "io/obj_loader.h"
 
 #include "io/input_error.h"
-
 #include "io/input_file.h"
 #include "io/input_limits.h"
 

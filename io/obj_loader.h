@@ -21,8 +21,11 @@ struct ObjMesh {
 /// Area-weighted vertex normals of a mesh (zero where no triangle has area).
 std::vector<glm::vec3> smooth_normals(const Mesh& mesh);
 
-/// Loads and validates an OBJ file. Polygons are fanned into triangles; degenerate triangles are
-/// dropped with a warning. Throws InputError naming the file and line of the first problem.
+/// Loads and validates an OBJ file and its MTL files: every number finite and within
+/// limits::kMaxCoordinate, every index of every face corner defined before the face, at most
+/// limits::kMaxFaceVertices corners (docs/robustness.md). Polygons are fanned into triangles;
+/// degenerate triangles are dropped with a warning. Throws InputError naming the file and line of
+/// the first problem.
 ObjMesh load_obj(const std::filesystem::path& path);
 
 } // namespace inkgrid
