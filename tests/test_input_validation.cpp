@@ -12,6 +12,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include <catch2/catch.hpp>
 
@@ -242,6 +243,21 @@ TEST_CASE("textures: format list, budget from the header, missing ones magenta o
     CHECK(m.diffuse_texture == kNoTexture);
     CHECK(m.diffuse == glm::vec3(1, 0, 1));
     CHECK(loaded.scene.textures.empty());
+    // Every texel is decoded at load: one that is not finite is an error, as are channels the
+    // renderer cannot use.
+    Image hdr(2, 2, 3);
+    hdr.pixels[4] = std::numeric_limits<float>::quiet_NaN();
+    write_image(scratch_dir() / "nan.exr", hdr, ImageKind::data);
+    TextureBudget fresh{64, 0.0};
+    const auto nan = texture_file_problem(scratch_dir() / "nan.exr", TextureFilter::sat, fresh);
+    REQUIRE(nan);
+    CHECK(nan->what == "texel values must be finite");
+    write_image(scratch_dir() / "six.exr", Image(2, 2, 6), ImageKind::data);
+    const auto six = texture_file_problem(scratch_dir() / "six.exr", TextureFilter::sat, fresh);
+    REQUIRE(six);
+    CHECK(six->what == "the image has 6 channels (1 to 4 are allowed)");
+    CHECK(fresh.used_bytes == 0);
+
     // Magenta covers files that do not exist, not files that are broken.
     write_file("broken.png", "not a png");
     CHECK_THAT(error_of(R"({"materials": {"m": {"diffuse_texture": "broken.png"}}, "objects": []})",
