@@ -268,8 +268,11 @@ class SceneReader {
                 t.scale = glm::vec3(float(f.number("scale", 1.0, 1e-12, 1e12)));
             else
                 t.scale = read_vec3(*s, f.pointer_to("scale"), file_);
-            if (!(t.scale.x > 0 && t.scale.y > 0 && t.scale.z > 0))
-                f.fail(f.pointer_to("scale"), "scale factors must be > 0");
+            // Normals are divided by the scale: a factor near the float minimum would make them
+            // infinite.
+            for (int i = 0; i < 3; ++i)
+                if (!(t.scale[i] >= 1e-12f && t.scale[i] <= 1e12f))
+                    f.fail(f.pointer_to("scale"), "scale factors must be from 1e-12 to 1e12");
         }
         f.finish();
         return t;

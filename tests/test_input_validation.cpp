@@ -127,6 +127,9 @@ TEST_CASE("world-space extent: sizes, scales and translations multiply", "[valid
                Contains("/objects/0: the scaled radius is not > 0"));
     CHECK(error_of(R"({"objects": [{"type": "sphere", "center": [9e14, 0, 0], "radius": 1}]})") ==
           "(no error)");
+    // Normals are divided by the scale: a factor near the float minimum would make them infinite.
+    CHECK_THAT(error_of(R"({"objects": [{"type": "box", "transform": {"scale": [1, 1e-30, 1]}}]})"),
+               Contains("/objects/0/transform/scale: scale factors must be from 1e-12 to 1e12"));
 }
 
 TEST_CASE("OBJ: every index, coordinate and face size is checked", "[validation][obj]") {
