@@ -194,7 +194,8 @@ TEST_CASE("every file of the corpus is used by a case", "[cli][bad]") {
         }
     for (const auto& entry : std::filesystem::directory_iterator(kBad)) {
         const std::string name = entry.path().filename().string();
-        if (name == "cases.txt" || name == "make-binary-cases.py") continue;
+        if (name == "cases.txt" || name == "make-binary-cases.py" || name == ".gitattributes")
+            continue;
         INFO(name);
         CHECK_THAT(uses, Contains(name));
     }
