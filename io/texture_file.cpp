@@ -1,0 +1,187 @@
+#include "io/texture_file.h"
+
+#include "io/input_file.h"
+#include "io/input_limits.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <mutex>
+#include <vector>
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <OpenImageIO/imageio.h>
+
+namespace inkgrid {
+
+namespace OIIO = OIIO_NAMESPACE;
+
+namespace {
+
+struct TextureFormat {
+    const char* extension;
+    const char* reader; ///< OpenImageIO's format name
+};
+
+// Few formats, each common for textures: every reader is code that parses untrusted bytes.
+constexpr std::array kTextureFormats = {
+    TextureFormat{".png", "png"},     TextureFormat{".jpg", "jpeg"},
+    TextureFormat{".jpeg", "jpeg"},   TextureFormat{".tif", "tiff"},
+    TextureFormat{".tiff", "tiff"},   TextureFormat{".tx", "tiff"},
+    TextureFormat{".exr", "openexr"},
+};
+
+std::string lower_extension(const std::filesystem::path& path) {
+    std::string ext = path.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return char(std::tolower(c)); });
+    return ext;
+}
+
+std::string last_line(std::string text) {
+    while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
+    const std::size_t newline = text.rfind('\n');
+    return newline == std::string::npos ? text : text.substr(newline + 1);
+}
+
+/// Keeps libpng quiet while it lives: OpenImageIO 2.4 leaves libpng's default error handler,
+/// which prints "libpng error: ..." on stderr besides the message OpenImageIO returns, and an
+/// error must stay one line. Only for the main thread's checks before rendering, when nothing
+/// else writes to stderr.
+class StderrSilenced {
+  public:
+    StderrSilenced() {
+        std::fflush(stderr);
+        saved_ = ::dup(STDERR_FILENO);
+        const int null = ::open("/dev/null", O_WRONLY);
+        if (saved_ >= 0 && null >= 0) ::dup2(null, STDERR_FILENO);
+        if (null >= 0) ::close(null);
+    }
+    ~StderrSilenced() {
+        std::fflush(stderr);
+        if (saved_ >= 0) {
+            ::dup2(saved_, STDERR_FILENO);
+            ::close(saved_);
+        }
+    }
+    StderrSilenced(const StderrSilenced&) = delete;
+    StderrSilenced& operator=(const StderrSilenced&) = delete;
+
+  private:
+    int saved_ = -1;
+};
+
+/// Decodes every pixel of the open image, a band of rows at a time (so the check needs little
+/// memory), and returns what is wrong: a truncated or corrupt file fails here, before the render
+/// rather than as black texels during it, and so do texels that are not finite.
+std::optional<std::string> pixel_problem(OIIO::ImageInput& input, const OIIO::ImageSpec& spec) {
+    const int rows_per_tile = spec.tile_width > 0 ? std::max(1, spec.tile_height) : 1;
+    const std::size_t row_floats = std::size_t(spec.width) * std::size_t(spec.nchannels);
+    const int band = std::max(rows_per_tile, int((std::size_t(4) << 20) / (row_floats * 4)) /
+                                                 rows_per_tile * rows_per_tile);
+    std::vector<float> texels;
+    for (int y = spec.y; y < spec.y + spec.height; y += band) {
+        const int end = std::min(y + band, spec.y + spec.height);
+        texels.resize(row_floats * std::size_t(end - y));
+        const bool read =
+            spec.tile_width > 0
+                ? input.read_tiles(0, 0, spec.x, spec.x + spec.width, y, end, spec.z, spec.z + 1, 0,
+                                   spec.nchannels, OIIO::TypeDesc::FLOAT, texels.data())
+                : input.read_scanlines(0, 0, y, end, spec.z, 0, spec.nchannels,
+                                       OIIO::TypeDesc::FLOAT, texels.data());
+        if (!read) return "cannot decode the pixels: " + last_line(input.geterror());
+        for (float t : texels)
+            if (!std::isfinite(t)) return "texel values must be finite";
+    }
+    return std::nullopt;
+}
+
+} // namespace
+
+std::string texture_extension_list() {
+    std::string list;
+    for (const TextureFormat& f : kTextureFormats)
+        list += (list.empty() ? "" : ", ") + std::string(f.extension);
+    return list;
+}
+
+void configure_image_reading() {
+    static std::once_flag once;
+    std::call_once(once, [] {
+        // Else a Targa file named .png is decoded by the Targa reader.
+        OIIO::attribute("try_all_readers", 0);
+        OIIO::attribute("limits:channels", 16);
+        // OpenImageIO 2.4's readers ignore this; texture_file_problem() checks for itself.
+        OIIO::attribute("limits:imagesize_MB", int(limits::kDefaultTextureBudgetMB));
+    });
+}
+
+std::optional<TextureProblem> texture_file_problem(const std::filesystem::path& path,
+                                                   TextureFilter filter, TextureBudget& budget) {
+    configure_image_reading();
+    // Texture files may be large; the budget below bounds what matters, the decoded size.
+    if (auto problem = input_file_problem(path, ~std::uintmax_t(0)))
+        return TextureProblem{*problem == "no such file", *problem};
+
+    const std::string ext = lower_extension(path);
+    const auto format = std::find_if(kTextureFormats.begin(), kTextureFormats.end(),
+                                     [&](const TextureFormat& f) { return ext == f.extension; });
+    if (format == kTextureFormats.end())
+        return TextureProblem{false, "unsupported texture format \"" + ext + "\" (use " +
+                                         texture_extension_list() + ")"};
+
+    // The reader of the extension's format, created by name and asked to open the file: nothing
+    // else gets to guess at the bytes.
+    const StderrSilenced quiet;
+    auto input = OIIO::ImageInput::create(format->reader);
+    OIIO::ImageSpec spec;
+    if (!input || !input->open(path.string(), spec)) {
+        const std::string error = input ? input->geterror() : OIIO::geterror();
+        OIIO::geterror(); // leave no pending message for later calls
+        return TextureProblem{false, "not a readable " + std::string(format->reader) + " image" +
+                                         (error.empty() ? "" : ": " + last_line(error))};
+    }
+
+    if (spec.width <= 0 || spec.height <= 0 || spec.depth <= 0)
+        return TextureProblem{false, "the image has no pixels (" + std::to_string(spec.width) +
+                                         " x " + std::to_string(spec.height) + ")"};
+    if (spec.depth > 1) return TextureProblem{false, "a volume image, not a 2D one"};
+    if (spec.nchannels < 1 || spec.nchannels > limits::kMaxTextureChannels)
+        return TextureProblem{false, "the image has " + std::to_string(spec.nchannels) +
+                                         " channels (1 to 4 are allowed)"};
+    // In double: 200000 x 200000 x 4 x 4 does not fit in 32 bits, and must not wrap.
+    const double pixels = double(spec.width) * double(spec.height);
+    double bytes = pixels * spec.nchannels * sizeof(float);
+    if (filter == TextureFilter::sat) bytes += (double(spec.width) + 1) * (spec.height + 1) * 24;
+    const double megabyte = double(1 << 20);
+    const double left = double(budget.megabytes) * megabyte - budget.used_bytes;
+    if (bytes > left) {
+        const std::string needs = std::to_string(spec.width) + " x " + std::to_string(spec.height) +
+                                  " x " + std::to_string(spec.nchannels) + " channels needs " +
+                                  std::to_string(std::llround(bytes / megabyte)) +
+                                  " MB, more than ";
+        const std::string total =
+            "the texture budget of " + std::to_string(budget.megabytes) + " MB";
+        return TextureProblem{false,
+                              budget.used_bytes > 0
+                                  ? needs + "the " + std::to_string(std::llround(left / megabyte)) +
+                                        " MB left of " + total + " after the textures before it"
+                                  : needs + total};
+    }
+    // A tiled file is decoded a tile at a time: a header may claim tiles far larger than the
+    // image.
+    const double tile_bytes = double(std::max(1, spec.tile_width)) * std::max(1, spec.tile_height) *
+                              std::max(1, spec.tile_depth) * spec.nchannels * sizeof(float);
+    if (spec.tile_width > 0 && tile_bytes > std::max(bytes, left))
+        return TextureProblem{false, "tiles of " + std::to_string(spec.tile_width) + " x " +
+                                         std::to_string(spec.tile_height) +
+                                         " pixels are larger than the image and the budget"};
+    if (auto problem = pixel_problem(*input, spec)) return TextureProblem{false, *problem};
+    budget.used_bytes += bytes;
+    return std::nullopt;
+}
+
+} // namespace inkgrid
