@@ -31,6 +31,7 @@ struct RenderArgs {
     std::string pattern;
     std::vector<std::string> aovs;
     std::string missing_texture = "error";
+    bool no_outlines = false;
     bool quiet = false;
 };
 
@@ -95,6 +96,8 @@ void apply_overrides(Scene& scene, const RenderArgs& args) {
                                  pattern_name_list());
         for (Style& style : scene.styles) style.hatch.pattern = *pattern;
     }
+    if (args.no_outlines)
+        for (Style& style : scene.styles) style.outline.enabled = false;
 }
 
 std::string summary_line(const Scene& scene, int threads, const RenderStats& stats) {
@@ -213,6 +216,8 @@ int main(int argc, char** argv) {
                      "draws its material magenta")
         ->check(CLI::IsMember({"error", "magenta"}))
         ->capture_default_str();
+    render_cmd->add_flag("--no-outlines", args.no_outlines,
+                         "Draw no ink outlines, whatever the scene says");
     render_cmd->add_flag("-q,--quiet", args.quiet, "No progress output (the summary line stays)");
 
     PatternsArgs patterns_args;

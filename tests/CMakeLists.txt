@@ -20,7 +20,7 @@ catch_discover_tests(test_render)
 # The command line as a user runs it: exit codes, messages, files written or not.
 # ... and the bad-input corpus of tests/bad/ (cases.txt), through the same binary.
 add_executable(test_cli main.cpp test_cli.cpp test_bad_inputs.cpp)
-target_link_libraries(test_cli PRIVATE Catch2::Catch2 inkgrid_warnings)
+target_link_libraries(test_cli PRIVATE OpenImageIO::OpenImageIO Catch2::Catch2 inkgrid_warnings)
 target_compile_definitions(test_cli PRIVATE INKGRID_EXE="$<TARGET_FILE:inkgrid>"
                                             INKGRID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_cli inkgrid)

@@ -7,6 +7,9 @@
 
 #include <sys/wait.h>
 
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+
 #include <catch2/catch.hpp>
 
 using Catch::Matchers::Contains;
@@ -90,6 +93,24 @@ TEST_CASE("render a scene file with a pattern override", "[cli]") {
     INFO(ok.err);
     CHECK(ok.status == 0);
     CHECK(std::filesystem::exists(out));
+}
+
+TEST_CASE("the kitchen's outlines, and --no-outlines", "[cli][outline]") {
+    // Each run writes its own file: OpenImageIO caches images by name.
+    const auto ink_of = [](const std::string& extra, const std::string& name) {
+        const auto out = scratch("outlined.png"), outline = scratch(name);
+        std::filesystem::remove(outline);
+        const Run r = run("render -o " + out.string() +
+                          " --width 128 --spp 1 -q --aov outline=" + outline.string() + extra);
+        INFO(r.err);
+        REQUIRE(r.status == 0);
+        const OIIO::ImageBuf image(outline.string());
+        const auto stats = OIIO::ImageBufAlgo::computePixelStats(image);
+        REQUIRE(stats.avg.size() == 1);
+        return stats.avg[0];
+    };
+    CHECK(ink_of("", "outline-on.exr") > 0.005f); // the built-in scene draws outlines
+    CHECK(ink_of(" --no-outlines", "outline-off.exr") == 0.0f);
 }
 
 TEST_CASE("bad input: exit status 2, one line naming the file and the problem, no output",
