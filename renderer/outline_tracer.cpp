@@ -13,6 +13,10 @@ namespace inkgrid {
 
 OutlineTracer::OutlineTracer(const Scene& scene, const PinholeCamera& camera)
     : scene_(scene), camera_(camera), settings_(scene.outline) {
+    // The loader keeps probes x rings within the 64 bits of a sample's mask; so does this, for
+    // scenes built in code.
+    settings_.probes = std::clamp(settings_.probes, 3, 64);
+    settings_.rings = std::clamp(settings_.rings, 1, 64 / settings_.probes);
     float max_width = 0.0f;
     for (const Object& object : scene.objects) {
         rules_.push_back(make_outline_rule(scene.styles[object.style].outline, scene.image.height,
