@@ -1,16 +1,21 @@
 // The inkgrid command line: renders scene files (or the built-in kitchen) in comic-strip style.
+#include "apps/byte_size.h"
+#include "apps/interrupt.h"
 #include "apps/pattern_chart.h"
 #include "apps/progress.h"
 #include "io/image_file.h"
 #include "io/input_error.h"
 #include "io/scene_loader.h"
 #include "io/style_reader.h"
+#include "renderer/cancelled.h"
+#include "renderer/memory_budget.h"
 #include "renderer/render.h"
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -22,6 +27,21 @@ using namespace inkgrid;
 
 constexpr int kExitBadInput = 2;
 constexpr int kExitFailure = 1;
+constexpr int kExitOutOfMemory = 3;
+
+/// Renders are refused beyond this many samples (width x height x spp): 8192 x 8192 pixels at
+/// 1024 spp, days of work on a desktop, and far beyond any use of this renderer.
+constexpr double kMaxSamples = 8192.0 * 8192.0 * 1024.0;
+
+/// What the user can change when memory runs out, appended to every memory message.
+constexpr const char* kMemoryAdvice =
+    "raise --max-memory (default 3/4 of the memory, or of what ulimit -v leaves), or lower "
+    "--width/--height, the --aov images or the meshes";
+
+/// The signal that stopped a render: the conventional exit status 128 + signal.
+struct Interrupted {
+    int signal;
+};
 
 struct RenderArgs {
     std::string scene;
@@ -30,6 +50,8 @@ struct RenderArgs {
     std::string pattern;
     std::vector<std::string> aovs;
     bool quiet = false;
+    std::string max_memory; ///< empty: default_memory_limit()
+    bool partial = false;
 };
 
 struct AovOutput {
@@ -84,8 +106,18 @@ void apply_overrides(Scene& scene, const RenderArgs& args) {
     if (image.width > 16384 || image.height > 16384 ||
         double(image.width) * image.height > 8192.0 * 8192.0)
         throw InputError("--width/--height", "",
-                         "the image must be at most 16384 on a side and 8192 x 8192 pixels in all");
+                         "the image must be at most 16384 on a side and 8192 x 8192 pixels in "
+                         "all: lower --width or --height");
     if (args.spp > 0) image.spp = args.spp;
+    const double samples = double(image.width) * double(image.height) * double(image.spp);
+    if (samples > kMaxSamples) {
+        char problem[200];
+        std::snprintf(problem, sizeof problem,
+                      "%d x %d pixels at %d spp is %.3g samples, more than the limit of %.3g: "
+                      "lower --spp, --width or --height",
+                      image.width, image.height, image.spp, samples, kMaxSamples);
+        throw InputError("--width x --height x --spp", "", problem);
+    }
     if (!args.pattern.empty()) {
         const auto pattern = hatch::parse_pattern(args.pattern);
         if (!pattern)
@@ -107,8 +139,19 @@ std::string summary_line(const Scene& scene, int threads, const RenderStats& sta
     return line;
 }
 
-int run_render(const RenderArgs& args) {
+std::uint64_t memory_limit(const std::string& text) {
+    if (text.empty()) return default_memory_limit();
+    const auto bytes = parse_byte_size(text);
+    if (!bytes)
+        throw InputError("--max-memory", text,
+                         "expected a size such as 2G, 512M or 1500000000 (bytes)");
+    return *bytes;
+}
+
+int run_render(const RenderArgs& args, const InterruptHandler& interrupt) {
+    MemoryBudget memory(memory_limit(args.max_memory));
     LoadedScene loaded = args.scene.empty() ? load_default_scene() : load_scene(args.scene);
+    if (interrupt.signal()) throw Interrupted{interrupt.signal()};
     for (const std::string& warning : loaded.warnings)
         std::fprintf(stderr, "inkgrid: warning: %s\n", warning.c_str());
     Scene& scene = loaded.scene;
@@ -119,15 +162,39 @@ int run_render(const RenderArgs& args) {
     check_output_path(output);
     for (const AovOutput& a : aov_outputs) check_output_path(a.path);
 
+    // The meshes are loaded already; what they take counts against the budget all the same.
+    const MemoryReservation meshes(&memory, scene_mesh_bytes(scene), "the scene's meshes");
+
     RenderProgress progress;
     RenderOptions options;
     options.threads = args.threads;
     options.progress = &progress;
+    options.cancel = &interrupt.flag();
+    options.memory = &memory;
     for (const AovOutput& a : aov_outputs) options.aovs.push_back(a.aov);
 
     ProgressPrinter printer(progress, args.quiet);
-    const RenderResult result = render(scene, options);
+    RenderResult result;
+    try {
+        result = render(scene, options);
+    } catch (const RenderCancelled&) {
+        throw Interrupted{interrupt.signal()};
+    }
     printer.stop();
+
+    if (!result.complete) {
+        // Without --partial nothing is written: a file under the output name would pass for a
+        // finished render.
+        if (args.partial) {
+            write_image(output, result.beauty, ImageKind::color);
+            for (const AovOutput& a : aov_outputs)
+                write_image(a.path, *result.aov(a.aov), kind_of(a.aov));
+            std::fprintf(stderr, "inkgrid: interrupted by %s: the finished tiles are in %s\n",
+                         signal_name(interrupt.signal()), output.string().c_str());
+            return 128 + interrupt.signal();
+        }
+        throw Interrupted{interrupt.signal()};
+    }
 
     write_image(output, result.beauty, ImageKind::color);
     for (const AovOutput& a : aov_outputs) write_image(a.path, *result.aov(a.aov), kind_of(a.aov));
@@ -142,7 +209,7 @@ struct PatternsArgs {
     bool quiet = false;
 };
 
-int run_patterns(const PatternsArgs& args) {
+int run_patterns(const PatternsArgs& args, const InterruptHandler& interrupt) {
     const std::filesystem::path output = args.output;
     check_output_path(output);
 
@@ -151,10 +218,16 @@ int run_patterns(const PatternsArgs& args) {
     options.cell = args.cell;
     options.threads = args.threads;
     options.progress = &progress;
+    options.cancel = &interrupt.flag();
 
     const auto start = std::chrono::steady_clock::now();
     ProgressPrinter printer(progress, args.quiet);
-    const Image chart = render_pattern_chart(options);
+    Image chart;
+    try {
+        chart = render_pattern_chart(options);
+    } catch (const RenderCancelled&) {
+        throw Interrupted{interrupt.signal()};
+    }
     printer.stop();
     write_image(output, chart, ImageKind::color);
     const double seconds =
@@ -198,6 +271,13 @@ int main(int argc, char** argv) {
     render_cmd->add_option("--aov", args.aovs,
                            "Extra image NAME=FILE, NAME one of " + aov_name_list());
     render_cmd->add_flag("-q,--quiet", args.quiet, "No progress output (the summary line stays)");
+    render_cmd->add_option("--max-memory", args.max_memory,
+                           "Memory the render may use, e.g. 2G or 512M (default: 3/4 of the "
+                           "memory, " +
+                               format_bytes(default_memory_limit()) + " here)");
+    render_cmd->add_flag("--partial", args.partial,
+                         "When interrupted (SIGINT, SIGTERM), write the finished tiles to the "
+                         "output anyway (unfinished ones black)");
 
     PatternsArgs patterns_args;
     CLI::App* patterns_cmd = app.add_subcommand(
@@ -225,12 +305,25 @@ int main(int argc, char** argv) {
         return kExitBadInput;
     }
 
+    const InterruptHandler interrupt;
     try {
-        if (patterns_cmd->parsed()) return run_patterns(patterns_args);
-        return run_render(args);
+        if (patterns_cmd->parsed()) return run_patterns(patterns_args, interrupt);
+        return run_render(args, interrupt);
+    } catch (const Interrupted& e) {
+        std::fprintf(stderr, "inkgrid: interrupted by %s: no image written%s\n",
+                     signal_name(e.signal),
+                     patterns_cmd->parsed() ? "" : " (--partial writes the finished tiles)");
+        return 128 + e.signal;
     } catch (const InputError& e) {
         std::fprintf(stderr, "inkgrid: %s\n", e.what());
         return kExitBadInput;
+    } catch (const MemoryLimitError& e) {
+        std::fprintf(stderr, "inkgrid: out of memory: %s: %s\n", e.what(), kMemoryAdvice);
+        return kExitOutOfMemory;
+    } catch (const std::bad_alloc&) {
+        std::fprintf(stderr, "inkgrid: out of memory: the system refused an allocation: %s\n",
+                     kMemoryAdvice);
+        return kExitOutOfMemory;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "inkgrid: error: %s\n", e.what());
         return kExitFailure;

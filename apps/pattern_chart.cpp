@@ -1,6 +1,7 @@
 #include "apps/pattern_chart.h"
 
 #include "io/scene_loader.h"
+#include "renderer/cancelled.h"
 
 #include <algorithm>
 #include <cmath>
@@ -116,9 +117,10 @@ Image render_pattern_chart(const PatternChartOptions& options) {
 
     // One scene and one BVH for all cells: only the styles' pattern changes between renders.
     Scene scene = pattern_chart_scene(options.cell);
-    const PreparedScene prepared(scene, options.threads);
+    const PreparedScene prepared(scene, options.threads, nullptr, options.cancel);
     RenderOptions render_options;
     render_options.threads = options.threads;
+    render_options.cancel = options.cancel;
     if (options.progress) {
         options.progress->tiles_total = kCells * kCells;
         options.progress->tiles_done = 0;
@@ -133,6 +135,7 @@ Image render_pattern_chart(const PatternChartOptions& options) {
         for (int column = 0; column < kCells; ++column) {
             const hatch::Pattern pattern = pattern_chart_pattern(row, column);
             for (Style& style : scene.styles) style.hatch.pattern = pattern;
+            if (options.cancel && options.cancel->load()) throw RenderCancelled();
             const Image cell = render(scene, prepared, render_options).beauty;
 
             const int x0 = l.gutter + column * l.pitch_x(), y0 = l.gutter + row * l.pitch_y();

@@ -6,6 +6,7 @@
 #include "renderer/render.h"
 #include "renderer/scene.h"
 
+#include <atomic>
 #include <string>
 
 namespace inkgrid {
@@ -19,7 +20,8 @@ struct PatternChartOptions {
     int threads = 0; ///< render threads, 0: all cores
     /// Font of the labels: a file, or a name OpenImageIO looks up in the system's font folders.
     std::string font = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
-    RenderProgress* progress = nullptr; ///< if set: tiles_total 256, tiles_done counts cells
+    RenderProgress* progress = nullptr;        ///< if set: tiles_total 256, tiles_done counts cells
+    const std::atomic<bool>* cancel = nullptr; ///< if set: stops between cells (RenderCancelled)
 };
 
 /// The scene of one cell at `cell` pixels wide: a sphere on a plane under one light, every

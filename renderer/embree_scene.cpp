@@ -1,5 +1,8 @@
 #include "renderer/embree_scene.h"
 
+#include "renderer/cancelled.h"
+#include "renderer/memory_budget.h"
+
 #include <cstddef>
 #include <cstring>
 #include <mutex>
@@ -26,17 +29,52 @@ struct EmbreeScene::Impl {
     RTCScene scene = nullptr;
     std::mutex error_mutex;
     std::string first_error; ///< Embree reports through a C callback, which must not throw
+    RTCError first_code = RTC_ERROR_NONE;
+    MemoryBudget* budget = nullptr;
+    const std::atomic<bool>* cancel = nullptr;
+    std::atomic<std::uint64_t> refused{0}; ///< size of the allocation the budget refused
 
-    static void on_error(void* user, RTCError, const char* message) {
+    static void on_error(void* user, RTCError code, const char* message) {
         auto* self = static_cast<Impl*>(user);
         std::lock_guard lock(self->error_mutex);
-        if (self->first_error.empty()) self->first_error = message ? message : "unknown error";
+        if (self->first_error.empty()) {
+            self->first_error = message ? message : "unknown error";
+            self->first_code = code;
+        }
+    }
+
+    /// Embree's allocations against the budget. Tricky: a refusal before the allocation
+    /// (post false) must not be counted, as the memory is never taken.
+    static bool on_memory(void* user, ssize_t bytes, bool post) {
+        auto* self = static_cast<Impl*>(user);
+        if (bytes <= 0) {
+            self->budget->release(std::uint64_t(-bytes));
+            return true;
+        }
+        if (post) {
+            self->budget->add(std::uint64_t(bytes));
+            return true;
+        }
+        if (self->budget->try_reserve(std::uint64_t(bytes))) return true;
+        self->refused = std::uint64_t(bytes);
+        return false;
+    }
+
+    static bool on_progress(void* user, double) {
+        return !static_cast<const std::atomic<bool>*>(user)->load();
     }
 
     void throw_if_failed(const char* what) {
         std::lock_guard lock(error_mutex);
-        if (!first_error.empty())
-            throw std::runtime_error(std::string("Embree: ") + what + ": " + first_error);
+        if (first_error.empty()) return;
+        if (first_code == RTC_ERROR_CANCELLED && cancel && cancel->load()) throw RenderCancelled();
+        if (first_code == RTC_ERROR_OUT_OF_MEMORY) {
+            if (refused > 0)
+                throw MemoryLimitError("building the BVH", refused, budget->used(),
+                                       budget->limit());
+            throw MemoryLimitError("building the BVH");
+        }
+        throw std::runtime_error(std::string("Embree: ") + what + ": " + first_error);
     }
 
     void add_mesh(const Mesh& mesh, unsigned geom_id) {
@@ -68,6 +106,13 @@ struct EmbreeScene::Impl {
         attach(geom, geom_id);
     }
 
+    // Tricky: released here, not in ~EmbreeScene, so that a constructor that throws (Embree
+    // refused the scene, the budget ran out) does not leak the device.
+    ~Impl() {
+        if (scene) rtcReleaseScene(scene);
+        if (device) rtcReleaseDevice(device);
+    }
+
     void attach(RTCGeometry geom, unsigned geom_id) {
         rtcCommitGeometry(geom);
         rtcAttachGeometryByID(scene, geom, geom_id);
@@ -75,17 +120,29 @@ struct EmbreeScene::Impl {
     }
 };
 
-EmbreeScene::EmbreeScene(const Scene& scene, int threads) : impl_(std::make_unique<Impl>()) {
+EmbreeScene::EmbreeScene(const Scene& scene, int threads, MemoryBudget* budget,
+                         const std::atomic<bool>* cancel)
+    : impl_(std::make_unique<Impl>()) {
     const std::string config = threads > 0 ? "threads=" + std::to_string(threads) : "";
     impl_->device = rtcNewDevice(config.c_str());
-    if (!impl_->device) throw std::runtime_error("Embree: cannot create a device");
+    if (!impl_->device) {
+        // Under an address-space limit (ulimit -v) this is where memory first runs out.
+        if (rtcGetDeviceError(nullptr) == RTC_ERROR_OUT_OF_MEMORY)
+            throw MemoryLimitError("creating the Embree device");
+        throw std::runtime_error("Embree: cannot create a device");
+    }
     rtcSetDeviceErrorFunction(impl_->device, &Impl::on_error, impl_.get());
+    impl_->budget = budget;
+    impl_->cancel = cancel;
+    if (budget) rtcSetDeviceMemoryMonitorFunction(impl_->device, &Impl::on_memory, impl_.get());
     impl_->scene = rtcNewScene(impl_->device);
-    // High quality (spatial splits) pays off on small scenes; above a million triangles it
-    // costs more build time and memory than it saves in tracing.
+    if (cancel)
+        rtcSetSceneProgressMonitorFunction(impl_->scene, &Impl::on_progress,
+                                           const_cast<std::atomic<bool>*>(cancel));
+    // High quality (spatial splits) pays off on small scenes, not on large ones.
     std::size_t triangles = 0;
     for (const Object& object : scene.objects) triangles += object.mesh.triangles.size();
-    const bool large = triangles > 1000000;
+    const bool large = triangles > kCompactBvhTriangles;
     rtcSetSceneBuildQuality(impl_->scene,
                             large ? RTC_BUILD_QUALITY_MEDIUM : RTC_BUILD_QUALITY_HIGH);
     // Large meshes also get compact leaves (indices instead of vertex copies): less memory per
@@ -102,10 +159,7 @@ EmbreeScene::EmbreeScene(const Scene& scene, int threads) : impl_(std::make_uniq
     impl_->throw_if_failed("building the scene");
 }
 
-EmbreeScene::~EmbreeScene() {
-    if (impl_->scene) rtcReleaseScene(impl_->scene);
-    if (impl_->device) rtcReleaseDevice(impl_->device);
-}
+EmbreeScene::~EmbreeScene() = default;
 
 void EmbreeScene::intersect(const LaneMask& active, RayHitPacket& rays, bool coherent) const {
     RTCIntersectContext context;

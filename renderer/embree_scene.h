@@ -4,17 +4,29 @@
 #include "renderer/packet.h"
 #include "renderer/scene.h"
 
+#include <atomic>
+#include <cstddef>
 #include <memory>
 
 namespace inkgrid {
+
+class MemoryBudget;
+
+/// Above this many triangles the BVH is built in medium quality with compact leaves: spatial
+/// splits cost more build time and memory than they save in tracing, and compact leaves halve
+/// the memory per triangle.
+inline constexpr std::size_t kCompactBvhTriangles = 1000000;
 
 /// Owns an Embree device and a committed scene built from a Scene's objects. Geometry id g is
 /// object g. Thread-safe for tracing once constructed.
 class EmbreeScene {
   public:
     /// Builds the BVH. `threads` limits Embree's build threads (0: all cores). Throws
-    /// std::runtime_error with Embree's message when Embree refuses the scene.
-    explicit EmbreeScene(const Scene& scene, int threads = 0);
+    /// std::runtime_error with Embree's message when Embree refuses the scene. With a `budget`,
+    /// Embree's allocations are counted against it and refused beyond it (MemoryLimitError);
+    /// setting `*cancel` stops the build (RenderCancelled).
+    explicit EmbreeScene(const Scene& scene, int threads = 0, MemoryBudget* budget = nullptr,
+                         const std::atomic<bool>* cancel = nullptr);
     ~EmbreeScene();
     EmbreeScene(const EmbreeScene&) = delete;
     EmbreeScene& operator=(const EmbreeScene&) = delete;

@@ -1,7 +1,9 @@
 #include "renderer/render.h"
 
 #include "renderer/camera.h"
+#include "renderer/cancelled.h"
 #include "renderer/embree_scene.h"
+#include "renderer/memory_budget.h"
 #include "renderer/sampling.h"
 #include "renderer/surface_hit.h"
 #include "renderer/texture_sampler.h"
@@ -82,18 +84,40 @@ class FrameRenderer {
             objects_.push_back({&object, &style, grid, object_id_color(i)});
         }
         const int w = scene.image.width, h = scene.image.height;
+        frame_memory_ = MemoryReservation(options.memory, frame_bytes(scene, options.aovs),
+                                          "the " + std::to_string(w) + "x" + std::to_string(h) +
+                                              " image buffers");
         beauty_ = Image(w, h, 3);
         for (Aov aov : options.aovs) aovs_.emplace_back(aov, Image(w, h, aov_info(aov).channels));
     }
 
-    /// Renders one tile; safe to call concurrently for different tiles.
-    void render_tile(int tile_x, int tile_y, Scratch& scratch) {
+    /// Renders one tile; safe to call concurrently for different tiles. False when cancelled
+    /// before the tile was done: then it is left black.
+    bool render_tile(int tile_x, int tile_y, Scratch& scratch) {
         const int x0 = tile_x * kTileSize, y0 = tile_y * kTileSize;
         const int x1 = std::min(x0 + kTileSize, scene_.image.width);
         const int y1 = std::min(y0 + kTileSize, scene_.image.height);
+        // The cancel flag is read per block, not per tile: at high spp one tile takes seconds.
         for (int by = y0; by < y1; by += kBlockSize)
-            for (int bx = x0; bx < x1; bx += kBlockSize) render_block(bx, by, x1, y1, scratch);
-        const float weight = 1.0f / float(scene_.image.spp);
+            for (int bx = x0; bx < x1; bx += kBlockSize) {
+                if (cancelled()) {
+                    scale_tile(x0, y0, x1, y1, 0.0f);
+                    return false;
+                }
+                render_block(bx, by, x1, y1, scratch);
+            }
+        scale_tile(x0, y0, x1, y1, 1.0f / float(scene_.image.spp));
+        return true;
+    }
+
+    bool cancelled() const { return options_.cancel && options_.cancel->load(); }
+
+    int tiles_x() const { return (scene_.image.width + kTileSize - 1) / kTileSize; }
+    int tiles_y() const { return (scene_.image.height + kTileSize - 1) / kTileSize; }
+    RenderResult take_result() { return {std::move(beauty_), std::move(aovs_), {}}; }
+
+  private:
+    void scale_tile(int x0, int y0, int x1, int y1, float weight) {
         for (int y = y0; y < y1; ++y)
             for (int x = x0; x < x1; ++x) {
                 for (int c = 0; c < 3; ++c) beauty_.at(x, y)[c] *= weight;
@@ -102,11 +126,6 @@ class FrameRenderer {
             }
     }
 
-    int tiles_x() const { return (scene_.image.width + kTileSize - 1) / kTileSize; }
-    int tiles_y() const { return (scene_.image.height + kTileSize - 1) / kTileSize; }
-    RenderResult take_result() { return {std::move(beauty_), std::move(aovs_), {}}; }
-
-  private:
     void render_block(int bx, int by, int x1, int y1, Scratch& scratch) {
         const ImageSettings& settings = scene_.image;
         for (int s = 0; s < settings.spp; ++s) {
@@ -178,10 +197,11 @@ class FrameRenderer {
         const RayPacket& r = scratch.rays.ray;
         hit.dir = glm::vec3(r.dir_x[lane], r.dir_y[lane], r.dir_z[lane]);
         hit.t = r.tfar[lane];
-        hit.position = glm::vec3(r.org_x[lane], r.org_y[lane], r.org_z[lane]) + hit.t * hit.dir;
         hit.object = &objects_[geom];
         const Object& object = *hit.object->object;
         const std::uint32_t prim = rays.prim_id[lane];
+        hit.position = surface_point(
+            object, prim, glm::vec3(r.org_x[lane], r.org_y[lane], r.org_z[lane]) + hit.t * hit.dir);
         // Lanes are reused: clear what only some surfaces set.
         hit.uv = glm::vec2(0.0f);
         hit.duv1 = hit.duv2 = glm::vec2(0.0f);
@@ -388,6 +408,7 @@ class FrameRenderer {
     PinholeCamera camera_;
     glm::ivec2 strata_;
     std::vector<ObjectShading> objects_;
+    MemoryReservation frame_memory_; ///< held while the frame renders
     Image beauty_;
     std::vector<std::pair<Aov, Image>> aovs_;
 };
@@ -398,9 +419,21 @@ int default_thread_count() {
     return tbb::this_task_arena::max_concurrency();
 }
 
-PreparedScene::PreparedScene(const Scene& scene, int threads) {
+PreparedScene::PreparedScene(const Scene& scene, int threads, MemoryBudget* memory,
+                             const std::atomic<bool>* cancel) {
+    if (cancel && cancel->load()) throw RenderCancelled();
+    if (memory) {
+        // Refuse a BVH that cannot fit before spending the time to build most of it; the memory
+        // monitor then counts what Embree really takes.
+        std::uint64_t triangles = 0;
+        for (const Object& object : scene.objects) triangles += object.mesh.triangles.size();
+        const std::uint64_t estimate = bvh_bytes_estimate(scene);
+        if (!memory->fits(estimate))
+            throw MemoryLimitError("the BVH of " + std::to_string(triangles) + " triangles",
+                                   estimate, memory->used(), memory->limit());
+    }
     const auto start = std::chrono::steady_clock::now();
-    embree_ = std::make_unique<EmbreeScene>(scene, threads);
+    embree_ = std::make_unique<EmbreeScene>(scene, threads, memory, cancel);
     build_seconds_ =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     textures_ = std::make_unique<TextureSampler>(scene);
@@ -409,7 +442,7 @@ PreparedScene::PreparedScene(const Scene& scene, int threads) {
 PreparedScene::~PreparedScene() = default;
 
 RenderResult render(const Scene& scene, const RenderOptions& options) {
-    const PreparedScene prepared(scene, options.threads);
+    const PreparedScene prepared(scene, options.threads, options.memory, options.cancel);
     RenderResult result = render(scene, prepared, options);
     result.stats.build_seconds = prepared.build_seconds();
     return result;
@@ -441,13 +474,17 @@ RenderResult render(const Scene& scene, const PreparedScene& prepared,
     const int threads = options.threads > 0 ? options.threads : tbb::task_arena::automatic;
     tbb::task_arena arena(threads);
     const std::uint64_t ticks_start = trace_ticks();
+    std::atomic<bool> incomplete{false};
     arena.execute([&] {
         tbb::parallel_for(
             tbb::blocked_range<int>(0, tile_count, 1),
             [&](const tbb::blocked_range<int>& range) {
                 Scratch& scratch = *scratches.local();
                 for (int tile = range.begin(); tile != range.end(); ++tile) {
-                    frame.render_tile(tile % tiles_x, tile / tiles_x, scratch);
+                    if (!frame.render_tile(tile % tiles_x, tile / tiles_x, scratch)) {
+                        incomplete = true;
+                        continue;
+                    }
                     if (options.progress) options.progress->tiles_done.fetch_add(1);
                 }
             },
@@ -456,6 +493,7 @@ RenderResult render(const Scene& scene, const PreparedScene& prepared,
     const std::uint64_t ticks_total = trace_ticks() - ticks_start;
 
     RenderResult result = frame.take_result();
+    result.complete = !incomplete;
     result.stats.render_seconds = seconds(clock::now() - built);
     std::uint64_t traced = 0;
     for (const auto& scratch : scratches) {

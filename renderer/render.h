@@ -18,6 +18,8 @@ struct RenderProgress {
     std::atomic<std::int64_t> tiles_total{0};
 };
 
+class MemoryBudget;
+
 struct RenderOptions {
     int threads = 0;       ///< 0: all cores
     std::vector<Aov> aovs; ///< extra images to produce
@@ -25,6 +27,12 @@ struct RenderOptions {
     bool packets = true; ///< trace 16-wide packets over 4x4 pixel blocks; false: one ray at a time
     bool shade = true;   ///< false: trace exactly the same rays, but shade nothing (the limit
                          ///< the benchmark measures); the images stay black
+    /// Set (by a signal handler, say) to stop: the BVH build throws RenderCancelled, a frame
+    /// stops within one 4x4 block per thread and returns with RenderResult::complete false.
+    const std::atomic<bool>* cancel = nullptr;
+    /// The BVH and the image buffers are counted against it; beyond it the render throws
+    /// MemoryLimitError before allocating. nullptr: no limit.
+    MemoryBudget* memory = nullptr;
 };
 
 struct RenderStats {
@@ -41,6 +49,8 @@ struct RenderResult {
     Image beauty;                            ///< linear RGB
     std::vector<std::pair<Aov, Image>> aovs; ///< in the order requested
     RenderStats stats;
+    /// False when the render was cancelled: the tiles it did not finish are black.
+    bool complete = true;
 
     /// The image of an AOV that was requested, or nullptr.
     const Image* aov(Aov which) const;
@@ -51,7 +61,8 @@ int default_thread_count();
 
 /// Renders `scene` at scene.image's resolution and sampling. The result depends only on the
 /// scene (including its seed), never on the thread count or tiling. Throws std::runtime_error
-/// when Embree rejects the scene.
+/// when Embree rejects the scene, MemoryLimitError beyond options.memory and RenderCancelled
+/// when cancelled before the frame starts.
 RenderResult render(const Scene& scene, const RenderOptions& options = {});
 
 class EmbreeScene;
@@ -62,8 +73,11 @@ class TextureSampler;
 class PreparedScene {
   public:
     /// Builds the BVH with up to `threads` threads (0: all) and opens the textures. Throws
-    /// std::runtime_error when Embree or a texture fails.
-    explicit PreparedScene(const Scene& scene, int threads = 0);
+    /// std::runtime_error when Embree or a texture fails. With a `memory` budget, refuses early
+    /// (MemoryLimitError) a scene whose BVH cannot fit, then counts Embree's allocations; a set
+    /// `*cancel` stops the build (RenderCancelled).
+    explicit PreparedScene(const Scene& scene, int threads = 0, MemoryBudget* memory = nullptr,
+                           const std::atomic<bool>* cancel = nullptr);
     ~PreparedScene();
     PreparedScene(const PreparedScene&) = delete;
     PreparedScene& operator=(const PreparedScene&) = delete;

@@ -1,11 +1,13 @@
 #include "renderer/surface_hit.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
 #include <glm/matrix.hpp>
+#include <glm/vec3.hpp>
 
 namespace inkgrid {
 
@@ -19,9 +21,44 @@ glm::vec3 object_id_color(std::size_t index) {
     return {channel(5.0f), channel(3.0f), channel(1.0f)};
 }
 
+glm::vec3 surface_point(const Object& object, std::uint32_t prim, glm::vec3 traced) {
+    // In double precision, so that the only error left is the final rounding to float.
+    const glm::dvec3 p(traced);
+    if (object.kind == ShapeKind::sphere) {
+        const glm::dvec3 c(object.sphere.center);
+        const glm::dvec3 d = p - c;
+        const double length = glm::length(d);
+        if (!(length > 0.0)) return traced;
+        return glm::vec3(c + d * (double(object.sphere.radius) / length));
+    }
+    const Mesh& mesh = object.mesh;
+    if (prim >= mesh.triangles.size()) return traced;
+    const glm::uvec3 tri = mesh.triangles[prim];
+    const glm::dvec3 v0(mesh.positions[tri.x]);
+    const glm::dvec3 n =
+        glm::cross(glm::dvec3(mesh.positions[tri.y]) - v0, glm::dvec3(mesh.positions[tri.z]) - v0);
+    const double nn = glm::dot(n, n);
+    if (!(nn > 0.0)) return traced;
+    // The projection onto the triangle's plane: the traced point is already on it up to its error.
+    return glm::vec3(p - n * (glm::dot(p - v0, n) / nn));
+}
+
 glm::vec3 offset_point(glm::vec3 p, glm::vec3 ng) {
-    const float magnitude = std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z), 1.0f});
-    return p + ng * (1e-4f * magnitude);
+    // The chapter's constants: below kOrigin the spacing of floats shrinks towards zero faster
+    // than the error of a point does, so a fixed offset takes over there.
+    constexpr float kOrigin = 1.0f / 32.0f;
+    constexpr float kFloatScale = 1.0f / 65536.0f;
+    constexpr float kIntScale = 256.0f;
+    glm::vec3 out;
+    for (int i = 0; i < 3; ++i) {
+        // Tricky: for a negative float a larger integer pattern is a larger magnitude, so moving
+        // along +n means subtracting; finite inputs stay clear of integer overflow.
+        const auto ulps = std::int32_t(kIntScale * ng[i]);
+        const std::int32_t bits = std::bit_cast<std::int32_t>(p[i]);
+        const float moved = std::bit_cast<float>(bits + (p[i] < 0.0f ? -ulps : ulps));
+        out[i] = std::abs(p[i]) < kOrigin ? p[i] + kFloatScale * ng[i] : moved;
+    }
+    return out;
 }
 
 glm::vec2 sphere_uv(glm::vec3 local) {

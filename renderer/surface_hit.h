@@ -6,6 +6,7 @@
 #include "renderer/scene.h"
 
 #include <cstddef>
+#include <cstdint>
 
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
@@ -37,8 +38,16 @@ struct Hit {
 /// Distinct colours for neighbouring ids: hues spaced by the golden ratio.
 glm::vec3 object_id_color(std::size_t index);
 
-/// Offsets a point off its surface along the geometric normal, scaled with its magnitude so that
-/// shadow rays do not hit the surface they start on.
+/// The hit point recomputed on the object's surface: the traced point o + t d carries an error
+/// of the size of |o| + t along the ray, the recomputed one only the rounding of its own
+/// coordinates, which is the error offset_point() is sized for. `prim` is the triangle of a mesh.
+glm::vec3 surface_point(const Object& object, std::uint32_t prim, glm::vec3 traced);
+
+/// Moves a surface point off its surface along the geometric normal `ng` (unit, on the side the
+/// new ray leaves by), so that rays spawned there cannot hit the surface they start on: Waechter
+/// and Binder, "A Fast and Robust Method for Avoiding Self-Intersection" (Ray Tracing Gems,
+/// ch. 6). The offset is a fixed number of units in the last place of each coordinate, so it
+/// follows the rounding error of the point at any scale and distance from the origin.
 glm::vec3 offset_point(glm::vec3 p, glm::vec3 ng);
 
 /// Longitude-latitude coordinates of a unit direction in an object's frame: u around the y

@@ -8,7 +8,7 @@ catch_discover_tests(test_hatch)
 
 # Renders, scene files and images in-process.
 add_executable(test_render main.cpp test_render_invariants.cpp test_phong.cpp test_scene_loader.cpp
-                           test_image_file.cpp test_antialiasing.cpp test_regression.cpp render_helpers.cpp image_compare.cpp)
+                           test_image_file.cpp test_antialiasing.cpp test_regression.cpp test_self_intersection.cpp test_resource_limits.cpp render_helpers.cpp image_compare.cpp)
 target_link_libraries(test_render PRIVATE inkgrid::io inkgrid::renderer OpenImageIO::OpenImageIO
                                           Catch2::Catch2 inkgrid_warnings)
 target_compile_definitions(test_render PRIVATE INKGRID_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
