@@ -33,10 +33,15 @@ constexpr int kExitOutOfMemory = 3;
 /// 1024 spp, days of work on a desktop, and far beyond any use of this renderer.
 constexpr double kMaxSamples = 8192.0 * 8192.0 * 1024.0;
 
-/// What the user can change when memory runs out, appended to every memory message.
+/// What the user can change when the budget runs out, appended to its message.
 constexpr const char* kMemoryAdvice =
     "raise --max-memory (default 3/4 of the memory, or of what ulimit -v leaves), or lower "
     "--width/--height, the --aov images or the meshes";
+/// ... and when the system refused although the budget allowed it (--max-memory set too high
+/// for the machine or its ulimit -v).
+constexpr const char* kSystemMemoryAdvice =
+    "lower --width/--height, the --aov images or the meshes, raise ulimit -v, or leave "
+    "--max-memory at its default so that inkgrid refuses before allocating";
 
 /// The signal that stopped a render: the conventional exit status 128 + signal.
 struct Interrupted {
@@ -318,11 +323,12 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "inkgrid: %s\n", e.what());
         return kExitBadInput;
     } catch (const MemoryLimitError& e) {
-        std::fprintf(stderr, "inkgrid: out of memory: %s: %s\n", e.what(), kMemoryAdvice);
+        std::fprintf(stderr, "inkgrid: out of memory: %s: %s\n", e.what(),
+                     e.by_system() ? kSystemMemoryAdvice : kMemoryAdvice);
         return kExitOutOfMemory;
     } catch (const std::bad_alloc&) {
         std::fprintf(stderr, "inkgrid: out of memory: the system refused an allocation: %s\n",
-                     kMemoryAdvice);
+                     kSystemMemoryAdvice);
         return kExitOutOfMemory;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "inkgrid: error: %s\n", e.what());

@@ -39,7 +39,8 @@ MemoryLimitError::MemoryLimitError(const std::string& purpose, std::uint64_t nee
     : std::runtime_error(limit_message(purpose, needed, used, limit)) {}
 
 MemoryLimitError::MemoryLimitError(const std::string& purpose)
-    : std::runtime_error(purpose + ": the system refused to allocate more memory") {}
+    : std::runtime_error(purpose + ": the system refused to allocate more memory"),
+      by_system_(true) {}
 
 std::string format_bytes(std::uint64_t bytes) {
     const char* units[] = {"bytes", "KiB", "MiB", "GiB", "TiB"};

@@ -23,6 +23,12 @@ class MemoryLimitError : public std::runtime_error {
                      std::uint64_t limit);
     /// The system refused an allocation (std::bad_alloc, Embree out of memory).
     explicit MemoryLimitError(const std::string& purpose);
+
+    /// True when the system refused, not the budget.
+    bool by_system() const { return by_system_; }
+
+  private:
+    bool by_system_ = false;
 };
 
 /// A byte count as people read it: "812 MiB", "3.5 GiB".

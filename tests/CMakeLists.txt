@@ -16,7 +16,7 @@ target_compile_definitions(test_render PRIVATE INKGRID_SOURCE_DIR="${PROJECT_SOU
 catch_discover_tests(test_render)
 
 # The command line as a user runs it: exit codes, messages, files written or not.
-add_executable(test_cli main.cpp test_cli.cpp)
+add_executable(test_cli main.cpp test_cli.cpp test_cli_runtime.cpp)
 target_link_libraries(test_cli PRIVATE Catch2::Catch2 inkgrid_warnings)
 target_compile_definitions(test_cli PRIVATE INKGRID_EXE="$<TARGET_FILE:inkgrid>"
                                             INKGRID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
