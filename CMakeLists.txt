@@ -10,6 +10,26 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(INKGRID_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(INKGRID_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang only; tools/fuzz.sh)" OFF)
+set(INKGRID_SANITIZE "" CACHE STRING
+    "Sanitizers for every target, e.g. address,undefined (./inkgrid.sh test-asan)")
+
+# Sanitizers apply to all our code and the header-only libraries compiled into it; the shared
+# libraries (Embree, TBB, OpenImageIO) stay uninstrumented. Undefined behaviour stops the
+# program instead of printing and going on, so that a test or a fuzzer fails on it.
+if(INKGRID_SANITIZE)
+  add_compile_options(-fsanitize=${INKGRID_SANITIZE} -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${INKGRID_SANITIZE})
+endif()
+if(INKGRID_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "INKGRID_FUZZ needs clang (libFuzzer): configure with "
+                        "-DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Coverage instrumentation everywhere; only the harnesses link libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 # Tricky: the x86-64 baseline has no SSE4.1, so every floor() in the hatch code would be a slow
 # emulation; x86-64-v2 (SSE4.2, every x86 CPU since about 2009) turns it into one instruction.
@@ -47,6 +67,10 @@ add_subdirectory(hatch)
 add_subdirectory(renderer)
 add_subdirectory(io)
 add_subdirectory(apps)
+
+if(INKGRID_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(INKGRID_BUILD_TESTS)
   enable_testing()

@@ -6,6 +6,9 @@
 #                                   ARGS are those of 'inkgrid render', e.g. a scene and -o FILE
 #   ./inkgrid.sh test [ARGS...]     run every test through CTest (ARGS go to ctest)
 #   ./inkgrid.sh build              install and build only
+#   ./inkgrid.sh deps               install the packages only
+#   ./inkgrid.sh test-asan [ARGS]   build the tests with AddressSanitizer and UndefinedBehavior-
+#                                   Sanitizer in build-asan/ and run them (ARGS go to ctest)
 #   ./inkgrid.sh bench [ARGS...]    run the benchmark harness (ARGS go to inkgrid-bench)
 #
 # Environment: BUILD_DIR (default: build), JOBS (default: all cores).
@@ -63,12 +66,30 @@ case $command in
   build)
     build
     ;;
+  deps)
+    install_missing
+    ;;
+  test-asan)
+    # -O1: reports still point at the right lines, and renders stay fast enough for the suite;
+    # the leak suppressions (third-party libraries only) are explained in tests/lsan.supp.
+    build_dir=${BUILD_DIR:-build-asan}
+    install_missing
+    if [ ! -f "$build_dir/build.ninja" ]; then
+      cmake -S "$root" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+        -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DINKGRID_SANITIZE=address,undefined >/dev/null
+    fi
+    cmake --build "$build_dir" --parallel "${JOBS:-$(nproc)}"
+    export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:detect_stack_use_after_return=0${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
+    export LSAN_OPTIONS="suppressions=$root/tests/lsan.supp:print_suppressions=0"
+    export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+    exec ctest --test-dir "$build_dir" --output-on-failure -j "${JOBS:-$(nproc)}" "$@"
+    ;;
   bench)
     build inkgrid-bench >&2
     exec "$build_dir/apps/inkgrid-bench" "$@"
     ;;
   *)
-    sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//' >&2
+    sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//' >&2
     exit 2
     ;;
 esac

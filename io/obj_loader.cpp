@@ -177,6 +177,18 @@ ObjMesh load_obj(const std::filesystem::path& path) {
     const auto vertex = [&](const tinyobj::index_t& index) -> std::uint32_t {
         const bool with_normal = has_normals && index.normal_index >= 0;
         const bool with_uv = has_uvs && index.texcoord_index >= 0;
+        // Found by fuzz_obj: the line check covers positions only, and tinyobjloader passes on
+        // normal and texture indices beyond what the file defines.
+        if (with_normal && std::size_t(index.normal_index) >= attrib.normals.size() / 3)
+            throw InputError(file, "",
+                             "a face refers to normal " + std::to_string(index.normal_index + 1) +
+                                 " but only " + std::to_string(attrib.normals.size() / 3) +
+                                 " are defined");
+        if (with_uv && std::size_t(index.texcoord_index) >= attrib.texcoords.size() / 2)
+            throw InputError(file, "",
+                             "a face refers to texture coordinate " +
+                                 std::to_string(index.texcoord_index + 1) + " but only " +
+                                 std::to_string(attrib.texcoords.size() / 2) + " are defined");
         const Key key{index.vertex_index, with_normal ? index.normal_index : -1,
                       with_uv ? index.texcoord_index : -1};
         const auto [it, inserted] =
