@@ -70,17 +70,20 @@ case $command in
     install_missing
     ;;
   test-asan)
-    # -O1: reports still point at the right lines, and renders stay fast enough for the suite;
-    # the leak suppressions (third-party libraries only) are explained in tests/lsan.supp.
+    # -O1: reports still point at the right lines, and renders stay fast enough for the suite.
+    # Only what the tests need is built (not inkgrid-bench).
     build_dir=${BUILD_DIR:-build-asan}
     install_missing
     if [ ! -f "$build_dir/build.ninja" ]; then
       cmake -S "$root" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
         -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DINKGRID_SANITIZE=address,undefined >/dev/null
     fi
-    cmake --build "$build_dir" --parallel "${JOBS:-$(nproc)}"
-    export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:detect_stack_use_after_return=0${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
-    export LSAN_OPTIONS="suppressions=$root/tests/lsan.supp:print_suppressions=0"
+    cmake --build "$build_dir" --parallel "${JOBS:-$(nproc)}" \
+      --target inkgrid test_hatch test_render test_cli
+    # new_delete_type_mismatch=0: OpenImageIO 2.4's TextureSystem::destroy() deletes its
+    # implementation through the base class with a sized delete (its bug, in Debian's build);
+    # ASan can only turn this check off as a whole.
+    export ASAN_OPTIONS="detect_leaks=1:new_delete_type_mismatch=0${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
     export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
     exec ctest --test-dir "$build_dir" --output-on-failure -j "${JOBS:-$(nproc)}" "$@"
     ;;

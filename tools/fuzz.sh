@@ -43,8 +43,6 @@ targets=()
 for h in "${harnesses[@]}"; do targets+=(--target "fuzz_$h"); done
 cmake --build "$build_dir" --parallel "${JOBS:-$(nproc)}" "${targets[@]}"
 
-# Leaks in the uninstrumented shared libraries are theirs (see fuzz/lsan.supp).
-export LSAN_OPTIONS="suppressions=$root/fuzz/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 mkdir -p "$build_dir/artifacts"
 for h in "${harnesses[@]}"; do
