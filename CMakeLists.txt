@@ -21,6 +21,11 @@ if(INKGRID_SANITIZE)
   add_compile_options(-fsanitize=${INKGRID_SANITIZE} -fno-sanitize-recover=undefined
                       -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${INKGRID_SANITIZE})
+  # Tricky: with the sanitizers' instrumentation GCC's flow analysis reports std::function inside
+  # Catch2's std::regex as maybe uninitialised (a false positive); the normal build keeps it.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
 endif()
 if(INKGRID_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")

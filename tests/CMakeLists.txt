@@ -1,23 +1,28 @@
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 
+# Catch2's main is the slowest file to compile (most of all in the sanitizer build): once for
+# all three test programs.
+add_library(test_main OBJECT main.cpp)
+target_link_libraries(test_main PUBLIC Catch2::Catch2 PRIVATE inkgrid_warnings)
+
 # Unit tests of the hatch library: GLM only, like the library.
-add_executable(test_hatch main.cpp test_pattern.cpp test_hatch_formulas.cpp)
-target_link_libraries(test_hatch PRIVATE inkgrid::hatch Catch2::Catch2 inkgrid_warnings)
+add_executable(test_hatch test_pattern.cpp test_hatch_formulas.cpp)
+target_link_libraries(test_hatch PRIVATE inkgrid::hatch test_main inkgrid_warnings)
 catch_discover_tests(test_hatch)
 
 # Renders, scene files and images in-process.
-add_executable(test_render main.cpp test_render_invariants.cpp test_phong.cpp test_scene_loader.cpp
+add_executable(test_render test_render_invariants.cpp test_phong.cpp test_scene_loader.cpp
                            test_image_file.cpp test_antialiasing.cpp test_regression.cpp test_self_intersection.cpp test_resource_limits.cpp render_helpers.cpp image_compare.cpp)
 target_link_libraries(test_render PRIVATE inkgrid::io inkgrid::renderer OpenImageIO::OpenImageIO
-                                          Catch2::Catch2 inkgrid_warnings)
+                                          test_main inkgrid_warnings)
 target_compile_definitions(test_render PRIVATE INKGRID_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 target_compile_definitions(test_render PRIVATE INKGRID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 catch_discover_tests(test_render)
 
 # The command line as a user runs it: exit codes, messages, files written or not.
-add_executable(test_cli main.cpp test_cli.cpp test_cli_runtime.cpp)
-target_link_libraries(test_cli PRIVATE Catch2::Catch2 inkgrid_warnings)
+add_executable(test_cli test_cli.cpp test_cli_runtime.cpp)
+target_link_libraries(test_cli PRIVATE test_main inkgrid_warnings)
 target_compile_definitions(test_cli PRIVATE INKGRID_EXE="$<TARGET_FILE:inkgrid>"
                                             INKGRID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_cli inkgrid)
