@@ -120,9 +120,18 @@ TEST_CASE("a cancelled render stops within a block and says it is incomplete", "
     CHECK_FALSE(result.complete);
     CHECK(seconds < 5.0);
     CHECK(progress.tiles_done < progress.tiles_total);
-    // The first tile is done and not black; the last, never started, is.
-    CHECK(result.beauty.at(0, 0)[0] > 0.0f);
-    CHECK(result.beauty.at(511, 383)[0] == 0.0f);
+    // The finished tiles are drawn and the others black: as many drawn as were counted done.
+    int drawn = 0;
+    for (int ty = 0; ty < 384; ty += 16)
+        for (int tx = 0; tx < 512; tx += 16) {
+            float sum = 0.0f;
+            for (int y = ty; y < ty + 16; ++y)
+                for (int x = tx; x < tx + 16; ++x)
+                    for (int c = 0; c < 3; ++c) sum += result.beauty.at(x, y)[c];
+            drawn += sum > 0.0f;
+        }
+    CHECK(drawn == progress.tiles_done);
+    CHECK(drawn >= 3);
 
     // Cancelled before the BVH is built: nothing to show.
     CHECK_THROWS_AS(PreparedScene(scene, 2, nullptr, &cancel), RenderCancelled);
