@@ -1,4 +1,6 @@
 // The inkgrid command line: renders scene files (or the built-in kitchen) in comic-strip style.
+#include "apps/byte_size.h"
+#include "apps/interrupt.h"
 #include "apps/pattern_chart.h"
 #include "apps/progress.h"
 #include "io/image_file.h"
@@ -6,12 +8,15 @@
 #include "io/input_limits.h"
 #include "io/scene_loader.h"
 #include "io/style_reader.h"
+#include "renderer/cancelled.h"
+#include "renderer/memory_budget.h"
 #include "renderer/render.h"
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -23,6 +28,22 @@ using namespace inkgrid;
 
 constexpr int kExitBadInput = 2;
 constexpr int kExitFailure = 1;
+constexpr int kExitOutOfMemory = 3;
+
+/// What the user can change when the budget runs out, appended to its message.
+constexpr const char* kMemoryAdvice =
+    "raise --max-memory (default 3/4 of the memory, or of what ulimit -v leaves), or lower "
+    "--width/--height, the --aov images or the meshes";
+/// ... and when the system refused although the budget allowed it (--max-memory set too high
+/// for the machine or its ulimit -v).
+constexpr const char* kSystemMemoryAdvice =
+    "lower --width/--height, the --aov images or the meshes, raise ulimit -v, or leave "
+    "--max-memory at its default so that inkgrid refuses before allocating";
+
+/// The signal that stopped a render: the conventional exit status 128 + signal.
+struct Interrupted {
+    int signal;
+};
 
 struct RenderArgs {
     std::string scene;
@@ -33,6 +54,8 @@ struct RenderArgs {
     std::string missing_texture = "error";
     bool no_outlines = false;
     bool quiet = false;
+    std::string max_memory; ///< empty: default_memory_limit()
+    bool partial = false;
 };
 
 struct AovOutput {
@@ -87,7 +110,8 @@ void apply_overrides(Scene& scene, const RenderArgs& args) {
     if (args.spp > 0) image.spp = args.spp;
     if (args.width > 0 || args.height > 0 || args.spp > 0)
         if (const auto problem = image_settings_problem(image))
-            throw InputError("--width/--height/--spp", "", *problem);
+            throw InputError("--width/--height/--spp", "",
+                             *problem + ": lower --spp, --width or --height");
     if (!args.pattern.empty()) {
         const auto pattern = hatch::parse_pattern(args.pattern);
         if (!pattern)
@@ -111,12 +135,23 @@ std::string summary_line(const Scene& scene, int threads, const RenderStats& sta
     return line;
 }
 
-int run_render(const RenderArgs& args) {
+std::uint64_t memory_limit(const std::string& text) {
+    if (text.empty()) return default_memory_limit();
+    const auto bytes = parse_byte_size(text);
+    if (!bytes)
+        throw InputError("--max-memory", text,
+                         "expected a size such as 2G, 512M or 1500000000 (bytes)");
+    return *bytes;
+}
+
+int run_render(const RenderArgs& args, const InterruptHandler& interrupt) {
+    MemoryBudget memory(memory_limit(args.max_memory));
     LoadOptions load_options;
     load_options.missing_texture =
         args.missing_texture == "magenta" ? MissingTexture::magenta : MissingTexture::error;
     LoadedScene loaded = args.scene.empty() ? load_default_scene(load_options)
                                             : load_scene(args.scene, load_options);
+    if (interrupt.signal()) throw Interrupted{interrupt.signal()};
     for (const std::string& warning : loaded.warnings)
         std::fprintf(stderr, "inkgrid: warning: %s\n", warning.c_str());
     Scene& scene = loaded.scene;
@@ -127,20 +162,44 @@ int run_render(const RenderArgs& args) {
     check_output_path(output);
     for (const AovOutput& a : aov_outputs) check_output_path(a.path);
 
+    // The meshes are loaded already; what they take counts against the budget all the same.
+    const MemoryReservation meshes(&memory, scene_mesh_bytes(scene), "the scene's meshes");
+
     RenderProgress progress;
     RenderOptions options;
     options.threads = args.threads;
     options.progress = &progress;
+    options.cancel = &interrupt.flag();
+    options.memory = &memory;
     for (const AovOutput& a : aov_outputs) options.aovs.push_back(a.aov);
 
     ProgressPrinter printer(progress, args.quiet);
-    const RenderResult result = render(scene, options);
+    RenderResult result;
+    try {
+        result = render(scene, options);
+    } catch (const RenderCancelled&) {
+        throw Interrupted{interrupt.signal()};
+    }
     printer.stop();
     if (const std::size_t n = result.stats.dropped_triangles)
         std::fprintf(stderr,
                      "inkgrid: warning: Embree ignores %zu triangle%s (zero area in world space "
                      "after the objects' transforms, or out of range)\n",
                      n, n == 1 ? "" : "s");
+
+    if (!result.complete) {
+        // Without --partial nothing is written: a file under the output name would pass for a
+        // finished render.
+        if (args.partial) {
+            write_image(output, result.beauty, ImageKind::color);
+            for (const AovOutput& a : aov_outputs)
+                write_image(a.path, *result.aov(a.aov), kind_of(a.aov));
+            std::fprintf(stderr, "inkgrid: interrupted by %s: the finished tiles are in %s\n",
+                         signal_name(interrupt.signal()), output.string().c_str());
+            return 128 + interrupt.signal();
+        }
+        throw Interrupted{interrupt.signal()};
+    }
 
     write_image(output, result.beauty, ImageKind::color);
     for (const AovOutput& a : aov_outputs) write_image(a.path, *result.aov(a.aov), kind_of(a.aov));
@@ -155,7 +214,7 @@ struct PatternsArgs {
     bool quiet = false;
 };
 
-int run_patterns(const PatternsArgs& args) {
+int run_patterns(const PatternsArgs& args, const InterruptHandler& interrupt) {
     const std::filesystem::path output = args.output;
     check_output_path(output);
 
@@ -164,10 +223,16 @@ int run_patterns(const PatternsArgs& args) {
     options.cell = args.cell;
     options.threads = args.threads;
     options.progress = &progress;
+    options.cancel = &interrupt.flag();
 
     const auto start = std::chrono::steady_clock::now();
     ProgressPrinter printer(progress, args.quiet);
-    const Image chart = render_pattern_chart(options);
+    Image chart;
+    try {
+        chart = render_pattern_chart(options);
+    } catch (const RenderCancelled&) {
+        throw Interrupted{interrupt.signal()};
+    }
     printer.stop();
     write_image(output, chart, ImageKind::color);
     const double seconds =
@@ -219,6 +284,13 @@ int main(int argc, char** argv) {
     render_cmd->add_flag("--no-outlines", args.no_outlines,
                          "Draw no ink outlines, whatever the scene says");
     render_cmd->add_flag("-q,--quiet", args.quiet, "No progress output (the summary line stays)");
+    render_cmd->add_option("--max-memory", args.max_memory,
+                           "Memory the render may use, e.g. 2G or 512M (default: 3/4 of the "
+                           "memory, " +
+                               format_bytes(default_memory_limit()) + " here)");
+    render_cmd->add_flag("--partial", args.partial,
+                         "When interrupted (SIGINT, SIGTERM), write the finished tiles to the "
+                         "output anyway (unfinished ones black)");
 
     PatternsArgs patterns_args;
     CLI::App* patterns_cmd = app.add_subcommand(
@@ -246,12 +318,26 @@ int main(int argc, char** argv) {
         return kExitBadInput;
     }
 
+    const InterruptHandler interrupt;
     try {
-        if (patterns_cmd->parsed()) return run_patterns(patterns_args);
-        return run_render(args);
+        if (patterns_cmd->parsed()) return run_patterns(patterns_args, interrupt);
+        return run_render(args, interrupt);
+    } catch (const Interrupted& e) {
+        std::fprintf(stderr, "inkgrid: interrupted by %s: no image written%s\n",
+                     signal_name(e.signal),
+                     patterns_cmd->parsed() ? "" : " (--partial writes the finished tiles)");
+        return 128 + e.signal;
     } catch (const InputError& e) {
         std::fprintf(stderr, "inkgrid: %s\n", e.what());
         return kExitBadInput;
+    } catch (const MemoryLimitError& e) {
+        std::fprintf(stderr, "inkgrid: out of memory: %s: %s\n", e.what(),
+                     e.by_system() ? kSystemMemoryAdvice : kMemoryAdvice);
+        return kExitOutOfMemory;
+    } catch (const std::bad_alloc&) {
+        std::fprintf(stderr, "inkgrid: out of memory: the system refused an allocation: %s\n",
+                     kSystemMemoryAdvice);
+        return kExitOutOfMemory;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "inkgrid: error: %s\n", e.what());
         return kExitFailure;
