@@ -8,6 +8,7 @@
 #include <limits>
 
 #include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
 
 namespace inkgrid {
 
@@ -31,11 +32,27 @@ OutlineTracer::OutlineTracer(const Scene& scene, const PinholeCamera& camera)
     const bool centred = image.spp == 1 && !image.jitter;
     radius_ = probe_radius(max_width, footprint_) + (centred ? 0.0f : 0.70710678f);
     count_ = settings_.rings * settings_.probes;
+    // The screen: a grid over the 4x4 block grown by the rings' radius, at most 1.25 pixels
+    // apart. Any edge within reach of the block's rings passes between two neighbours of it.
+    const float side = 4.0f + 2.0f * radius_;
+    screen_side_ = int(std::ceil(side / 1.25f)) + 1;
+    for (int j = 0; j < screen_side_; ++j)
+        for (int i = 0; i < screen_side_; ++i)
+            screen_.push_back(glm::vec2(-radius_) +
+                              side * glm::vec2(float(i), float(j)) / float(screen_side_ - 1));
+    screen_count_ = int(screen_.size());
+    // Screen neighbours are closer than a ring's probes to its samples: they are held to half
+    // the crease angle and half the depth threshold, so that the screen errs towards tracing.
+    screen_cos_crease_.reserve(rules_.size());
+    for (const Object& object : scene.objects)
+        screen_cos_crease_.push_back(
+            std::cos(0.5f * glm::radians(scene.styles[object.style].outline.crease_degrees)));
 }
 
 ProbeRings OutlineTracer::make_rings() const {
     ProbeRings rings;
     rings.hits.resize(std::size_t(count_ * kPacketSize));
+    rings.screen.resize(std::size_t(screen_count_));
     rings.offsets.resize(std::size_t(count_ * kPacketSize));
     rings.angles.resize(std::size_t(count_ * kPacketSize));
     return rings;
@@ -72,6 +89,55 @@ void OutlineTracer::fill_packet(int bx, int by, int ring, int k, ProbeRings& rin
         rings.packet.geom_id[lane] = kNoHit;
         rings.packet.inst_id[lane] = kNoHit;
     }
+}
+
+LaneMask OutlineTracer::fill_screen_packet(int bx, int by, int first, ProbeRings& rings) const {
+    const glm::vec3 eye = camera_.origin();
+    RayPacket& r = rings.packet.ray;
+    LaneMask mask{};
+    for (int lane = 0; lane < kPacketSize; ++lane) {
+        const int i = std::min(first + lane, screen_count_ - 1);
+        mask.lane[lane] = first + lane < screen_count_ ? -1 : 0;
+        const glm::vec2 at = glm::vec2(float(bx), float(by)) + screen_[std::size_t(i)];
+        const glm::vec3 d = camera_.direction(at.x, at.y);
+        r.org_x[lane] = eye.x, r.org_y[lane] = eye.y, r.org_z[lane] = eye.z;
+        r.dir_x[lane] = d.x, r.dir_y[lane] = d.y, r.dir_z[lane] = d.z;
+        r.tnear[lane] = 0.0f;
+        r.tfar[lane] = std::numeric_limits<float>::infinity();
+        r.time[lane] = 0.0f;
+        r.mask[lane] = 0xffffffffu;
+        r.id[lane] = std::uint32_t(lane);
+        r.flags[lane] = 0;
+        rings.packet.geom_id[lane] = kNoHit;
+        rings.packet.inst_id[lane] = kNoHit;
+    }
+    return mask;
+}
+
+bool OutlineTracer::screen_is_plain(int first, const LaneMask& mask, ProbeRings& rings) const {
+    const glm::vec3 eye = camera_.origin();
+    // Whether two screen rays might see a line between them, whoever would draw it.
+    const auto apart = [&](const ProbeSurface& a, const ProbeSurface& b) {
+        if (a.object != b.object || a.material != b.material) return true;
+        if (a.object == kNoHit) return false;
+        const float threshold = 0.5f * settings_.depth_threshold;
+        if (!(plane_depth_error(a, b, eye) <= threshold ||
+              plane_depth_error(b, a, eye) <= threshold))
+            return true;
+        return !a.curved && glm::dot(a.ng, b.ng) < screen_cos_crease_[a.object];
+    };
+    for (int lane = 0; lane < kPacketSize; ++lane) {
+        if (!mask.lane[lane]) continue;
+        ++rings.rays;
+        const int i = first + lane;
+        rings.screen[std::size_t(i)] = surface(rings.packet, lane);
+        const ProbeSurface& s = rings.screen[std::size_t(i)];
+        if (i % screen_side_ > 0 && apart(s, rings.screen[std::size_t(i - 1)])) return false;
+        if (i >= screen_side_ && apart(s, rings.screen[std::size_t(i - screen_side_)]))
+            return false;
+    }
+    if (first == 0) rings.reference = rings.screen[0];
+    return true;
 }
 
 void OutlineTracer::store_hits(int ring, int k, ProbeRings& rings) const {
@@ -126,6 +192,16 @@ ProbeSurface OutlineTracer::trace_one(glm::vec2 at, ProbeRings& rings,
 OutlineSample OutlineTracer::sample(ProbeRings& rings, int lane, const ProbeSurface& centre,
                                     glm::vec2 offset, const EmbreeScene& embree) const {
     const glm::vec3 eye = camera_.origin();
+    if (!rings.traced) {
+        // The screen saw one surface: a sample that sees it too is no nearer a line than the
+        // screen's spacing. One that sees something else puts the rings to work after all.
+        if (line_owner(rings.reference, centre, rules_, eye, settings_.depth_threshold).object ==
+            kNoHit)
+            return {};
+        trace_rings(rings, [&](RayHitPacket& packet, const LaneMask& mask) {
+            embree.intersect(mask, packet);
+        });
+    }
     const std::size_t first = std::size_t(lane * count_);
     LineOwner owner;
     std::uint64_t differing = 0;

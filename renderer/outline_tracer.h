@@ -28,6 +28,14 @@ struct ProbeRings {
     std::vector<float> angles;      ///< ... and their angles, radians
     std::array<glm::vec2, kPacketSize> pixel_centre{}; ///< each lane's, in pixel coordinates
     std::int64_t rays = 0;
+
+    // The block being rendered. Its rings are traced only once something in or around it
+    // differs from `reference`, what the screen around the block saw first.
+    int bx = 0, by = 0;
+    LaneMask active{};
+    bool traced = false;              ///< `hits` holds this block's rings
+    std::vector<ProbeSurface> screen; ///< what the screen rays saw
+    ProbeSurface reference;
 };
 
 /// A sample's outline: how much of it is ink, and the ink's colour.
@@ -46,18 +54,36 @@ class OutlineTracer {
 
     ProbeRings make_rings() const;
 
-    /// Traces the rings of the pixels of the block at (bx, by); `trace(packet, mask)` runs
-    /// Embree on one packet. `classify` false traces the same rays but keeps no surfaces.
+    /// Starts the block at (bx, by): screens it and its surroundings out to the rings' radius on
+    /// a grid of rays at most 1.25 pixels apart, and traces the rings of its pixels only if two
+    /// neighbours of the grid might see a line between them. Most blocks show one surface and
+    /// need no rings. `trace(packet,
+    /// mask)` runs Embree on one packet.
     template <class Trace>
-    void trace_block(int bx, int by, const LaneMask& active, ProbeRings& rings, bool classify,
+    void trace_block(int bx, int by, const LaneMask& active, ProbeRings& rings,
                      Trace&& trace) const {
+        rings.bx = bx, rings.by = by, rings.active = active, rings.traced = false;
+        bool plain = true;
+        for (int first = 0; plain && first < screen_count_; first += kPacketSize) {
+            const LaneMask mask = fill_screen_packet(bx, by, first, rings);
+            trace(rings.packet, mask);
+            plain = screen_is_plain(first, mask, rings);
+        }
+        if (!plain) trace_rings(rings, trace);
+    }
+
+    /// Traces the rings of the block's pixels.
+    template <class Trace>
+    void trace_rings(ProbeRings& rings, Trace&& trace) const {
         for (int ring = 0; ring < settings_.rings; ++ring)
             for (int k = 0; k < settings_.probes; ++k) {
-                fill_packet(bx, by, ring, k, rings);
-                trace(rings.packet, active);
-                for (int lane = 0; lane < kPacketSize; ++lane) rings.rays += active.lane[lane] != 0;
-                if (classify) store_hits(ring, k, rings);
+                fill_packet(rings.bx, rings.by, ring, k, rings);
+                trace(rings.packet, rings.active);
+                for (int lane = 0; lane < kPacketSize; ++lane)
+                    rings.rays += rings.active.lane[lane] != 0;
+                store_hits(ring, k, rings);
             }
+        rings.traced = true;
     }
 
     /// The outline of one sample of a lane's pixel: `centre` is what the sample hit, `offset` its
@@ -71,6 +97,10 @@ class OutlineTracer {
 
   private:
     void fill_packet(int bx, int by, int ring, int k, ProbeRings& rings) const;
+    /// Screen rays `first` to `first + 15` of the block; returns the lanes that hold one.
+    LaneMask fill_screen_packet(int bx, int by, int first, ProbeRings& rings) const;
+    /// Whether the traced screen rays show no line against the reference (set by the first).
+    bool screen_is_plain(int first, const LaneMask& mask, ProbeRings& rings) const;
     void store_hits(int ring, int k, ProbeRings& rings) const;
     /// Traces one ray through image point `at` with lane 0 of the rings' packet.
     ProbeSurface trace_one(glm::vec2 at, ProbeRings& rings, const EmbreeScene& embree) const;
@@ -82,6 +112,10 @@ class OutlineTracer {
     float footprint_ = 1.0f;         ///< a sample's stratum width, pixels
     float radius_ = 0.0f;            ///< the outermost ring, pixels
     int count_ = 0;                  ///< probes per pixel, rings x probes
+    std::vector<glm::vec2> screen_;  ///< screen points, from the block's top-left corner, by rows
+    int screen_side_ = 0;            ///< points per row and per column
+    int screen_count_ = 0;
+    std::vector<float> screen_cos_crease_; ///< per object
     bool active_ = false;
 };
 

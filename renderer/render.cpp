@@ -141,9 +141,10 @@ class FrameRenderer {
             active.lane[lane] = inside ? -1 : 0;
             count += inside;
         }
-        // 0. The outline probes around each pixel, shared by all its samples.
+        // 0. Outline probes around the block, then around each pixel where the block needs them;
+        //    all the pixel's samples share them.
         if (outlines_.active())
-            outlines_.trace_block(bx, by, active, scratch.rings, options_.shade,
+            outlines_.trace_block(bx, by, active, scratch.rings,
                                   [&](RayHitPacket& probes, const LaneMask& mask) {
                                       traced(scratch, [&] { intersect(mask, probes); });
                                   });

@@ -369,7 +369,7 @@ TEST_CASE("outlined images are the same for 1 and 2 threads", "[outline][render]
     CHECK(identical(one.beauty, two.beauty));
     CHECK(identical(*one.aov(Aov::outline), *two.aov(Aov::outline)));
     CHECK(one.stats.probe_rays == two.stats.probe_rays);
-    CHECK(one.stats.probe_rays >= 150 * 101 * 8);
+    CHECK(one.stats.probe_rays >= 150 * 101 * 2); // the screen around every block, at least
 }
 
 TEST_CASE("an edge fitted to ring probes and the coverage of a line", "[outline]") {
