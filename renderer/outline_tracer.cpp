@@ -62,7 +62,6 @@ void OutlineTracer::fill_packet(int bx, int by, int ring, int k, ProbeRings& rin
     constexpr float kTwoPi = 6.28318530718f;
     const float radius = radius_ * float(ring + 1) / float(settings_.rings);
     const glm::vec3 eye = camera_.origin();
-    RayPacket& r = rings.packet.ray;
     for (int lane = 0; lane < kPacketSize; ++lane) {
         const int x = bx + lane % 4, y = by + lane / 4;
         rings.pixel_centre[std::size_t(lane)] = glm::vec2(float(x) + 0.5f, float(y) + 0.5f);
@@ -78,38 +77,19 @@ void OutlineTracer::fill_packet(int bx, int by, int ring, int k, ProbeRings& rin
         rings.offsets[std::size_t(lane * count_ + ring * settings_.probes + k)] = offset;
         const glm::vec3 d =
             camera_.direction(float(x) + 0.5f + offset.x, float(y) + 0.5f + offset.y);
-        r.org_x[lane] = eye.x, r.org_y[lane] = eye.y, r.org_z[lane] = eye.z;
-        r.dir_x[lane] = d.x, r.dir_y[lane] = d.y, r.dir_z[lane] = d.z;
-        r.tnear[lane] = 0.0f;
-        r.tfar[lane] = std::numeric_limits<float>::infinity();
-        r.time[lane] = 0.0f;
-        r.mask[lane] = 0xffffffffu;
-        r.id[lane] = std::uint32_t(lane);
-        r.flags[lane] = 0;
-        rings.packet.geom_id[lane] = kNoHit;
-        rings.packet.inst_id[lane] = kNoHit;
+        set_ray(rings.packet, lane, eye, d);
     }
 }
 
 LaneMask OutlineTracer::fill_screen_packet(int bx, int by, int first, ProbeRings& rings) const {
     const glm::vec3 eye = camera_.origin();
-    RayPacket& r = rings.packet.ray;
     LaneMask mask{};
     for (int lane = 0; lane < kPacketSize; ++lane) {
         const int i = std::min(first + lane, screen_count_ - 1);
         mask.lane[lane] = first + lane < screen_count_ ? -1 : 0;
         const glm::vec2 at = glm::vec2(float(bx), float(by)) + screen_[std::size_t(i)];
         const glm::vec3 d = camera_.direction(at.x, at.y);
-        r.org_x[lane] = eye.x, r.org_y[lane] = eye.y, r.org_z[lane] = eye.z;
-        r.dir_x[lane] = d.x, r.dir_y[lane] = d.y, r.dir_z[lane] = d.z;
-        r.tnear[lane] = 0.0f;
-        r.tfar[lane] = std::numeric_limits<float>::infinity();
-        r.time[lane] = 0.0f;
-        r.mask[lane] = 0xffffffffu;
-        r.id[lane] = std::uint32_t(lane);
-        r.flags[lane] = 0;
-        rings.packet.geom_id[lane] = kNoHit;
-        rings.packet.inst_id[lane] = kNoHit;
+        set_ray(rings.packet, lane, eye, d);
     }
     return mask;
 }
@@ -170,18 +150,7 @@ ProbeSurface OutlineTracer::surface(const RayHitPacket& rays, int lane) const {
 ProbeSurface OutlineTracer::trace_one(glm::vec2 at, ProbeRings& rings,
                                       const EmbreeScene& embree) const {
     RayHitPacket& packet = rings.packet;
-    RayPacket& r = packet.ray;
-    const glm::vec3 eye = camera_.origin(), d = camera_.direction(at.x, at.y);
-    r.org_x[0] = eye.x, r.org_y[0] = eye.y, r.org_z[0] = eye.z;
-    r.dir_x[0] = d.x, r.dir_y[0] = d.y, r.dir_z[0] = d.z;
-    r.tnear[0] = 0.0f;
-    r.tfar[0] = std::numeric_limits<float>::infinity();
-    r.time[0] = 0.0f;
-    r.mask[0] = 0xffffffffu;
-    r.id[0] = 0;
-    r.flags[0] = 0;
-    packet.geom_id[0] = kNoHit;
-    packet.inst_id[0] = kNoHit;
+    set_ray(packet, 0, camera_.origin(), camera_.direction(at.x, at.y));
     LaneMask first{};
     first.lane[0] = -1;
     embree.intersect_each(first, packet);

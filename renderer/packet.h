@@ -3,6 +3,9 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
+
+#include <glm/vec3.hpp>
 
 namespace inkgrid {
 
@@ -35,5 +38,25 @@ struct alignas(64) RayHitPacket {
 struct alignas(64) LaneMask {
     int lane[kPacketSize];
 };
+
+/// Sets lane `lane` to a ray from `origin` along `dir` over [0, tfar].
+inline void set_ray(RayPacket& rays, int lane, glm::vec3 origin, glm::vec3 dir,
+                    float tfar = std::numeric_limits<float>::infinity()) {
+    rays.org_x[lane] = origin.x, rays.org_y[lane] = origin.y, rays.org_z[lane] = origin.z;
+    rays.dir_x[lane] = dir.x, rays.dir_y[lane] = dir.y, rays.dir_z[lane] = dir.z;
+    rays.tnear[lane] = 0.0f;
+    rays.tfar[lane] = tfar;
+    rays.time[lane] = 0.0f;
+    rays.mask[lane] = 0xffffffffu;
+    rays.id[lane] = std::uint32_t(lane);
+    rays.flags[lane] = 0;
+}
+
+/// The same for a closest-hit packet, whose lane then holds no hit.
+inline void set_ray(RayHitPacket& rays, int lane, glm::vec3 origin, glm::vec3 dir) {
+    set_ray(rays.ray, lane, origin, dir);
+    rays.geom_id[lane] = kNoHit;
+    rays.inst_id[lane] = kNoHit;
+}
 
 } // namespace inkgrid

@@ -161,18 +161,7 @@ class FrameRenderer {
                 scratch.jitter[lane] = sample.jitter;
                 scratch.stratum_centre[lane] =
                     sample.offset - glm::vec2(0.5f) - sample.jitter / glm::vec2(strata_);
-                const glm::vec3 o = camera_.origin();
-                RayPacket& r = scratch.rays.ray;
-                r.org_x[lane] = o.x, r.org_y[lane] = o.y, r.org_z[lane] = o.z;
-                r.dir_x[lane] = d.x, r.dir_y[lane] = d.y, r.dir_z[lane] = d.z;
-                r.tnear[lane] = 0.0f;
-                r.tfar[lane] = std::numeric_limits<float>::infinity();
-                r.time[lane] = 0.0f;
-                r.mask[lane] = 0xffffffffu;
-                r.id[lane] = std::uint32_t(lane);
-                r.flags[lane] = 0;
-                scratch.rays.geom_id[lane] = kNoHit;
-                scratch.rays.inst_id[lane] = kNoHit;
+                set_ray(scratch.rays, lane, camera_.origin(), d);
             }
             scratch.primary_rays += count;
             traced(scratch, [&] { intersect(active, scratch.rays); });
@@ -298,16 +287,8 @@ class FrameRenderer {
             if (glm::dot(hit.ng, to_light) <= 0.0f || glm::dot(hit.n, to_light) <= 0.0f) continue;
             cosine = glm::dot(hit.n, to_light);
             const glm::vec3 origin = offset_point(hit.position, hit.ng);
-            shadow.org_x[lane] = origin.x, shadow.org_y[lane] = origin.y,
-            shadow.org_z[lane] = origin.z;
-            shadow.dir_x[lane] = to_light.x, shadow.dir_y[lane] = to_light.y,
-            shadow.dir_z[lane] = to_light.z;
-            shadow.tnear[lane] = 0.0f;
-            shadow.tfar[lane] = std::isinf(distance) ? distance : distance * (1.0f - 1e-4f);
-            shadow.time[lane] = 0.0f;
-            shadow.mask[lane] = 0xffffffffu;
-            shadow.id[lane] = std::uint32_t(lane);
-            shadow.flags[lane] = 0;
+            set_ray(shadow, lane, origin, to_light,
+                    std::isinf(distance) ? distance : distance * (1.0f - 1e-4f));
             active.lane[lane] = -1;
             ++count;
         }

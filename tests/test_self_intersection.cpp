@@ -100,13 +100,6 @@ glm::vec3 random_direction_above(glm::vec3 n, std::mt19937& rng) {
     return glm::dot(d, n) < 1e-3f ? n : d;
 }
 
-void set_ray(RayPacket& r, int lane, glm::vec3 o, glm::vec3 d, float tfar) {
-    r.org_x[lane] = o.x, r.org_y[lane] = o.y, r.org_z[lane] = o.z;
-    r.dir_x[lane] = d.x, r.dir_y[lane] = d.y, r.dir_z[lane] = d.z;
-    r.tnear[lane] = 0.0f, r.tfar[lane] = tfar, r.time[lane] = 0.0f;
-    r.mask[lane] = 0xffffffffu, r.id[lane] = std::uint32_t(lane), r.flags[lane] = 0;
-}
-
 struct Counts {
     int hits = 0;         ///< primary rays that hit the shape
     int self_hits = 0;    ///< spawned rays (reflected or random) that hit it again
