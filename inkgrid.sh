@@ -85,6 +85,8 @@ case $command in
     # ASan can only turn this check off as a whole.
     export ASAN_OPTIONS="detect_leaks=1:new_delete_type_mismatch=0${ASAN_OPTIONS:+:$ASAN_OPTIONS}"
     export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+    # Third-party leaks, each explained in the file.
+    export LSAN_OPTIONS="suppressions=$root/tests/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
     exec ctest --test-dir "$build_dir" --output-on-failure -j "${JOBS:-$(nproc)}" "$@"
     ;;
   bench)
