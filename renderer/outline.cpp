@@ -21,6 +21,7 @@ float OutlineRule::max_width() const {
 
 OutlineRule make_outline_rule(const Outline& outline, int image_height, int reference_height) {
     OutlineRule rule;
+    rule.screen_cos_crease = std::cos(0.5f * glm::radians(outline.crease_degrees));
     if (!outline.enabled || !(outline.width > 0.0f)) return rule;
     rule.silhouette = outline.silhouette;
     rule.boundary = outline.boundary;
@@ -35,26 +36,6 @@ OutlineRule make_outline_rule(const Outline& outline, int image_height, int refe
     rule.taper_far = outline.taper_far;
     rule.taper_scale = outline.taper_scale;
     return rule;
-}
-
-Edge fit_edge(std::span<const glm::vec2> offsets, std::uint64_t differing) {
-    glm::vec2 across(0.0f);
-    for (std::size_t i = 0; i < offsets.size(); ++i)
-        across += (differing >> i & 1u) ? offsets[i] : -offsets[i];
-    const float length = glm::length(across);
-    if (!(length > 1e-6f)) return {};
-    Edge edge;
-    edge.normal = across / length;
-    edge.near = -std::numeric_limits<float>::infinity();
-    edge.across = std::numeric_limits<float>::infinity();
-    for (std::size_t i = 0; i < offsets.size(); ++i) {
-        const float along = glm::dot(offsets[i], edge.normal);
-        if (differing >> i & 1u)
-            edge.across = std::min(edge.across, along);
-        else
-            edge.near = std::max(edge.near, along);
-    }
-    return edge;
 }
 
 float distance_to_line(glm::vec2 p, glm::vec2 a, glm::vec2 b) {

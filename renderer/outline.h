@@ -36,6 +36,10 @@ struct ProbeSurface {
 struct OutlineRule {
     bool silhouette = false, boundary = false, crease = false, intersection = false;
     float cos_crease = 0.5f;
+    /// Screen neighbours are closer than a ring's probes to its samples: they are held to half
+    /// the crease angle, whether or not this object draws lines, so the screen errs towards
+    /// tracing rings.
+    float screen_cos_crease = 0.5f;
     float width = 0.0f; ///< pixels, before the taper
     glm::vec3 color{0.0f};
     float taper_near = 0.0f, taper_far = 0.0f, taper_scale = 1.0f;
@@ -103,20 +107,6 @@ inline LineOwner line_owner(const ProbeSurface& centre, const ProbeSurface& prob
     const bool creased = !centre.curved && glm::dot(centre.ng, probe.ng) < rule.cos_crease;
     return owned_if(rule.crease && creased, centre);
 }
-
-/// A straight edge fitted to probes around a point.
-struct Edge {
-    glm::vec2 normal{0.0f}; ///< unit, pointing across the edge, towards the differing probes
-    /// The edge lies between these distances from the probes' centre, along `normal`: the
-    /// farthest probe on the near side and the nearest one across. Every probe across: near is
-    /// -infinity.
-    float near = 0.0f, across = 0.0f;
-};
-
-/// Fits a straight edge to probes at `offsets` from a centre, bit i of `differing` set where
-/// probe i lies across the edge. The normal is the direction of the differing probes' offsets
-/// minus the others'. No differing probe, or no direction: a zero edge.
-Edge fit_edge(std::span<const glm::vec2> offsets, std::uint64_t differing);
 
 /// Distance from `p` to the line through `a` and `b` (to `a` when they coincide).
 float distance_to_line(glm::vec2 p, glm::vec2 a, glm::vec2 b);

@@ -2,6 +2,7 @@
 
 #include "renderer/embree_scene.h"
 #include "renderer/sampling.h"
+#include "renderer/surface_hit.h"
 
 #include <algorithm>
 #include <cmath>
@@ -41,12 +42,6 @@ OutlineTracer::OutlineTracer(const Scene& scene, const PinholeCamera& camera)
             screen_.push_back(glm::vec2(-radius_) +
                               side * glm::vec2(float(i), float(j)) / float(screen_side_ - 1));
     screen_count_ = int(screen_.size());
-    // Screen neighbours are closer than a ring's probes to its samples: they are held to half
-    // the crease angle and half the depth threshold, so that the screen errs towards tracing.
-    screen_cos_crease_.reserve(rules_.size());
-    for (const Object& object : scene.objects)
-        screen_cos_crease_.push_back(
-            std::cos(0.5f * glm::radians(scene.styles[object.style].outline.crease_degrees)));
 }
 
 ProbeRings OutlineTracer::make_rings() const {
@@ -104,7 +99,7 @@ bool OutlineTracer::screen_is_plain(int first, const LaneMask& mask, ProbeRings&
         if (!(plane_depth_error(a, b, eye) <= threshold ||
               plane_depth_error(b, a, eye) <= threshold))
             return true;
-        return !a.curved && glm::dot(a.ng, b.ng) < screen_cos_crease_[a.object];
+        return !a.curved && glm::dot(a.ng, b.ng) < rules_[a.object].screen_cos_crease;
     };
     for (int lane = 0; lane < kPacketSize; ++lane) {
         if (!mask.lane[lane]) continue;
@@ -116,7 +111,6 @@ bool OutlineTracer::screen_is_plain(int first, const LaneMask& mask, ProbeRings&
         if (i >= screen_side_ && apart(s, rings.screen[std::size_t(i - screen_side_)]))
             return false;
     }
-    if (first == 0) rings.reference = rings.screen[0];
     return true;
 }
 
@@ -136,7 +130,7 @@ ProbeSurface OutlineTracer::surface(const RayHitPacket& rays, int lane) const {
     s.position = camera_.origin() + s.t * s.dir;
     const Object& object = scene_.objects[s.object];
     const std::uint32_t prim = rays.prim_id[lane];
-    s.material = object.mesh.materials.empty() ? object.material : object.mesh.materials[prim];
+    s.material = material_index(object, prim);
     if (object.kind == ShapeKind::sphere) {
         s.curved = true;
         s.ng = glm::normalize(s.position - object.sphere.center);
@@ -164,7 +158,7 @@ OutlineSample OutlineTracer::sample(ProbeRings& rings, int lane, const ProbeSurf
     if (!rings.traced) {
         // The screen saw one surface: a sample that sees it too is no nearer a line than the
         // screen's spacing. One that sees something else puts the rings to work after all.
-        if (line_owner(rings.reference, centre, rules_, eye, settings_.depth_threshold).object ==
+        if (line_owner(rings.screen[0], centre, rules_, eye, settings_.depth_threshold).object ==
             kNoHit)
             return {};
         trace_rings(rings, [&](RayHitPacket& packet, const LaneMask& mask) {

@@ -30,12 +30,11 @@ struct ProbeRings {
     std::int64_t rays = 0;
 
     // The block being rendered. Its rings are traced only once something in or around it
-    // differs from `reference`, what the screen around the block saw first.
+    // differs from what the screen saw; screen[0] stands for a block the screen found plain.
     int bx = 0, by = 0;
     LaneMask active{};
     bool traced = false;              ///< `hits` holds this block's rings
     std::vector<ProbeSurface> screen; ///< what the screen rays saw
-    ProbeSurface reference;
 };
 
 /// A sample's outline: how much of it is ink, and the ink's colour.
@@ -92,14 +91,14 @@ class OutlineTracer {
     OutlineSample sample(ProbeRings& rings, int lane, const ProbeSurface& centre, glm::vec2 offset,
                          const EmbreeScene& embree) const;
 
-    /// What a lane of a traced packet found.
-    ProbeSurface surface(const RayHitPacket& rays, int lane) const;
 
   private:
+    /// What a lane of a traced packet found.
+    ProbeSurface surface(const RayHitPacket& rays, int lane) const;
     void fill_packet(int bx, int by, int ring, int k, ProbeRings& rings) const;
     /// Screen rays `first` to `first + 15` of the block; returns the lanes that hold one.
     LaneMask fill_screen_packet(int bx, int by, int first, ProbeRings& rings) const;
-    /// Whether the traced screen rays show no line against the reference (set by the first).
+    /// Whether the traced screen rays show no line between grid neighbours.
     bool screen_is_plain(int first, const LaneMask& mask, ProbeRings& rings) const;
     void store_hits(int ring, int k, ProbeRings& rings) const;
     /// Traces one ray through image point `at` with lane 0 of the rings' packet.
@@ -115,7 +114,6 @@ class OutlineTracer {
     std::vector<glm::vec2> screen_;  ///< screen points, from the block's top-left corner, by rows
     int screen_side_ = 0;            ///< points per row and per column
     int screen_count_ = 0;
-    std::vector<float> screen_cos_crease_; ///< per object
     bool active_ = false;
 };
 

@@ -178,7 +178,7 @@ class FrameRenderer {
                 SampleValues v = shade(scratch, lane);
                 if (outlines_.active()) {
                     const OutlineSample line =
-                        outlines_.sample(scratch.rings, lane, outlines_.surface(scratch.rays, lane),
+                        outlines_.sample(scratch.rings, lane, probe_surface(scratch.hits[lane]),
                                          scratch.stratum_centre[lane], embree_);
                     v.beauty += line.coverage * (line.color - v.beauty);
                     v.outline = line.coverage;
@@ -195,6 +195,20 @@ class FrameRenderer {
         const std::uint64_t start = trace_ticks();
         trace();
         scratch.trace_ticks += trace_ticks() - start;
+    }
+
+    /// A prepared hit as outline detection compares it.
+    ProbeSurface probe_surface(const Hit& hit) const {
+        ProbeSurface s;
+        if (!hit.valid) return s;
+        s.object = std::uint32_t(hit.object - objects_.data());
+        s.material = std::uint32_t(hit.material - scene_.materials.data());
+        s.curved = hit.object->object->kind == ShapeKind::sphere;
+        s.position = hit.position;
+        s.ng = hit.ng;
+        s.dir = hit.dir;
+        s.t = hit.t;
+        return s;
     }
 
     void prepare_hit(Scratch& scratch, int lane, bool was_traced) const {
@@ -248,9 +262,7 @@ class FrameRenderer {
         if (glm::dot(ng, hit.dir) > 0.0f) ng = -ng;
         if (glm::dot(hit.n, ng) < 0.0f) hit.n = -hit.n;
         hit.ng = ng;
-        const std::uint32_t material =
-            object.mesh.materials.empty() ? object.material : object.mesh.materials[prim];
-        hit.material = &scene_.materials[material];
+        hit.material = &scene_.materials[material_index(object, prim)];
     }
 
     void intersect(const LaneMask& active, RayHitPacket& rays) const {

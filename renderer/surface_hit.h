@@ -43,6 +43,11 @@ glm::vec3 object_id_color(std::size_t index);
 /// coordinates, which is the error offset_point() is sized for. `prim` is the triangle of a mesh.
 glm::vec3 surface_point(const Object& object, std::uint32_t prim, glm::vec3 traced);
 
+/// The material of triangle `prim` of `object` (an index into Scene::materials).
+inline std::uint32_t material_index(const Object& object, std::uint32_t prim) {
+    return object.mesh.materials.empty() ? object.material : object.mesh.materials[prim];
+}
+
 /// Moves a surface point off its surface along the geometric normal `ng` (unit, on the side the
 /// new ray leaves by), so that rays spawned there cannot hit the surface they start on: Waechter
 /// and Binder, "A Fast and Robust Method for Avoiding Self-Intersection" (Ray Tracing Gems,

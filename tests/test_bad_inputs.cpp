@@ -17,11 +17,12 @@
 
 #include <catch2/catch.hpp>
 
+#include "run_inkgrid.h"
+
 using Catch::Matchers::Contains;
 
 namespace {
 
-const std::string kExe = INKGRID_EXE;
 const std::filesystem::path kBad = std::filesystem::path(INKGRID_SOURCE_DIR) / "tests/bad";
 
 struct Case {
@@ -29,11 +30,6 @@ struct Case {
     int status = 0;
     std::string args;
     std::string fragment;
-};
-
-struct Run {
-    int status = -1;
-    std::string err; ///< stderr and stdout together
 };
 
 std::string trim(const std::string& s) {
@@ -105,17 +101,11 @@ std::filesystem::path write_generated_inputs() {
     return gen;
 }
 
+using inkgrid::test::Run;
+
+// `timeout`: a case that hangs (a FIFO read, a quadratic loop) fails instead of stalling.
 Run run(const std::string& args) {
-    Run r;
-    // `timeout`: a case that hangs (a FIFO read, a quadratic loop) fails instead of stalling.
-    FILE* pipe = ::popen(("timeout 60 " + kExe + " " + args + " 2>&1").c_str(), "r");
-    if (!pipe) return r;
-    std::array<char, 4096> buffer;
-    while (std::size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe))
-        r.err.append(buffer.data(), n);
-    const int raw = ::pclose(pipe);
-    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    return r;
+    return inkgrid::test::run_inkgrid(args, 60);
 }
 
 /// Lines of the message that are not CLI11's usage hint after an option error.

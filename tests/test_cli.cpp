@@ -12,28 +12,20 @@
 
 #include <catch2/catch.hpp>
 
+#include "run_inkgrid.h"
+
 using Catch::Matchers::Contains;
 using Catch::Matchers::Matches;
 
 namespace {
 
-const std::string kExe = INKGRID_EXE;
 const std::filesystem::path kSource = INKGRID_SOURCE_DIR;
 
-struct Run {
-    int status = -1;
-    std::string err; ///< stderr and stdout together
-};
+using inkgrid::test::Run;
 
 Run run(const std::string& args) {
-    Run r;
-    FILE* pipe = ::popen((kExe + " " + args + " 2>&1").c_str(), "r");
-    REQUIRE(pipe);
-    std::array<char, 4096> buffer;
-    while (std::size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe))
-        r.err.append(buffer.data(), n);
-    const int raw = ::pclose(pipe);
-    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    const Run r = inkgrid::test::run_inkgrid(args);
+    REQUIRE(r.started);
     return r;
 }
 

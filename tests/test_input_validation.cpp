@@ -16,26 +16,19 @@
 
 #include <catch2/catch.hpp>
 
+#include "scratch_dir.h"
+
 using namespace inkgrid;
 using Catch::Matchers::Contains;
 
 namespace {
 
-std::filesystem::path scratch_dir() {
-    const auto dir = std::filesystem::temp_directory_path() / "inkgrid-test-validation";
-    std::filesystem::create_directories(dir);
-    return dir;
-}
-
-std::filesystem::path write_file(const std::string& name, const std::string& text) {
-    const auto path = scratch_dir() / name;
-    std::ofstream(path, std::ios::binary) << text;
-    return path;
-}
+/// The folder for files a test writes.
+const inkgrid::test::ScratchDir kScratch("inkgrid-test-validation");
 
 std::string error_of(const std::string& json, const LoadOptions& options = {}) {
     try {
-        parse_scene(json, "bad.json", scratch_dir(), options);
+        parse_scene(json, "bad.json", kScratch.path(), options);
     } catch (const InputError& e) {
         return e.what();
     }
@@ -43,7 +36,7 @@ std::string error_of(const std::string& json, const LoadOptions& options = {}) {
 }
 
 std::string obj_error(const std::string& obj_text) {
-    const auto path = write_file("bad.obj", obj_text);
+    const auto path = kScratch.write("bad.obj", obj_text);
     try {
         load_obj(path);
     } catch (const InputError& e) {
@@ -170,15 +163,15 @@ TEST_CASE("OBJ: every index, coordinate and face size is checked", "[validation]
 
 TEST_CASE("OBJ: MTL files are opened only when they are plain files, and checked",
           "[validation][obj]") {
-    std::filesystem::create_directories(scratch_dir() / "folder.mtl");
+    std::filesystem::create_directories(kScratch.path() / "folder.mtl");
     CHECK_THAT(obj_error(std::string("mtllib folder.mtl\n") + kTriangle + "f 1 2 3\n"),
                Contains("bad.obj: material file") && Contains("folder.mtl: a folder, not a file"));
-    write_file("nan.mtl", "newmtl red\nKd 0.5 -1 0\n");
+    kScratch.write("nan.mtl", "newmtl red\nKd 0.5 -1 0\n");
     CHECK_THAT(obj_error(std::string("mtllib nan.mtl\n") + kTriangle + "usemtl red\nf 1 2 3\n"),
                Contains("material \"red\": Kd must be finite, from 0 to 1e6"));
     // A missing MTL file stays a warning: the mesh is drawn in the default material.
     const auto path =
-        write_file("nomtl.obj", std::string("mtllib nowhere.mtl\n") + kTriangle + "f 1 2 3\n");
+        kScratch.write("nomtl.obj", std::string("mtllib nowhere.mtl\n") + kTriangle + "f 1 2 3\n");
     const ObjMesh mesh = load_obj(path);
     REQUIRE_FALSE(mesh.warnings.empty());
     CHECK_THAT(mesh.warnings[0], Contains("nowhere.mtl ] not found"));
@@ -187,7 +180,7 @@ TEST_CASE("OBJ: MTL files are opened only when they are plain files, and checked
 TEST_CASE("textures: format list, budget from the header, missing ones magenta on request",
           "[validation][texture]") {
     Image tiny(4, 2, 3);
-    write_image(scratch_dir() / "tiny.png", tiny, ImageKind::color);
+    write_image(kScratch.path() / "tiny.png", tiny, ImageKind::color);
     const std::string scene =
         R"({"materials": {"m": {"diffuse": [0.2, 0.3, 0.4], "diffuse_texture": "tiny.png"}},
             "objects": [{"type": "plane", "material": "m"}]})";
@@ -199,24 +192,24 @@ TEST_CASE("textures: format list, budget from the header, missing ones magenta o
                Contains("texture ") && Contains("tiny.png: 4 x 2 x 3 channels needs 0 MB, more "
                                                 "than the texture budget of 0 MB"));
     // The extension picks the reader: a PNG named .exr is not read as a PNG.
-    std::filesystem::copy_file(scratch_dir() / "tiny.png", scratch_dir() / "tiny.exr",
+    std::filesystem::copy_file(kScratch.path() / "tiny.png", kScratch.path() / "tiny.exr",
                                std::filesystem::copy_options::overwrite_existing);
     TextureBudget budget{64, 0.0};
     const auto exr =
-        texture_file_problem(scratch_dir() / "tiny.exr", TextureFilter::mipmap, budget);
+        texture_file_problem(kScratch.path() / "tiny.exr", TextureFilter::mipmap, budget);
     REQUIRE(exr);
     CHECK_THAT(exr->what, Contains("not a readable openexr image"));
     CHECK_FALSE(exr->missing);
     CHECK_THAT(texture_extension_list(), Contains(".png") && Contains(".exr"));
     CHECK(budget.used_bytes == 0);
-    CHECK_FALSE(texture_file_problem(scratch_dir() / "tiny.png", TextureFilter::mipmap, budget));
+    CHECK_FALSE(texture_file_problem(kScratch.path() / "tiny.png", TextureFilter::mipmap, budget));
     CHECK(budget.used_bytes == 4 * 2 * 3 * 4);
 
     // The budget is for the scene's textures together: 1 MB holds one 256 x 256 RGB texture in
     // floats (768 KB) but not two.
     Image quarter(256, 256, 3);
-    write_image(scratch_dir() / "a.png", quarter, ImageKind::color);
-    write_image(scratch_dir() / "b.png", quarter, ImageKind::color);
+    write_image(kScratch.path() / "a.png", quarter, ImageKind::color);
+    write_image(kScratch.path() / "b.png", quarter, ImageKind::color);
     LoadOptions one_mb;
     one_mb.texture_budget_mb = 1;
     const std::string two =
@@ -239,7 +232,7 @@ TEST_CASE("textures: format list, budget from the header, missing ones magenta o
                    Contains("gone.png: no such file"));
     LoadOptions magenta;
     magenta.missing_texture = MissingTexture::magenta;
-    const LoadedScene loaded = parse_scene(missing, "bad.json", scratch_dir(), magenta);
+    const LoadedScene loaded = parse_scene(missing, "bad.json", kScratch.path(), magenta);
     REQUIRE(loaded.warnings.size() == 1);
     CHECK_THAT(loaded.warnings[0], Contains("gone.png: no such file; drawn in magenta"));
     const Material& m = loaded.scene.materials[loaded.scene.objects[0].material];
@@ -250,19 +243,19 @@ TEST_CASE("textures: format list, budget from the header, missing ones magenta o
     // renderer cannot use.
     Image hdr(2, 2, 3);
     hdr.pixels[4] = std::numeric_limits<float>::quiet_NaN();
-    write_image(scratch_dir() / "nan.exr", hdr, ImageKind::data);
+    write_image(kScratch.path() / "nan.exr", hdr, ImageKind::data);
     TextureBudget fresh{64, 0.0};
-    const auto nan = texture_file_problem(scratch_dir() / "nan.exr", TextureFilter::sat, fresh);
+    const auto nan = texture_file_problem(kScratch.path() / "nan.exr", TextureFilter::sat, fresh);
     REQUIRE(nan);
     CHECK(nan->what == "texel values must be finite");
-    write_image(scratch_dir() / "six.exr", Image(2, 2, 6), ImageKind::data);
-    const auto six = texture_file_problem(scratch_dir() / "six.exr", TextureFilter::sat, fresh);
+    write_image(kScratch.path() / "six.exr", Image(2, 2, 6), ImageKind::data);
+    const auto six = texture_file_problem(kScratch.path() / "six.exr", TextureFilter::sat, fresh);
     REQUIRE(six);
     CHECK(six->what == "the image has 6 channels (1 to 4 are allowed)");
     CHECK(fresh.used_bytes == 0);
 
     // Magenta covers files that do not exist, not files that are broken.
-    write_file("broken.png", "not a png");
+    kScratch.write("broken.png", "not a png");
     CHECK_THAT(error_of(R"({"materials": {"m": {"diffuse_texture": "broken.png"}}, "objects": []})",
                         magenta),
                Contains("broken.png: not a readable png image"));

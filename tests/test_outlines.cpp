@@ -10,7 +10,6 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
-#include <random>
 #include <vector>
 
 #include <glm/geometric.hpp>
@@ -372,28 +371,7 @@ TEST_CASE("outlined images are the same for 1 and 2 threads", "[outline][render]
     CHECK(one.stats.probe_rays >= 150 * 101 * 2); // the screen around every block, at least
 }
 
-TEST_CASE("an edge fitted to ring probes and the coverage of a line", "[outline]") {
-    // Straight edges at random distances and angles through a ring of 8 probes of radius 2.
-    std::mt19937 rng(7);
-    std::uniform_real_distribution<float> unit(0.0f, 1.0f);
-    for (int trial = 0; trial < 1000; ++trial) {
-        const float angle = 6.2831853f * unit(rng), distance = 1.9f * unit(rng);
-        const glm::vec2 normal(std::cos(angle), std::sin(angle));
-        std::array<glm::vec2, 8> offsets;
-        std::uint64_t differing = 0;
-        const float turn = unit(rng);
-        for (int k = 0; k < 8; ++k) {
-            const float a = 6.2831853f * (float(k) + turn) / 8.0f;
-            offsets[std::size_t(k)] = 2.0f * glm::vec2(std::cos(a), std::sin(a));
-            if (glm::dot(offsets[std::size_t(k)], normal) > distance)
-                differing |= std::uint64_t(1) << k;
-        }
-        if (differing == 0) continue;
-        const Edge edge = fit_edge(offsets, differing);
-        INFO("trial " << trial);
-        CHECK(glm::dot(edge.normal, normal) > std::cos(glm::radians(23.0f)));
-        CHECK(edge.near <= edge.across);
-    }
+TEST_CASE("the coverage of a line and the distance to an edge", "[outline]") {
     // Coverage of a box footprint by a line: exact values, and the integral is the width.
     CHECK(line_coverage(0.0f, 2.0f, 1.0f) == 1.0f);
     CHECK(line_coverage(1.0f, 2.0f, 1.0f) == Approx(0.5f));

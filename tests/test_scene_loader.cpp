@@ -10,6 +10,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "scratch_dir.h"
+
 using namespace inkgrid;
 using Catch::Matchers::Contains;
 
@@ -25,21 +27,11 @@ std::string error_of(const std::string& json) {
     return "(no error)";
 }
 
-/// A scratch folder for files a test writes.
-std::filesystem::path scratch_dir() {
-    const auto dir = std::filesystem::temp_directory_path() / "inkgrid-test-loader";
-    std::filesystem::create_directories(dir);
-    return dir;
-}
-
-std::filesystem::path write_file(const std::string& name, const std::string& text) {
-    const auto path = scratch_dir() / name;
-    std::ofstream(path) << text;
-    return path;
-}
+/// The folder for files a test writes.
+const inkgrid::test::ScratchDir kScratch("inkgrid-test-loader");
 
 std::string obj_error(const std::string& obj_text) {
-    const auto path = write_file("bad.obj", obj_text);
+    const auto path = kScratch.write("bad.obj", obj_text);
     try {
         load_obj(path);
     } catch (const InputError& e) {
@@ -164,8 +156,8 @@ TEST_CASE("missing and malformed OBJ files", "[scene][obj][error]") {
 }
 
 TEST_CASE("degenerate triangles are dropped with a warning", "[scene][obj]") {
-    const auto path = write_file("degenerate.obj",
-                                 "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 2 0 0\nf 1 2 3\nf 1 2 4\nf 1 1 3\n");
+    const auto path = kScratch.write(
+        "degenerate.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 2 0 0\nf 1 2 3\nf 1 2 4\nf 1 1 3\n");
     const ObjMesh mesh = load_obj(path);
     CHECK(mesh.mesh.triangles.size() == 1);
     REQUIRE(mesh.warnings.size() == 1);
@@ -173,9 +165,10 @@ TEST_CASE("degenerate triangles are dropped with a warning", "[scene][obj]") {
 }
 
 TEST_CASE("OBJ polygons, normals and MTL materials", "[scene][obj]") {
-    write_file("two.mtl",
-               "newmtl red\nKd 0.8 0.1 0.1\nKs 0.5 0.5 0.5\nNs 50\nnewmtl blue\nKd 0.1 0.1 0.8\n");
-    const auto path = write_file(
+    kScratch.write(
+        "two.mtl",
+        "newmtl red\nKd 0.8 0.1 0.1\nKs 0.5 0.5 0.5\nNs 50\nnewmtl blue\nKd 0.1 0.1 0.8\n");
+    const auto path = kScratch.write(
         "quad.obj", "mtllib two.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 2 0 0\nvn 0 0 1\n"
                     "usemtl red\nf 1//1 2//1 3//1 4//1\nusemtl blue\nf 2 5 3\n");
     const ObjMesh mesh = load_obj(path);
@@ -187,7 +180,7 @@ TEST_CASE("OBJ polygons, normals and MTL materials", "[scene][obj]") {
     for (const glm::vec3& n : mesh.mesh.normals) CHECK(n.z == Approx(1.0f));
 
     // Objects that name no material take the MTL's; the others keep theirs.
-    const std::string dir = scratch_dir().string();
+    const std::string dir = kScratch.path().string();
     const Scene s = parse_scene(R"({"materials": {"m": {}}, "objects": [
         {"type": "mesh", "file": "quad.obj"}, {"type": "mesh", "file": "quad.obj", "material": "m"}]})",
                                 "mtl.json", dir)
@@ -199,11 +192,11 @@ TEST_CASE("OBJ polygons, normals and MTL materials", "[scene][obj]") {
 
 TEST_CASE("textures: JSON and MTL maps load, a missing file names the material and the path",
           "[scene][texture][error]") {
-    const std::string dir = scratch_dir().string();
+    const std::string dir = kScratch.path().string();
     {
         Image tiny(2, 2, 3);
         for (std::size_t i = 0; i < tiny.pixels.size(); ++i) tiny.pixels[i] = 0.2f * float(i % 3);
-        write_image(scratch_dir() / "tiny.png", tiny, ImageKind::color);
+        write_image(kScratch.path() / "tiny.png", tiny, ImageKind::color);
     }
     const Scene s =
         parse_scene(
@@ -226,11 +219,11 @@ TEST_CASE("textures: JSON and MTL maps load, a missing file names the material a
                                  Contains("nowhere.png") && Contains("no such file"));
     }
 
-    write_file("mapped.mtl",
-               "newmtl skin\nKd 1 1 1\nmap_Kd tiny.png\nnewmtl lost\nmap_Kd gone.png\n");
-    write_file("mapped.obj",
-               "mtllib mapped.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\n"
-               "usemtl skin\nf 1/1 2/2 3/3\n");
+    kScratch.write("mapped.mtl",
+                   "newmtl skin\nKd 1 1 1\nmap_Kd tiny.png\nnewmtl lost\nmap_Kd gone.png\n");
+    kScratch.write("mapped.obj",
+                   "mtllib mapped.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\n"
+                   "usemtl skin\nf 1/1 2/2 3/3\n");
     try {
         parse_scene(R"({"objects": [{"type": "mesh", "file": "mapped.obj"}]})", "mtl.json", dir);
         FAIL("no error for the MTL's missing map");
@@ -238,7 +231,7 @@ TEST_CASE("textures: JSON and MTL maps load, a missing file names the material a
         CHECK_THAT(e.what(),
                    Contains("mapped.obj") && Contains("material \"lost\"") && Contains("gone.png"));
     }
-    write_file("mapped.mtl", "newmtl skin\nKd 1 1 1\nmap_Kd tiny.png\n");
+    kScratch.write("mapped.mtl", "newmtl skin\nKd 1 1 1\nmap_Kd tiny.png\n");
     const Scene m =
         parse_scene(R"({"objects": [{"type": "mesh", "file": "mapped.obj"}]})", "mtl.json", dir)
             .scene;
