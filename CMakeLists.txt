@@ -46,6 +46,11 @@ if(INKGRID_X86_64_V2 AND INKGRID_HAS_X86_64_V2)
   add_compile_options(-march=x86-64-v2)
 endif()
 
+# Neither changes a single result: inkgrid never reads errno after a math call nor traps on
+# floating-point exceptions. Without them GCC keeps a branch around every sqrt (to set errno) and
+# will not vectorise floor(), so the loops that shade a whole ray packet at once stay scalar.
+add_compile_options(-fno-math-errno -fno-trapping-math)
+
 # Warnings for our own targets only, through an INTERFACE target.
 add_library(inkgrid_warnings INTERFACE)
 target_compile_options(inkgrid_warnings INTERFACE -Wall -Wextra -Wpedantic)

@@ -1,5 +1,7 @@
 #include "hatch/hatch.h"
 
+#include "hatch/slab_math.h"
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -11,12 +13,6 @@
 namespace inkgrid::hatch {
 
 namespace {
-/// 2^n as a float, exactly, without a call into libm (n clamped to the normal range).
-float pow2i(int n) {
-    n = std::clamp(n, -126, 127);
-    return std::bit_cast<float>(std::uint32_t(n + 127) << 23);
-}
-
 glm::mat3 rotation_xyz(glm::vec3 degrees) {
     const glm::vec3 r = glm::radians(degrees);
     const float cx = std::cos(r.x), sx = std::sin(r.x);
@@ -62,56 +58,31 @@ float energy(glm::vec3 lit_color) {
 }
 
 float adapted_gap(float g0, float k, float energy) {
-    return g0 * pow2i(int(std::floor(k * energy)));
+    return detail::adapted_gap(g0, k, energy);
 }
 
 float adapted_width(float w0, float k, float energy) {
-    return w0 * pow2i(int(std::floor(-k * energy)));
+    return detail::adapted_width(w0, k, energy);
 }
 
 float width_factor(glm::vec3 slab_normal, glm::vec3 surface_normal) {
-    const float c = glm::dot(slab_normal, surface_normal);
-    return std::sqrt(std::max(0.0f, 1.0f - c * c));
+    return detail::width_factor_from_cosine(glm::dot(slab_normal, surface_normal));
 }
 
 float nearest_plane_distance(float u, float gap) {
-    const float r = u - gap * std::floor(u / gap);
-    return std::clamp(std::min(r, gap - r), 0.0f, 0.5f * gap);
+    return detail::nearest_plane_distance(u, gap);
 }
 
 float slab_coverage(float u, float gap, float half_width, float half_extent) {
-    if (!(half_width > 0.0f)) return 0.0f; // parallel to the set: no lines, even on a plane
-    if (half_width >= 0.5f * gap) return 1.0f;
-    const float r = u - gap * std::floor(u / gap); // position within the period, [0, gap)
-    // Tricky: below a thousandth of a gap, float cancellation in the box filter costs more
-    // than point sampling loses; both give the same answer at that scale.
-    if (half_extent < 1e-3f * gap) return std::min(r, gap - r) <= half_width ? 1.0f : 0.0f;
-    // Ink accumulated from 0 to x: 2w per whole period, plus the partial slabs of the last one
-    // (a period [0, gap) is inked on [0, w] and [gap - w, gap)).
-    const auto cumulative = [gap, half_width](float x) {
-        const float periods = std::floor(x / gap);
-        const float s = x - periods * gap;
-        return periods * 2.0f * half_width + std::min(s, half_width) +
-               std::max(0.0f, s - (gap - half_width));
-    };
-    const float covered = cumulative(r + half_extent) - cumulative(r - half_extent);
-    return std::clamp(covered / (2.0f * half_extent), 0.0f, 1.0f);
+    return detail::slab_coverage(u, gap, half_width, half_extent);
 }
 
 float pattern_coverage(Pattern pattern, glm::vec3 c) {
-    const auto entry = [pattern](int i) { return float((pattern.table >> i) & 1u); };
-    // Tricky: a + t (b - a) (not (1 - t) a + t b) keeps constant tables exact.
-    const auto lerp = [](float a, float b, float t) { return a + t * (b - a); };
-    float by_uv[4];
-    for (int uv = 0; uv < 4; ++uv) by_uv[uv] = lerp(entry(2 * uv), entry(2 * uv + 1), c.z);
-    const float u0 = lerp(by_uv[0], by_uv[1], c.y);
-    const float u1 = lerp(by_uv[2], by_uv[3], c.y);
-    return lerp(u0, u1, c.x);
+    return detail::pattern_coverage(pattern.table, c.x, c.y, c.z);
 }
 
 float paper_blend(float u, float gap, float half_width) {
-    if (!(half_width > 0.0f)) return 0.0f;
-    return std::max(0.0f, 1.0f - nearest_plane_distance(u, gap) / half_width);
+    return detail::paper_blend(u, gap, half_width);
 }
 
 namespace {
@@ -119,13 +90,13 @@ namespace {
 float slab_value(Antialias mode, float u, float gap, float half_width, float half_extent) {
     switch (mode) {
     case Antialias::coverage:
-        return slab_coverage(u, gap, half_width, half_extent);
+        return detail::slab_coverage(u, gap, half_width, half_extent);
     case Antialias::paper:
-        return paper_blend(u, gap, half_width);
+        return detail::paper_blend(u, gap, half_width);
     case Antialias::none:
         break;
     }
-    return slab_coverage(u, gap, half_width, 0.0f);
+    return detail::slab_coverage(u, gap, half_width, 0.0f);
 }
 } // namespace
 
@@ -147,7 +118,7 @@ float ink(const HatchParams& params, float energy, const SlabSample& sample) {
         // n, at f -> 1 that of octave n + 1, and lighter lines always continue into darker areas.
         const float octave = std::floor(x);
         const float f = x - octave;
-        const float fine_gap = params.gap * pow2i(int(octave));
+        const float fine_gap = params.gap * detail::pow2i(int(octave));
         const float coarse_gap = 2.0f * fine_gap;
         const float width = params.width * std::exp2(-x);
         for (int a = 0; a < 3; ++a) {

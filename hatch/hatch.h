@@ -93,4 +93,24 @@ float pattern_coverage(Pattern pattern, glm::vec3 c);
 /// Fraction of the sample drawn in shadow colour, in [0, 1].
 float ink(const HatchParams& params, float energy, const SlabSample& sample);
 
+/// How many samples ink_lanes() takes at once: one 16-wide ray packet.
+inline constexpr int kLanes = 16;
+
+/// kLanes samples of one grid and style in structure-of-arrays form: what make_slab_sample()
+/// and ink() take one at a time, in world space.
+struct alignas(64) SampleLanes {
+    float point[3][kLanes];    ///< x, y, z of each sample's point
+    float normal[3][kLanes];   ///< unit shading normal
+    float dpdx[3][kLanes];     ///< footprint differentials (zero for point samples)
+    float dpdy[3][kLanes];
+    float width_scale[kLanes]; ///< multiplies the width factor (for widths in pixels), else 1
+    float energy[kLanes];
+};
+
+/// ink(params, energy, make_slab_sample(frame, point, normal, dpdx, dpdy)) of every lane, with
+/// each width factor multiplied by its width_scale. The same formulas in a loop the compiler
+/// vectorises: equal to the one-sample path up to floating-point contraction.
+void ink_lanes(const HatchParams& params, const GridFrame& frame, const SampleLanes& samples,
+               float ink[kLanes]);
+
 } // namespace inkgrid::hatch

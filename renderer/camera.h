@@ -24,6 +24,12 @@ class PinholeCamera {
     /// Derivatives of the unit direction with respect to x and y (per pixel) at direction `d`.
     void direction_differentials(glm::vec3 d, glm::vec3& ddx, glm::vec3& ddy) const;
 
+    /// The pieces of direction() and direction_differentials(), for loops over many rays.
+    glm::vec3 forward() const { return forward_; }
+    glm::vec3 top_left() const { return top_left_; }
+    glm::vec3 step_x() const { return step_x_; }
+    glm::vec3 step_y() const { return step_y_; }
+
   private:
     glm::vec3 origin_;
     glm::vec3 forward_;  ///< unit view axis

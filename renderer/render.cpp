@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -54,19 +55,48 @@ std::uint64_t trace_ticks() {
 #endif
 }
 
+/// Lanes of a packet, one float each: the structure-of-arrays form the shading loops run over.
+using LaneFloats = float[kPacketSize];
+
+/// What a block's lanes know about their hits, for the loops that treat all lanes at once.
+struct alignas(64) LaneHits {
+    LaneMask valid{};      ///< -1 for a traced lane that hit something
+    LaneFloats position[3]; ///< the recomputed surface point
+    LaneFloats normal[3];   ///< unit shading normal, facing the viewer
+    LaneFloats ng[3];       ///< unit geometric normal, facing the viewer
+};
+
+/// One light as seen from each lane.
+struct alignas(64) LightLanes {
+    LaneFloats cosine;      ///< N.L, 0 when unlit or in shadow
+    LaneFloats to_light[3]; ///< unit direction towards the light
+};
+
+/// The shading of one sample per lane, computed a packet at a time.
+struct alignas(64) ShadingLanes {
+    LaneFloats dpdx[3], dpdy[3]; ///< the footprint on the tangent plane, one stratum wide
+    LaneFloats pixel;            ///< one pixel at the hit's depth, world units
+    LaneFloats kd[3], ks[3], shininess;
+    LaneFloats lit[3];           ///< Phong colour
+    LaneFloats specular;         ///< (R.V)^n of the light being added
+    LaneFloats ink;
+    hatch::SampleLanes hatch;
+};
+
 /// One worker's packets and per-lane state for a 4x4 block; reused across the blocks of a tile.
 struct Scratch {
-    explicit Scratch(std::size_t lights) : cosine(lights), to_light(lights) {}
+    explicit Scratch(std::size_t lights) : light(lights) {}
     RayHitPacket rays{};
     RayPacket shadow{};
     std::array<Hit, kPacketSize> hits{};
-    std::vector<std::array<float, kPacketSize>> cosine;       ///< N.L per light, 0 if unlit
-    std::vector<std::array<glm::vec3, kPacketSize>> to_light; ///< unit direction per light
+    LaneHits lanes{};
+    std::vector<LightLanes> light; ///< per light
+    ShadingLanes shading{};
     std::int64_t primary_rays = 0;
     std::int64_t shadow_rays = 0;
     TextureSampler::ThreadStatePtr texture_state{nullptr, nullptr};
     std::uint64_t trace_ticks = 0; ///< time inside Embree calls, counted when not shading
-    std::array<glm::vec2, kPacketSize> jitter{}; ///< sample offset from its stratum's centre
+    LaneFloats jitter_x{}, jitter_y{}; ///< sample offset from its stratum's centre, in strata
     /// The centre of each sample's stratum, from its pixel's centre: outline coverage is that of
     /// the stratum's box, so that the boxes of a pixel tile it.
     std::array<glm::vec2, kPacketSize> stratum_centre{};
@@ -133,7 +163,6 @@ class FrameRenderer {
     }
 
     void render_block(int bx, int by, int x1, int y1, Scratch& scratch) {
-        const ImageSettings& settings = scene_.image;
         LaneMask active{};
         int count = 0;
         for (int lane = 0; lane < kPacketSize; ++lane) {
@@ -148,21 +177,9 @@ class FrameRenderer {
                                   [&](RayHitPacket& probes, const LaneMask& mask) {
                                       traced(scratch, [&] { intersect(mask, probes); });
                                   });
-        for (int s = 0; s < settings.spp; ++s) {
+        for (int s = 0; s < scene_.image.spp; ++s) {
             // 1. One primary ray per pixel of the 4x4 block, all for sample s.
-            for (int lane = 0; lane < kPacketSize; ++lane) {
-                const int x = bx + lane % kBlockSize, y = by + lane / kBlockSize;
-                const PixelSample sample =
-                    sample_offset(strata_, s, x, y, settings.seed, settings.jitter);
-                const glm::vec3 d =
-                    camera_.direction(float(x) + sample.offset.x, float(y) + sample.offset.y);
-                // The footprint box is centred on the stratum, not on the jittered sample, so
-                // that the boxes of a pixel tile it exactly.
-                scratch.jitter[lane] = sample.jitter;
-                scratch.stratum_centre[lane] =
-                    sample.offset - glm::vec2(0.5f) - sample.jitter / glm::vec2(strata_);
-                set_ray(scratch.rays, lane, camera_.origin(), d);
-            }
+            camera_rays(scratch, bx, by, s);
             scratch.primary_rays += count;
             traced(scratch, [&] { intersect(active, scratch.rays); });
 
@@ -171,11 +188,12 @@ class FrameRenderer {
                 prepare_hit(scratch, lane, active.lane[lane] != 0);
             for (std::size_t l = 0; l < scene_.lights.size(); ++l) trace_shadows(scratch, l);
 
-            // 3. Shade, ink the outlines over the hatching, and accumulate.
+            // 3. Shade all lanes, ink the outlines over the hatching, and accumulate.
             if (!options_.shade) continue;
+            shade(scratch);
             for (int lane = 0; lane < kPacketSize; ++lane) {
                 if (!active.lane[lane]) continue;
-                SampleValues v = shade(scratch, lane);
+                SampleValues v = sample_values(scratch, lane);
                 if (outlines_.active()) {
                     const OutlineSample line =
                         outlines_.sample(scratch.rings, lane, probe_surface(scratch.hits[lane]),
@@ -185,6 +203,25 @@ class FrameRenderer {
                 }
                 accumulate(bx + lane % kBlockSize, by + lane / kBlockSize, v);
             }
+        }
+    }
+
+    /// Fills the primary packet with sample s of each pixel of the block at (bx, by).
+    void camera_rays(Scratch& scratch, int bx, int by, int s) const {
+        const ImageSettings& settings = scene_.image;
+        for (int lane = 0; lane < kPacketSize; ++lane) {
+            const int x = bx + lane % kBlockSize, y = by + lane / kBlockSize;
+            const PixelSample sample =
+                sample_offset(strata_, s, x, y, settings.seed, settings.jitter);
+            const glm::vec3 d =
+                camera_.direction(float(x) + sample.offset.x, float(y) + sample.offset.y);
+            // The footprint box is centred on the stratum, not on the jittered sample, so
+            // that the boxes of a pixel tile it exactly.
+            scratch.jitter_x[lane] = sample.jitter.x;
+            scratch.jitter_y[lane] = sample.jitter.y;
+            scratch.stratum_centre[lane] =
+                sample.offset - glm::vec2(0.5f) - sample.jitter / glm::vec2(strata_);
+            set_ray(scratch.rays, lane, camera_.origin(), d);
         }
     }
 
@@ -216,7 +253,14 @@ class FrameRenderer {
         Hit& hit = scratch.hits[lane];
         const std::uint32_t geom = rays.geom_id[lane];
         hit.valid = was_traced && geom != kNoHit;
-        if (!hit.valid) return;
+        LaneHits& lanes = scratch.lanes;
+        lanes.valid.lane[lane] = hit.valid ? -1 : 0;
+        if (!hit.valid) {
+            // Harmless values for the loops that compute every lane and mask afterwards.
+            for (int c = 0; c < 3; ++c)
+                lanes.position[c][lane] = lanes.normal[c][lane] = lanes.ng[c][lane] = 0.0f;
+            return;
+        }
         const RayPacket& r = scratch.rays.ray;
         hit.dir = glm::vec3(r.dir_x[lane], r.dir_y[lane], r.dir_z[lane]);
         hit.t = r.tfar[lane];
@@ -224,7 +268,8 @@ class FrameRenderer {
         const Object& object = *hit.object->object;
         const std::uint32_t prim = rays.prim_id[lane];
         hit.position = surface_point(
-            object, prim, glm::vec3(r.org_x[lane], r.org_y[lane], r.org_z[lane]) + hit.t * hit.dir);
+            object, prim, {rays.u[lane], rays.v[lane]},
+            glm::vec3(r.org_x[lane], r.org_y[lane], r.org_z[lane]) + hit.t * hit.dir);
         // Lanes are reused: clear what only some surfaces set.
         hit.uv = glm::vec2(0.0f);
         hit.duv1 = hit.duv2 = glm::vec2(0.0f);
@@ -263,6 +308,11 @@ class FrameRenderer {
         if (glm::dot(hit.n, ng) < 0.0f) hit.n = -hit.n;
         hit.ng = ng;
         hit.material = &scene_.materials[material_index(object, prim)];
+        for (int c = 0; c < 3; ++c) {
+            lanes.position[c][lane] = hit.position[c];
+            lanes.normal[c][lane] = hit.n[c];
+            lanes.ng[c][lane] = hit.ng[c];
+        }
     }
 
     void intersect(const LaneMask& active, RayHitPacket& rays) const {
@@ -272,38 +322,44 @@ class FrameRenderer {
             embree_.intersect_each(active, rays);
     }
 
-    /// Fills the shadow packet for light `l`, traces it and records each lane's lighting.
+    /// Fills the shadow packet for light `l`, traces it and records each lane's lighting. Every
+    /// lane is computed and the unlit ones masked, so that the loop vectorises.
     void trace_shadows(Scratch& scratch, std::size_t l) const {
         RayPacket& shadow = scratch.shadow;
+        const LaneHits& h = scratch.lanes;
+        LightLanes& out = scratch.light[l];
         const Light& light = scene_.lights[l];
+        const bool point = light.type == LightType::point;
+        const glm::vec3 from = light.position;
+        const glm::vec3 along = -glm::normalize(light.direction);
+        constexpr float kInfinity = std::numeric_limits<float>::infinity();
         LaneMask active{};
-        std::int64_t count = 0;
-        for (int lane = 0; lane < kPacketSize; ++lane) {
-            const Hit& hit = scratch.hits[lane];
-            float& cosine = scratch.cosine[l][lane];
-            cosine = 0.0f;
-            active.lane[lane] = 0;
-            if (!hit.valid) continue;
-            glm::vec3 to_light;
-            float distance;
-            if (light.type == LightType::point) {
-                to_light = light.position - hit.position;
-                distance = glm::length(to_light);
-                to_light /= distance;
-            } else {
-                to_light = -glm::normalize(light.direction);
-                distance = std::numeric_limits<float>::infinity();
-            }
-            scratch.to_light[l][lane] = to_light;
+        for (int i = 0; i < kPacketSize; ++i) {
+            const float x = from.x - h.position[0][i], y = from.y - h.position[1][i],
+                        z = from.z - h.position[2][i];
+            const float distance = std::sqrt(x * x + y * y + z * z);
+            const float tx = point ? x / distance : along.x, ty = point ? y / distance : along.y,
+                        tz = point ? z / distance : along.z;
+            out.to_light[0][i] = tx, out.to_light[1][i] = ty, out.to_light[2][i] = tz;
             // A light below the geometric surface cannot reach the visible side.
-            if (glm::dot(hit.ng, to_light) <= 0.0f || glm::dot(hit.n, to_light) <= 0.0f) continue;
-            cosine = glm::dot(hit.n, to_light);
-            const glm::vec3 origin = offset_point(hit.position, hit.ng);
-            set_ray(shadow, lane, origin, to_light,
-                    std::isinf(distance) ? distance : distance * (1.0f - 1e-4f));
-            active.lane[lane] = -1;
-            ++count;
+            const float facing = h.ng[0][i] * tx + h.ng[1][i] * ty + h.ng[2][i] * tz;
+            const float cosine = h.normal[0][i] * tx + h.normal[1][i] * ty + h.normal[2][i] * tz;
+            const bool lit = h.valid.lane[i] != 0 && facing > 0.0f && cosine > 0.0f;
+            out.cosine[i] = lit ? cosine : 0.0f;
+            active.lane[i] = lit ? -1 : 0;
+            shadow.org_x[i] = offset_coordinate(h.position[0][i], h.ng[0][i]);
+            shadow.org_y[i] = offset_coordinate(h.position[1][i], h.ng[1][i]);
+            shadow.org_z[i] = offset_coordinate(h.position[2][i], h.ng[2][i]);
+            shadow.dir_x[i] = tx, shadow.dir_y[i] = ty, shadow.dir_z[i] = tz;
+            shadow.tnear[i] = 0.0f;
+            shadow.tfar[i] = point ? distance * (1.0f - 1e-4f) : kInfinity;
+            shadow.time[i] = 0.0f;
+            shadow.mask[i] = 0xffffffffu;
+            shadow.id[i] = std::uint32_t(i);
+            shadow.flags[i] = 0;
         }
+        std::int64_t count = 0;
+        for (int i = 0; i < kPacketSize; ++i) count += active.lane[i] != 0;
         scratch.shadow_rays += count;
         if (count == 0) return;
         traced(scratch, [&] {
@@ -312,82 +368,158 @@ class FrameRenderer {
             else
                 embree_.occluded_each(active, shadow);
         });
-        for (int lane = 0; lane < kPacketSize; ++lane)
-            if (active.lane[lane] && shadow.tfar[lane] == -std::numeric_limits<float>::infinity())
-                scratch.cosine[l][lane] = 0.0f;
+        for (int i = 0; i < kPacketSize; ++i)
+            if (active.lane[i] && shadow.tfar[i] == -kInfinity) out.cosine[i] = 0.0f;
     }
 
-    SampleValues shade(const Scratch& scratch, int lane) const {
-        SampleValues out;
-        const Hit& hit = scratch.hits[lane];
-        if (!hit.valid) {
-            out.beauty = out.phong = out.surface = scene_.background;
-            return out;
+    /// Shades every lane of the block's packet: footprints, Phong and the hatch grid, each a loop
+    /// over the lanes (the invalid ones computed and ignored). Results stay in scratch.shading.
+    void shade(Scratch& scratch) const {
+        const RayPacket& r = scratch.rays.ray;
+        const LaneHits& h = scratch.lanes;
+        ShadingLanes& out = scratch.shading;
+
+        // 1. The sample's footprint on the surface: the camera's ray differentials, one stratum
+        //    wide, carried to the tangent plane (Igehy 1999). See direction_differentials().
+        const glm::vec3 f = camera_.forward(), sx = camera_.step_x(), sy = camera_.step_y();
+        const float strata_x = float(strata_.x), strata_y = float(strata_.y);
+        for (int i = 0; i < kPacketSize; ++i) {
+            const float dx = r.dir_x[i], dy = r.dir_y[i], dz = r.dir_z[i], t = r.tfar[i];
+            const float inv_len = dx * f.x + dy * f.y + dz * f.z;
+            const float along_x = dx * sx.x + dy * sx.y + dz * sx.z;
+            const float along_y = dx * sy.x + dy * sy.y + dz * sy.z;
+            const float ddx[3] = {(sx.x - dx * along_x) * inv_len, (sx.y - dy * along_x) * inv_len,
+                                  (sx.z - dz * along_x) * inv_len};
+            const float ddy[3] = {(sy.x - dx * along_y) * inv_len, (sy.y - dy * along_y) * inv_len,
+                                  (sy.z - dz * along_y) * inv_len};
+            out.pixel[i] = t * std::sqrt(ddx[0] * ddx[0] + ddx[1] * ddx[1] + ddx[2] * ddx[2]);
+            const float nx = h.ng[0][i], ny = h.ng[1][i], nz = h.ng[2][i];
+            const float cos_incidence = std::min(dx * nx + dy * ny + dz * nz, -1e-4f);
+            const float d[3] = {dx, dy, dz};
+            float px[3], py[3];
+            for (int c = 0; c < 3; ++c) {
+                px[c] = t * (ddx[c] / strata_x);
+                py[c] = t * (ddy[c] / strata_y);
+            }
+            const float kx = (px[0] * nx + px[1] * ny + px[2] * nz) / cos_incidence;
+            const float ky = (py[0] * nx + py[1] * ny + py[2] * nz) / cos_incidence;
+            for (int c = 0; c < 3; ++c) {
+                out.dpdx[c][i] = px[c] - kx * d[c];
+                out.dpdy[c][i] = py[c] - ky * d[c];
+            }
         }
-        const Material& m = *hit.material;
-        const Style& style = *hit.object->style;
-        const glm::vec3 view = -hit.dir;
 
-        // The sample's footprint on the surface: the camera's ray differentials, one stratum
-        // wide, carried to the tangent plane (Igehy 1999).
-        glm::vec3 ddx, ddy;
-        camera_.direction_differentials(hit.dir, ddx, ddy);
-        const float cos_incidence = std::min(glm::dot(hit.dir, hit.ng), -1e-4f);
-        const auto to_surface = [&](glm::vec3 dd) {
-            const glm::vec3 dp = hit.t * dd;
-            return dp - (glm::dot(dp, hit.ng) / cos_incidence) * hit.dir;
-        };
-        const glm::vec3 dpdx = to_surface(ddx / float(strata_.x));
-        const glm::vec3 dpdy = to_surface(ddy / float(strata_.y));
-
-        glm::vec3 kd = m.diffuse;
-        if (m.diffuse_texture != kNoTexture) {
-            const glm::vec2 duvdx = uv_differential(hit, dpdx) * m.uv_scale;
-            const glm::vec2 duvdy = uv_differential(hit, dpdy) * m.uv_scale;
-            const glm::vec2 centre = hit.uv * m.uv_scale - scratch.jitter[lane].x * duvdx -
-                                     scratch.jitter[lane].y * duvdy;
-            kd *= textures_.lookup(*scratch.texture_state, m.diffuse_texture, centre, duvdx, duvdy);
+        // 2. Material colours, textures looked up one lane at a time.
+        static const Material kNoMaterial{};
+        for (int i = 0; i < kPacketSize; ++i) {
+            const Hit& hit = scratch.hits[i];
+            const Material& m = hit.valid ? *hit.material : kNoMaterial;
+            glm::vec3 kd = m.diffuse;
+            if (hit.valid && m.diffuse_texture != kNoTexture) {
+                const glm::vec3 dpdx(out.dpdx[0][i], out.dpdx[1][i], out.dpdx[2][i]);
+                const glm::vec3 dpdy(out.dpdy[0][i], out.dpdy[1][i], out.dpdy[2][i]);
+                const glm::vec2 duvdx = uv_differential(hit, dpdx) * m.uv_scale;
+                const glm::vec2 duvdy = uv_differential(hit, dpdy) * m.uv_scale;
+                const glm::vec2 centre = hit.uv * m.uv_scale - scratch.jitter_x[i] * duvdx -
+                                         scratch.jitter_y[i] * duvdy;
+                kd *= textures_.lookup(*scratch.texture_state, m.diffuse_texture, centre, duvdx,
+                                       duvdy);
+            }
+            for (int c = 0; c < 3; ++c) {
+                out.kd[c][i] = kd[c];
+                out.ks[c][i] = m.specular[c];
+            }
+            out.shininess[i] = m.shininess;
         }
 
-        // Phong: ambient + per visible light (kd N.L + ks (R.V)^n) x light colour.
-        glm::vec3 lit = scene_.ambient * kd;
+        // 3. Phong: ambient + per visible light (kd N.L + ks (R.V)^n) x light colour.
+        for (int c = 0; c < 3; ++c)
+            for (int i = 0; i < kPacketSize; ++i) out.lit[c][i] = scene_.ambient[c] * out.kd[c][i];
         for (std::size_t l = 0; l < scene_.lights.size(); ++l) {
-            const float cosine = scratch.cosine[l][lane];
-            if (cosine <= 0.0f) continue;
-            const glm::vec3 to_light = scratch.to_light[l][lane];
-            const glm::vec3 reflected = 2.0f * cosine * hit.n - to_light;
-            const float rv = std::max(0.0f, glm::dot(reflected, view));
-            const glm::vec3 specular =
-                rv > 0.0f ? m.specular * std::pow(rv, m.shininess) : glm::vec3(0.0f);
-            lit += (kd * cosine + specular) * scene_.lights[l].color;
+            const LightLanes& light = scratch.light[l];
+            for (int i = 0; i < kPacketSize; ++i) {
+                const float c = light.cosine[i];
+                const float rx = 2.0f * c * h.normal[0][i] - light.to_light[0][i];
+                const float ry = 2.0f * c * h.normal[1][i] - light.to_light[1][i];
+                const float rz = 2.0f * c * h.normal[2][i] - light.to_light[2][i];
+                out.specular[i] =
+                    std::max(0.0f, -(rx * r.dir_x[i] + ry * r.dir_y[i] + rz * r.dir_z[i]));
+            }
+            // Tricky: pow() does not vectorise; it runs only for the lanes that need it.
+            for (int i = 0; i < kPacketSize; ++i) {
+                const float rv = out.specular[i];
+                out.specular[i] =
+                    light.cosine[i] > 0.0f && rv > 0.0f ? std::pow(rv, out.shininess[i]) : 0.0f;
+            }
+            const glm::vec3 color = scene_.lights[l].color;
+            for (int c = 0; c < 3; ++c)
+                for (int i = 0; i < kPacketSize; ++i) {
+                    const float added =
+                        (out.kd[c][i] * light.cosine[i] + out.ks[c][i] * out.specular[i]) *
+                        color[c];
+                    out.lit[c][i] += light.cosine[i] > 0.0f ? added : 0.0f;
+                }
         }
-        const glm::vec3 shadow_color = style.shadow_color.value_or(lit);
-        const glm::vec3 surface_color = style.surface_color.value_or(kd);
 
-        const float e = hatch::energy(lit);
-        float ink = style.hatch.pattern.on(true, true, true) ? 1.0f : 0.0f;
-        if (!style.hatch.pattern.constant()) { // a constant table needs no grid
-            hatch::SlabSample slab = hatch::make_slab_sample(
-                hit.object->grid,
-                hit.position - scratch.jitter[lane].x * dpdx - scratch.jitter[lane].y * dpdy, hit.n,
-                dpdx, dpdy);
-            if (style.width_in_pixels) {
+        // 4. The hatch grid, once for each object the packet sees (usually one).
+        hatch::SampleLanes& in = out.hatch;
+        for (int i = 0; i < kPacketSize; ++i) {
+            in.energy[i] =
+                std::clamp(std::max(std::max(out.lit[0][i], out.lit[1][i]), out.lit[2][i]), 0.0f,
+                           1.0f);
+            for (int c = 0; c < 3; ++c) {
+                in.point[c][i] = h.position[c][i] - scratch.jitter_x[i] * out.dpdx[c][i] -
+                                 scratch.jitter_y[i] * out.dpdy[c][i];
+                in.normal[c][i] = h.normal[c][i];
+                in.dpdx[c][i] = out.dpdx[c][i];
+                in.dpdy[c][i] = out.dpdy[c][i];
+            }
+        }
+        std::uint32_t pending = 0; // lanes whose object has not been hatched yet
+        for (int i = 0; i < kPacketSize; ++i)
+            if (scratch.hits[i].valid) pending |= 1u << i;
+        while (pending) {
+            const ObjectShading& object = *scratch.hits[std::countr_zero(pending)].object;
+            const float scale = object.grid.scale;
+            for (int i = 0; i < kPacketSize; ++i)
                 // One pixel at this depth, in grid units: widths given in pixels keep their size
                 // on screen while the gaps (and so the nesting of planes) stay in grid units.
-                slab.width_factor *= hit.t * glm::length(ddx) / hit.object->grid.scale;
-            }
-            ink = hatch::ink(style.hatch, e, slab);
+                in.width_scale[i] = object.style->width_in_pixels ? out.pixel[i] / scale : 1.0f;
+            float ink[kPacketSize];
+            hatch::ink_lanes(object.style->hatch, object.grid, in, ink);
+            for (int i = 0; i < kPacketSize; ++i)
+                if ((pending >> i & 1u) && scratch.hits[i].object == &object) {
+                    out.ink[i] = ink[i];
+                    pending &= ~(1u << i);
+                }
         }
+    }
+
+    /// What lane `lane` of the shaded packet contributes to each image.
+    SampleValues sample_values(const Scratch& scratch, int lane) const {
+        SampleValues v;
+        const Hit& hit = scratch.hits[lane];
+        if (!hit.valid) {
+            v.beauty = v.phong = v.surface = scene_.background;
+            return v;
+        }
+        const ShadingLanes& s = scratch.shading;
+        const Style& style = *hit.object->style;
+        const glm::vec3 lit(s.lit[0][lane], s.lit[1][lane], s.lit[2][lane]);
+        const glm::vec3 kd(s.kd[0][lane], s.kd[1][lane], s.kd[2][lane]);
+        const glm::vec3 shadow_color = style.shadow_color.value_or(lit);
+        const glm::vec3 surface_color = style.surface_color.value_or(kd);
+        const float ink = s.ink[lane];
         // Tricky: this form keeps ink = 1 exactly the shadow colour and ink = 0 the surface colour.
-        out.beauty = ink * shadow_color + (1.0f - ink) * surface_color;
-        out.phong = lit;
-        out.surface = surface_color;
-        out.ink = ink;
-        out.energy = e;
-        out.depth = hit.t;
-        out.normal = hit.n;
-        out.id_color = hit.object->id_color;
-        return out;
+        v.beauty = ink * shadow_color + (1.0f - ink) * surface_color;
+        v.phong = lit;
+        v.surface = surface_color;
+        v.ink = ink;
+        v.energy = s.hatch.energy[lane];
+        v.depth = hit.t;
+        v.normal = hit.n;
+        v.id_color = hit.object->id_color;
+        return v;
     }
 
     void accumulate(int x, int y, const SampleValues& v) {

@@ -21,44 +21,24 @@ glm::vec3 object_id_color(std::size_t index) {
     return {channel(5.0f), channel(3.0f), channel(1.0f)};
 }
 
-glm::vec3 surface_point(const Object& object, std::uint32_t prim, glm::vec3 traced) {
-    // In double precision, so that the only error left is the final rounding to float.
-    const glm::dvec3 p(traced);
+glm::vec3 surface_point(const Object& object, std::uint32_t prim, glm::vec2 barycentric,
+                        glm::vec3 traced) {
     if (object.kind == ShapeKind::sphere) {
+        // In double precision, so that the only error left is the final rounding to float.
         const glm::dvec3 c(object.sphere.center);
-        const glm::dvec3 d = p - c;
+        const glm::dvec3 d = glm::dvec3(traced) - c;
         const double length = glm::length(d);
         if (!(length > 0.0)) return traced;
         return glm::vec3(c + d * (double(object.sphere.radius) / length));
     }
     const Mesh& mesh = object.mesh;
     if (prim >= mesh.triangles.size()) return traced;
+    // Interpolated from the vertices, as Waechter and Binder do: its error is a few units in
+    // the last place of the vertex coordinates, whatever the distance along the ray.
     const glm::uvec3 tri = mesh.triangles[prim];
-    const glm::dvec3 v0(mesh.positions[tri.x]);
-    const glm::dvec3 n =
-        glm::cross(glm::dvec3(mesh.positions[tri.y]) - v0, glm::dvec3(mesh.positions[tri.z]) - v0);
-    const double nn = glm::dot(n, n);
-    if (!(nn > 0.0)) return traced;
-    // The projection onto the triangle's plane: the traced point is already on it up to its error.
-    return glm::vec3(p - n * (glm::dot(p - v0, n) / nn));
-}
-
-glm::vec3 offset_point(glm::vec3 p, glm::vec3 ng) {
-    // The chapter's constants: below kOrigin the spacing of floats shrinks towards zero faster
-    // than the error of a point does, so a fixed offset takes over there.
-    constexpr float kOrigin = 1.0f / 32.0f;
-    constexpr float kFloatScale = 1.0f / 65536.0f;
-    constexpr float kIntScale = 256.0f;
-    glm::vec3 out;
-    for (int i = 0; i < 3; ++i) {
-        // Tricky: for a negative float a larger integer pattern is a larger magnitude, so moving
-        // along +n means subtracting; finite inputs stay clear of integer overflow.
-        const auto ulps = std::int32_t(kIntScale * ng[i]);
-        const std::int32_t bits = std::bit_cast<std::int32_t>(p[i]);
-        const float moved = std::bit_cast<float>(bits + (p[i] < 0.0f ? -ulps : ulps));
-        out[i] = std::abs(p[i]) < kOrigin ? p[i] + kFloatScale * ng[i] : moved;
-    }
-    return out;
+    const glm::vec3 v0 = mesh.positions[tri.x];
+    return v0 + barycentric.x * (mesh.positions[tri.y] - v0) +
+           barycentric.y * (mesh.positions[tri.z] - v0);
 }
 
 glm::vec2 sphere_uv(glm::vec3 local) {

@@ -5,6 +5,8 @@
 #include "hatch/hatch.h"
 #include "renderer/scene.h"
 
+#include <bit>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 
@@ -39,21 +41,42 @@ struct Hit {
 glm::vec3 object_id_color(std::size_t index);
 
 /// The hit point recomputed on the object's surface: the traced point o + t d carries an error
-/// of the size of |o| + t along the ray, the recomputed one only the rounding of its own
-/// coordinates, which is the error offset_point() is sized for. `prim` is the triangle of a mesh.
-glm::vec3 surface_point(const Object& object, std::uint32_t prim, glm::vec3 traced);
+/// of the size of |o| + t along the ray, the recomputed one only that of its own coordinates,
+/// which is the error offset_point() is sized for. `prim` is the triangle of a mesh and
+/// `barycentric` Embree's (u, v) on it; a sphere projects `traced` onto itself.
+glm::vec3 surface_point(const Object& object, std::uint32_t prim, glm::vec2 barycentric,
+                        glm::vec3 traced);
 
 /// The material of triangle `prim` of `object` (an index into Scene::materials).
 inline std::uint32_t material_index(const Object& object, std::uint32_t prim) {
     return object.mesh.materials.empty() ? object.material : object.mesh.materials[prim];
 }
 
-/// Moves a surface point off its surface along the geometric normal `ng` (unit, on the side the
-/// new ray leaves by), so that rays spawned there cannot hit the surface they start on: Waechter
-/// and Binder, "A Fast and Robust Method for Avoiding Self-Intersection" (Ray Tracing Gems,
-/// ch. 6). The offset is a fixed number of units in the last place of each coordinate, so it
-/// follows the rounding error of the point at any scale and distance from the origin.
-glm::vec3 offset_point(glm::vec3 p, glm::vec3 ng);
+/// Moves coordinate `p` of a surface point off its surface by the matching coordinate `n` of the
+/// geometric normal (unit, on the side the new ray leaves by), so that rays spawned there cannot
+/// hit the surface they start on: Waechter and Binder, "A Fast and Robust Method for Avoiding
+/// Self-Intersection" (Ray Tracing Gems, ch. 6). The offset is a fixed number of units in the
+/// last place, so it follows the rounding error of the point at any scale and distance from the
+/// origin. Inline and branch-free, so that loops over a packet's lanes vectorise.
+inline float offset_coordinate(float p, float n) {
+    // The chapter's constants: below kOrigin the spacing of floats shrinks towards zero faster
+    // than the error of a point does, so a fixed offset takes over there.
+    constexpr float kOrigin = 1.0f / 32.0f;
+    constexpr float kFloatScale = 1.0f / 65536.0f;
+    constexpr float kIntScale = 256.0f;
+    // Tricky: for a negative float a larger integer pattern is a larger magnitude, so moving
+    // along +n means subtracting; finite inputs stay clear of integer overflow.
+    const auto ulps = std::int32_t(kIntScale * n);
+    const std::int32_t bits = std::bit_cast<std::int32_t>(p);
+    const float moved = std::bit_cast<float>(bits + (p < 0.0f ? -ulps : ulps));
+    return std::abs(p) < kOrigin ? p + kFloatScale * n : moved;
+}
+
+/// offset_coordinate() of each coordinate.
+inline glm::vec3 offset_point(glm::vec3 p, glm::vec3 ng) {
+    return {offset_coordinate(p.x, ng.x), offset_coordinate(p.y, ng.y),
+            offset_coordinate(p.z, ng.z)};
+}
 
 /// Longitude-latitude coordinates of a unit direction in an object's frame: u around the y
 /// axis from +z, v from the bottom pole (0) to the top (1).
