@@ -99,7 +99,7 @@ struct Scratch {
     LaneFloats jitter_x{}, jitter_y{}; ///< sample offset from its stratum's centre, in strata
     /// The centre of each sample's stratum, from its pixel's centre: outline coverage is that of
     /// the stratum's box, so that the boxes of a pixel tile it.
-    std::array<glm::vec2, kPacketSize> stratum_centre{};
+    LaneFloats centre_x{}, centre_y{};
     ProbeRings rings; ///< the block's outline probes
 };
 
@@ -197,7 +197,8 @@ class FrameRenderer {
                 if (outlines_.active()) {
                     const OutlineSample line =
                         outlines_.sample(scratch.rings, lane, probe_surface(scratch.hits[lane]),
-                                         scratch.stratum_centre[lane], embree_);
+                                         {scratch.centre_x[lane], scratch.centre_y[lane]},
+                                         embree_);
                     v.beauty += line.coverage * (line.color - v.beauty);
                     v.outline = line.coverage;
                 }
@@ -209,19 +210,32 @@ class FrameRenderer {
     /// Fills the primary packet with sample s of each pixel of the block at (bx, by).
     void camera_rays(Scratch& scratch, int bx, int by, int s) const {
         const ImageSettings& settings = scene_.image;
+        RayPacket& r = scratch.rays.ray;
+        const glm::vec3 eye = camera_.origin();
+        const glm::ivec2 strata = strata_;
+        const std::uint32_t seed = settings.seed;
+        const bool jitter = settings.jitter;
         for (int lane = 0; lane < kPacketSize; ++lane) {
             const int x = bx + lane % kBlockSize, y = by + lane / kBlockSize;
-            const PixelSample sample =
-                sample_offset(strata_, s, x, y, settings.seed, settings.jitter);
+            const PixelSample sample = sample_offset(strata, s, x, y, seed, jitter);
             const glm::vec3 d =
                 camera_.direction(float(x) + sample.offset.x, float(y) + sample.offset.y);
             // The footprint box is centred on the stratum, not on the jittered sample, so
             // that the boxes of a pixel tile it exactly.
             scratch.jitter_x[lane] = sample.jitter.x;
             scratch.jitter_y[lane] = sample.jitter.y;
-            scratch.stratum_centre[lane] =
-                sample.offset - glm::vec2(0.5f) - sample.jitter / glm::vec2(strata_);
-            set_ray(scratch.rays, lane, camera_.origin(), d);
+            scratch.centre_x[lane] = sample.offset.x - 0.5f - sample.jitter.x / float(strata.x);
+            scratch.centre_y[lane] = sample.offset.y - 0.5f - sample.jitter.y / float(strata.y);
+            r.org_x[lane] = eye.x, r.org_y[lane] = eye.y, r.org_z[lane] = eye.z;
+            r.dir_x[lane] = d.x, r.dir_y[lane] = d.y, r.dir_z[lane] = d.z;
+            r.tnear[lane] = 0.0f;
+            r.tfar[lane] = std::numeric_limits<float>::infinity();
+            r.time[lane] = 0.0f;
+            r.mask[lane] = 0xffffffffu;
+            r.id[lane] = std::uint32_t(lane);
+            r.flags[lane] = 0;
+            scratch.rays.geom_id[lane] = kNoHit;
+            scratch.rays.inst_id[lane] = kNoHit;
         }
     }
 
@@ -331,15 +345,16 @@ class FrameRenderer {
         const Light& light = scene_.lights[l];
         const bool point = light.type == LightType::point;
         const glm::vec3 from = light.position;
-        const glm::vec3 along = -glm::normalize(light.direction);
+        const glm::vec3 along = point ? glm::vec3(0.0f, 0.0f, 1.0f) : -glm::normalize(light.direction);
         constexpr float kInfinity = std::numeric_limits<float>::infinity();
         LaneMask active{};
         for (int i = 0; i < kPacketSize; ++i) {
             const float x = from.x - h.position[0][i], y = from.y - h.position[1][i],
                         z = from.z - h.position[2][i];
             const float distance = std::sqrt(x * x + y * y + z * z);
-            const float tx = point ? x / distance : along.x, ty = point ? y / distance : along.y,
-                        tz = point ? z / distance : along.z;
+            const float inv = 1.0f / distance;
+            const float tx = point ? x * inv : along.x, ty = point ? y * inv : along.y,
+                        tz = point ? z * inv : along.z;
             out.to_light[0][i] = tx, out.to_light[1][i] = ty, out.to_light[2][i] = tz;
             // A light below the geometric surface cannot reach the visible side.
             const float facing = h.ng[0][i] * tx + h.ng[1][i] * ty + h.ng[2][i] * tz;
@@ -347,12 +362,16 @@ class FrameRenderer {
             const bool lit = h.valid.lane[i] != 0 && facing > 0.0f && cosine > 0.0f;
             out.cosine[i] = lit ? cosine : 0.0f;
             active.lane[i] = lit ? -1 : 0;
-            shadow.org_x[i] = offset_coordinate(h.position[0][i], h.ng[0][i]);
-            shadow.org_y[i] = offset_coordinate(h.position[1][i], h.ng[1][i]);
-            shadow.org_z[i] = offset_coordinate(h.position[2][i], h.ng[2][i]);
-            shadow.dir_x[i] = tx, shadow.dir_y[i] = ty, shadow.dir_z[i] = tz;
+            // Tricky: Embree's packet traversal asserts that even masked-off lanes hold valid
+            // rays, so those get an empty segment instead of whatever their lane computed.
+            shadow.org_x[i] = lit ? offset_coordinate(h.position[0][i], h.ng[0][i]) : 0.0f;
+            shadow.org_y[i] = lit ? offset_coordinate(h.position[1][i], h.ng[1][i]) : 0.0f;
+            shadow.org_z[i] = lit ? offset_coordinate(h.position[2][i], h.ng[2][i]) : 0.0f;
+            shadow.dir_x[i] = lit ? tx : 0.0f;
+            shadow.dir_y[i] = lit ? ty : 0.0f;
+            shadow.dir_z[i] = lit ? tz : 1.0f;
             shadow.tnear[i] = 0.0f;
-            shadow.tfar[i] = point ? distance * (1.0f - 1e-4f) : kInfinity;
+            shadow.tfar[i] = lit ? (point ? distance * (1.0f - 1e-4f) : kInfinity) : 0.0f;
             shadow.time[i] = 0.0f;
             shadow.mask[i] = 0xffffffffu;
             shadow.id[i] = std::uint32_t(i);
@@ -452,13 +471,15 @@ class FrameRenderer {
                     light.cosine[i] > 0.0f && rv > 0.0f ? std::pow(rv, out.shininess[i]) : 0.0f;
             }
             const glm::vec3 color = scene_.lights[l].color;
-            for (int c = 0; c < 3; ++c)
+            const auto add = [&](int c, float color_c) {
                 for (int i = 0; i < kPacketSize; ++i) {
                     const float added =
                         (out.kd[c][i] * light.cosine[i] + out.ks[c][i] * out.specular[i]) *
-                        color[c];
+                        color_c;
                     out.lit[c][i] += light.cosine[i] > 0.0f ? added : 0.0f;
                 }
+            };
+            add(0, color.r), add(1, color.g), add(2, color.b);
         }
 
         // 4. The hatch grid, once for each object the packet sees (usually one).

@@ -35,14 +35,17 @@ struct PixelSample {
 /// (x, y, s, seed) unless `jitter` is false (then the stratum centre).
 inline PixelSample sample_offset(glm::ivec2 strata, int s, int x, int y, std::uint32_t seed,
                                  bool jitter) {
-    glm::vec2 within(0.5f);
-    if (jitter) {
-        std::uint32_t h = hash_u32(std::uint32_t(x) * 0x8da6b343u ^ std::uint32_t(y) * 0xd8163841u ^
-                                   std::uint32_t(s) * 0xcb1ab31fu ^ hash_u32(seed));
-        within.x = float(h >> 8) * 0x1p-24f;
-        h = hash_u32(h);
-        within.y = float(h >> 8) * 0x1p-24f;
-    }
+    // Branch-free (the hash is computed either way), so that loops over a packet vectorise.
+    std::uint32_t h = hash_u32(std::uint32_t(x) * 0x8da6b343u ^ std::uint32_t(y) * 0xd8163841u ^
+                               std::uint32_t(s) * 0xcb1ab31fu ^ hash_u32(seed));
+    // Tricky: through int32 (exact below 2^24), since SSE converts only signed integers to float.
+    const float hx = float(std::int32_t(h >> 8)) * 0x1p-24f;
+    h = hash_u32(h);
+    const float hy = float(std::int32_t(h >> 8)) * 0x1p-24f;
+    // Tricky: GCC does not vectorise a select on a bool, so the choice is arithmetic; it is exact
+    // (h - 0.5 and 0.5 + (h - 0.5) are representable for h on the 2^-24 grid in [0, 1)).
+    const float jittered = jitter ? 1.0f : 0.0f;
+    const glm::vec2 within(0.5f + jittered * (hx - 0.5f), 0.5f + jittered * (hy - 0.5f));
     const glm::vec2 offset((float(s % strata.x) + within.x) / float(strata.x),
                            (float(s / strata.x) + within.y) / float(strata.y));
     return {offset, within - glm::vec2(0.5f)};
