@@ -305,6 +305,10 @@ int main(int argc, char** argv) {
         {"method phong",
          kitchen_with(each_style([](Style& st) { st.hatch.pattern = hatch::Pattern{0xff}; })),
          false},
+        {"method tex oiio", kitchen_with([](Scene& s) {
+             for (Texture& t : s.textures) t.filter = TextureFilter::oiio;
+         }),
+         true},
         {"method tex sat", kitchen_with([](Scene& s) {
              for (Texture& t : s.textures) t.filter = TextureFilter::sat;
          }),

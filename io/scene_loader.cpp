@@ -125,8 +125,8 @@ class SceneReader {
         return m;
     }
 
-    /// "diffuse_texture": "file.png" or {"file": ..., "filter": "mipmap" | "sat", "scale": [su,
-    /// sv]}.
+    /// "diffuse_texture": "file.png" or {"file": ..., "filter": "mipmap" | "oiio" | "sat",
+    /// "scale": [su, sv]}.
     void read_texture(const Json& value, const std::string& pointer, Material& m) {
         std::string file;
         TextureFilter filter = TextureFilter::mipmap;
@@ -137,9 +137,11 @@ class SceneReader {
             const std::string name = f.string("filter", "mipmap");
             if (name == "sat")
                 filter = TextureFilter::sat;
+            else if (name == "oiio")
+                filter = TextureFilter::oiio;
             else if (name != "mipmap")
                 f.fail(f.pointer_to("filter"),
-                       "expected \"mipmap\" or \"sat\", got " + quote(name));
+                       "expected \"mipmap\", \"oiio\" or \"sat\", got " + quote(name));
             m.uv_scale = f.positive_vec2("scale", m.uv_scale);
             file = f.required_string("file"); // last, so that a misspelt key is the hint
             f.finish();

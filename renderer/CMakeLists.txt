@@ -1,5 +1,5 @@
 # The renderer: Embree scene, camera, Phong integrator with the hatch grid, tile-parallel on TBB.
-add_library(inkgrid_renderer aov.cpp camera.cpp embree_scene.cpp memory_budget.cpp outline.cpp
+add_library(inkgrid_renderer aov.cpp camera.cpp embree_scene.cpp memory_budget.cpp mip_pyramid.cpp outline.cpp
                              outline_tracer.cpp render.cpp surface_hit.cpp texture_sampler.cpp)
 add_library(inkgrid::renderer ALIAS inkgrid_renderer)
 target_include_directories(inkgrid_renderer PUBLIC ${PROJECT_SOURCE_DIR})

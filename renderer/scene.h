@@ -44,7 +44,8 @@ struct Light {
 
 /// How a texture is filtered over a sample's footprint.
 enum class TextureFilter {
-    mipmap, ///< OpenImageIO's TextureSystem: MIP-mapped, anisotropic
+    mipmap, ///< MIP levels in memory, anisotropic trilinear (MipPyramid): fast, the default
+    oiio,   ///< OpenImageIO's TextureSystem: MIP-mapped, anisotropic, tile-cached (for big files)
     sat,    ///< summed-area table box filter (Crow 1984), as in the report
 };
 

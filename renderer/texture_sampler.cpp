@@ -1,5 +1,7 @@
 #include "renderer/texture_sampler.h"
 
+#include "renderer/mip_pyramid.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -29,30 +31,44 @@ bool is_srgb(const OIIO::ImageSpec& spec) {
     return !spec.format.is_floating_point();
 }
 
+/// An image file's texels as linear RGB, rows top to bottom (grey files fill all three).
+struct LinearImage {
+    int width = 0, height = 0;
+    std::vector<glm::vec3> texels;
+};
+
+LinearImage read_linear(const std::string& path) {
+    OIIO::ImageBuf file(path);
+    if (!file.read(0, 0, true, OIIO::TypeDesc::FLOAT))
+        throw std::runtime_error(path + ": cannot read texture: " + file.geterror());
+    const OIIO::ImageSpec& spec = file.spec();
+    const bool srgb = is_srgb(file.nativespec());
+    std::vector<float> values(std::size_t(spec.width) * spec.height * spec.nchannels);
+    file.get_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, values.data());
+    LinearImage image{spec.width, spec.height, {}};
+    image.texels.resize(std::size_t(spec.width) * spec.height);
+    for (std::size_t i = 0; i < image.texels.size(); ++i) {
+        const float* t = &values[i * spec.nchannels];
+        glm::vec3 c(t[0], spec.nchannels > 1 ? t[1] : t[0], spec.nchannels > 2 ? t[2] : t[0]);
+        // Decoded before any filtering, so that every filter averages light, not sRGB codes.
+        if (srgb) c = glm::vec3(srgb_to_linear(c.r), srgb_to_linear(c.g), srgb_to_linear(c.b));
+        image.texels[i] = c;
+    }
+    return image;
+}
+
 /// A summed-area table over one image, repeating periodically, in double precision so that
 /// large tables keep small box averages accurate.
 class SummedAreaTable {
   public:
-    explicit SummedAreaTable(const std::string& path) {
-        OIIO::ImageBuf file(path);
-        if (!file.read(0, 0, true, OIIO::TypeDesc::FLOAT))
-            throw std::runtime_error(path + ": cannot read texture: " + file.geterror());
-        const OIIO::ImageSpec& spec = file.spec();
-        const bool srgb = is_srgb(file.nativespec());
-        width_ = spec.width, height_ = spec.height;
-        std::vector<float> texels(std::size_t(width_) * height_ * spec.nchannels);
-        file.get_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, texels.data());
+    explicit SummedAreaTable(const LinearImage& image) {
+        width_ = image.width, height_ = image.height;
         // sums_ has a zero row and column in front: sums_(x, y) is the sum over [0,x) x [0,y).
         sums_.assign(std::size_t(width_ + 1) * (height_ + 1), glm::dvec3(0.0));
         for (int y = 0; y < height_; ++y) {
             glm::dvec3 row(0.0);
             for (int x = 0; x < width_; ++x) {
-                const float* t = &texels[(std::size_t(y) * width_ + x) * spec.nchannels];
-                glm::vec3 c(t[0], spec.nchannels > 1 ? t[1] : t[0],
-                            spec.nchannels > 2 ? t[2] : t[0]);
-                if (srgb)
-                    c = glm::vec3(srgb_to_linear(c.r), srgb_to_linear(c.g), srgb_to_linear(c.b));
-                row += glm::dvec3(c);
+                row += glm::dvec3(image.texels[std::size_t(y) * width_ + x]);
                 at(x + 1, y + 1) = at(x + 1, y) + row;
             }
         }
@@ -111,6 +127,7 @@ struct TextureSampler::Impl {
         OIIO::TextureSystem::TextureHandle* handle = nullptr;
         bool srgb = false;
         std::unique_ptr<SummedAreaTable> sat;
+        std::unique_ptr<MipPyramid> pyramid;
     };
     std::vector<Entry> entries;
 };
@@ -120,9 +137,13 @@ TextureSampler::TextureSampler(const Scene& scene) : impl_(std::make_unique<Impl
     // same before checking the files; a scene built in code comes here directly).
     OIIO::attribute("try_all_readers", 0);
     for (const Texture& texture : scene.textures) {
-        Impl::Entry entry{texture.filter, nullptr, false, nullptr};
+        Impl::Entry entry{texture.filter, nullptr, false, nullptr, nullptr};
         if (texture.filter == TextureFilter::sat) {
-            entry.sat = std::make_unique<SummedAreaTable>(texture.path);
+            entry.sat = std::make_unique<SummedAreaTable>(read_linear(texture.path));
+        } else if (texture.filter == TextureFilter::mipmap) {
+            LinearImage image = read_linear(texture.path);
+            entry.pyramid =
+                std::make_unique<MipPyramid>(image.width, image.height, std::move(image.texels));
         } else {
             if (!impl_->system) {
                 impl_->system = OIIO::TextureSystem::create(false);
@@ -170,6 +191,8 @@ glm::vec3 TextureSampler::lookup(ThreadState& state, int index, glm::vec2 uv, gl
         const double cx = double(s) * w, cy = double(t) * h;
         return sat.box_mean(cx - hx, cy - hy, cx + hx, cy + hy);
     }
+    if (entry.filter == TextureFilter::mipmap)
+        return entry.pyramid->lookup({s, t}, {duvdx.x, -duvdx.y}, {duvdy.x, -duvdy.y});
     OIIO::TextureOpt options;
     options.swrap = OIIO::TextureOpt::WrapPeriodic;
     options.twrap = OIIO::TextureOpt::WrapPeriodic;

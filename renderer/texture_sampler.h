@@ -1,5 +1,5 @@
-// Filtered texture lookups over a sample's footprint: OpenImageIO's TextureSystem (MIP-mapped,
-// anisotropic) or a summed-area table box filter.
+// Filtered texture lookups over a sample's footprint: MIP levels in memory (the default),
+// OpenImageIO's TextureSystem, or a summed-area table box filter.
 #pragma once
 
 #include "renderer/scene.h"

@@ -115,6 +115,8 @@ TEST_CASE("filtered textures on a receding checker floor converge to the supersa
     const Image sat4 = render_with(textured_floor(texture, "sat", 4), {}).beauty;
     const Image mip1 = render_with(textured_floor(texture, "mipmap", 1), {}).beauty;
     const Image sat1 = render_with(textured_floor(texture, "sat", 1), {}).beauty;
+    const Image oiio4 = render_with(textured_floor(texture, "oiio", 4), {}).beauty;
+    const Image oiio1 = render_with(textured_floor(texture, "oiio", 1), {}).beauty;
     save(truth, "checker-truth-1024spp.png");
     save(mip1, "checker-mipmap-1spp.png");
     save(sat1, "checker-sat-1spp.png");
@@ -122,15 +124,20 @@ TEST_CASE("filtered textures on a receding checker floor converge to the supersa
          << describe(compare_images(mip4, truth)) << "; sat@4 "
          << describe(compare_images(sat4, truth)) << "; mipmap@1 "
          << describe(compare_images(mip1, truth)) << "; sat@1 "
-         << describe(compare_images(sat1, truth)));
+         << describe(compare_images(sat1, truth)) << "; oiio@4 "
+         << describe(compare_images(oiio4, truth)) << "; oiio@1 "
+         << describe(compare_images(oiio1, truth)));
     // No shimmer: one filtered sample per pixel is already close to the 1024-spp truth
-    // (measured: MIP-map 0.065, SAT 0.055). Thresholds 0.075 and 0.08, under a tenth of the
-    // checker's contrast (0.85): what remains is the filters' extra blur (both are wider than the
-    // pixel's box), not aliasing, which would cost several times more near the horizon.
-    CHECK(rmse(mip1, truth) < 0.075);
-    CHECK(rmse(sat1, truth) < 0.08);
-    CHECK(rmse(mip4, truth) < 0.05);
-    CHECK(rmse(sat4, truth) < 0.07);
+    // (measured: MIP pyramid 0.017, SAT 0.043, TextureSystem 0.090). What remains is the filters'
+    // extra blur (all are wider than the pixel's box), not aliasing, which would cost several
+    // times more near the horizon. The TextureSystem is furthest: it averages the file's sRGB
+    // codes and decodes the average, which darkens a contrasty checker wherever it is filtered.
+    CHECK(rmse(mip1, truth) < 0.025);
+    CHECK(rmse(sat1, truth) < 0.06);
+    CHECK(rmse(oiio1, truth) < 0.11);
+    CHECK(rmse(mip4, truth) < 0.02);
+    CHECK(rmse(sat4, truth) < 0.03);
+    CHECK(rmse(oiio4, truth) < 0.085);
 }
 
 TEST_CASE("constant patterns stay exact in every anti-aliasing and tone mode",

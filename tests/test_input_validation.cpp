@@ -203,26 +203,27 @@ TEST_CASE("textures: format list, budget from the header, missing ones magenta o
     CHECK_THAT(texture_extension_list(), Contains(".png") && Contains(".exr"));
     CHECK(budget.used_bytes == 0);
     CHECK_FALSE(texture_file_problem(kScratch.path() / "tiny.png", TextureFilter::mipmap, budget));
-    CHECK(budget.used_bytes == 4 * 2 * 3 * 4);
+    // The file's floats, and the MIP levels' RGB floats (4/3 of the image).
+    CHECK(budget.used_bytes == 4 * 2 * 3 * 4 + 4 * 2 * 12 * 4 / 3);
 
-    // The budget is for the scene's textures together: 1 MB holds one 256 x 256 RGB texture in
-    // floats (768 KB) but not two.
+    // The budget is for the scene's textures together: 2 MB holds one 256 x 256 RGB texture in
+    // floats (768 KB) with its MIP levels (1 MB) but not two.
     Image quarter(256, 256, 3);
     write_image(kScratch.path() / "a.png", quarter, ImageKind::color);
     write_image(kScratch.path() / "b.png", quarter, ImageKind::color);
-    LoadOptions one_mb;
-    one_mb.texture_budget_mb = 1;
+    LoadOptions two_mb;
+    two_mb.texture_budget_mb = 2;
     const std::string two =
         R"({"materials": {"a": {"diffuse_texture": "a.png"}, "b": {"diffuse_texture": "b.png"}},
             "objects": []})";
-    CHECK_THAT(error_of(two, one_mb),
+    CHECK_THAT(error_of(two, two_mb),
                Contains("/materials/b/diffuse_texture: material \"b\": texture") &&
-                   Contains("b.png: 256 x 256 x 3 channels needs 1 MB, more than the 0 MB left of "
-                            "the texture budget of 1 MB after the textures before it"));
+                   Contains("b.png: 256 x 256 x 3 channels needs 2 MB, more than the 0 MB left of "
+                            "the texture budget of 2 MB after the textures before it"));
     // The same file twice is one texture, charged once.
     CHECK(error_of(R"({"materials": {"a": {"diffuse_texture": "a.png"},
                                      "b": {"diffuse_texture": "a.png"}}, "objects": []})",
-                   one_mb) == "(no error)");
+                   two_mb) == "(no error)");
 
     const std::string missing =
         R"({"materials": {"m": {"diffuse": [0.2, 0.3, 0.4], "diffuse_texture": "gone.png"}},

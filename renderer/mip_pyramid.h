@@ -1,0 +1,47 @@
+// A texture's MIP levels held in memory as linear RGB, looked up with anisotropic trilinear
+// filtering: the default texture filter. Pure math on a texel array; reading the file is the
+// caller's.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+namespace inkgrid {
+
+/// The most probes a lookup spreads along its footprint's long axis; longer footprints are
+/// blurred across instead (as GPUs do with 8x or 16x anisotropic filtering).
+inline constexpr int kMaxAnisotropy = 8;
+
+class MipPyramid {
+  public:
+    /// Level 0 is `texels` (width x height, rows top to bottom, linear RGB). Each next level
+    /// halves both sides (rounding down, to 1 at least); a texel of it is the exact mean of the
+    /// area it covers in the level above, wrapping around the edges as the texture repeats.
+    MipPyramid(int width, int height, std::vector<glm::vec3> texels);
+
+    /// The colour averaged over a footprint centred on (s, t) and spanned by the derivatives
+    /// (ds/dx, dt/dx) and (ds/dy, dt/dy), in texture coordinates ([0,1)^2 is the image, t down,
+    /// repeating). Up to kMaxAnisotropy trilinear probes along the longer derivative, each at
+    /// the MIP level whose texels match the probes' spacing or the shorter derivative.
+    glm::vec3 lookup(glm::vec2 st, glm::vec2 dx, glm::vec2 dy) const;
+
+    int levels() const { return int(levels_.size()); }
+    int width(int level) const { return levels_[std::size_t(level)].width; }
+    int height(int level) const { return levels_[std::size_t(level)].height; }
+    glm::vec3 texel(int level, int x, int y) const;
+
+  private:
+    struct Level {
+        int width = 0, height = 0;
+        std::vector<glm::vec3> texels;
+    };
+    /// Bilinear at level `level`, (s, t) in texture coordinates, wrapping.
+    glm::vec3 bilinear(const Level& level, glm::vec2 st) const;
+
+    std::vector<Level> levels_;
+};
+
+} // namespace inkgrid

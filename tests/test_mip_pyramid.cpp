@@ -1,0 +1,113 @@
+// The default texture filter: MIP levels that keep the image's mean, trilinear probes along the
+// footprint's long axis, periodic wrapping.
+#include "renderer/mip_pyramid.h"
+
+#include <cmath>
+#include <vector>
+
+#include <catch2/catch.hpp>
+#include <glm/geometric.hpp>
+
+using namespace inkgrid;
+
+namespace {
+
+/// Vertical stripes `period` texels wide, alternately 0 and 1 (columns x / period even are 0).
+MipPyramid stripes(int size, int period) {
+    std::vector<glm::vec3> texels(std::size_t(size) * size);
+    for (int y = 0; y < size; ++y)
+        for (int x = 0; x < size; ++x)
+            texels[std::size_t(y) * size + x] = glm::vec3(float((x / period) % 2));
+    return MipPyramid(size, size, std::move(texels));
+}
+
+/// A deterministic texture with no structure a filter could line up with.
+std::vector<glm::vec3> noise(int w, int h) {
+    std::vector<glm::vec3> texels(std::size_t(w) * h);
+    std::uint32_t state = 12345;
+    for (glm::vec3& t : texels)
+        for (int c = 0; c < 3; ++c) {
+            state = state * 1664525u + 1013904223u;
+            t[c] = float(state >> 8) * 0x1p-24f;
+        }
+    return texels;
+}
+
+glm::dvec3 mean(const MipPyramid& p, int level) {
+    glm::dvec3 sum(0.0);
+    for (int y = 0; y < p.height(level); ++y)
+        for (int x = 0; x < p.width(level); ++x) sum += glm::dvec3(p.texel(level, x, y));
+    return sum / double(p.width(level) * p.height(level));
+}
+
+} // namespace
+
+TEST_CASE("MIP levels halve down to one texel and keep the image's mean, odd sizes too",
+          "[texture]") {
+    for (const auto& [w, h] : {std::pair{64, 64}, std::pair{5, 3}, std::pair{37, 100}}) {
+        const MipPyramid p(w, h, noise(w, h));
+        const glm::dvec3 top = mean(p, 0);
+        int expected_w = w, expected_h = h;
+        for (int level = 0; level < p.levels(); ++level) {
+            CHECK(p.width(level) == expected_w);
+            CHECK(p.height(level) == expected_h);
+            const glm::dvec3 m = mean(p, level);
+            for (int c = 0; c < 3; ++c) CHECK(m[c] == Approx(top[c]).margin(1e-5));
+            expected_w = std::max(1, expected_w / 2), expected_h = std::max(1, expected_h / 2);
+        }
+        CHECK(p.width(p.levels() - 1) == 1);
+        CHECK(p.height(p.levels() - 1) == 1);
+    }
+}
+
+TEST_CASE("a constant texture looks up as that constant at any footprint", "[texture]") {
+    const glm::vec3 colour(0.3f, 0.55f, 0.8f);
+    const MipPyramid p(16, 8, std::vector<glm::vec3>(16 * 8, colour));
+    for (const glm::vec2 dx : {glm::vec2(0.0f), glm::vec2(0.01f, 0.0f), glm::vec2(3.0f, 1.0f)})
+        for (const glm::vec2 dy : {glm::vec2(0.0f), glm::vec2(0.0f, 0.002f), glm::vec2(-0.7f)}) {
+            const glm::vec3 c = p.lookup({0.37f, -4.2f}, dx, dy);
+            for (int i = 0; i < 3; ++i) CHECK(c[i] == Approx(colour[i]).margin(1e-6));
+        }
+}
+
+TEST_CASE("a point footprint at a texel centre returns that texel; lookups repeat", "[texture]") {
+    const int w = 8, h = 4;
+    const std::vector<glm::vec3> texels = noise(w, h);
+    const MipPyramid p(w, h, texels);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const glm::vec2 st((x + 0.5f) / w, (y + 0.5f) / h);
+            const glm::vec3 c = p.lookup(st, glm::vec2(0.0f), glm::vec2(0.0f));
+            CHECK(glm::length(c - texels[std::size_t(y) * w + x]) < 1e-6f);
+        }
+    // Bilinear across the wrap-around seam, and one period away.
+    const glm::vec2 seam(0.01f, 0.99f), d(0.02f, 0.0f);
+    const glm::vec3 here = p.lookup(seam, d, glm::vec2(0.0f, 0.03f));
+    const glm::vec3 there = p.lookup(seam + glm::vec2(3.0f, -2.0f), d, glm::vec2(0.0f, 0.03f));
+    CHECK(glm::length(here - there) < 1e-4f);
+}
+
+TEST_CASE("a long footprint blurs across stripes and stays sharp along them", "[texture]") {
+    // 4-texel stripes on 256 texels; the centre is inside a white stripe (x = 4.5 .. 8).
+    const MipPyramid p = stripes(256, 4);
+    const glm::vec2 centre(6.0f / 256.0f, 0.5f);
+    const glm::vec2 long_x(64.0f / 256.0f, 0.0f), short_y(0.0f, 1.0f / 256.0f);
+    // 16:1 along the stripes: 8 probes, each 2 texels wide, narrower than a stripe.
+    const glm::vec2 long_y(0.0f, 16.0f / 256.0f), short_x(1.0f / 256.0f, 0.0f);
+    // Across: 64 texels hold 8 stripes of each colour, so the mean is one half.
+    CHECK(p.lookup(centre, long_x, short_y).x == Approx(0.5f).margin(0.05f));
+    // Along: every probe stays in the white stripe.
+    CHECK(p.lookup(centre, short_x, long_y).x == Approx(1.0f).margin(0.02f));
+    // Isotropic and as large: blurred both ways.
+    CHECK(p.lookup(centre, long_x, glm::vec2(0.0f, long_x.x)).x == Approx(0.5f).margin(0.05f));
+}
+
+TEST_CASE("non-finite coordinates give a colour, not a crash", "[texture]") {
+    const MipPyramid p(4, 4, noise(4, 4));
+    const float nan = std::nanf("");
+    const glm::vec3 c = p.lookup({nan, 0.5f}, {0.1f, 0.0f}, {0.0f, 0.1f});
+    CHECK(std::isfinite(c.x));
+    const glm::vec3 d = p.lookup({0.5f, 0.5f}, {INFINITY, 0.0f}, {0.0f, 0.1f});
+    CHECK(std::isfinite(d.x));
+    CHECK_THROWS(MipPyramid(4, 4, noise(3, 4)));
+}
