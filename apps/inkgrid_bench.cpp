@@ -244,6 +244,17 @@ int main(int argc, char** argv) {
             return s;
         };
     };
+    // The sweep keeps the work per pixel fixed: the default scene's outlines are 2 pixels wide at
+    // 480 lines and widen with the resolution (3.6 and 7.2 pixels at 1 and 4 MP), and the cost
+    // of finding a line grows with its width; here they are 2 pixels wide at every size.
+    const auto kitchen_sweep = [](int w, int h) {
+        return [w, h] {
+            Scene s = load_default_scene().scene;
+            s.image.width = w, s.image.height = h, s.image.spp = 1;
+            for (Style& style : s.styles) style.outline.width_relative = false;
+            return s;
+        };
+    };
     const auto mesh_from_obj = [&](int levels, const char* name) {
         const auto path = scratch / name;
         if (!std::filesystem::exists(path))
@@ -260,9 +271,9 @@ int main(int argc, char** argv) {
         {"mesh 1.3M (obj)", mesh_from_obj(8, "sphere-1m.obj")},
         {"mesh 5.2M (memory)",
          [] { return bench::make_mesh_scene(bench::make_displaced_sphere(9), 1024, 1024, 1); }},
-        {"kitchen 0.25MP", kitchen(577, 433, 1)},
-        {"kitchen 1MP", kitchen(1155, 866, 1)},
-        {"kitchen 4MP", kitchen(2309, 1732, 1)},
+        {"kitchen 0.25MP", kitchen_sweep(577, 433)},
+        {"kitchen 1MP", kitchen_sweep(1155, 866)},
+        {"kitchen 4MP", kitchen_sweep(2309, 1732)},
         // The same sweep without textures, whose filtering cost changes with the footprint.
         {"bunny 0.25MP", bunny_scene(512, 512, 1)},
         {"bunny 1MP", bunny_scene(1024, 1024, 1)},

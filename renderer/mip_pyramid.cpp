@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
 namespace inkgrid {
@@ -64,15 +65,13 @@ glm::vec3 MipPyramid::texel(int level, int x, int y) const {
 }
 
 glm::vec3 MipPyramid::bilinear(const Level& level, glm::vec2 st) const {
-    // Texel centres sit at half-integers.
+    // st is in [0, 1) (lookup() wraps it); texel centres sit at half-integers.
     const float x = st.x * float(level.width) - 0.5f, y = st.y * float(level.height) - 0.5f;
     const float fx0 = std::floor(x), fy0 = std::floor(y);
     const float fx = x - fx0, fy = y - fy0;
-    // Tricky: wrap in float first, so that coordinates far from [0, 1) stay exact integers.
-    int x0 = int(fx0 - float(level.width) * std::floor(fx0 / float(level.width)));
-    int y0 = int(fy0 - float(level.height) * std::floor(fy0 / float(level.height)));
-    // Guard the rounding of the float wrap (x0 could come out as width).
-    x0 = std::clamp(x0, 0, level.width - 1), y0 = std::clamp(y0, 0, level.height - 1);
+    // In [-1, size - 1]; the clamp guards the rounding of st * size just below size.
+    int x0 = std::min(int(fx0), level.width - 1), y0 = std::min(int(fy0), level.height - 1);
+    x0 = x0 < 0 ? level.width - 1 : x0, y0 = y0 < 0 ? level.height - 1 : y0;
     const int x1 = x0 + 1 == level.width ? 0 : x0 + 1;
     const int y1 = y0 + 1 == level.height ? 0 : y0 + 1;
     const auto at = [&](int ix, int iy) {
@@ -106,7 +105,10 @@ glm::vec3 MipPyramid::lookup(glm::vec2 st, glm::vec2 dx, glm::vec2 dy) const {
     const Level& coarse = levels_[std::size_t(std::min(level + 1, levels() - 1))];
     glm::vec3 sum(0.0f);
     for (int i = 0; i < probes; ++i) {
-        const glm::vec2 p = st + axis * ((float(i) + 0.5f) / float(probes) - 0.5f);
+        glm::vec2 p = st + axis * ((float(i) + 0.5f) / float(probes) - 0.5f);
+        p -= glm::floor(p); // the texture repeats
+        // Tricky: for tiny negative p, p - floor(p) rounds to exactly 1.
+        p = glm::min(p, glm::vec2(0x1.fffffep-1f));
         const glm::vec3 f = bilinear(fine, p);
         sum += blend > 0.0f ? f + blend * (bilinear(coarse, p) - f) : f;
     }
