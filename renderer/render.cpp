@@ -336,47 +336,64 @@ class FrameRenderer {
             embree_.intersect_each(active, rays);
     }
 
-    /// Fills the shadow packet for light `l`, traces it and records each lane's lighting. Every
-    /// lane is computed and the unlit ones masked, so that the loop vectorises.
-    void trace_shadows(Scratch& scratch, std::size_t l) const {
-        RayPacket& shadow = scratch.shadow;
-        const LaneHits& h = scratch.lanes;
-        LightLanes& out = scratch.light[l];
-        const Light& light = scene_.lights[l];
-        const bool point = light.type == LightType::point;
-        const glm::vec3 from = light.position;
-        const glm::vec3 along = point ? glm::vec3(0.0f, 0.0f, 1.0f) : -glm::normalize(light.direction);
+    /// Shadow rays of every lane towards a point light at `light` (kPoint) or along the unit
+    /// direction `light`, and each lane's unshadowed lighting. Every lane is computed and the
+    /// unlit ones masked, so that the loop vectorises.
+    template <bool kPoint>
+    static void shadow_rays(const LaneHits& h, glm::vec3 light, RayPacket& shadow,
+                            LightLanes& out, LaneMask& active) {
         constexpr float kInfinity = std::numeric_limits<float>::infinity();
-        LaneMask active{};
         for (int i = 0; i < kPacketSize; ++i) {
-            const float x = from.x - h.position[0][i], y = from.y - h.position[1][i],
-                        z = from.z - h.position[2][i];
-            const float distance = std::sqrt(x * x + y * y + z * z);
-            const float inv = 1.0f / distance;
-            const float tx = point ? x * inv : along.x, ty = point ? y * inv : along.y,
-                        tz = point ? z * inv : along.z;
+            float tx = light.x, ty = light.y, tz = light.z, tfar = kInfinity;
+            if constexpr (kPoint) {
+                const float x = light.x - h.position[0][i], y = light.y - h.position[1][i],
+                            z = light.z - h.position[2][i];
+                const float distance = std::sqrt(x * x + y * y + z * z);
+                const float inv = 1.0f / distance;
+                tx = x * inv, ty = y * inv, tz = z * inv;
+                tfar = distance * (1.0f - 1e-4f);
+            }
             out.to_light[0][i] = tx, out.to_light[1][i] = ty, out.to_light[2][i] = tz;
             // A light below the geometric surface cannot reach the visible side.
             const float facing = h.ng[0][i] * tx + h.ng[1][i] * ty + h.ng[2][i] * tz;
             const float cosine = h.normal[0][i] * tx + h.normal[1][i] * ty + h.normal[2][i] * tz;
-            const bool lit = h.valid.lane[i] != 0 && facing > 0.0f && cosine > 0.0f;
+            // Tricky: & rather than &&, and the offsets computed before they are selected: GCC
+            // vectorises neither a short-circuit nor a select with a computation in one arm.
+            const bool lit = (h.valid.lane[i] != 0) & (facing > 0.0f) & (cosine > 0.0f);
             out.cosine[i] = lit ? cosine : 0.0f;
             active.lane[i] = lit ? -1 : 0;
-            // Tricky: Embree's packet traversal asserts that even masked-off lanes hold valid
-            // rays, so those get an empty segment instead of whatever their lane computed.
-            shadow.org_x[i] = lit ? offset_coordinate(h.position[0][i], h.ng[0][i]) : 0.0f;
-            shadow.org_y[i] = lit ? offset_coordinate(h.position[1][i], h.ng[1][i]) : 0.0f;
-            shadow.org_z[i] = lit ? offset_coordinate(h.position[2][i], h.ng[2][i]) : 0.0f;
+            const float ox = offset_coordinate(h.position[0][i], h.ng[0][i]);
+            const float oy = offset_coordinate(h.position[1][i], h.ng[1][i]);
+            const float oz = offset_coordinate(h.position[2][i], h.ng[2][i]);
+            // Embree's packet traversal asserts that even masked-off lanes hold valid rays, so
+            // those get an empty segment instead of whatever their lane computed.
+            shadow.org_x[i] = lit ? ox : 0.0f;
+            shadow.org_y[i] = lit ? oy : 0.0f;
+            shadow.org_z[i] = lit ? oz : 0.0f;
             shadow.dir_x[i] = lit ? tx : 0.0f;
             shadow.dir_y[i] = lit ? ty : 0.0f;
             shadow.dir_z[i] = lit ? tz : 1.0f;
             shadow.tnear[i] = 0.0f;
-            shadow.tfar[i] = lit ? (point ? distance * (1.0f - 1e-4f) : kInfinity) : 0.0f;
+            shadow.tfar[i] = lit ? tfar : 0.0f;
             shadow.time[i] = 0.0f;
             shadow.mask[i] = 0xffffffffu;
             shadow.id[i] = std::uint32_t(i);
             shadow.flags[i] = 0;
         }
+    }
+
+    /// Fills the shadow packet for light `l`, traces it and records each lane's lighting.
+    void trace_shadows(Scratch& scratch, std::size_t l) const {
+        RayPacket& shadow = scratch.shadow;
+        LightLanes& out = scratch.light[l];
+        const Light& light = scene_.lights[l];
+        LaneMask active{};
+        // The light's kind is a template argument, so that the lane loop has no branch left.
+        if (light.type == LightType::point)
+            shadow_rays<true>(scratch.lanes, light.position, shadow, out, active);
+        else
+            shadow_rays<false>(scratch.lanes, -glm::normalize(light.direction), shadow, out,
+                               active);
         std::int64_t count = 0;
         for (int i = 0; i < kPacketSize; ++i) count += active.lane[i] != 0;
         scratch.shadow_rays += count;
@@ -388,7 +405,8 @@ class FrameRenderer {
                 embree_.occluded_each(active, shadow);
         });
         for (int i = 0; i < kPacketSize; ++i)
-            if (active.lane[i] && shadow.tfar[i] == -kInfinity) out.cosine[i] = 0.0f;
+            if (active.lane[i] && shadow.tfar[i] == -std::numeric_limits<float>::infinity())
+                out.cosine[i] = 0.0f;
     }
 
     /// Shades every lane of the block's packet: footprints, Phong and the hatch grid, each a loop
@@ -502,10 +520,12 @@ class FrameRenderer {
         while (pending) {
             const ObjectShading& object = *scratch.hits[std::countr_zero(pending)].object;
             const float scale = object.grid.scale;
-            for (int i = 0; i < kPacketSize; ++i)
-                // One pixel at this depth, in grid units: widths given in pixels keep their size
-                // on screen while the gaps (and so the nesting of planes) stay in grid units.
-                in.width_scale[i] = object.style->width_in_pixels ? out.pixel[i] / scale : 1.0f;
+            // One pixel at this depth, in grid units: widths given in pixels keep their size
+            // on screen while the gaps (and so the nesting of planes) stay in grid units.
+            if (object.style->width_in_pixels)
+                for (int i = 0; i < kPacketSize; ++i) in.width_scale[i] = out.pixel[i] / scale;
+            else
+                std::fill(std::begin(in.width_scale), std::end(in.width_scale), 1.0f);
             float ink[kPacketSize];
             hatch::ink_lanes(object.style->hatch, object.grid, in, ink);
             for (int i = 0; i < kPacketSize; ++i)
