@@ -101,6 +101,7 @@ struct Scratch {
     /// the stratum's box, so that the boxes of a pixel tile it.
     LaneFloats centre_x{}, centre_y{};
     ProbeRings rings; ///< the block's outline probes
+    std::array<glm::vec3, kPacketSize> beauty{}; ///< the block's sum over its samples so far
 };
 
 class FrameRenderer {
@@ -177,6 +178,7 @@ class FrameRenderer {
                                   [&](RayHitPacket& probes, const LaneMask& mask) {
                                       traced(scratch, [&] { intersect(mask, probes); });
                                   });
+        scratch.beauty.fill(glm::vec3(0.0f));
         for (int s = 0; s < scene_.image.spp; ++s) {
             // 1. One primary ray per pixel of the 4x4 block, all for sample s.
             camera_rays(scratch, bx, by, s);
@@ -202,8 +204,16 @@ class FrameRenderer {
                     v.beauty += line.coverage * (line.color - v.beauty);
                     v.outline = line.coverage;
                 }
-                accumulate(bx + lane % kBlockSize, by + lane / kBlockSize, v);
+                scratch.beauty[lane] += v.beauty;
+                accumulate_aovs(bx + lane % kBlockSize, by + lane / kBlockSize, v);
             }
+        }
+        // The beauty image once per block, not once per sample: its pixels are seldom in cache.
+        for (int lane = 0; lane < kPacketSize; ++lane) {
+            if (!active.lane[lane]) continue;
+            float* b = beauty_.at(bx + lane % kBlockSize, by + lane / kBlockSize);
+            b[0] += scratch.beauty[lane].r, b[1] += scratch.beauty[lane].g;
+            b[2] += scratch.beauty[lane].b;
         }
     }
 
@@ -563,9 +573,7 @@ class FrameRenderer {
         return v;
     }
 
-    void accumulate(int x, int y, const SampleValues& v) {
-        float* b = beauty_.at(x, y);
-        b[0] += v.beauty.r, b[1] += v.beauty.g, b[2] += v.beauty.b;
+    void accumulate_aovs(int x, int y, const SampleValues& v) {
         for (auto& [aov, image] : aovs_) {
             float* p = image.at(x, y);
             switch (aov) {
