@@ -209,6 +209,7 @@ class FrameRenderer {
             }
         }
         // The beauty image once per block, not once per sample: its pixels are seldom in cache.
+        if (!options_.shade) return;
         for (int lane = 0; lane < kPacketSize; ++lane) {
             if (!active.lane[lane]) continue;
             float* b = beauty_.at(bx + lane % kBlockSize, by + lane / kBlockSize);
