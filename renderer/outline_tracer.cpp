@@ -33,21 +33,11 @@ OutlineTracer::OutlineTracer(const Scene& scene, const PinholeCamera& camera)
     const bool centred = image.spp == 1 && !image.jitter;
     radius_ = probe_radius(max_width, footprint_) + (centred ? 0.0f : 0.70710678f);
     count_ = settings_.rings * settings_.probes;
-    // The screen: a grid over the 4x4 block grown by the rings' radius, at most 1.25 pixels
-    // apart. Any edge within reach of the block's rings passes between two neighbours of it.
-    const float side = 4.0f + 2.0f * radius_;
-    screen_side_ = int(std::ceil(side / 1.25f)) + 1;
-    for (int j = 0; j < screen_side_; ++j)
-        for (int i = 0; i < screen_side_; ++i)
-            screen_.push_back(glm::vec2(-radius_) +
-                              side * glm::vec2(float(i), float(j)) / float(screen_side_ - 1));
-    screen_count_ = int(screen_.size());
 }
 
 ProbeRings OutlineTracer::make_rings() const {
     ProbeRings rings;
     rings.hits.resize(std::size_t(count_ * kPacketSize));
-    rings.screen.resize(std::size_t(screen_count_));
     rings.offsets.resize(std::size_t(count_ * kPacketSize));
     rings.angles.resize(std::size_t(count_ * kPacketSize));
     return rings;
@@ -76,20 +66,61 @@ void OutlineTracer::fill_packet(int bx, int by, int ring, int k, ProbeRings& rin
     }
 }
 
-LaneMask OutlineTracer::fill_screen_packet(int bx, int by, int first, ProbeRings& rings) const {
+void OutlineTracer::begin_tile(int x0, int y0, int tile, ProbeRings& rings) const {
+    // The lattice covers every block's screen: the tile grown by the rings' radius.
+    rings.screen_i0 = int(std::floor((float(x0) - radius_) / kScreenSpacing));
+    rings.screen_j0 = int(std::floor((float(y0) - radius_) / kScreenSpacing));
+    const int i1 = int(std::ceil((float(x0 + tile) + radius_) / kScreenSpacing));
+    rings.screen_side = i1 - rings.screen_i0 + 1;
+    const std::size_t points = std::size_t(rings.screen_side) * std::size_t(rings.screen_side);
+    rings.screen.resize(points);
+    rings.screen_traced.assign(points, 0);
+}
+
+OutlineTracer::ScreenRange OutlineTracer::screen_range(int bx, int by,
+                                                       const ProbeRings& rings) const {
+    // From the last lattice point at or before the block's reach to the first at or after it.
+    const auto first = [&](int from, int origin) {
+        return int(std::floor((float(from) - radius_) / kScreenSpacing)) - origin;
+    };
+    const auto last = [&](int from, int origin) {
+        return int(std::ceil((float(from + 4) + radius_) / kScreenSpacing)) - origin;
+    };
+    const int side = rings.screen_side - 1;
+    return {std::clamp(first(bx, rings.screen_i0), 0, side),
+            std::clamp(first(by, rings.screen_j0), 0, side),
+            std::clamp(last(bx, rings.screen_i0), 0, side),
+            std::clamp(last(by, rings.screen_j0), 0, side)};
+}
+
+LaneMask OutlineTracer::fill_screen_packet(std::size_t first, ProbeRings& rings) const {
     const glm::vec3 eye = camera_.origin();
+    const std::size_t count = rings.screen_pending.size();
     LaneMask mask{};
     for (int lane = 0; lane < kPacketSize; ++lane) {
-        const int i = std::min(first + lane, screen_count_ - 1);
-        mask.lane[lane] = first + lane < screen_count_ ? -1 : 0;
-        const glm::vec2 at = glm::vec2(float(bx), float(by)) + screen_[std::size_t(i)];
-        const glm::vec3 d = camera_.direction(at.x, at.y);
+        const std::size_t k = std::min(first + std::size_t(lane), count - 1);
+        mask.lane[lane] = first + std::size_t(lane) < count ? -1 : 0;
+        const int point = rings.screen_pending[k];
+        const int i = rings.screen_i0 + point % rings.screen_side;
+        const int j = rings.screen_j0 + point / rings.screen_side;
+        const glm::vec3 d = camera_.direction(float(i) * kScreenSpacing, float(j) * kScreenSpacing);
         set_ray(rings.packet, lane, eye, d);
     }
     return mask;
 }
 
-bool OutlineTracer::screen_is_plain(int first, const LaneMask& mask, ProbeRings& rings) const {
+void OutlineTracer::store_screen(std::size_t first, const LaneMask& mask,
+                                 ProbeRings& rings) const {
+    for (int lane = 0; lane < kPacketSize; ++lane) {
+        if (!mask.lane[lane]) continue;
+        ++rings.rays;
+        const auto point = std::size_t(rings.screen_pending[first + std::size_t(lane)]);
+        rings.screen[point] = surface(rings.packet, lane);
+        rings.screen_traced[point] = 1;
+    }
+}
+
+bool OutlineTracer::screen_is_plain(const ScreenRange& range, ProbeRings& rings) const {
     const glm::vec3 eye = camera_.origin();
     // Whether two screen rays might see a line between them, whoever would draw it.
     const auto apart = [&](const ProbeSurface& a, const ProbeSurface& b) {
@@ -101,16 +132,16 @@ bool OutlineTracer::screen_is_plain(int first, const LaneMask& mask, ProbeRings&
             return true;
         return !a.curved && glm::dot(a.ng, b.ng) < rules_[a.object].screen_cos_crease;
     };
-    for (int lane = 0; lane < kPacketSize; ++lane) {
-        if (!mask.lane[lane]) continue;
-        ++rings.rays;
-        const int i = first + lane;
-        rings.screen[std::size_t(i)] = surface(rings.packet, lane);
-        const ProbeSurface& s = rings.screen[std::size_t(i)];
-        if (i % screen_side_ > 0 && apart(s, rings.screen[std::size_t(i - 1)])) return false;
-        if (i >= screen_side_ && apart(s, rings.screen[std::size_t(i - screen_side_)]))
-            return false;
-    }
+    const int side = rings.screen_side;
+    const auto at = [&](int i, int j) -> const ProbeSurface& {
+        return rings.screen[std::size_t(j * side + i)];
+    };
+    rings.plain = at(range.i0, range.j0);
+    for (int j = range.j0; j <= range.j1; ++j)
+        for (int i = range.i0; i <= range.i1; ++i) {
+            if (i > range.i0 && apart(at(i, j), at(i - 1, j))) return false;
+            if (j > range.j0 && apart(at(i, j), at(i, j - 1))) return false;
+        }
     return true;
 }
 
@@ -158,7 +189,7 @@ OutlineSample OutlineTracer::sample(ProbeRings& rings, int lane, const ProbeSurf
     if (!rings.traced) {
         // The screen saw one surface: a sample that sees it too is no nearer a line than the
         // screen's spacing. One that sees something else puts the rings to work after all.
-        if (line_owner(rings.screen[0], centre, rules_, eye, settings_.depth_threshold).object ==
+        if (line_owner(rings.plain, centre, rules_, eye, settings_.depth_threshold).object ==
             kNoHit)
             return {};
         trace_rings(rings, [&](RayHitPacket& packet, const LaneMask& mask) {

@@ -29,12 +29,20 @@ struct ProbeRings {
     std::array<glm::vec2, kPacketSize> pixel_centre{}; ///< each lane's, in pixel coordinates
     std::int64_t rays = 0;
 
+    // The screen of the tile being rendered: lattice points (i, j) at (i, j) x kScreenSpacing
+    // in pixel coordinates, from (screen_i0, screen_j0), traced when a block first needs them
+    // and shared by the tile's blocks, whose screens overlap.
+    int screen_i0 = 0, screen_j0 = 0, screen_side = 0;
+    std::vector<ProbeSurface> screen;         ///< what the screen rays saw, by rows
+    std::vector<std::uint8_t> screen_traced;  ///< whether each point is traced yet
+    std::vector<int> screen_pending;          ///< points to trace for the current block
+
     // The block being rendered. Its rings are traced only once something in or around it
-    // differs from what the screen saw; screen[0] stands for a block the screen found plain.
+    // differs from what the screen saw; `plain` stands for a block the screen found plain.
     int bx = 0, by = 0;
     LaneMask active{};
-    bool traced = false;              ///< `hits` holds this block's rings
-    std::vector<ProbeSurface> screen; ///< what the screen rays saw
+    bool traced = false; ///< `hits` holds this block's rings
+    ProbeSurface plain;  ///< the screen's first point around the block
 };
 
 /// A sample's outline: how much of it is ink, and the ink's colour.
@@ -53,22 +61,31 @@ class OutlineTracer {
 
     ProbeRings make_rings() const;
 
+    /// Starts the tile whose top-left pixel is (x0, y0) (`tile` pixels square): forgets the
+    /// screen of the tile before.
+    void begin_tile(int x0, int y0, int tile, ProbeRings& rings) const;
+
     /// Starts the block at (bx, by): screens it and its surroundings out to the rings' radius on
-    /// a grid of rays at most 1.25 pixels apart, and traces the rings of its pixels only if two
-    /// neighbours of the grid might see a line between them. Most blocks show one surface and
-    /// need no rings. `trace(packet,
-    /// mask)` runs Embree on one packet.
+    /// the lattice of rays kScreenSpacing apart, and traces the rings of its pixels only if two
+    /// neighbours of the lattice might see a line between them. Most blocks show one surface
+    /// and need no rings. `trace(packet, mask)` runs Embree on one packet.
     template <class Trace>
     void trace_block(int bx, int by, const LaneMask& active, ProbeRings& rings,
                      Trace&& trace) const {
         rings.bx = bx, rings.by = by, rings.active = active, rings.traced = false;
-        bool plain = true;
-        for (int first = 0; plain && first < screen_count_; first += kPacketSize) {
-            const LaneMask mask = fill_screen_packet(bx, by, first, rings);
+        const ScreenRange range = screen_range(bx, by, rings);
+        // The points no block of this tile has traced yet, 16 at a time.
+        rings.screen_pending.clear();
+        for (int j = range.j0; j <= range.j1; ++j)
+            for (int i = range.i0; i <= range.i1; ++i)
+                if (!rings.screen_traced[std::size_t(j * rings.screen_side + i)])
+                    rings.screen_pending.push_back(j * rings.screen_side + i);
+        for (std::size_t first = 0; first < rings.screen_pending.size(); first += kPacketSize) {
+            const LaneMask mask = fill_screen_packet(first, rings);
             trace(rings.packet, mask);
-            plain = screen_is_plain(first, mask, rings);
+            store_screen(first, mask, rings);
         }
-        if (!plain) trace_rings(rings, trace);
+        if (!screen_is_plain(range, rings)) trace_rings(rings, trace);
     }
 
     /// Traces the rings of the block's pixels.
@@ -92,14 +109,24 @@ class OutlineTracer {
                          const EmbreeScene& embree) const;
 
 
+    /// The screen lattice's spacing, pixels: every edge within reach of a block's rings passes
+    /// between two neighbouring points around it.
+    static constexpr float kScreenSpacing = 1.25f;
+
   private:
+    /// The lattice points around one block, as indices into the tile's screen.
+    struct ScreenRange {
+        int i0, j0, i1, j1;
+    };
+    ScreenRange screen_range(int bx, int by, const ProbeRings& rings) const;
     /// What a lane of a traced packet found.
     ProbeSurface surface(const RayHitPacket& rays, int lane) const;
     void fill_packet(int bx, int by, int ring, int k, ProbeRings& rings) const;
-    /// Screen rays `first` to `first + 15` of the block; returns the lanes that hold one.
-    LaneMask fill_screen_packet(int bx, int by, int first, ProbeRings& rings) const;
-    /// Whether the traced screen rays show no line between grid neighbours.
-    bool screen_is_plain(int first, const LaneMask& mask, ProbeRings& rings) const;
+    /// Pending screen points `first` to `first + 15`; returns the lanes that hold one.
+    LaneMask fill_screen_packet(std::size_t first, ProbeRings& rings) const;
+    void store_screen(std::size_t first, const LaneMask& mask, ProbeRings& rings) const;
+    /// Whether the screen around the block shows no line between lattice neighbours.
+    bool screen_is_plain(const ScreenRange& range, ProbeRings& rings) const;
     void store_hits(int ring, int k, ProbeRings& rings) const;
     /// Traces one ray through image point `at` with lane 0 of the rings' packet.
     ProbeSurface trace_one(glm::vec2 at, ProbeRings& rings, const EmbreeScene& embree) const;
@@ -111,9 +138,6 @@ class OutlineTracer {
     float footprint_ = 1.0f;         ///< a sample's stratum width, pixels
     float radius_ = 0.0f;            ///< the outermost ring, pixels
     int count_ = 0;                  ///< probes per pixel, rings x probes
-    std::vector<glm::vec2> screen_;  ///< screen points, from the block's top-left corner, by rows
-    int screen_side_ = 0;            ///< points per row and per column
-    int screen_count_ = 0;
     bool active_ = false;
 };
 

@@ -133,6 +133,7 @@ class FrameRenderer {
         const int x0 = tile_x * kTileSize, y0 = tile_y * kTileSize;
         const int x1 = std::min(x0 + kTileSize, scene_.image.width);
         const int y1 = std::min(y0 + kTileSize, scene_.image.height);
+        if (outlines_.active()) outlines_.begin_tile(x0, y0, kTileSize, scratch.rings);
         // The cancel flag is read per block, not per tile: at high spp one tile takes seconds.
         for (int by = y0; by < y1; by += kBlockSize)
             for (int bx = x0; bx < x1; bx += kBlockSize) {
