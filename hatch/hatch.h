@@ -99,9 +99,9 @@ inline constexpr int kLanes = 16;
 /// kLanes samples of one grid and style in structure-of-arrays form: what make_slab_sample()
 /// and ink() take one at a time, in world space.
 struct alignas(64) SampleLanes {
-    float point[3][kLanes];    ///< x, y, z of each sample's point
-    float normal[3][kLanes];   ///< unit shading normal
-    float dpdx[3][kLanes];     ///< footprint differentials (zero for point samples)
+    float point[3][kLanes];  ///< x, y, z of each sample's point
+    float normal[3][kLanes]; ///< unit shading normal
+    float dpdx[3][kLanes];   ///< footprint differentials (zero for point samples)
     float dpdy[3][kLanes];
     float width_scale[kLanes]; ///< multiplies the width factor (for widths in pixels), else 1
     float energy[kLanes];

@@ -63,11 +63,11 @@ void ink_lanes(const HatchParams& params, const GridFrame& frame, const SampleLa
     }
     if (params.tone == Tone::smooth) { // exp2 per sample: left to the one-sample path
         for (int i = 0; i < kLanes; ++i) {
-            const auto lane = [&](const float (&v)[3][kLanes]) {
+            const auto lane = [&](const float(&v)[3][kLanes]) {
                 return glm::vec3(v[0][i], v[1][i], v[2][i]);
             };
-            SlabSample s = make_slab_sample(frame, lane(in.point), lane(in.normal),
-                                            lane(in.dpdx), lane(in.dpdy));
+            SlabSample s = make_slab_sample(frame, lane(in.point), lane(in.normal), lane(in.dpdx),
+                                            lane(in.dpdy));
             s.width_factor *= in.width_scale[i];
             out[i] = ink(params, in.energy[i], s);
         }

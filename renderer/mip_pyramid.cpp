@@ -93,9 +93,8 @@ glm::vec3 MipPyramid::lookup(glm::vec2 st, glm::vec2 dx, glm::vec2 dy) const {
     const glm::vec2 axis = a_major ? dx : dy; // in texture coordinates
     if (!std::isfinite(major) || !std::isfinite(st.x) || !std::isfinite(st.y))
         return bilinear(levels_.back(), glm::vec2(0.0f));
-    const int probes =
-        std::clamp(int(std::ceil(major / std::max(minor, 1e-6f * major + 1e-30f))), 1,
-                   kMaxAnisotropy);
+    const int probes = std::clamp(int(std::ceil(major / std::max(minor, 1e-6f * major + 1e-30f))),
+                                  1, kMaxAnisotropy);
     // Each probe filters over its share of the long axis, and at least the short one.
     const float width = std::max(major / float(probes), minor);
     const float lod = std::clamp(std::log2(std::max(width, 1e-30f)), 0.0f, float(levels() - 1));

@@ -109,8 +109,7 @@ LaneMask OutlineTracer::fill_screen_packet(std::size_t first, ProbeRings& rings)
     return mask;
 }
 
-void OutlineTracer::store_screen(std::size_t first, const LaneMask& mask,
-                                 ProbeRings& rings) const {
+void OutlineTracer::store_screen(std::size_t first, const LaneMask& mask, ProbeRings& rings) const {
     for (int lane = 0; lane < kPacketSize; ++lane) {
         if (!mask.lane[lane]) continue;
         ++rings.rays;

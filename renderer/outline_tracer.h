@@ -33,9 +33,9 @@ struct ProbeRings {
     // in pixel coordinates, from (screen_i0, screen_j0), traced when a block first needs them
     // and shared by the tile's blocks, whose screens overlap.
     int screen_i0 = 0, screen_j0 = 0, screen_side = 0;
-    std::vector<ProbeSurface> screen;         ///< what the screen rays saw, by rows
-    std::vector<std::uint8_t> screen_traced;  ///< whether each point is traced yet
-    std::vector<int> screen_pending;          ///< points to trace for the current block
+    std::vector<ProbeSurface> screen;        ///< what the screen rays saw, by rows
+    std::vector<std::uint8_t> screen_traced; ///< whether each point is traced yet
+    std::vector<int> screen_pending;         ///< points to trace for the current block
 
     // The block being rendered. Its rings are traced only once something in or around it
     // differs from what the screen saw; `plain` stands for a block the screen found plain.
@@ -107,7 +107,6 @@ class OutlineTracer {
     /// the ring is refined by bisection with single rays traced through `embree`.
     OutlineSample sample(ProbeRings& rings, int lane, const ProbeSurface& centre, glm::vec2 offset,
                          const EmbreeScene& embree) const;
-
 
     /// The screen lattice's spacing, pixels: every edge within reach of a block's rings passes
     /// between two neighbouring points around it.

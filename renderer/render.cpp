@@ -60,7 +60,7 @@ using LaneFloats = float[kPacketSize];
 
 /// What a block's lanes know about their hits, for the loops that treat all lanes at once.
 struct alignas(64) LaneHits {
-    LaneMask valid{};      ///< -1 for a traced lane that hit something
+    LaneMask valid{};       ///< -1 for a traced lane that hit something
     LaneFloats position[3]; ///< the recomputed surface point
     LaneFloats normal[3];   ///< unit shading normal, facing the viewer
     LaneFloats ng[3];       ///< unit geometric normal, facing the viewer
@@ -77,8 +77,8 @@ struct alignas(64) ShadingLanes {
     LaneFloats dpdx[3], dpdy[3]; ///< the footprint on the tangent plane, one stratum wide
     LaneFloats pixel;            ///< one pixel at the hit's depth, world units
     LaneFloats kd[3], ks[3], shininess;
-    LaneFloats lit[3];           ///< Phong colour
-    LaneFloats specular;         ///< (R.V)^n of the light being added
+    LaneFloats lit[3];   ///< Phong colour
+    LaneFloats specular; ///< (R.V)^n of the light being added
     LaneFloats ink;
     hatch::SampleLanes hatch;
 };
@@ -95,12 +95,12 @@ struct Scratch {
     std::int64_t primary_rays = 0;
     std::int64_t shadow_rays = 0;
     TextureSampler::ThreadStatePtr texture_state{nullptr, nullptr};
-    std::uint64_t trace_ticks = 0; ///< time inside Embree calls, counted when not shading
+    std::uint64_t trace_ticks = 0;     ///< time inside Embree calls, counted when not shading
     LaneFloats jitter_x{}, jitter_y{}; ///< sample offset from its stratum's centre, in strata
     /// The centre of each sample's stratum, from its pixel's centre: outline coverage is that of
     /// the stratum's box, so that the boxes of a pixel tile it.
     LaneFloats centre_x{}, centre_y{};
-    ProbeRings rings; ///< the block's outline probes
+    ProbeRings rings;                            ///< the block's outline probes
     std::array<glm::vec3, kPacketSize> beauty{}; ///< the block's sum over its samples so far
 };
 
@@ -200,8 +200,7 @@ class FrameRenderer {
                 if (outlines_.active()) {
                     const OutlineSample line =
                         outlines_.sample(scratch.rings, lane, probe_surface(scratch.hits[lane]),
-                                         {scratch.centre_x[lane], scratch.centre_y[lane]},
-                                         embree_);
+                                         {scratch.centre_x[lane], scratch.centre_y[lane]}, embree_);
                     v.beauty += line.coverage * (line.color - v.beauty);
                     v.outline = line.coverage;
                 }
@@ -293,9 +292,9 @@ class FrameRenderer {
         hit.object = &objects_[geom];
         const Object& object = *hit.object->object;
         const std::uint32_t prim = rays.prim_id[lane];
-        hit.position = surface_point(
-            object, prim, {rays.u[lane], rays.v[lane]},
-            glm::vec3(r.org_x[lane], r.org_y[lane], r.org_z[lane]) + hit.t * hit.dir);
+        hit.position =
+            surface_point(object, prim, {rays.u[lane], rays.v[lane]},
+                          glm::vec3(r.org_x[lane], r.org_y[lane], r.org_z[lane]) + hit.t * hit.dir);
         // Lanes are reused: clear what only some surfaces set.
         hit.uv = glm::vec2(0.0f);
         hit.duv1 = hit.duv2 = glm::vec2(0.0f);
@@ -352,8 +351,8 @@ class FrameRenderer {
     /// direction `light`, and each lane's unshadowed lighting. Every lane is computed and the
     /// unlit ones masked, so that the loop vectorises.
     template <bool kPoint>
-    static void shadow_rays(const LaneHits& h, glm::vec3 light, RayPacket& shadow,
-                            LightLanes& out, LaneMask& active) {
+    static void shadow_rays(const LaneHits& h, glm::vec3 light, RayPacket& shadow, LightLanes& out,
+                            LaneMask& active) {
         constexpr float kInfinity = std::numeric_limits<float>::infinity();
         for (int i = 0; i < kPacketSize; ++i) {
             float tx = light.x, ty = light.y, tz = light.z, tfar = kInfinity;
@@ -469,8 +468,8 @@ class FrameRenderer {
                 const glm::vec3 dpdy(out.dpdy[0][i], out.dpdy[1][i], out.dpdy[2][i]);
                 const glm::vec2 duvdx = uv_differential(hit, dpdx) * m.uv_scale;
                 const glm::vec2 duvdy = uv_differential(hit, dpdy) * m.uv_scale;
-                const glm::vec2 centre = hit.uv * m.uv_scale - scratch.jitter_x[i] * duvdx -
-                                         scratch.jitter_y[i] * duvdy;
+                const glm::vec2 centre =
+                    hit.uv * m.uv_scale - scratch.jitter_x[i] * duvdx - scratch.jitter_y[i] * duvdy;
                 kd *= textures_.lookup(*scratch.texture_state, m.diffuse_texture, centre, duvdx,
                                        duvdy);
             }
@@ -504,8 +503,7 @@ class FrameRenderer {
             const auto add = [&](int c, float color_c) {
                 for (int i = 0; i < kPacketSize; ++i) {
                     const float added =
-                        (out.kd[c][i] * light.cosine[i] + out.ks[c][i] * out.specular[i]) *
-                        color_c;
+                        (out.kd[c][i] * light.cosine[i] + out.ks[c][i] * out.specular[i]) * color_c;
                     out.lit[c][i] += light.cosine[i] > 0.0f ? added : 0.0f;
                 }
             };
@@ -515,9 +513,8 @@ class FrameRenderer {
         // 4. The hatch grid, once for each object the packet sees (usually one).
         hatch::SampleLanes& in = out.hatch;
         for (int i = 0; i < kPacketSize; ++i) {
-            in.energy[i] =
-                std::clamp(std::max(std::max(out.lit[0][i], out.lit[1][i]), out.lit[2][i]), 0.0f,
-                           1.0f);
+            in.energy[i] = std::clamp(
+                std::max(std::max(out.lit[0][i], out.lit[1][i]), out.lit[2][i]), 0.0f, 1.0f);
             for (int c = 0; c < 3; ++c) {
                 in.point[c][i] = h.position[c][i] - scratch.jitter_x[i] * out.dpdx[c][i] -
                                  scratch.jitter_y[i] * out.dpdy[c][i];
