@@ -66,6 +66,16 @@ struct alignas(64) LaneHits {
     LaneFloats ng[3];       ///< unit geometric normal, facing the viewer
 };
 
+/// What prepare_hit() gathers for each lane from its object, for the arithmetic that
+/// prepare_hits() then runs over all lanes at once.
+struct alignas(64) VertexLanes {
+    LaneFloats u, v;                ///< barycentrics; 0 for a sphere or no hit
+    LaneFloats p0[3], e1[3], e2[3]; ///< first vertex, edges to the others; a sphere's point in p0
+    LaneFloats ng[3];               ///< unnormalised geometric normal
+    LaneFloats n0[3], n1[3], n2[3]; ///< vertex normals
+    LaneFloats smooth;              ///< 1 where the vertex normals are interpolated, else 0
+};
+
 /// One light as seen from each lane.
 struct alignas(64) LightLanes {
     LaneFloats cosine;      ///< N.L, 0 when unlit or in shadow
@@ -90,6 +100,7 @@ struct Scratch {
     RayPacket shadow{};
     std::array<Hit, kPacketSize> hits{};
     LaneHits lanes{};
+    VertexLanes vertices{};
     std::vector<LightLanes> light; ///< per light
     ShadingLanes shading{};
     std::int64_t primary_rays = 0;
@@ -189,6 +200,7 @@ class FrameRenderer {
             // 2. Surface points of the hits, and shadow rays towards every light.
             for (int lane = 0; lane < kPacketSize; ++lane)
                 prepare_hit(scratch, lane, active.lane[lane] != 0);
+            prepare_hits(scratch.vertices, scratch.rays.ray, scratch.lanes);
             for (std::size_t l = 0; l < scene_.lights.size(); ++l) trace_shadows(scratch, l);
 
             // 3. Shade all lanes, ink the outlines over the hatching, and accumulate.
@@ -199,7 +211,7 @@ class FrameRenderer {
                 SampleValues v = sample_values(scratch, lane);
                 if (outlines_.active()) {
                     const OutlineSample line =
-                        outlines_.sample(scratch.rings, lane, probe_surface(scratch.hits[lane]),
+                        outlines_.sample(scratch.rings, lane, probe_surface(scratch, lane),
                                          {scratch.centre_x[lane], scratch.centre_y[lane]}, embree_);
                     v.beauty += line.coverage * (line.color - v.beauty);
                     v.outline = line.coverage;
@@ -260,30 +272,37 @@ class FrameRenderer {
     }
 
     /// A prepared hit as outline detection compares it.
-    ProbeSurface probe_surface(const Hit& hit) const {
+    ProbeSurface probe_surface(const Scratch& scratch, int lane) const {
         ProbeSurface s;
+        const Hit& hit = scratch.hits[lane];
         if (!hit.valid) return s;
+        const LaneHits& h = scratch.lanes;
         s.object = std::uint32_t(hit.object - objects_.data());
         s.material = std::uint32_t(hit.material - scene_.materials.data());
         s.curved = hit.object->object->kind == ShapeKind::sphere;
-        s.position = hit.position;
-        s.ng = hit.ng;
+        s.position = glm::vec3(h.position[0][lane], h.position[1][lane], h.position[2][lane]);
+        s.ng = glm::vec3(h.ng[0][lane], h.ng[1][lane], h.ng[2][lane]);
         s.dir = hit.dir;
         s.t = hit.t;
         return s;
     }
 
+    /// Gathers what lane `lane`'s hit needs from its object; prepare_hits() finishes it.
     void prepare_hit(Scratch& scratch, int lane, bool was_traced) const {
         const RayHitPacket& rays = scratch.rays;
         Hit& hit = scratch.hits[lane];
+        VertexLanes& g = scratch.vertices;
         const std::uint32_t geom = rays.geom_id[lane];
         hit.valid = was_traced && geom != kNoHit;
-        LaneHits& lanes = scratch.lanes;
-        lanes.valid.lane[lane] = hit.valid ? -1 : 0;
+        scratch.lanes.valid.lane[lane] = hit.valid ? -1 : 0;
+        // Whatever the lane held before stays finite; with u = v = 0 and no smooth normals, the
+        // lane's point is p0 and its normals ng.
+        g.u[lane] = g.v[lane] = g.smooth[lane] = 0.0f;
+        const auto set = [lane](LaneFloats(&to)[3], glm::vec3 value) {
+            to[0][lane] = value.x, to[1][lane] = value.y, to[2][lane] = value.z;
+        };
         if (!hit.valid) {
-            // Harmless values for the loops that compute every lane and mask afterwards.
-            for (int c = 0; c < 3; ++c)
-                lanes.position[c][lane] = lanes.normal[c][lane] = lanes.ng[c][lane] = 0.0f;
+            set(g.p0, glm::vec3(0.0f)), set(g.ng, glm::vec3(0.0f, 0.0f, 1.0f));
             return;
         }
         const RayPacket& r = scratch.rays.ray;
@@ -292,51 +311,76 @@ class FrameRenderer {
         hit.object = &objects_[geom];
         const Object& object = *hit.object->object;
         const std::uint32_t prim = rays.prim_id[lane];
-        hit.position =
-            surface_point(object, prim, {rays.u[lane], rays.v[lane]},
-                          glm::vec3(r.org_x[lane], r.org_y[lane], r.org_z[lane]) + hit.t * hit.dir);
         // Lanes are reused: clear what only some surfaces set.
         hit.uv = glm::vec2(0.0f);
         hit.duv1 = hit.duv2 = glm::vec2(0.0f);
-        glm::vec3 ng;
         if (object.kind == ShapeKind::sphere) {
-            ng = glm::normalize(hit.position - object.sphere.center);
-            hit.n = ng;
+            const glm::vec3 p = surface_point(
+                object, prim, {},
+                glm::vec3(r.org_x[lane], r.org_y[lane], r.org_z[lane]) + hit.t * hit.dir);
+            const glm::vec3 ng = glm::normalize(p - object.sphere.center);
             hit.uv = sphere_uv(glm::transpose(object.rotation) * ng);
+            set(g.p0, p), set(g.ng, ng);
         } else {
-            ng = glm::normalize(glm::vec3(rays.ng_x[lane], rays.ng_y[lane], rays.ng_z[lane]));
             const Mesh& mesh = object.mesh;
+            const glm::uvec3 tri = mesh.triangles[prim];
+            const glm::vec3 v0 = mesh.positions[tri.x];
+            const glm::vec3 e1 = mesh.positions[tri.y] - v0, e2 = mesh.positions[tri.z] - v0;
+            const float u = rays.u[lane], v = rays.v[lane];
+            g.u[lane] = u, g.v[lane] = v;
+            set(g.p0, v0), set(g.e1, e1), set(g.e2, e2);
+            set(g.ng, glm::vec3(rays.ng_x[lane], rays.ng_y[lane], rays.ng_z[lane]));
             if (!mesh.normals.empty()) {
-                const glm::uvec3 tri = mesh.triangles[prim];
-                const float u = rays.u[lane], v = rays.v[lane];
-                const glm::vec3 n = (1.0f - u - v) * mesh.normals[tri.x] + u * mesh.normals[tri.y] +
-                                    v * mesh.normals[tri.z];
-                // Opposing vertex normals can cancel: fall back to the facet's normal.
-                const float length = glm::length(n);
-                hit.n = length > 1e-6f ? n / length : ng;
-            } else {
-                hit.n = ng;
+                set(g.n0, mesh.normals[tri.x]), set(g.n1, mesh.normals[tri.y]);
+                set(g.n2, mesh.normals[tri.z]);
+                g.smooth[lane] = 1.0f;
             }
             if (!mesh.uvs.empty()) {
-                const glm::uvec3 tri = mesh.triangles[prim];
-                const float u = rays.u[lane], v = rays.v[lane];
                 hit.uv =
                     (1.0f - u - v) * mesh.uvs[tri.x] + u * mesh.uvs[tri.y] + v * mesh.uvs[tri.z];
-                hit.edge1 = mesh.positions[tri.y] - mesh.positions[tri.x];
-                hit.edge2 = mesh.positions[tri.z] - mesh.positions[tri.x];
+                hit.edge1 = e1, hit.edge2 = e2;
                 hit.duv1 = mesh.uvs[tri.y] - mesh.uvs[tri.x];
                 hit.duv2 = mesh.uvs[tri.z] - mesh.uvs[tri.x];
             }
         }
-        // Two-sided surfaces: both normals face the viewer.
-        if (glm::dot(ng, hit.dir) > 0.0f) ng = -ng;
-        if (glm::dot(hit.n, ng) < 0.0f) hit.n = -hit.n;
-        hit.ng = ng;
         hit.material = &scene_.materials[material_index(object, prim)];
+        // Tricky: the material's colours go into the shading lanes here, long before the loops
+        // that read them four or eight lanes at a time: a vector load right after the scalar
+        // stores it overlaps cannot be forwarded from them and stalls.
+        ShadingLanes& out = scratch.shading;
+        const Material& m = *hit.material;
         for (int c = 0; c < 3; ++c) {
-            lanes.position[c][lane] = hit.position[c];
-            lanes.normal[c][lane] = hit.n[c];
-            lanes.ng[c][lane] = hit.ng[c];
+            out.kd[c][lane] = m.diffuse[c];
+            out.ks[c][lane] = m.specular[c];
+        }
+        out.shininess[lane] = m.shininess;
+    }
+
+    /// The surface points and normals of all lanes, from what prepare_hit() gathered.
+    static void prepare_hits(const VertexLanes& g, const RayPacket& r, LaneHits& out) {
+        for (int i = 0; i < kPacketSize; ++i) {
+            const float u = g.u[i], v = g.v[i], w = 1.0f - u - v;
+            float n[3], ng[3];
+            for (int c = 0; c < 3; ++c) {
+                // Interpolated from the vertices, as Waechter and Binder do (surface_point()).
+                out.position[c][i] = g.p0[c][i] + u * g.e1[c][i] + v * g.e2[c][i];
+                n[c] = w * g.n0[c][i] + u * g.n1[c][i] + v * g.n2[c][i];
+            }
+            const float ng_length = std::sqrt(g.ng[0][i] * g.ng[0][i] + g.ng[1][i] * g.ng[1][i] +
+                                              g.ng[2][i] * g.ng[2][i]);
+            for (int c = 0; c < 3; ++c) ng[c] = g.ng[c][i] / ng_length;
+            // Opposing vertex normals can cancel: the facet's normal then, as for flat meshes.
+            const float n_length = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+            const bool smooth = (g.smooth[i] > 0.0f) & (n_length > 1e-6f);
+            for (int c = 0; c < 3; ++c) n[c] = smooth ? n[c] / n_length : ng[c];
+            // Two-sided surfaces: both normals face the viewer.
+            const bool back = ng[0] * r.dir_x[i] + ng[1] * r.dir_y[i] + ng[2] * r.dir_z[i] > 0.0f;
+            for (int c = 0; c < 3; ++c) ng[c] = back ? -ng[c] : ng[c];
+            const bool flip = n[0] * ng[0] + n[1] * ng[1] + n[2] * ng[2] < 0.0f;
+            for (int c = 0; c < 3; ++c) {
+                out.normal[c][i] = flip ? -n[c] : n[c];
+                out.ng[c][i] = ng[c];
+            }
         }
     }
 
@@ -457,27 +501,21 @@ class FrameRenderer {
             }
         }
 
-        // 2. Material colours, textures looked up one lane at a time.
-        static const Material kNoMaterial{};
+        // 2. Textures, looked up one lane at a time (prepare_hit() gathered the colours).
         for (int i = 0; i < kPacketSize; ++i) {
             const Hit& hit = scratch.hits[i];
-            const Material& m = hit.valid ? *hit.material : kNoMaterial;
-            glm::vec3 kd = m.diffuse;
-            if (hit.valid && m.diffuse_texture != kNoTexture) {
-                const glm::vec3 dpdx(out.dpdx[0][i], out.dpdx[1][i], out.dpdx[2][i]);
-                const glm::vec3 dpdy(out.dpdy[0][i], out.dpdy[1][i], out.dpdy[2][i]);
-                const glm::vec2 duvdx = uv_differential(hit, dpdx) * m.uv_scale;
-                const glm::vec2 duvdy = uv_differential(hit, dpdy) * m.uv_scale;
-                const glm::vec2 centre =
-                    hit.uv * m.uv_scale - scratch.jitter_x[i] * duvdx - scratch.jitter_y[i] * duvdy;
-                kd *= textures_.lookup(*scratch.texture_state, m.diffuse_texture, centre, duvdx,
-                                       duvdy);
-            }
-            for (int c = 0; c < 3; ++c) {
-                out.kd[c][i] = kd[c];
-                out.ks[c][i] = m.specular[c];
-            }
-            out.shininess[i] = m.shininess;
+            if (!hit.valid || hit.material->diffuse_texture == kNoTexture) continue;
+            const Material& m = *hit.material;
+            const glm::vec3 position(h.position[0][i], h.position[1][i], h.position[2][i]);
+            const glm::vec3 dpdx(out.dpdx[0][i], out.dpdx[1][i], out.dpdx[2][i]);
+            const glm::vec3 dpdy(out.dpdy[0][i], out.dpdy[1][i], out.dpdy[2][i]);
+            const glm::vec2 duvdx = uv_differential(hit, position, dpdx) * m.uv_scale;
+            const glm::vec2 duvdy = uv_differential(hit, position, dpdy) * m.uv_scale;
+            const glm::vec2 centre =
+                hit.uv * m.uv_scale - scratch.jitter_x[i] * duvdx - scratch.jitter_y[i] * duvdy;
+            const glm::vec3 texel =
+                textures_.lookup(*scratch.texture_state, m.diffuse_texture, centre, duvdx, duvdy);
+            for (int c = 0; c < 3; ++c) out.kd[c][i] *= texel[c];
         }
 
         // 3. Phong: ambient + per visible light (kd N.L + ks (R.V)^n) x light colour.
@@ -567,7 +605,8 @@ class FrameRenderer {
         v.ink = ink;
         v.energy = s.hatch.energy[lane];
         v.depth = hit.t;
-        v.normal = hit.n;
+        const LaneHits& h = scratch.lanes;
+        v.normal = glm::vec3(h.normal[0][lane], h.normal[1][lane], h.normal[2][lane]);
         v.id_color = hit.object->id_color;
         return v;
     }

@@ -47,10 +47,10 @@ glm::vec2 sphere_uv(glm::vec3 local) {
             0.5f + std::asin(std::clamp(local.y, -1.0f, 1.0f)) / kPi};
 }
 
-glm::vec2 uv_differential(const Hit& hit, glm::vec3 dp) {
+glm::vec2 uv_differential(const Hit& hit, glm::vec3 position, glm::vec3 dp) {
     if (hit.object->object->kind == ShapeKind::sphere) {
         const Object& o = *hit.object->object;
-        const glm::vec3 moved = glm::normalize(hit.position + dp - o.sphere.center);
+        const glm::vec3 moved = glm::normalize(position + dp - o.sphere.center);
         glm::vec2 d = sphere_uv(glm::transpose(o.rotation) * moved) - hit.uv;
         d.x -= std::round(d.x); // across the seam
         return d;

@@ -23,12 +23,13 @@ struct ObjectShading {
     glm::vec3 id_color;
 };
 
-/// Hit data of one lane, gathered from the packet for shading.
+/// Hit data of one lane, gathered from the packet for shading. The surface point and normals
+/// are kept apart, four or eight lanes at a time (render.cpp's LaneHits).
 struct Hit {
     bool valid = false;
     const ObjectShading* object = nullptr;
     const Material* material = nullptr;
-    glm::vec3 position{0.0f}, dir{0.0f}, ng{0.0f}, n{0.0f};
+    glm::vec3 dir{0.0f};
     float t = 0.0f;
     glm::vec2 uv{0.0f};
     // Texture-coordinate differentials come from the triangle's edges and their uv deltas (for
@@ -82,7 +83,8 @@ inline glm::vec3 offset_point(glm::vec3 p, glm::vec3 ng) {
 /// axis from +z, v from the bottom pole (0) to the top (1).
 glm::vec2 sphere_uv(glm::vec3 local);
 
-/// The change of texture coordinates across a surface displacement dp (in the tangent plane).
-glm::vec2 uv_differential(const Hit& hit, glm::vec3 dp);
+/// The change of texture coordinates across a surface displacement dp (in the tangent plane)
+/// from the hit's point `position`.
+glm::vec2 uv_differential(const Hit& hit, glm::vec3 position, glm::vec3 dp);
 
 } // namespace inkgrid
