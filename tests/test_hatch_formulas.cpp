@@ -150,3 +150,57 @@ TEST_CASE("grid frames: rotation, scale, offset and attaching to an object", "[f
                                           glm::vec3(0), glm::vec3(0));
     CHECK(m.grid.y == Approx(0.25f));
 }
+
+TEST_CASE("ink_lanes gives what ink gives one sample at a time, in every mode", "[formula]") {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
+    const auto random_unit = [&] {
+        glm::vec3 v;
+        do v = glm::vec3(unit(rng), unit(rng), unit(rng));
+        while (glm::length(v) < 0.1f);
+        return glm::normalize(v);
+    };
+    const GridFrame frame = make_grid_frame(glm::vec3(20, -35, 10), 0.7f, glm::vec3(0.3f, 0, -1));
+    int compared = 0;
+    for (const auto antialias : {Antialias::coverage, Antialias::paper, Antialias::none})
+        for (const auto tone : {Tone::stepped, Tone::smooth})
+            for (const std::uint8_t table : {0xfe, 0x17, 0x81, 0x0f, 0x33, 0x55, 0x00, 0xff}) {
+                HatchParams params;
+                params.pattern = Pattern{table};
+                params.antialias = antialias;
+                params.tone = tone;
+                for (int round = 0; round < 8; ++round) {
+                    SampleLanes lanes;
+                    for (int i = 0; i < kLanes; ++i) {
+                        const glm::vec3 p = 3.0f * glm::vec3(unit(rng), unit(rng), unit(rng));
+                        const glm::vec3 n = random_unit();
+                        // Footprints from none to several gaps, and a few exact zeros.
+                        const float size = i % 5 == 0 ? 0.0f : 0.2f * std::abs(unit(rng));
+                        const glm::vec3 dx = size * random_unit(), dy = size * random_unit();
+                        for (int c = 0; c < 3; ++c) {
+                            lanes.point[c][i] = p[c], lanes.normal[c][i] = n[c];
+                            lanes.dpdx[c][i] = dx[c], lanes.dpdy[c][i] = dy[c];
+                        }
+                        lanes.width_scale[i] = i % 3 == 0 ? 1.0f : 0.5f + unit(rng) * 0.4f;
+                        lanes.energy[i] = 0.5f + 0.5f * unit(rng);
+                    }
+                    float batch[kLanes];
+                    ink_lanes(params, frame, lanes, batch);
+                    for (int i = 0; i < kLanes; ++i) {
+                        const auto at = [&](const float(&v)[3][kLanes]) {
+                            return glm::vec3(v[0][i], v[1][i], v[2][i]);
+                        };
+                        SlabSample s = make_slab_sample(frame, at(lanes.point), at(lanes.normal),
+                                                        at(lanes.dpdx), at(lanes.dpdy));
+                        s.width_factor *= lanes.width_scale[i];
+                        const float one = ink(params, lanes.energy[i], s);
+                        INFO("table " << int(table) << " lane " << i);
+                        // Equal up to the rounding of fused multiply-adds, where the compiler
+                        // uses them for one path and not the other.
+                        CHECK(batch[i] == Approx(one).margin(1e-5));
+                        ++compared;
+                    }
+                }
+            }
+    CHECK(compared == 3 * 2 * 8 * 8 * kLanes);
+}
