@@ -74,7 +74,7 @@ void OutlineTracer::begin_tile(int x0, int y0, int tile, ProbeRings& rings) cons
     rings.screen_side = i1 - rings.screen_i0 + 1;
     const std::size_t points = std::size_t(rings.screen_side) * std::size_t(rings.screen_side);
     rings.screen.resize(points);
-    rings.screen_traced.assign(points, 0);
+    rings.screen_state.assign(points, 0);
 }
 
 OutlineTracer::ScreenRange OutlineTracer::screen_range(int bx, int by,
@@ -115,7 +115,7 @@ void OutlineTracer::store_screen(std::size_t first, const LaneMask& mask, ProbeR
         ++rings.rays;
         const auto point = std::size_t(rings.screen_pending[first + std::size_t(lane)]);
         rings.screen[point] = surface(rings.packet, lane);
-        rings.screen_traced[point] = 1;
+        rings.screen_state[point] = kTraced;
     }
 }
 
@@ -135,11 +135,17 @@ bool OutlineTracer::screen_is_plain(const ScreenRange& range, ProbeRings& rings)
     const auto at = [&](int i, int j) -> const ProbeSurface& {
         return rings.screen[std::size_t(j * side + i)];
     };
+    // Whether point (i, j) and its neighbour (i - di, j - dj) are apart, worked out once.
+    const auto edge = [&](int i, int j, int di, int dj, std::uint8_t known, std::uint8_t bit) {
+        std::uint8_t& state = rings.screen_state[std::size_t(j * side + i)];
+        if (!(state & known)) state |= known | (apart(at(i, j), at(i - di, j - dj)) ? bit : 0);
+        return (state & bit) != 0;
+    };
     rings.plain = at(range.i0, range.j0);
     for (int j = range.j0; j <= range.j1; ++j)
         for (int i = range.i0; i <= range.i1; ++i) {
-            if (i > range.i0 && apart(at(i, j), at(i - 1, j))) return false;
-            if (j > range.j0 && apart(at(i, j), at(i, j - 1))) return false;
+            if (i > range.i0 && edge(i, j, 1, 0, kLeftKnown, kLeftApart)) return false;
+            if (j > range.j0 && edge(i, j, 0, 1, kUpKnown, kUpApart)) return false;
         }
     return true;
 }

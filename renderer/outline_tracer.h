@@ -33,9 +33,11 @@ struct ProbeRings {
     // in pixel coordinates, from (screen_i0, screen_j0), traced when a block first needs them
     // and shared by the tile's blocks, whose screens overlap.
     int screen_i0 = 0, screen_j0 = 0, screen_side = 0;
-    std::vector<ProbeSurface> screen;        ///< what the screen rays saw, by rows
-    std::vector<std::uint8_t> screen_traced; ///< whether each point is traced yet
-    std::vector<int> screen_pending;         ///< points to trace for the current block
+    std::vector<ProbeSurface> screen; ///< what the screen rays saw, by rows
+    /// Per point: traced yet, and whether it is apart from its left and upper neighbours, once
+    /// known (ScreenState bits). Blocks' screens overlap, so both are worked out once.
+    std::vector<std::uint8_t> screen_state;
+    std::vector<int> screen_pending; ///< points to trace for the current block
 
     // The block being rendered. Its rings are traced only once something in or around it
     // differs from what the screen saw; `plain` stands for a block the screen found plain.
@@ -78,7 +80,7 @@ class OutlineTracer {
         rings.screen_pending.clear();
         for (int j = range.j0; j <= range.j1; ++j)
             for (int i = range.i0; i <= range.i1; ++i)
-                if (!rings.screen_traced[std::size_t(j * rings.screen_side + i)])
+                if (!(rings.screen_state[std::size_t(j * rings.screen_side + i)] & kTraced))
                     rings.screen_pending.push_back(j * rings.screen_side + i);
         for (std::size_t first = 0; first < rings.screen_pending.size(); first += kPacketSize) {
             const LaneMask mask = fill_screen_packet(first, rings);
@@ -113,6 +115,14 @@ class OutlineTracer {
     static constexpr float kScreenSpacing = 1.25f;
 
   private:
+    /// ProbeRings::screen_state bits.
+    enum ScreenState : std::uint8_t {
+        kTraced = 1,
+        kLeftKnown = 2,
+        kLeftApart = 4,
+        kUpKnown = 8,
+        kUpApart = 16,
+    };
     /// The lattice points around one block, as indices into the tile's screen.
     struct ScreenRange {
         int i0, j0, i1, j1;
