@@ -25,7 +25,7 @@ void stepped_lanes(const HatchParams& params, const GridFrame& frame, const Samp
     float result[kLanes];
     for (int i = 0; i < kLanes; ++i) {
         const float e = in.energy[i];
-        const float gap = detail::adapted_gap(g0, k, e);
+        const float gap = detail::adapted_gap(g0, k, e), inv_gap = 1.0f / gap;
         const float width = detail::adapted_width(w0, k, e);
         const float rx = in.point[0][i] - origin.x, ry = in.point[1][i] - origin.y,
                     rz = in.point[2][i] - origin.z;
@@ -41,11 +41,11 @@ void stepped_lanes(const HatchParams& params, const GridFrame& frame, const Samp
                 const float ay =
                     axis.x * in.dpdy[0][i] + axis.y * in.dpdy[1][i] + axis.z * in.dpdy[2][i];
                 const float half_extent = 0.5f * std::sqrt(ax * ax + ay * ay) * inv_scale;
-                return detail::slab_coverage(u, gap, half_width, half_extent);
+                return detail::slab_coverage(u, gap, inv_gap, half_width, half_extent);
             } else if constexpr (mode == Antialias::paper) {
                 return detail::paper_blend(u, gap, half_width);
             } else {
-                return detail::slab_coverage(u, gap, half_width, 0.0f);
+                return detail::slab_coverage(u, gap, inv_gap, half_width, 0.0f);
             }
         };
         result[i] = detail::pattern_coverage(table, slab(a0), slab(a1), slab(a2));

@@ -30,9 +30,14 @@ inline float width_factor_from_cosine(float c) {
     return std::sqrt(std::max(0.0f, 1.0f - c * c));
 }
 
-/// Position of u within its period, in [0, gap).
+/// Position of u within its period, in [0, gap]; `inv_gap` is 1 / gap. (The product can round
+/// to just below a whole period where the quotient would not; every use below is continuous
+/// across period boundaries, so that changes nothing but the last bit.)
+inline float in_period(float u, float gap, float inv_gap) {
+    return u - gap * std::floor(u * inv_gap);
+}
 inline float in_period(float u, float gap) {
-    return u - gap * std::floor(u / gap);
+    return in_period(u, gap, 1.0f / gap);
 }
 
 inline float nearest_plane_distance(float u, float gap) {
@@ -40,14 +45,15 @@ inline float nearest_plane_distance(float u, float gap) {
     return std::clamp(std::min(r, gap - r), 0.0f, 0.5f * gap);
 }
 
-/// See hatch::slab_coverage. Every case is computed and the right one selected at the end.
-inline float slab_coverage(float u, float gap, float half_width, float half_extent) {
-    const float r = in_period(u, gap);
+/// See hatch::slab_coverage; `inv_gap` is 1 / gap, which a caller with several slab sets of one
+/// gap divides once. Every case is computed and the right one selected at the end.
+inline float slab_coverage(float u, float gap, float inv_gap, float half_width, float half_extent) {
+    const float r = in_period(u, gap, inv_gap);
     const float point = std::min(r, gap - r) <= half_width ? 1.0f : 0.0f;
     // Ink accumulated from 0 to x: 2w per whole period, plus the partial slabs of the last one
     // (a period [0, gap) is inked on [0, w] and [gap - w, gap)).
-    const auto cumulative = [gap, half_width](float x) {
-        const float periods = std::floor(x / gap);
+    const auto cumulative = [gap, inv_gap, half_width](float x) {
+        const float periods = std::floor(x * inv_gap);
         const float s = x - periods * gap;
         return periods * 2.0f * half_width + std::min(s, half_width) +
                std::max(0.0f, s - (gap - half_width));
@@ -60,6 +66,9 @@ inline float slab_coverage(float u, float gap, float half_width, float half_exte
     float c = half_extent < 1e-3f * gap ? point : box;
     c = half_width >= 0.5f * gap ? 1.0f : c;
     return half_width > 0.0f ? c : 0.0f; // parallel to the set: no lines, even on a plane
+}
+inline float slab_coverage(float u, float gap, float half_width, float half_extent) {
+    return slab_coverage(u, gap, 1.0f / gap, half_width, half_extent);
 }
 
 inline float paper_blend(float u, float gap, float half_width) {
