@@ -36,14 +36,22 @@ if(INKGRID_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
-# Tricky: the x86-64 baseline has no SSE4.1, so every floor() in the hatch code would be a slow
-# emulation; x86-64-v2 (SSE4.2, every x86 CPU since about 2009) turns it into one instruction.
-# Embree picks its own ISA at run time either way.
-include(CheckCXXCompilerFlag)
-check_cxx_compiler_flag(-march=x86-64-v2 INKGRID_HAS_X86_64_V2)
-option(INKGRID_X86_64_V2 "Compile for x86-64-v2 (SSE4.2) where the compiler supports it" ON)
-if(INKGRID_X86_64_V2 AND INKGRID_HAS_X86_64_V2)
-  add_compile_options(-march=x86-64-v2)
+# The instruction set our code is compiled for (Embree picks its own at run time either way).
+# "native", the default, is the building machine's CPU: the packet loops then run 8 lanes wide
+# with AVX2 where it has it (about 6 % faster on the bunny than x86-64-v2), but the binary may not
+# run on an older CPU. "x86-64-v2" (SSE4.2) runs on every x86 CPU since about 2009; the plain
+# x86-64 baseline has no SSE4.1, so every floor() in the hatch code would be a slow emulation.
+# An empty value leaves the compiler's default.
+set(INKGRID_ARCH "native" CACHE STRING
+    "-march= for inkgrid's code: native (this machine), x86-64-v2 (portable), or empty")
+if(INKGRID_ARCH)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=${INKGRID_ARCH} INKGRID_HAS_ARCH_${INKGRID_ARCH})
+  if(INKGRID_HAS_ARCH_${INKGRID_ARCH})
+    add_compile_options(-march=${INKGRID_ARCH})
+  else()
+    message(WARNING "The compiler does not take -march=${INKGRID_ARCH}; using its default")
+  endif()
 endif()
 
 # Neither changes a single result: inkgrid never reads errno after a math call nor traps on

@@ -195,9 +195,12 @@ TEST_CASE("ink_lanes gives what ink gives one sample at a time, in every mode", 
                         s.width_factor *= lanes.width_scale[i];
                         const float one = ink(params, lanes.energy[i], s);
                         INFO("table " << int(table) << " lane " << i);
-                        // Equal up to the rounding of fused multiply-adds, where the compiler
-                        // uses them for one path and not the other.
-                        CHECK(batch[i] == Approx(one).margin(1e-5));
+                        // Equal up to rounding: where the compiler fuses multiply-adds in one
+                        // path and not the other (AVX2 builds), the box filter divides the
+                        // difference of two running sums by a footprint of at least a
+                        // thousandth of a gap, which turns a few units in their last place into
+                        // a few 1e-4 (measured: 3e-4). A swapped slab set is off by far more.
+                        CHECK(batch[i] == Approx(one).margin(1e-3));
                         ++compared;
                     }
                 }
