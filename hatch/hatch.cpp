@@ -52,11 +52,6 @@ SlabSample make_slab_sample(const GridFrame& frame, glm::vec3 point, glm::vec3 n
     return s;
 }
 
-float energy(glm::vec3 lit_color) {
-    const float e = std::max({lit_color.r, lit_color.g, lit_color.b});
-    return std::clamp(e, 0.0f, 1.0f);
-}
-
 float adapted_gap(float g0, float k, float energy) {
     return detail::adapted_gap(g0, k, energy);
 }

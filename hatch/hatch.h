@@ -62,8 +62,13 @@ struct SlabSample {
 SlabSample make_slab_sample(const GridFrame& frame, glm::vec3 point, glm::vec3 normal,
                             glm::vec3 dpdx, glm::vec3 dpdy);
 
-/// E = max(r, g, b) of the lit colour, clamped to [0, 1].
-float energy(glm::vec3 lit_color);
+/// E = max(r, g, b) of the lit colour, clamped to [0, 1]. Inline, so that loops over many
+/// samples vectorise.
+inline float energy(glm::vec3 lit_color) {
+    const float e = lit_color.r > lit_color.g ? lit_color.r : lit_color.g;
+    const float m = e > lit_color.b ? e : lit_color.b;
+    return m < 0.0f ? 0.0f : (m > 1.0f ? 1.0f : m);
+}
 
 /// g(E) = g0 2^floor(k E).
 float adapted_gap(float g0, float k, float energy);

@@ -22,13 +22,16 @@ class PinholeCamera {
         return q * (1.0f / std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z));
     }
     /// Derivatives of the unit direction with respect to x and y (per pixel) at direction `d`.
-    void direction_differentials(glm::vec3 d, glm::vec3& ddx, glm::vec3& ddy) const;
-
-    /// The pieces of direction() and direction_differentials(), for loops over many rays.
-    glm::vec3 forward() const { return forward_; }
-    glm::vec3 top_left() const { return top_left_; }
-    glm::vec3 step_x() const { return step_x_; }
-    glm::vec3 step_y() const { return step_y_; }
+    /// Inline, so that loops over a packet's rays vectorise.
+    void direction_differentials(glm::vec3 d, glm::vec3& ddx, glm::vec3& ddy) const {
+        // d = q / |q| with q linear in (x, y), so dd = (dq - d (d . dq)) / |q|. The steps are
+        // perpendicular to the forward axis f and q . f = 1, hence 1 / |q| = d . f.
+        const float inv_len = d.x * forward_.x + d.y * forward_.y + d.z * forward_.z;
+        const float along_x = d.x * step_x_.x + d.y * step_x_.y + d.z * step_x_.z;
+        const float along_y = d.x * step_y_.x + d.y * step_y_.y + d.z * step_y_.z;
+        ddx = (step_x_ - d * along_x) * inv_len;
+        ddy = (step_y_ - d * along_y) * inv_len;
+    }
 
   private:
     glm::vec3 origin_;

@@ -84,12 +84,12 @@ struct alignas(64) LightLanes {
 
 /// The shading of one sample per lane, computed a packet at a time.
 struct alignas(64) ShadingLanes {
-    LaneFloats dpdx[3], dpdy[3]; ///< the footprint on the tangent plane, one stratum wide
-    LaneFloats pixel;            ///< one pixel at the hit's depth, world units
+    LaneFloats pixel; ///< one pixel at the hit's depth, world units
     LaneFloats kd[3], ks[3], shininess;
     LaneFloats lit[3];   ///< Phong colour
     LaneFloats specular; ///< (R.V)^n of the light being added
     LaneFloats ink;
+    /// The hatch's input; its dpdx and dpdy are also the footprint the textures filter over.
     hatch::SampleLanes hatch;
 };
 
@@ -233,7 +233,6 @@ class FrameRenderer {
     /// Fills the primary packet with sample s of each pixel of the block at (bx, by).
     void camera_rays(Scratch& scratch, int bx, int by, int s) const {
         const ImageSettings& settings = scene_.image;
-        RayPacket& r = scratch.rays.ray;
         const glm::vec3 eye = camera_.origin();
         const glm::ivec2 strata = strata_;
         const std::uint32_t seed = settings.seed;
@@ -249,16 +248,7 @@ class FrameRenderer {
             scratch.jitter_y[lane] = sample.jitter.y;
             scratch.centre_x[lane] = sample.offset.x - 0.5f - sample.jitter.x / float(strata.x);
             scratch.centre_y[lane] = sample.offset.y - 0.5f - sample.jitter.y / float(strata.y);
-            r.org_x[lane] = eye.x, r.org_y[lane] = eye.y, r.org_z[lane] = eye.z;
-            r.dir_x[lane] = d.x, r.dir_y[lane] = d.y, r.dir_z[lane] = d.z;
-            r.tnear[lane] = 0.0f;
-            r.tfar[lane] = std::numeric_limits<float>::infinity();
-            r.time[lane] = 0.0f;
-            r.mask[lane] = 0xffffffffu;
-            r.id[lane] = std::uint32_t(lane);
-            r.flags[lane] = 0;
-            scratch.rays.geom_id[lane] = kNoHit;
-            scratch.rays.inst_id[lane] = kNoHit;
+            set_ray(scratch.rays, lane, eye, d);
         }
     }
 
@@ -282,8 +272,9 @@ class FrameRenderer {
         s.curved = hit.object->object->kind == ShapeKind::sphere;
         s.position = glm::vec3(h.position[0][lane], h.position[1][lane], h.position[2][lane]);
         s.ng = glm::vec3(h.ng[0][lane], h.ng[1][lane], h.ng[2][lane]);
-        s.dir = hit.dir;
-        s.t = hit.t;
+        const RayPacket& r = scratch.rays.ray;
+        s.dir = glm::vec3(r.dir_x[lane], r.dir_y[lane], r.dir_z[lane]);
+        s.t = r.tfar[lane];
         return s;
     }
 
@@ -306,8 +297,6 @@ class FrameRenderer {
             return;
         }
         const RayPacket& r = scratch.rays.ray;
-        hit.dir = glm::vec3(r.dir_x[lane], r.dir_y[lane], r.dir_z[lane]);
-        hit.t = r.tfar[lane];
         hit.object = &objects_[geom];
         const Object& object = *hit.object->object;
         const std::uint32_t prim = rays.prim_id[lane];
@@ -317,7 +306,8 @@ class FrameRenderer {
         if (object.kind == ShapeKind::sphere) {
             const glm::vec3 p = surface_point(
                 object, prim, {},
-                glm::vec3(r.org_x[lane], r.org_y[lane], r.org_z[lane]) + hit.t * hit.dir);
+                glm::vec3(r.org_x[lane], r.org_y[lane], r.org_z[lane]) +
+                    r.tfar[lane] * glm::vec3(r.dir_x[lane], r.dir_y[lane], r.dir_z[lane]));
             const glm::vec3 ng = glm::normalize(p - object.sphere.center);
             hit.uv = sphere_uv(glm::transpose(object.rotation) * ng);
             set(g.p0, p), set(g.ng, ng);
@@ -362,8 +352,7 @@ class FrameRenderer {
             const float u = g.u[i], v = g.v[i], w = 1.0f - u - v;
             float n[3], ng[3];
             for (int c = 0; c < 3; ++c) {
-                // Interpolated from the vertices, as Waechter and Binder do (surface_point()).
-                out.position[c][i] = g.p0[c][i] + u * g.e1[c][i] + v * g.e2[c][i];
+                out.position[c][i] = triangle_point(g.p0[c][i], g.e1[c][i], g.e2[c][i], u, v);
                 n[c] = w * g.n0[c][i] + u * g.n1[c][i] + v * g.n2[c][i];
             }
             const float ng_length = std::sqrt(g.ng[0][i] * g.ng[0][i] + g.ng[1][i] * g.ng[1][i] +
@@ -422,18 +411,8 @@ class FrameRenderer {
             const float oz = offset_coordinate(h.position[2][i], h.ng[2][i]);
             // Embree's packet traversal asserts that even masked-off lanes hold valid rays, so
             // those get an empty segment instead of whatever their lane computed.
-            shadow.org_x[i] = lit ? ox : 0.0f;
-            shadow.org_y[i] = lit ? oy : 0.0f;
-            shadow.org_z[i] = lit ? oz : 0.0f;
-            shadow.dir_x[i] = lit ? tx : 0.0f;
-            shadow.dir_y[i] = lit ? ty : 0.0f;
-            shadow.dir_z[i] = lit ? tz : 1.0f;
-            shadow.tnear[i] = 0.0f;
-            shadow.tfar[i] = lit ? tfar : 0.0f;
-            shadow.time[i] = 0.0f;
-            shadow.mask[i] = 0xffffffffu;
-            shadow.id[i] = std::uint32_t(i);
-            shadow.flags[i] = 0;
+            set_ray(shadow, i, {lit ? ox : 0.0f, lit ? oy : 0.0f, lit ? oz : 0.0f},
+                    {lit ? tx : 0.0f, lit ? ty : 0.0f, lit ? tz : 1.0f}, lit ? tfar : 0.0f);
         }
     }
 
@@ -472,18 +451,13 @@ class FrameRenderer {
         ShadingLanes& out = scratch.shading;
 
         // 1. The sample's footprint on the surface: the camera's ray differentials, one stratum
-        //    wide, carried to the tangent plane (Igehy 1999). See direction_differentials().
-        const glm::vec3 f = camera_.forward(), sx = camera_.step_x(), sy = camera_.step_y();
+        //    wide, carried to the tangent plane (Igehy 1999), straight into the hatch's lanes.
+        hatch::SampleLanes& in = out.hatch;
         const float strata_x = float(strata_.x), strata_y = float(strata_.y);
         for (int i = 0; i < kPacketSize; ++i) {
             const float dx = r.dir_x[i], dy = r.dir_y[i], dz = r.dir_z[i], t = r.tfar[i];
-            const float inv_len = dx * f.x + dy * f.y + dz * f.z;
-            const float along_x = dx * sx.x + dy * sx.y + dz * sx.z;
-            const float along_y = dx * sy.x + dy * sy.y + dz * sy.z;
-            const float ddx[3] = {(sx.x - dx * along_x) * inv_len, (sx.y - dy * along_x) * inv_len,
-                                  (sx.z - dz * along_x) * inv_len};
-            const float ddy[3] = {(sy.x - dx * along_y) * inv_len, (sy.y - dy * along_y) * inv_len,
-                                  (sy.z - dz * along_y) * inv_len};
+            glm::vec3 ddx, ddy;
+            camera_.direction_differentials({dx, dy, dz}, ddx, ddy);
             out.pixel[i] = t * std::sqrt(ddx[0] * ddx[0] + ddx[1] * ddx[1] + ddx[2] * ddx[2]);
             const float nx = h.ng[0][i], ny = h.ng[1][i], nz = h.ng[2][i];
             const float cos_incidence = std::min(dx * nx + dy * ny + dz * nz, -1e-4f);
@@ -496,8 +470,8 @@ class FrameRenderer {
             const float kx = (px[0] * nx + px[1] * ny + px[2] * nz) / cos_incidence;
             const float ky = (py[0] * nx + py[1] * ny + py[2] * nz) / cos_incidence;
             for (int c = 0; c < 3; ++c) {
-                out.dpdx[c][i] = px[c] - kx * d[c];
-                out.dpdy[c][i] = py[c] - ky * d[c];
+                in.dpdx[c][i] = px[c] - kx * d[c];
+                in.dpdy[c][i] = py[c] - ky * d[c];
             }
         }
 
@@ -507,8 +481,8 @@ class FrameRenderer {
             if (!hit.valid || hit.material->diffuse_texture == kNoTexture) continue;
             const Material& m = *hit.material;
             const glm::vec3 position(h.position[0][i], h.position[1][i], h.position[2][i]);
-            const glm::vec3 dpdx(out.dpdx[0][i], out.dpdx[1][i], out.dpdx[2][i]);
-            const glm::vec3 dpdy(out.dpdy[0][i], out.dpdy[1][i], out.dpdy[2][i]);
+            const glm::vec3 dpdx(in.dpdx[0][i], in.dpdx[1][i], in.dpdx[2][i]);
+            const glm::vec3 dpdy(in.dpdy[0][i], in.dpdy[1][i], in.dpdy[2][i]);
             const glm::vec2 duvdx = uv_differential(hit, position, dpdx) * m.uv_scale;
             const glm::vec2 duvdy = uv_differential(hit, position, dpdy) * m.uv_scale;
             const glm::vec2 centre =
@@ -549,16 +523,12 @@ class FrameRenderer {
         }
 
         // 4. The hatch grid, once for each object the packet sees (usually one).
-        hatch::SampleLanes& in = out.hatch;
         for (int i = 0; i < kPacketSize; ++i) {
-            in.energy[i] = std::clamp(
-                std::max(std::max(out.lit[0][i], out.lit[1][i]), out.lit[2][i]), 0.0f, 1.0f);
+            in.energy[i] = hatch::energy({out.lit[0][i], out.lit[1][i], out.lit[2][i]});
             for (int c = 0; c < 3; ++c) {
-                in.point[c][i] = h.position[c][i] - scratch.jitter_x[i] * out.dpdx[c][i] -
-                                 scratch.jitter_y[i] * out.dpdy[c][i];
+                in.point[c][i] = h.position[c][i] - scratch.jitter_x[i] * in.dpdx[c][i] -
+                                 scratch.jitter_y[i] * in.dpdy[c][i];
                 in.normal[c][i] = h.normal[c][i];
-                in.dpdx[c][i] = out.dpdx[c][i];
-                in.dpdy[c][i] = out.dpdy[c][i];
             }
         }
         std::uint32_t pending = 0; // lanes whose object has not been hatched yet
@@ -604,7 +574,7 @@ class FrameRenderer {
         v.surface = surface_color;
         v.ink = ink;
         v.energy = s.hatch.energy[lane];
-        v.depth = hit.t;
+        v.depth = scratch.rays.ray.tfar[lane];
         const LaneHits& h = scratch.lanes;
         v.normal = glm::vec3(h.normal[0][lane], h.normal[1][lane], h.normal[2][lane]);
         v.id_color = hit.object->id_color;

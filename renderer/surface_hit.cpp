@@ -33,12 +33,13 @@ glm::vec3 surface_point(const Object& object, std::uint32_t prim, glm::vec2 bary
     }
     const Mesh& mesh = object.mesh;
     if (prim >= mesh.triangles.size()) return traced;
-    // Interpolated from the vertices, as Waechter and Binder do: its error is a few units in
-    // the last place of the vertex coordinates, whatever the distance along the ray.
     const glm::uvec3 tri = mesh.triangles[prim];
     const glm::vec3 v0 = mesh.positions[tri.x];
-    return v0 + barycentric.x * (mesh.positions[tri.y] - v0) +
-           barycentric.y * (mesh.positions[tri.z] - v0);
+    const glm::vec3 e1 = mesh.positions[tri.y] - v0, e2 = mesh.positions[tri.z] - v0;
+    glm::vec3 p;
+    for (int c = 0; c < 3; ++c)
+        p[c] = triangle_point(v0[c], e1[c], e2[c], barycentric.x, barycentric.y);
+    return p;
 }
 
 glm::vec2 sphere_uv(glm::vec3 local) {

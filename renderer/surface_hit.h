@@ -23,14 +23,12 @@ struct ObjectShading {
     glm::vec3 id_color;
 };
 
-/// Hit data of one lane, gathered from the packet for shading. The surface point and normals
-/// are kept apart, four or eight lanes at a time (render.cpp's LaneHits).
+/// Hit data of one lane, gathered from the packet for shading. The ray, the surface point and
+/// normals stay in structure-of-arrays form (the packet, render.cpp's LaneHits).
 struct Hit {
     bool valid = false;
     const ObjectShading* object = nullptr;
     const Material* material = nullptr;
-    glm::vec3 dir{0.0f};
-    float t = 0.0f;
     glm::vec2 uv{0.0f};
     // Texture-coordinate differentials come from the triangle's edges and their uv deltas (for
     // spheres, from the analytic mapping).
@@ -40,6 +38,14 @@ struct Hit {
 
 /// Distinct colours for neighbouring ids: hues spaced by the golden ratio.
 glm::vec3 object_id_color(std::size_t index);
+
+/// Coordinate of the point at barycentrics (u, v) of a triangle with first vertex coordinate
+/// `v0` and edge coordinates `e1`, `e2`: interpolated from the vertices, as Waechter and Binder
+/// do, its error is a few units in the last place of the vertex coordinates, whatever the
+/// distance along the ray. Per coordinate, so that loops over a packet vectorise.
+inline float triangle_point(float v0, float e1, float e2, float u, float v) {
+    return v0 + u * e1 + v * e2;
+}
 
 /// The hit point recomputed on the object's surface: the traced point o + t d carries an error
 /// of the size of |o| + t along the ray, the recomputed one only that of its own coordinates,

@@ -8,6 +8,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "input_error_of.h"
+
 using namespace inkgrid;
 using Catch::Matchers::Contains;
 
@@ -28,12 +30,7 @@ Image ramp() {
 }
 
 std::string error_of(auto&& f) {
-    try {
-        f();
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    return "(no error)";
+    return inkgrid::test::input_error_of(f);
 }
 } // namespace
 

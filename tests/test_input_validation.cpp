@@ -16,6 +16,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "input_error_of.h"
 #include "scratch_dir.h"
 
 using namespace inkgrid;
@@ -27,22 +28,12 @@ namespace {
 const inkgrid::test::ScratchDir kScratch("inkgrid-test-validation");
 
 std::string error_of(const std::string& json, const LoadOptions& options = {}) {
-    try {
-        parse_scene(json, "bad.json", kScratch.path(), options);
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    return "(no error)";
+    return inkgrid::test::input_error_of(
+        [&] { parse_scene(json, "bad.json", kScratch.path(), options); });
 }
 
 std::string obj_error(const std::string& obj_text) {
-    const auto path = kScratch.write("bad.obj", obj_text);
-    try {
-        load_obj(path);
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    return "(no error)";
+    return inkgrid::test::obj_error(kScratch, obj_text);
 }
 
 constexpr const char* kTriangle = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";

@@ -5,6 +5,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "input_error_of.h"
+
 using namespace inkgrid;
 using Catch::Matchers::Contains;
 
@@ -14,12 +16,7 @@ Scene parse(const std::string& json) {
 }
 
 std::string error_of(const std::string& json) {
-    try {
-        parse(json);
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    return "(no error)";
+    return inkgrid::test::input_error_of([&] { parse(json); });
 }
 
 const Style& style_of(const Scene& scene, std::size_t object) {

@@ -10,6 +10,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "input_error_of.h"
 #include "scratch_dir.h"
 
 using namespace inkgrid;
@@ -19,25 +20,14 @@ namespace {
 const std::filesystem::path kScenes = std::filesystem::path(INKGRID_SOURCE_DIR) / "assets/scenes";
 
 std::string error_of(const std::string& json) {
-    try {
-        parse_scene(json, "bad.json", kScenes);
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    return "(no error)";
+    return inkgrid::test::input_error_of([&] { parse_scene(json, "bad.json", kScenes); });
 }
 
 /// The folder for files a test writes.
 const inkgrid::test::ScratchDir kScratch("inkgrid-test-loader");
 
 std::string obj_error(const std::string& obj_text) {
-    const auto path = kScratch.write("bad.obj", obj_text);
-    try {
-        load_obj(path);
-    } catch (const InputError& e) {
-        return e.what();
-    }
-    return "(no error)";
+    return inkgrid::test::obj_error(kScratch, obj_text);
 }
 } // namespace
 
