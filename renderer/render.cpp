@@ -69,11 +69,9 @@ struct alignas(64) LaneHits {
 /// What prepare_hit() gathers for each lane from its object, for the arithmetic that
 /// prepare_hits() then runs over all lanes at once.
 struct alignas(64) VertexLanes {
-    LaneFloats u, v;                ///< barycentrics; 0 for a sphere or no hit
-    LaneFloats p0[3], e1[3], e2[3]; ///< first vertex, edges to the others; a sphere's point in p0
-    LaneFloats ng[3];               ///< unnormalised geometric normal
-    LaneFloats n0[3], n1[3], n2[3]; ///< vertex normals
-    LaneFloats smooth;              ///< 1 where the vertex normals are interpolated, else 0
+    LaneFloats ng[3];  ///< unnormalised geometric normal
+    LaneFloats n[3];   ///< the vertex normals interpolated, unnormalised
+    LaneFloats smooth; ///< 1 where the vertex normals are interpolated, else 0
 };
 
 /// One light as seen from each lane.
@@ -89,6 +87,7 @@ struct alignas(64) ShadingLanes {
     LaneFloats lit[3];   ///< Phong colour
     LaneFloats specular; ///< (R.V)^n of the light being added
     LaneFloats ink;
+    LaneFloats beauty[3]; ///< the sample's colour, hatched, before outlines
     /// The hatch's input; its dpdx and dpdy are also the footprint the textures filter over.
     hatch::SampleLanes hatch;
 };
@@ -111,8 +110,8 @@ struct Scratch {
     /// The centre of each sample's stratum, from its pixel's centre: outline coverage is that of
     /// the stratum's box, so that the boxes of a pixel tile it.
     LaneFloats centre_x{}, centre_y{};
-    ProbeRings rings;                            ///< the block's outline probes
-    std::array<glm::vec3, kPacketSize> beauty{}; ///< the block's sum over its samples so far
+    ProbeRings rings;       ///< the block's outline probes
+    LaneFloats beauty[3]{}; ///< the block's sum over its samples so far
 };
 
 class FrameRenderer {
@@ -149,12 +148,16 @@ class FrameRenderer {
         for (int by = y0; by < y1; by += kBlockSize)
             for (int bx = x0; bx < x1; bx += kBlockSize) {
                 if (cancelled()) {
-                    scale_tile(x0, y0, x1, y1, 0.0f);
+                    clear_tile(x0, y0, x1, y1);
                     return false;
                 }
                 render_block(bx, by, x1, y1, scratch);
             }
-        scale_tile(x0, y0, x1, y1, 1.0f / float(scene_.image.spp));
+        // The beauty image gets each block's mean; the AOVs gather their sums in the image.
+        const float weight = 1.0f / float(scene_.image.spp);
+        for (auto& [aov, image] : aovs_)
+            for (int y = y0; y < y1; ++y)
+                for (float* p = image.at(x0, y); p != image.at(x1, y); ++p) *p *= weight;
         return true;
     }
 
@@ -166,13 +169,11 @@ class FrameRenderer {
     RenderResult take_result() { return {std::move(beauty_), std::move(aovs_), {}}; }
 
   private:
-    void scale_tile(int x0, int y0, int x1, int y1, float weight) {
-        for (int y = y0; y < y1; ++y)
-            for (int x = x0; x < x1; ++x) {
-                for (int c = 0; c < 3; ++c) beauty_.at(x, y)[c] *= weight;
-                for (auto& [aov, image] : aovs_)
-                    for (int c = 0; c < image.channels; ++c) image.at(x, y)[c] *= weight;
-            }
+    void clear_tile(int x0, int y0, int x1, int y1) {
+        for (int y = y0; y < y1; ++y) {
+            std::fill(beauty_.at(x0, y), beauty_.at(x1, y), 0.0f);
+            for (auto& [aov, image] : aovs_) std::fill(image.at(x0, y), image.at(x1, y), 0.0f);
+        }
     }
 
     void render_block(int bx, int by, int x1, int y1, Scratch& scratch) {
@@ -190,7 +191,9 @@ class FrameRenderer {
                                   [&](RayHitPacket& probes, const LaneMask& mask) {
                                       traced(scratch, [&] { intersect(mask, probes); });
                                   });
-        scratch.beauty.fill(glm::vec3(0.0f));
+        for (auto& channel : scratch.beauty)
+            std::fill(std::begin(channel), std::end(channel), 0.0f);
+        const bool per_lane = outlines_.active() || !aovs_.empty();
         for (int s = 0; s < scene_.image.spp; ++s) {
             // 1. One primary ray per pixel of the 4x4 block, all for sample s.
             camera_rays(scratch, bx, by, s);
@@ -201,32 +204,37 @@ class FrameRenderer {
             for (int lane = 0; lane < kPacketSize; ++lane)
                 prepare_hit(scratch, lane, active.lane[lane] != 0);
             prepare_hits(scratch.vertices, scratch.rays.ray, scratch.lanes);
+            if (options_.shade) gather_materials(scratch);
             for (std::size_t l = 0; l < scene_.lights.size(); ++l) trace_shadows(scratch, l);
 
             // 3. Shade all lanes, ink the outlines over the hatching, and accumulate.
             if (!options_.shade) continue;
             shade(scratch);
-            for (int lane = 0; lane < kPacketSize; ++lane) {
-                if (!active.lane[lane]) continue;
-                SampleValues v = sample_values(scratch, lane);
-                if (outlines_.active()) {
-                    const OutlineSample line =
-                        outlines_.sample(scratch.rings, lane, probe_surface(scratch, lane),
-                                         {scratch.centre_x[lane], scratch.centre_y[lane]}, embree_);
-                    v.beauty += line.coverage * (line.color - v.beauty);
-                    v.outline = line.coverage;
+            ShadingLanes& shaded = scratch.shading;
+            if (per_lane)
+                for (int lane = 0; lane < kPacketSize; ++lane) {
+                    if (!active.lane[lane]) continue;
+                    SampleValues v = sample_values(scratch, lane);
+                    if (outlines_.active()) {
+                        const OutlineSample line = outlines_.sample(
+                            scratch.rings, lane, probe_surface(scratch, lane),
+                            {scratch.centre_x[lane], scratch.centre_y[lane]}, embree_);
+                        v.beauty += line.coverage * (line.color - v.beauty);
+                        v.outline = line.coverage;
+                    }
+                    for (int c = 0; c < 3; ++c) shaded.beauty[c][lane] = v.beauty[c];
+                    accumulate_aovs(bx + lane % kBlockSize, by + lane / kBlockSize, v);
                 }
-                scratch.beauty[lane] += v.beauty;
-                accumulate_aovs(bx + lane % kBlockSize, by + lane / kBlockSize, v);
-            }
+            for (int c = 0; c < 3; ++c)
+                for (int i = 0; i < kPacketSize; ++i) scratch.beauty[c][i] += shaded.beauty[c][i];
         }
         // The beauty image once per block, not once per sample: its pixels are seldom in cache.
         if (!options_.shade) return;
+        const float weight = 1.0f / float(scene_.image.spp);
         for (int lane = 0; lane < kPacketSize; ++lane) {
             if (!active.lane[lane]) continue;
             float* b = beauty_.at(bx + lane % kBlockSize, by + lane / kBlockSize);
-            b[0] += scratch.beauty[lane].r, b[1] += scratch.beauty[lane].g;
-            b[2] += scratch.beauty[lane].b;
+            for (int c = 0; c < 3; ++c) b[c] = scratch.beauty[c][lane] * weight;
         }
     }
 
@@ -279,89 +287,110 @@ class FrameRenderer {
     }
 
     /// Gathers what lane `lane`'s hit needs from its object; prepare_hits() finishes it.
+    /// Tricky: a core retires one store a cycle, and this runs once per lane, so it stores only
+    /// what the lane loops need: the point and the normal are interpolated here rather than
+    /// their vertices copied out, and texture coordinates only for textured materials.
     void prepare_hit(Scratch& scratch, int lane, bool was_traced) const {
         const RayHitPacket& rays = scratch.rays;
         Hit& hit = scratch.hits[lane];
         VertexLanes& g = scratch.vertices;
+        LaneHits& out = scratch.lanes;
         const std::uint32_t geom = rays.geom_id[lane];
         hit.valid = was_traced && geom != kNoHit;
-        scratch.lanes.valid.lane[lane] = hit.valid ? -1 : 0;
-        // Whatever the lane held before stays finite; with u = v = 0 and no smooth normals, the
-        // lane's point is p0 and its normals ng.
-        g.u[lane] = g.v[lane] = g.smooth[lane] = 0.0f;
+        out.valid.lane[lane] = hit.valid ? -1 : 0;
         const auto set = [lane](LaneFloats(&to)[3], glm::vec3 value) {
             to[0][lane] = value.x, to[1][lane] = value.y, to[2][lane] = value.z;
         };
+        // Whatever the lane held before stays finite; with no smooth normals, its normals are ng.
+        g.smooth[lane] = 0.0f;
         if (!hit.valid) {
-            set(g.p0, glm::vec3(0.0f)), set(g.ng, glm::vec3(0.0f, 0.0f, 1.0f));
+            set(out.position, glm::vec3(0.0f)), set(g.ng, glm::vec3(0.0f, 0.0f, 1.0f));
+            hit.material = nullptr;
             return;
         }
-        const RayPacket& r = scratch.rays.ray;
         hit.object = &objects_[geom];
         const Object& object = *hit.object->object;
         const std::uint32_t prim = rays.prim_id[lane];
-        // Lanes are reused: clear what only some surfaces set.
-        hit.uv = glm::vec2(0.0f);
-        hit.duv1 = hit.duv2 = glm::vec2(0.0f);
+        hit.material = &scene_.materials[material_index(object, prim)];
+        const bool textured = hit.material->diffuse_texture != kNoTexture;
         if (object.kind == ShapeKind::sphere) {
+            const RayPacket& r = rays.ray;
             const glm::vec3 p = surface_point(
                 object, prim, {},
                 glm::vec3(r.org_x[lane], r.org_y[lane], r.org_z[lane]) +
                     r.tfar[lane] * glm::vec3(r.dir_x[lane], r.dir_y[lane], r.dir_z[lane]));
             const glm::vec3 ng = glm::normalize(p - object.sphere.center);
-            hit.uv = sphere_uv(glm::transpose(object.rotation) * ng);
-            set(g.p0, p), set(g.ng, ng);
-        } else {
-            const Mesh& mesh = object.mesh;
-            const glm::uvec3 tri = mesh.triangles[prim];
-            const glm::vec3 v0 = mesh.positions[tri.x];
-            const glm::vec3 e1 = mesh.positions[tri.y] - v0, e2 = mesh.positions[tri.z] - v0;
-            const float u = rays.u[lane], v = rays.v[lane];
-            g.u[lane] = u, g.v[lane] = v;
-            set(g.p0, v0), set(g.e1, e1), set(g.e2, e2);
-            set(g.ng, glm::vec3(rays.ng_x[lane], rays.ng_y[lane], rays.ng_z[lane]));
-            if (!mesh.normals.empty()) {
-                set(g.n0, mesh.normals[tri.x]), set(g.n1, mesh.normals[tri.y]);
-                set(g.n2, mesh.normals[tri.z]);
-                g.smooth[lane] = 1.0f;
-            }
-            if (!mesh.uvs.empty()) {
-                hit.uv =
-                    (1.0f - u - v) * mesh.uvs[tri.x] + u * mesh.uvs[tri.y] + v * mesh.uvs[tri.z];
-                hit.edge1 = e1, hit.edge2 = e2;
-                hit.duv1 = mesh.uvs[tri.y] - mesh.uvs[tri.x];
-                hit.duv2 = mesh.uvs[tri.z] - mesh.uvs[tri.x];
-            }
+            if (textured) hit.uv = sphere_uv(glm::transpose(object.rotation) * ng);
+            set(out.position, p), set(g.ng, ng);
+            return;
         }
-        hit.material = &scene_.materials[material_index(object, prim)];
-        // Tricky: the material's colours go into the shading lanes here, long before the loops
-        // that read them four or eight lanes at a time: a vector load right after the scalar
-        // stores it overlaps cannot be forwarded from them and stalls.
-        ShadingLanes& out = scratch.shading;
-        const Material& m = *hit.material;
-        for (int c = 0; c < 3; ++c) {
-            out.kd[c][lane] = m.diffuse[c];
-            out.ks[c][lane] = m.specular[c];
+        const Mesh& mesh = object.mesh;
+        const glm::uvec3 tri = mesh.triangles[prim];
+        const glm::vec3 v0 = mesh.positions[tri.x];
+        const glm::vec3 e1 = mesh.positions[tri.y] - v0, e2 = mesh.positions[tri.z] - v0;
+        const float u = rays.u[lane], v = rays.v[lane], w = 1.0f - u - v;
+        for (int c = 0; c < 3; ++c)
+            out.position[c][lane] = triangle_point(v0[c], e1[c], e2[c], u, v);
+        set(g.ng, glm::vec3(rays.ng_x[lane], rays.ng_y[lane], rays.ng_z[lane]));
+        if (!mesh.normals.empty()) {
+            set(g.n, w * mesh.normals[tri.x] + u * mesh.normals[tri.y] + v * mesh.normals[tri.z]);
+            g.smooth[lane] = 1.0f;
         }
-        out.shininess[lane] = m.shininess;
+        if (!textured) return;
+        // Without texture coordinates a texture shows its corner texel: uv and its changes 0.
+        hit.uv = glm::vec2(0.0f);
+        hit.duv1 = hit.duv2 = glm::vec2(0.0f);
+        if (!mesh.uvs.empty()) {
+            hit.uv = w * mesh.uvs[tri.x] + u * mesh.uvs[tri.y] + v * mesh.uvs[tri.z];
+            hit.edge1 = e1, hit.edge2 = e2;
+            hit.duv1 = mesh.uvs[tri.y] - mesh.uvs[tri.x];
+            hit.duv2 = mesh.uvs[tri.z] - mesh.uvs[tri.x];
+        }
     }
 
-    /// The surface points and normals of all lanes, from what prepare_hit() gathered.
+    /// Each lane's material colours into the shading lanes, for the loops that read them a
+    /// vector at a time: broadcast when the packet sees one material (the usual case), so that
+    /// those loads never wait on sixteen scalar stores.
+    void gather_materials(Scratch& scratch) const {
+        ShadingLanes& out = scratch.shading;
+        const Material* first = nullptr;
+        bool uniform = true;
+        for (const Hit& hit : scratch.hits) {
+            if (!hit.material) continue;
+            if (!first) first = hit.material;
+            uniform &= hit.material == first;
+        }
+        if (!first) return;
+        if (uniform) {
+            for (int c = 0; c < 3; ++c) {
+                std::fill(std::begin(out.kd[c]), std::end(out.kd[c]), first->diffuse[c]);
+                std::fill(std::begin(out.ks[c]), std::end(out.ks[c]), first->specular[c]);
+            }
+            std::fill(std::begin(out.shininess), std::end(out.shininess), first->shininess);
+            return;
+        }
+        for (int lane = 0; lane < kPacketSize; ++lane) {
+            const Material& m = scratch.hits[lane].material ? *scratch.hits[lane].material : *first;
+            for (int c = 0; c < 3; ++c) {
+                out.kd[c][lane] = m.diffuse[c];
+                out.ks[c][lane] = m.specular[c];
+            }
+            out.shininess[lane] = m.shininess;
+        }
+    }
+
+    /// The unit normals of all lanes, from what prepare_hit() gathered.
     static void prepare_hits(const VertexLanes& g, const RayPacket& r, LaneHits& out) {
         for (int i = 0; i < kPacketSize; ++i) {
-            const float u = g.u[i], v = g.v[i], w = 1.0f - u - v;
             float n[3], ng[3];
-            for (int c = 0; c < 3; ++c) {
-                out.position[c][i] = triangle_point(g.p0[c][i], g.e1[c][i], g.e2[c][i], u, v);
-                n[c] = w * g.n0[c][i] + u * g.n1[c][i] + v * g.n2[c][i];
-            }
             const float ng_length = std::sqrt(g.ng[0][i] * g.ng[0][i] + g.ng[1][i] * g.ng[1][i] +
                                               g.ng[2][i] * g.ng[2][i]);
             for (int c = 0; c < 3; ++c) ng[c] = g.ng[c][i] / ng_length;
             // Opposing vertex normals can cancel: the facet's normal then, as for flat meshes.
-            const float n_length = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+            const float n_length =
+                std::sqrt(g.n[0][i] * g.n[0][i] + g.n[1][i] * g.n[1][i] + g.n[2][i] * g.n[2][i]);
             const bool smooth = (g.smooth[i] > 0.0f) & (n_length > 1e-6f);
-            for (int c = 0; c < 3; ++c) n[c] = smooth ? n[c] / n_length : ng[c];
+            for (int c = 0; c < 3; ++c) n[c] = smooth ? g.n[c][i] / n_length : ng[c];
             // Two-sided surfaces: both normals face the viewer.
             const bool back = ng[0] * r.dir_x[i] + ng[1] * r.dir_y[i] + ng[2] * r.dir_z[i] > 0.0f;
             for (int c = 0; c < 3; ++c) ng[c] = back ? -ng[c] : ng[c];
@@ -531,6 +560,8 @@ class FrameRenderer {
                 in.normal[c][i] = h.normal[c][i];
             }
         }
+        for (int c = 0; c < 3; ++c)
+            std::fill(std::begin(out.beauty[c]), std::end(out.beauty[c]), scene_.background[c]);
         std::uint32_t pending = 0; // lanes whose object has not been hatched yet
         for (int i = 0; i < kPacketSize; ++i)
             if (scratch.hits[i].valid) pending |= 1u << i;
@@ -545,12 +576,36 @@ class FrameRenderer {
                 std::fill(std::begin(in.width_scale), std::end(in.width_scale), 1.0f);
             float ink[kPacketSize];
             hatch::ink_lanes(object.style->hatch, object.grid, in, ink);
-            for (int i = 0; i < kPacketSize; ++i)
-                if ((pending >> i & 1u) && scratch.hits[i].object == &object) {
-                    out.ink[i] = ink[i];
-                    pending &= ~(1u << i);
-                }
+            LaneMask mine;
+            for (int i = 0; i < kPacketSize; ++i) {
+                const bool is_mine = (pending >> i & 1u) && scratch.hits[i].object == &object;
+                mine.lane[i] = is_mine ? -1 : 0;
+                pending &= is_mine ? ~(1u << i) : ~0u;
+            }
+            blend(*object.style, ink, mine, out);
         }
+    }
+
+    /// The hatched colour of the lanes in `mine`, drawn in `style`: ink 1 is the shadow colour,
+    /// ink 0 the surface colour.
+    static void blend(const Style& style, const float (&ink)[kPacketSize], const LaneMask& mine,
+                      ShadingLanes& out) {
+        for (int c = 0; c < 3; ++c) {
+            // Loop-invariant choices, so that the lane loop stays a plain blend.
+            const bool fixed_shadow = style.shadow_color.has_value();
+            const bool fixed_surface = style.surface_color.has_value();
+            const float shadow_c = fixed_shadow ? (*style.shadow_color)[c] : 0.0f;
+            const float surface_c = fixed_surface ? (*style.surface_color)[c] : 0.0f;
+            for (int i = 0; i < kPacketSize; ++i) {
+                const float shadow = fixed_shadow ? shadow_c : out.lit[c][i];
+                const float surface = fixed_surface ? surface_c : out.kd[c][i];
+                // Tricky: this form keeps ink = 1 exactly the shadow colour and ink = 0 the
+                // surface colour.
+                const float blended = ink[i] * shadow + (1.0f - ink[i]) * surface;
+                out.beauty[c][i] = mine.lane[i] ? blended : out.beauty[c][i];
+            }
+        }
+        for (int i = 0; i < kPacketSize; ++i) out.ink[i] = mine.lane[i] ? ink[i] : out.ink[i];
     }
 
     /// What lane `lane` of the shaded packet contributes to each image.
@@ -565,14 +620,10 @@ class FrameRenderer {
         const Style& style = *hit.object->style;
         const glm::vec3 lit(s.lit[0][lane], s.lit[1][lane], s.lit[2][lane]);
         const glm::vec3 kd(s.kd[0][lane], s.kd[1][lane], s.kd[2][lane]);
-        const glm::vec3 shadow_color = style.shadow_color.value_or(lit);
-        const glm::vec3 surface_color = style.surface_color.value_or(kd);
-        const float ink = s.ink[lane];
-        // Tricky: this form keeps ink = 1 exactly the shadow colour and ink = 0 the surface colour.
-        v.beauty = ink * shadow_color + (1.0f - ink) * surface_color;
+        v.beauty = glm::vec3(s.beauty[0][lane], s.beauty[1][lane], s.beauty[2][lane]);
         v.phong = lit;
-        v.surface = surface_color;
-        v.ink = ink;
+        v.surface = style.surface_color.value_or(kd);
+        v.ink = s.ink[lane];
         v.energy = s.hatch.energy[lane];
         v.depth = scratch.rays.ray.tfar[lane];
         const LaneHits& h = scratch.lanes;
