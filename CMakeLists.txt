@@ -37,9 +37,8 @@ if(INKGRID_FUZZ)
 endif()
 
 # The instruction set our code is compiled for (Embree picks its own at run time either way).
-# "native", the default, is the building machine's CPU: the packet loops then run 8 lanes wide
-# with AVX2 where it has it (about 6 % faster on the bunny than x86-64-v2), but the binary may not
-# run on an older CPU. "x86-64-v2" (SSE4.2) runs on every x86 CPU since about 2009; the plain
+# "native", the default, is the building machine's CPU: AVX2 where it has it (about 6 % faster on
+# the bunny than x86-64-v2), but the binary may not run on an older CPU. "x86-64-v2" (SSE4.2) runs on every x86 CPU since about 2009; the plain
 # x86-64 baseline has no SSE4.1, so every floor() in the hatch code would be a slow emulation.
 # An empty value leaves the compiler's default.
 set(INKGRID_ARCH "native" CACHE STRING
@@ -49,6 +48,13 @@ if(INKGRID_ARCH)
   check_cxx_compiler_flag(-march=${INKGRID_ARCH} INKGRID_HAS_ARCH_${INKGRID_ARCH})
   if(INKGRID_HAS_ARCH_${INKGRID_ARCH})
     add_compile_options(-march=${INKGRID_ARCH})
+    # Tricky: GCC's tuning for AMD's first Zen cores (which split a 256-bit operation in two)
+    # keeps vector loops 4 lanes wide even with AVX2; 8 lanes still run the packet loops with
+    # fewer instructions there, about 3 % faster on the bunny. Other CPUs default to 256 already.
+    check_cxx_compiler_flag(-mprefer-vector-width=256 INKGRID_HAS_VECTOR_WIDTH)
+    if(INKGRID_HAS_VECTOR_WIDTH)
+      add_compile_options(-mprefer-vector-width=256)
+    endif()
   else()
     message(WARNING "The compiler does not take -march=${INKGRID_ARCH}; using its default")
   endif()

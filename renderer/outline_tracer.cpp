@@ -37,6 +37,7 @@ OutlineTracer::OutlineTracer(const Scene& scene, const PinholeCamera& camera)
 
 ProbeRings OutlineTracer::make_rings() const {
     ProbeRings rings;
+    reset_lanes(rings.packet);
     rings.hits.resize(std::size_t(count_ * kPacketSize));
     rings.offsets.resize(std::size_t(count_ * kPacketSize));
     rings.angles.resize(std::size_t(count_ * kPacketSize));
@@ -62,7 +63,7 @@ void OutlineTracer::fill_packet(int bx, int by, int ring, int k, ProbeRings& rin
         rings.offsets[std::size_t(lane * count_ + ring * settings_.probes + k)] = offset;
         const glm::vec3 d =
             camera_.direction(float(x) + 0.5f + offset.x, float(y) + 0.5f + offset.y);
-        set_ray(rings.packet, lane, eye, d);
+        aim(rings.packet, lane, eye, d);
     }
 }
 
@@ -104,7 +105,7 @@ LaneMask OutlineTracer::fill_screen_packet(std::size_t first, ProbeRings& rings)
         const int i = rings.screen_i0 + point % rings.screen_side;
         const int j = rings.screen_j0 + point / rings.screen_side;
         const glm::vec3 d = camera_.direction(float(i) * kScreenSpacing, float(j) * kScreenSpacing);
-        set_ray(rings.packet, lane, eye, d);
+        aim(rings.packet, lane, eye, d);
     }
     return mask;
 }

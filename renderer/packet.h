@@ -39,13 +39,43 @@ struct alignas(64) LaneMask {
     int lane[kPacketSize];
 };
 
-/// Sets lane `lane` to a ray from `origin` along `dir` over [0, tfar].
-inline void set_ray(RayPacket& rays, int lane, glm::vec3 origin, glm::vec3 dir,
-                    float tfar = std::numeric_limits<float>::infinity()) {
+/// Sets the fields of every lane that tracing reads but never writes: tnear and time 0, every
+/// mask bit, the lane's id, no flags. Once per packet, so that aim() can refill it many times
+/// with only what changes from ray to ray.
+inline void reset_lanes(RayPacket& rays) {
+    for (int lane = 0; lane < kPacketSize; ++lane) {
+        rays.tnear[lane] = 0.0f;
+        rays.time[lane] = 0.0f;
+        rays.mask[lane] = 0xffffffffu;
+        rays.id[lane] = std::uint32_t(lane);
+        rays.flags[lane] = 0;
+    }
+}
+inline void reset_lanes(RayHitPacket& rays) {
+    reset_lanes(rays.ray);
+    for (int lane = 0; lane < kPacketSize; ++lane) rays.inst_id[lane] = kNoHit;
+}
+
+/// Sets lane `lane` of a packet that reset_lanes() has prepared to a ray from `origin` along
+/// `dir` over [0, tfar].
+inline void aim(RayPacket& rays, int lane, glm::vec3 origin, glm::vec3 dir,
+                float tfar = std::numeric_limits<float>::infinity()) {
     rays.org_x[lane] = origin.x, rays.org_y[lane] = origin.y, rays.org_z[lane] = origin.z;
     rays.dir_x[lane] = dir.x, rays.dir_y[lane] = dir.y, rays.dir_z[lane] = dir.z;
-    rays.tnear[lane] = 0.0f;
     rays.tfar[lane] = tfar;
+}
+
+/// The same for a closest-hit packet, whose lane then holds no hit.
+inline void aim(RayHitPacket& rays, int lane, glm::vec3 origin, glm::vec3 dir) {
+    aim(rays.ray, lane, origin, dir);
+    rays.geom_id[lane] = kNoHit;
+}
+
+/// Sets every field of lane `lane`: a ray from `origin` along `dir` over [0, tfar].
+inline void set_ray(RayPacket& rays, int lane, glm::vec3 origin, glm::vec3 dir,
+                    float tfar = std::numeric_limits<float>::infinity()) {
+    aim(rays, lane, origin, dir, tfar);
+    rays.tnear[lane] = 0.0f;
     rays.time[lane] = 0.0f;
     rays.mask[lane] = 0xffffffffu;
     rays.id[lane] = std::uint32_t(lane);

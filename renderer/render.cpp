@@ -8,6 +8,7 @@
 #include "renderer/sampling.h"
 #include "renderer/surface_hit.h"
 #include "renderer/texture_sampler.h"
+#include "renderer/unit_pow.h"
 
 #include <algorithm>
 #include <array>
@@ -94,10 +95,14 @@ struct alignas(64) ShadingLanes {
 
 /// One worker's packets and per-lane state for a 4x4 block; reused across the blocks of a tile.
 struct Scratch {
-    explicit Scratch(std::size_t lights) : light(lights) {}
+    explicit Scratch(std::size_t lights) : light(lights) {
+        reset_lanes(rays);
+        reset_lanes(shadow);
+    }
     RayHitPacket rays{};
     RayPacket shadow{};
     std::array<Hit, kPacketSize> hits{};
+    std::uint32_t textured = 0; ///< bit i set: lane i's hit has a textured material
     LaneHits lanes{};
     VertexLanes vertices{};
     std::vector<LightLanes> light; ///< per light
@@ -201,6 +206,7 @@ class FrameRenderer {
             traced(scratch, [&] { intersect(active, scratch.rays); });
 
             // 2. Surface points of the hits, and shadow rays towards every light.
+            scratch.textured = 0;
             for (int lane = 0; lane < kPacketSize; ++lane)
                 prepare_hit(scratch, lane, active.lane[lane] != 0);
             prepare_hits(scratch.vertices, scratch.rays.ray, scratch.lanes);
@@ -256,7 +262,7 @@ class FrameRenderer {
             scratch.jitter_y[lane] = sample.jitter.y;
             scratch.centre_x[lane] = sample.offset.x - 0.5f - sample.jitter.x / float(strata.x);
             scratch.centre_y[lane] = sample.offset.y - 0.5f - sample.jitter.y / float(strata.y);
-            set_ray(scratch.rays, lane, eye, d);
+            aim(scratch.rays, lane, eye, d);
         }
     }
 
@@ -313,6 +319,7 @@ class FrameRenderer {
         const std::uint32_t prim = rays.prim_id[lane];
         hit.material = &scene_.materials[material_index(object, prim)];
         const bool textured = hit.material->diffuse_texture != kNoTexture;
+        scratch.textured |= std::uint32_t(textured) << lane;
         if (object.kind == ShapeKind::sphere) {
             const RayPacket& r = rays.ray;
             const glm::vec3 p = surface_point(
@@ -440,8 +447,8 @@ class FrameRenderer {
             const float oz = offset_coordinate(h.position[2][i], h.ng[2][i]);
             // Embree's packet traversal asserts that even masked-off lanes hold valid rays, so
             // those get an empty segment instead of whatever their lane computed.
-            set_ray(shadow, i, {lit ? ox : 0.0f, lit ? oy : 0.0f, lit ? oz : 0.0f},
-                    {lit ? tx : 0.0f, lit ? ty : 0.0f, lit ? tz : 1.0f}, lit ? tfar : 0.0f);
+            aim(shadow, i, {lit ? ox : 0.0f, lit ? oy : 0.0f, lit ? oz : 0.0f},
+                {lit ? tx : 0.0f, lit ? ty : 0.0f, lit ? tz : 1.0f}, lit ? tfar : 0.0f);
         }
     }
 
@@ -504,10 +511,10 @@ class FrameRenderer {
             }
         }
 
-        // 2. Textures, looked up one lane at a time (prepare_hit() gathered the colours).
-        for (int i = 0; i < kPacketSize; ++i) {
+        // 2. Textures, looked up one lane at a time, for the lanes prepare_hit() marked.
+        for (std::uint32_t lanes = scratch.textured; lanes; lanes &= lanes - 1) {
+            const int i = std::countr_zero(lanes);
             const Hit& hit = scratch.hits[i];
-            if (!hit.valid || hit.material->diffuse_texture == kNoTexture) continue;
             const Material& m = *hit.material;
             const glm::vec3 position(h.position[0][i], h.position[1][i], h.position[2][i]);
             const glm::vec3 dpdx(in.dpdx[0][i], in.dpdx[1][i], in.dpdx[2][i]);
@@ -522,8 +529,12 @@ class FrameRenderer {
         }
 
         // 3. Phong: ambient + per visible light (kd N.L + ks (R.V)^n) x light colour.
-        for (int c = 0; c < 3; ++c)
-            for (int i = 0; i < kPacketSize; ++i) out.lit[c][i] = scene_.ambient[c] * out.kd[c][i];
+        // Tricky: the lane loops run outermost. GCC unrolls a loop this short completely when it
+        // is innermost, and then cannot prove the unrolled loads and stores apart, so they stay
+        // scalar.
+        const glm::vec3 ambient = scene_.ambient;
+        for (int i = 0; i < kPacketSize; ++i)
+            for (int c = 0; c < 3; ++c) out.lit[c][i] = ambient[c] * out.kd[c][i];
         for (std::size_t l = 0; l < scene_.lights.size(); ++l) {
             const LightLanes& light = scratch.light[l];
             for (int i = 0; i < kPacketSize; ++i) {
@@ -531,24 +542,18 @@ class FrameRenderer {
                 const float rx = 2.0f * c * h.normal[0][i] - light.to_light[0][i];
                 const float ry = 2.0f * c * h.normal[1][i] - light.to_light[1][i];
                 const float rz = 2.0f * c * h.normal[2][i] - light.to_light[2][i];
-                out.specular[i] =
-                    std::max(0.0f, -(rx * r.dir_x[i] + ry * r.dir_y[i] + rz * r.dir_z[i]));
-            }
-            // Tricky: pow() does not vectorise; it runs only for the lanes that need it.
-            for (int i = 0; i < kPacketSize; ++i) {
-                const float rv = out.specular[i];
-                out.specular[i] =
-                    light.cosine[i] > 0.0f && rv > 0.0f ? std::pow(rv, out.shininess[i]) : 0.0f;
+                const float rv = -(rx * r.dir_x[i] + ry * r.dir_y[i] + rz * r.dir_z[i]);
+                const float power = unit_pow(std::max(rv, 0.0f), out.shininess[i]);
+                out.specular[i] = (c > 0.0f) & (rv > 0.0f) ? power : 0.0f;
             }
             const glm::vec3 color = scene_.lights[l].color;
-            const auto add = [&](int c, float color_c) {
-                for (int i = 0; i < kPacketSize; ++i) {
+            for (int i = 0; i < kPacketSize; ++i)
+                for (int c = 0; c < 3; ++c) {
                     const float added =
-                        (out.kd[c][i] * light.cosine[i] + out.ks[c][i] * out.specular[i]) * color_c;
-                    out.lit[c][i] += light.cosine[i] > 0.0f ? added : 0.0f;
+                        (out.kd[c][i] * light.cosine[i] + out.ks[c][i] * out.specular[i]) *
+                        color[c];
+                    out.lit[c][i] += added; // 0 where unlit: the cosine and the specular are 0
                 }
-            };
-            add(0, color.r), add(1, color.g), add(2, color.b);
         }
 
         // 4. The hatch grid, once for each object the packet sees (usually one).
@@ -590,22 +595,24 @@ class FrameRenderer {
     /// ink 0 the surface colour.
     static void blend(const Style& style, const float (&ink)[kPacketSize], const LaneMask& mine,
                       ShadingLanes& out) {
-        for (int c = 0; c < 3; ++c) {
-            // Loop-invariant choices, so that the lane loop stays a plain blend.
-            const bool fixed_shadow = style.shadow_color.has_value();
-            const bool fixed_surface = style.surface_color.has_value();
-            const float shadow_c = fixed_shadow ? (*style.shadow_color)[c] : 0.0f;
-            const float surface_c = fixed_surface ? (*style.surface_color)[c] : 0.0f;
-            for (int i = 0; i < kPacketSize; ++i) {
-                const float shadow = fixed_shadow ? shadow_c : out.lit[c][i];
-                const float surface = fixed_surface ? surface_c : out.kd[c][i];
+        // Loop-invariant choices, so that the lane loop stays a plain blend; lanes outermost (see
+        // shade()).
+        const bool fixed_shadow = style.shadow_color.has_value();
+        const bool fixed_surface = style.surface_color.has_value();
+        const glm::vec3 shadow_color = style.shadow_color.value_or(glm::vec3(0.0f));
+        const glm::vec3 surface_color = style.surface_color.value_or(glm::vec3(0.0f));
+        for (int i = 0; i < kPacketSize; ++i) {
+            const bool is_mine = mine.lane[i] != 0;
+            for (int c = 0; c < 3; ++c) {
+                const float shadow = fixed_shadow ? shadow_color[c] : out.lit[c][i];
+                const float surface = fixed_surface ? surface_color[c] : out.kd[c][i];
                 // Tricky: this form keeps ink = 1 exactly the shadow colour and ink = 0 the
                 // surface colour.
                 const float blended = ink[i] * shadow + (1.0f - ink[i]) * surface;
-                out.beauty[c][i] = mine.lane[i] ? blended : out.beauty[c][i];
+                out.beauty[c][i] = is_mine ? blended : out.beauty[c][i];
             }
+            out.ink[i] = is_mine ? ink[i] : out.ink[i];
         }
-        for (int i = 0; i < kPacketSize; ++i) out.ink[i] = mine.lane[i] ? ink[i] : out.ink[i];
     }
 
     /// What lane `lane` of the shaded packet contributes to each image.
