@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 #include <glm/common.hpp>
@@ -57,6 +58,8 @@ MipPyramid::MipPyramid(int width, int height, std::vector<glm::vec3> texels) {
                 [&](int y, glm::vec3 v) { next.texels[std::size_t(y) * w + x] = v; });
         levels_.push_back(std::move(next));
     }
+    // The spare texel load_texel() reads past a level's last one.
+    for (Level& level : levels_) level.texels.push_back(glm::vec3(0.0f));
 }
 
 glm::vec3 MipPyramid::texel(int level, int x, int y) const {
@@ -64,23 +67,49 @@ glm::vec3 MipPyramid::texel(int level, int x, int y) const {
     return l.texels[std::size_t(wrap(y, l.height)) * l.width + wrap(x, l.width)];
 }
 
-glm::vec3 MipPyramid::bilinear(const Level& level, glm::vec2 st) const {
-    // st is in [0, 1) (lookup() wraps it); texel centres sit at half-integers.
-    const float x = st.x * float(level.width) - 0.5f, y = st.y * float(level.height) - 0.5f;
-    const float fx0 = std::floor(x), fy0 = std::floor(y);
-    const float fx = x - fx0, fy = y - fy0;
-    // In [-1, size - 1]; the clamp guards the rounding of st * size just below size.
-    int x0 = std::min(int(fx0), level.width - 1), y0 = std::min(int(fy0), level.height - 1);
-    x0 = x0 < 0 ? level.width - 1 : x0, y0 = y0 < 0 ? level.height - 1 : y0;
-    const int x1 = x0 + 1 == level.width ? 0 : x0 + 1;
-    const int y1 = y0 + 1 == level.height ? 0 : y0 + 1;
-    const auto at = [&](int ix, int iy) {
-        return level.texels[std::size_t(iy) * level.width + ix];
-    };
-    const glm::vec3 top = at(x0, y0) + fx * (at(x1, y0) - at(x0, y0));
-    const glm::vec3 bottom = at(x0, y1) + fx * (at(x1, y1) - at(x0, y1));
-    return top + fy * (bottom - top);
+namespace {
+
+/// The two texels either side of coordinate s in [0, 1) along an axis of n texels (wrapping),
+/// and the weight of the second.
+struct Taps {
+    int first, second;
+    float weight;
+};
+
+inline Taps taps(float s, int n) {
+    // Texel centres sit at half-integers.
+    const float x = s * float(n) - 0.5f;
+    const float floor_x = std::floor(x);
+    // In [-1, n - 1]; the min guards the rounding of s * n just below n.
+    int first = std::min(int(floor_x), n - 1);
+    first = first < 0 ? n - 1 : first;
+    return {first, first + 1 == n ? 0 : first + 1, x - floor_x};
 }
+
+/// Four floats in one SSE register (a GCC and Clang vector extension): a texel's three channels
+/// and one of the next texel's, which is ignored.
+using Float4 = float __attribute__((vector_size(16)));
+
+/// The texel at `p` and the first channel of the one after it (every level has one spare texel
+/// at its end for this), in one load where three scalar ones would be.
+inline Float4 load_texel(const glm::vec3* p) {
+    Float4 v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
+
+/// Bilinear at (s, t) in [0, 1) of a level of width x height texels, wrapping at the edges.
+inline Float4 bilinear(const glm::vec3* texels, int width, int height, glm::vec2 st) {
+    const Taps x = taps(st.x, width), y = taps(st.y, height);
+    const glm::vec3* row0 = texels + std::size_t(y.first) * width;
+    const glm::vec3* row1 = texels + std::size_t(y.second) * width;
+    const Float4 a = load_texel(row0 + x.first), b = load_texel(row0 + x.second);
+    const Float4 c = load_texel(row1 + x.first), d = load_texel(row1 + x.second);
+    const Float4 top = a + x.weight * (b - a), bottom = c + x.weight * (d - c);
+    return top + y.weight * (bottom - top);
+}
+
+} // namespace
 
 glm::vec3 MipPyramid::lookup(glm::vec2 st, glm::vec2 dx, glm::vec2 dy) const {
     const Level& base = levels_.front();
@@ -91,8 +120,10 @@ glm::vec3 MipPyramid::lookup(glm::vec2 st, glm::vec2 dx, glm::vec2 dy) const {
     const bool a_major = la >= lb;
     const float major = a_major ? la : lb, minor = a_major ? lb : la;
     const glm::vec2 axis = a_major ? dx : dy; // in texture coordinates
-    if (!std::isfinite(major) || !std::isfinite(st.x) || !std::isfinite(st.y))
-        return bilinear(levels_.back(), glm::vec2(0.0f));
+    if (!std::isfinite(major) || !std::isfinite(st.x) || !std::isfinite(st.y)) {
+        const Level& mean = levels_.back(); // one texel: the whole texture's mean
+        return mean.texels.front();
+    }
     const int probes = std::clamp(int(std::ceil(major / std::max(minor, 1e-6f * major + 1e-30f))),
                                   1, kMaxAnisotropy);
     // Each probe filters over its share of the long axis, and at least the short one.
@@ -102,16 +133,20 @@ glm::vec3 MipPyramid::lookup(glm::vec2 st, glm::vec2 dx, glm::vec2 dy) const {
     const float blend = lod - float(level);
     const Level& fine = levels_[std::size_t(level)];
     const Level& coarse = levels_[std::size_t(std::min(level + 1, levels() - 1))];
-    glm::vec3 sum(0.0f);
+    const float step = 1.0f / float(probes);
+    Float4 sum{};
     for (int i = 0; i < probes; ++i) {
-        glm::vec2 p = st + axis * ((float(i) + 0.5f) / float(probes) - 0.5f);
+        glm::vec2 p = st + axis * ((float(i) + 0.5f) * step - 0.5f);
         p -= glm::floor(p); // the texture repeats
         // Tricky: for tiny negative p, p - floor(p) rounds to exactly 1.
         p = glm::min(p, glm::vec2(0x1.fffffep-1f));
-        const glm::vec3 f = bilinear(fine, p);
-        sum += blend > 0.0f ? f + blend * (bilinear(coarse, p) - f) : f;
+        const Float4 f = bilinear(fine.texels.data(), fine.width, fine.height, p);
+        sum +=
+            blend > 0.0f
+                ? f + blend * (bilinear(coarse.texels.data(), coarse.width, coarse.height, p) - f)
+                : f;
     }
-    return sum / float(probes);
+    return {sum[0] * step, sum[1] * step, sum[2] * step};
 }
 
 } // namespace inkgrid

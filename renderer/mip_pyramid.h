@@ -38,8 +38,6 @@ class MipPyramid {
         int width = 0, height = 0;
         std::vector<glm::vec3> texels;
     };
-    /// Bilinear at level `level`, (s, t) in [0, 1), wrapping at the edges.
-    glm::vec3 bilinear(const Level& level, glm::vec2 st) const;
 
     std::vector<Level> levels_;
 };
