@@ -220,15 +220,19 @@ class FrameRenderer {
             if (per_lane)
                 for (int lane = 0; lane < kPacketSize; ++lane) {
                     if (!active.lane[lane]) continue;
-                    SampleValues v = sample_values(scratch, lane);
+                    OutlineSample line;
                     if (outlines_.active()) {
-                        const OutlineSample line = outlines_.sample(
-                            scratch.rings, lane, probe_surface(scratch, lane),
-                            {scratch.centre_x[lane], scratch.centre_y[lane]}, embree_);
-                        v.beauty += line.coverage * (line.color - v.beauty);
-                        v.outline = line.coverage;
+                        line = outlines_.sample(scratch.rings, lane, probe_surface(scratch, lane),
+                                                {scratch.centre_x[lane], scratch.centre_y[lane]},
+                                                embree_);
+                        for (int c = 0; c < 3; ++c) {
+                            float& b = shaded.beauty[c][lane];
+                            b += line.coverage * (line.color[c] - b);
+                        }
                     }
-                    for (int c = 0; c < 3; ++c) shaded.beauty[c][lane] = v.beauty[c];
+                    if (aovs_.empty()) continue;
+                    SampleValues v = sample_values(scratch, lane);
+                    v.outline = line.coverage;
                     accumulate_aovs(bx + lane % kBlockSize, by + lane / kBlockSize, v);
                 }
             for (int c = 0; c < 3; ++c)
