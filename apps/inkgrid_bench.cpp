@@ -11,7 +11,9 @@
 #include <cstdio>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <malloc.h>
@@ -177,6 +179,35 @@ void print_row(const Result& r) {
     std::fflush(stdout);
 }
 
+/// For each resolution sweep among `results` (rows named "<scene> <n>MP"), the render time per
+/// megapixel at each size and how far apart they are: the test of linear growth.
+void print_sweeps(const std::vector<Result>& results) {
+    std::vector<std::pair<std::string, std::vector<const Result*>>> sweeps;
+    for (const Result& r : results) {
+        const std::size_t at = r.name.rfind(' ');
+        if (at == std::string::npos || !r.name.ends_with("MP")) continue;
+        const std::string scene = r.name.substr(0, at);
+        auto it = std::find_if(sweeps.begin(), sweeps.end(),
+                               [&](const auto& sweep) { return sweep.first == scene; });
+        if (it == sweeps.end()) it = sweeps.insert(sweeps.end(), {scene, {}});
+        it->second.push_back(&r);
+    }
+    for (const auto& [scene, rows] : sweeps) {
+        if (rows.size() < 2) continue;
+        std::string per_mp;
+        double low = std::numeric_limits<double>::infinity(), high = 0;
+        for (const Result* r : rows) {
+            const double ms = r->render.median * 1e3 / (double(r->width) * r->height * 1e-6);
+            low = std::min(low, ms), high = std::max(high, ms);
+            char text[32];
+            std::snprintf(text, sizeof text, "%s%.1f", per_mp.empty() ? "" : ", ", ms);
+            per_mp += text;
+        }
+        std::printf("sweep %-13s %s ms per megapixel: %.1f %% apart (linear: within 10 %%)\n",
+                    scene.c_str(), per_mp.c_str(), 100.0 * (high / low - 1.0));
+    }
+}
+
 nlohmann::json to_json(const Result& r) {
     const auto timing = [](const Timing& t) {
         return nlohmann::json{{"median", t.median}, {"min", t.min}, {"max", t.max}};
@@ -244,14 +275,16 @@ int main(int argc, char** argv) {
             return s;
         };
     };
-    // The sweep keeps the work per pixel fixed: the default scene's outlines are 2 pixels wide at
-    // 480 lines and widen with the resolution (3.6 and 7.2 pixels at 1 and 4 MP), and the cost
-    // of finding a line grows with its width; here they are 2 pixels wide at every size.
-    const auto kitchen_sweep = [](int w, int h) {
-        return [w, h] {
+    // The sweep renders the default scene as it is written, whose outlines are 2 pixels wide at
+    // 480 lines and widen with the image (3.6 and 7.2 pixels at 1 and 4 MP): the same picture at
+    // every size. The "2px" rows keep them 2 pixels wide instead, thinner in the picture as it
+    // grows, so that the lines' share of the pixels falls as the square root of their number.
+    const auto kitchen_sweep = [](int w, int h, bool two_pixel_lines) {
+        return [w, h, two_pixel_lines] {
             Scene s = load_default_scene().scene;
             s.image.width = w, s.image.height = h, s.image.spp = 1;
-            for (Style& style : s.styles) style.outline.width_relative = false;
+            if (two_pixel_lines)
+                for (Style& style : s.styles) style.outline.width_relative = false;
             return s;
         };
     };
@@ -271,9 +304,12 @@ int main(int argc, char** argv) {
         {"mesh 1.3M (obj)", mesh_from_obj(8, "sphere-1m.obj")},
         {"mesh 5.2M (memory)",
          [] { return bench::make_mesh_scene(bench::make_displaced_sphere(9), 1024, 1024, 1); }},
-        {"kitchen 0.25MP", kitchen_sweep(577, 433)},
-        {"kitchen 1MP", kitchen_sweep(1155, 866)},
-        {"kitchen 4MP", kitchen_sweep(2309, 1732)},
+        {"kitchen 0.25MP", kitchen_sweep(577, 433, false)},
+        {"kitchen 1MP", kitchen_sweep(1155, 866, false)},
+        {"kitchen 4MP", kitchen_sweep(2309, 1732, false)},
+        {"kitchen 2px 0.25MP", kitchen_sweep(577, 433, true)},
+        {"kitchen 2px 1MP", kitchen_sweep(1155, 866, true)},
+        {"kitchen 2px 4MP", kitchen_sweep(2309, 1732, true)},
         // The same sweep without textures, whose filtering cost changes with the footprint.
         {"bunny 0.25MP", bunny_scene(512, 512, 1)},
         {"bunny 1MP", bunny_scene(1024, 1024, 1)},
@@ -341,6 +377,7 @@ int main(int argc, char** argv) {
         threads, warmup, frames);
     print_header();
     nlohmann::json out = nlohmann::json::array();
+    std::vector<Result> results;
     for (const Workload& w : workloads) {
         const auto named = [&](const std::string& text) {
             return w.name.find(text) != std::string::npos;
@@ -349,7 +386,9 @@ int main(int argc, char** argv) {
         const Result r = run(w, threads, warmup, frames);
         print_row(r);
         out.push_back(to_json(r));
+        results.push_back(r);
     }
+    print_sweeps(results);
     if (!json_path.empty()) std::ofstream(json_path) << out.dump(2) << "\n";
     return 0;
 }
