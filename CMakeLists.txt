@@ -37,9 +37,10 @@ if(INKGRID_FUZZ)
 endif()
 
 # The instruction set our code is compiled for (Embree picks its own at run time either way).
-# "native", the default, is the building machine's CPU: AVX2 where it has it (about 6 % faster on
-# the bunny than x86-64-v2), but the binary may not run on an older CPU. "x86-64-v2" (SSE4.2) runs on every x86 CPU since about 2009; the plain
-# x86-64 baseline has no SSE4.1, so every floor() in the hatch code would be a slow emulation.
+# "native", the default, is the building machine's CPU: AVX2 where it has it (about 8 % faster on
+# the bunny than x86-64-v2), but the binary may not run on an older CPU. "x86-64-v2" (SSE4.2)
+# runs on every x86 CPU since about 2009; the plain x86-64 baseline has no SSE4.1, so every
+# floor() in the hatch code would be a slow emulation.
 # An empty value leaves the compiler's default.
 set(INKGRID_ARCH "native" CACHE STRING
     "-march= for inkgrid's code: native (this machine), x86-64-v2 (portable), or empty")
