@@ -13,7 +13,8 @@ namespace inkgrid {
 
 /// x^n for x in [0, 1] and n >= 0, as 2^(n log2 x), inline and branch-free. Its relative error
 /// is about |n log2 x| times 2e-7 (tested: below 4e-6 wherever x^n > 1e-6, to n = 1e6), results
-/// below 2^-126 are 0, and 0^n is 0 for n > 0 and 1 for n = 0, as std::pow has them.
+/// below 2^-126 are 0, and 0^n is 0 for n > 0 and 1 for n = 0, as std::pow has them. Outside
+/// its domain it stays defined and in [0, 1]: x above 1 gives 1, a NaN gives 0 or 1.
 inline float unit_pow(float x, float n) {
     constexpr float kLog2E = 1.44269504088896341f;
     constexpr float kLn2 = 0.693147180559945309f;
@@ -32,7 +33,10 @@ inline float unit_pow(float x, float n) {
     const float log_m =
         2.0f * t *
         (1.0f + t2 * (1.0f / 3.0f + t2 * (1.0f / 5.0f + t2 * (1.0f / 7.0f + t2 * (1.0f / 9.0f)))));
-    const float y = std::max(n * (e + log_m * kLog2E), -127.0f); // n log2 x <= 0
+    // n log2 x, kept in [-127, 0] so that the exponent below stays in range whatever comes in:
+    // above 0 (x a rounding above 1) as 0, below -127 or NaN as -127, a result of 0.
+    const float log_power = n * (e + log_m * kLog2E);
+    const float y = log_power > -127.0f ? std::min(log_power, 0.0f) : -127.0f;
     // 2^y = 2^k e^(f ln 2) with k the nearest integer, |f| <= 1/2: Taylor to degree 7 is within
     // 1e-8 there.
     const float k = std::floor(y + 0.5f);

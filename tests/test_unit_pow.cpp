@@ -62,3 +62,17 @@ TEST_CASE("unit_pow keeps std::pow's exact cases", "[phong]") {
     CHECK(unit_pow(0.25f, 0.5f) == 0.5f);
     CHECK(unit_pow(0.5f, 200.0f) == 0.0f); // 2^-200 is below the normal range
 }
+
+TEST_CASE("unit_pow stays in [0, 1] outside its domain", "[phong]") {
+    // x a rounding above 1 is what a reflection vector of unit length can give.
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    const float inf = std::numeric_limits<float>::infinity();
+    for (float x : {std::nextafter(1.0f, 2.0f), 1.5f, 1e30f, inf, nan})
+        for (float n : {0.0f, 1.0f, 30.0f, 1e6f, nan}) {
+            const float got = unit_pow(x, n);
+            INFO("x = " << x << ", n = " << n << ": " << got);
+            CHECK(got >= 0.0f);
+            CHECK(got <= 1.0f);
+        }
+    CHECK(unit_pow(std::nextafter(1.0f, 2.0f), 30.0f) == 1.0f);
+}
