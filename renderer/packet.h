@@ -39,17 +39,20 @@ struct alignas(64) LaneMask {
     int lane[kPacketSize];
 };
 
-/// Sets the fields of every lane that tracing reads but never writes: tnear and time 0, every
-/// mask bit, the lane's id, no flags. Once per packet, so that aim() can refill it many times
-/// with only what changes from ray to ray.
+/// Sets the fields of lane `lane` that tracing reads but never writes: tnear and time 0, every
+/// mask bit, the lane's id, no flags.
+inline void reset_lane(RayPacket& rays, int lane) {
+    rays.tnear[lane] = 0.0f;
+    rays.time[lane] = 0.0f;
+    rays.mask[lane] = 0xffffffffu;
+    rays.id[lane] = std::uint32_t(lane);
+    rays.flags[lane] = 0;
+}
+
+/// reset_lane() for every lane (and no instance for a closest-hit packet). Once per packet, so
+/// that aim() can refill it many times with only what changes from ray to ray.
 inline void reset_lanes(RayPacket& rays) {
-    for (int lane = 0; lane < kPacketSize; ++lane) {
-        rays.tnear[lane] = 0.0f;
-        rays.time[lane] = 0.0f;
-        rays.mask[lane] = 0xffffffffu;
-        rays.id[lane] = std::uint32_t(lane);
-        rays.flags[lane] = 0;
-    }
+    for (int lane = 0; lane < kPacketSize; ++lane) reset_lane(rays, lane);
 }
 inline void reset_lanes(RayHitPacket& rays) {
     reset_lanes(rays.ray);
@@ -75,11 +78,7 @@ inline void aim(RayHitPacket& rays, int lane, glm::vec3 origin, glm::vec3 dir) {
 inline void set_ray(RayPacket& rays, int lane, glm::vec3 origin, glm::vec3 dir,
                     float tfar = std::numeric_limits<float>::infinity()) {
     aim(rays, lane, origin, dir, tfar);
-    rays.tnear[lane] = 0.0f;
-    rays.time[lane] = 0.0f;
-    rays.mask[lane] = 0xffffffffu;
-    rays.id[lane] = std::uint32_t(lane);
-    rays.flags[lane] = 0;
+    reset_lane(rays, lane);
 }
 
 /// The same for a closest-hit packet, whose lane then holds no hit.

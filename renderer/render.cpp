@@ -41,9 +41,10 @@ constexpr int kTileSize = 16; ///< pixels; tiles are split into 4x4 blocks, one 
 constexpr int kBlockSize = 4;
 static_assert(kBlockSize * kBlockSize == kPacketSize);
 
-/// Everything one sample produces; the beauty colour and each AOV are box-filtered alike.
+/// What one sample gives each AOV (the beauty colour stays in ShadingLanes::beauty); all are
+/// box-filtered alike.
 struct SampleValues {
-    glm::vec3 beauty{0.0f}, phong{0.0f}, surface{0.0f}, normal{0.0f}, id_color{0.0f};
+    glm::vec3 phong{0.0f}, surface{0.0f}, normal{0.0f}, id_color{0.0f};
     float ink = 0.0f, energy = 0.0f, depth = 0.0f, outline = 0.0f;
 };
 
@@ -125,7 +126,8 @@ class FrameRenderer {
                   const RenderOptions& options)
         : scene_(scene), embree_(embree), textures_(textures), options_(options),
           camera_(scene.camera, scene.image.width, scene.image.height),
-          strata_(stratum_grid(scene.image.spp)), outlines_(scene, camera_) {
+          strata_(stratum_grid(scene.image.spp)), sample_weight_(1.0f / float(scene.image.spp)),
+          outlines_(scene, camera_) {
         for (std::size_t i = 0; i < scene.objects.size(); ++i) {
             const Object& object = scene.objects[i];
             const Style& style = scene.styles[object.style];
@@ -159,10 +161,9 @@ class FrameRenderer {
                 render_block(bx, by, x1, y1, scratch);
             }
         // The beauty image gets each block's mean; the AOVs gather their sums in the image.
-        const float weight = 1.0f / float(scene_.image.spp);
         for (auto& [aov, image] : aovs_)
             for (int y = y0; y < y1; ++y)
-                for (float* p = image.at(x0, y); p != image.at(x1, y); ++p) *p *= weight;
+                for (float* p = image.at(x0, y); p != image.at(x1, y); ++p) *p *= sample_weight_;
         return true;
     }
 
@@ -240,11 +241,10 @@ class FrameRenderer {
         }
         // The beauty image once per block, not once per sample: its pixels are seldom in cache.
         if (!options_.shade) return;
-        const float weight = 1.0f / float(scene_.image.spp);
         for (int lane = 0; lane < kPacketSize; ++lane) {
             if (!active.lane[lane]) continue;
             float* b = beauty_.at(bx + lane % kBlockSize, by + lane / kBlockSize);
-            for (int c = 0; c < 3; ++c) b[c] = scratch.beauty[c][lane] * weight;
+            for (int c = 0; c < 3; ++c) b[c] = scratch.beauty[c][lane] * sample_weight_;
         }
     }
 
@@ -315,7 +315,6 @@ class FrameRenderer {
         g.smooth[lane] = 0.0f;
         if (!hit.valid) {
             set(out.position, glm::vec3(0.0f)), set(g.ng, glm::vec3(0.0f, 0.0f, 1.0f));
-            hit.material = nullptr;
             return;
         }
         hit.object = &objects_[geom];
@@ -367,7 +366,7 @@ class FrameRenderer {
         const Material* first = nullptr;
         bool uniform = true;
         for (const Hit& hit : scratch.hits) {
-            if (!hit.material) continue;
+            if (!hit.valid) continue;
             if (!first) first = hit.material;
             uniform &= hit.material == first;
         }
@@ -381,7 +380,8 @@ class FrameRenderer {
             return;
         }
         for (int lane = 0; lane < kPacketSize; ++lane) {
-            const Material& m = scratch.hits[lane].material ? *scratch.hits[lane].material : *first;
+            const Hit& hit = scratch.hits[lane];
+            const Material& m = hit.valid ? *hit.material : *first;
             for (int c = 0; c < 3; ++c) {
                 out.kd[c][lane] = m.diffuse[c];
                 out.ks[c][lane] = m.specular[c];
@@ -523,8 +523,8 @@ class FrameRenderer {
             const glm::vec3 position(h.position[0][i], h.position[1][i], h.position[2][i]);
             const glm::vec3 dpdx(in.dpdx[0][i], in.dpdx[1][i], in.dpdx[2][i]);
             const glm::vec3 dpdy(in.dpdy[0][i], in.dpdy[1][i], in.dpdy[2][i]);
-            const glm::vec2 duvdx = uv_differential(hit, position, dpdx) * m.uv_scale;
-            const glm::vec2 duvdy = uv_differential(hit, position, dpdy) * m.uv_scale;
+            const UvDifferentials duv = uv_differentials(hit, position, dpdx, dpdy);
+            const glm::vec2 duvdx = duv.dx * m.uv_scale, duvdy = duv.dy * m.uv_scale;
             const glm::vec2 centre =
                 hit.uv * m.uv_scale - scratch.jitter_x[i] * duvdx - scratch.jitter_y[i] * duvdy;
             const glm::vec3 texel =
@@ -619,19 +619,18 @@ class FrameRenderer {
         }
     }
 
-    /// What lane `lane` of the shaded packet contributes to each image.
+    /// What lane `lane` of the shaded packet contributes to each AOV.
     SampleValues sample_values(const Scratch& scratch, int lane) const {
         SampleValues v;
         const Hit& hit = scratch.hits[lane];
         if (!hit.valid) {
-            v.beauty = v.phong = v.surface = scene_.background;
+            v.phong = v.surface = scene_.background;
             return v;
         }
         const ShadingLanes& s = scratch.shading;
         const Style& style = *hit.object->style;
         const glm::vec3 lit(s.lit[0][lane], s.lit[1][lane], s.lit[2][lane]);
         const glm::vec3 kd(s.kd[0][lane], s.kd[1][lane], s.kd[2][lane]);
-        v.beauty = glm::vec3(s.beauty[0][lane], s.beauty[1][lane], s.beauty[2][lane]);
         v.phong = lit;
         v.surface = style.surface_color.value_or(kd);
         v.ink = s.ink[lane];
@@ -681,6 +680,7 @@ class FrameRenderer {
     const RenderOptions& options_;
     PinholeCamera camera_;
     glm::ivec2 strata_;
+    float sample_weight_; ///< 1 / spp: a pixel is the mean of its samples
     std::vector<ObjectShading> objects_;
     OutlineTracer outlines_;
     MemoryReservation frame_memory_; ///< held while the frame renders

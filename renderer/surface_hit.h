@@ -89,8 +89,12 @@ inline glm::vec3 offset_point(glm::vec3 p, glm::vec3 ng) {
 /// axis from +z, v from the bottom pole (0) to the top (1).
 glm::vec2 sphere_uv(glm::vec3 local);
 
-/// The change of texture coordinates across a surface displacement dp (in the tangent plane)
-/// from the hit's point `position`.
-glm::vec2 uv_differential(const Hit& hit, glm::vec3 position, glm::vec3 dp);
+/// The change of texture coordinates across each of two surface displacements (in the tangent
+/// plane) from the hit's point `position`.
+struct UvDifferentials {
+    glm::vec2 dx, dy;
+};
+UvDifferentials uv_differentials(const Hit& hit, glm::vec3 position, glm::vec3 dpdx,
+                                 glm::vec3 dpdy);
 
 } // namespace inkgrid
