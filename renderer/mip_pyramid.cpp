@@ -1,12 +1,14 @@
 #include "renderer/mip_pyramid.h"
 
+#include "renderer/fast_log2.h"
+
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 
-#include <glm/common.hpp>
-#include <glm/geometric.hpp>
 
 namespace inkgrid {
 
@@ -98,55 +100,127 @@ inline Float4 load_texel(const glm::vec3* p) {
     return v;
 }
 
-/// Bilinear at (s, t) in [0, 1) of a level of width x height texels, wrapping at the edges.
-inline Float4 bilinear(const glm::vec3* texels, int width, int height, glm::vec2 st) {
-    const Taps x = taps(st.x, width), y = taps(st.y, height);
-    const glm::vec3* row0 = texels + std::size_t(y.first) * width;
-    const glm::vec3* row1 = texels + std::size_t(y.second) * width;
-    const Float4 a = load_texel(row0 + x.first), b = load_texel(row0 + x.second);
-    const Float4 c = load_texel(row1 + x.first), d = load_texel(row1 + x.second);
-    const Float4 top = a + x.weight * (b - a), bottom = c + x.weight * (d - c);
-    return top + y.weight * (bottom - top);
+/// Where a bilinear lookup reads one level: its four texels' indices (the second row below the
+/// first, the second column right of the first) and the weights of the second column and row.
+struct Corners {
+    int top_left, top_right, bottom_left, bottom_right;
+    float weight_x, weight_y;
+};
+
+/// The corners of a bilinear lookup at (s, t) in [0, 1) of a level of width x height texels,
+/// wrapping at the edges.
+inline Corners corners(float s, float t, int width, int height) {
+    const Taps x = taps(s, width), y = taps(t, height);
+    const int row0 = y.first * width, row1 = y.second * width;
+    return {row0 + x.first, row0 + x.second, row1 + x.first, row1 + x.second, x.weight, y.weight};
+}
+
+/// The corners of one probe of each lane at one level, in structure-of-arrays form: computed for
+/// all lanes in one loop, read lane by lane where the texels are loaded.
+struct CornerLanes {
+    int top_left[kMipLanes], top_right[kMipLanes], bottom_left[kMipLanes], bottom_right[kMipLanes];
+    float weight_x[kMipLanes], weight_y[kMipLanes];
+
+    void set(int i, const Corners& c) {
+        top_left[i] = c.top_left, top_right[i] = c.top_right;
+        bottom_left[i] = c.bottom_left, bottom_right[i] = c.bottom_right;
+        weight_x[i] = c.weight_x, weight_y[i] = c.weight_y;
+    }
+};
+
+/// Bilinear between lane i's four corner texels of a level.
+inline Float4 bilinear(const glm::vec3* texels, const CornerLanes& at, int i) {
+    const Float4 a = load_texel(texels + at.top_left[i]), b = load_texel(texels + at.top_right[i]);
+    const Float4 c = load_texel(texels + at.bottom_left[i]);
+    const Float4 d = load_texel(texels + at.bottom_right[i]);
+    const float wx = at.weight_x[i];
+    const Float4 top = a + wx * (b - a), bottom = c + wx * (d - c);
+    return top + at.weight_y[i] * (bottom - top);
 }
 
 } // namespace
 
 glm::vec3 MipPyramid::lookup(glm::vec2 st, glm::vec2 dx, glm::vec2 dy) const {
-    const Level& base = levels_.front();
-    const glm::vec2 size(float(base.width), float(base.height));
-    // Footprint axes in texels of level 0.
-    const glm::vec2 a = dx * size, b = dy * size;
-    const float la = glm::length(a), lb = glm::length(b);
-    const bool a_major = la >= lb;
-    const float major = a_major ? la : lb, minor = a_major ? lb : la;
-    const glm::vec2 axis = a_major ? dx : dy; // in texture coordinates
-    if (!std::isfinite(major) || !std::isfinite(st.x) || !std::isfinite(st.y)) {
-        const Level& mean = levels_.back(); // one texel: the whole texture's mean
-        return mean.texels.front();
+    MipFootprints in{}; // the unused lanes hold point footprints at (0, 0)
+    in.s[0] = st.x, in.t[0] = st.y;
+    in.dsdx[0] = dx.x, in.dtdx[0] = dx.y, in.dsdy[0] = dy.x, in.dtdy[0] = dy.y;
+    float rgb[3][kMipLanes];
+    lookup_lanes(in, 1u, rgb);
+    return {rgb[0][0], rgb[1][0], rgb[2][0]};
+}
+
+void MipPyramid::lookup_lanes(const MipFootprints& in, std::uint32_t lanes,
+                              float (&rgb)[3][kMipLanes]) const {
+    constexpr int N = kMipLanes;
+    constexpr float kLargest = std::numeric_limits<float>::max();
+    const int width0 = levels_.front().width, height0 = levels_.front().height;
+    const int last = levels() - 1;
+
+    // 1. Each lane's probes: how many, where along the footprint's long axis, at which level.
+    float s[N], t[N], axis_s[N], axis_t[N], step[N], blend[N];
+    int probes[N], level[N], finite[N];
+    for (int i = 0; i < N; ++i) {
+        // Footprint axes in texels of level 0.
+        const float ax = in.dsdx[i] * float(width0), ay = in.dtdx[i] * float(height0);
+        const float bx = in.dsdy[i] * float(width0), by = in.dtdy[i] * float(height0);
+        const float la = std::sqrt(ax * ax + ay * ay), lb = std::sqrt(bx * bx + by * by);
+        const bool a_major = la >= lb;
+        // Tricky: comparisons in place of std::isfinite, which GCC does not vectorise; a NaN
+        // fails them. A lane that fails gets a point footprint at (0, 0), so that everything
+        // below stays finite, and the texture's mean at the end.
+        const bool ok = (la <= kLargest) & (lb <= kLargest) & (std::abs(in.s[i]) <= kLargest) &
+                        (std::abs(in.t[i]) <= kLargest);
+        finite[i] = ok ? -1 : 0;
+        const float major = ok ? (a_major ? la : lb) : 0.0f;
+        const float minor = ok ? (a_major ? lb : la) : 0.0f;
+        s[i] = ok ? in.s[i] : 0.0f, t[i] = ok ? in.t[i] : 0.0f;
+        axis_s[i] = ok ? (a_major ? in.dsdx[i] : in.dsdy[i]) : 0.0f; // in texture coordinates
+        axis_t[i] = ok ? (a_major ? in.dtdx[i] : in.dtdy[i]) : 0.0f;
+        const float ratio = major / std::max(minor, 1e-6f * major + 1e-30f); // at most 1e6
+        const int n = std::clamp(int(std::ceil(ratio)), 1, kMaxAnisotropy);
+        probes[i] = n;
+        step[i] = 1.0f / float(n);
+        // Each probe filters over its share of the long axis, and at least the short one.
+        const float width = std::max(major / float(n), minor);
+        const float lod = std::clamp(log2_positive(std::max(width, 1e-30f)), 0.0f, float(last));
+        level[i] = std::min(int(lod), last);
+        blend[i] = lod - float(level[i]);
     }
-    const int probes = std::clamp(int(std::ceil(major / std::max(minor, 1e-6f * major + 1e-30f))),
-                                  1, kMaxAnisotropy);
-    // Each probe filters over its share of the long axis, and at least the short one.
-    const float width = std::max(major / float(probes), minor);
-    const float lod = std::clamp(std::log2(std::max(width, 1e-30f)), 0.0f, float(levels() - 1));
-    const int level = std::min(int(lod), levels() - 1);
-    const float blend = lod - float(level);
-    const Level& fine = levels_[std::size_t(level)];
-    const Level& coarse = levels_[std::size_t(std::min(level + 1, levels() - 1))];
-    const float step = 1.0f / float(probes);
-    Float4 sum{};
-    for (int i = 0; i < probes; ++i) {
-        glm::vec2 p = st + axis * ((float(i) + 0.5f) * step - 0.5f);
-        p -= glm::floor(p); // the texture repeats
-        // Tricky: for tiny negative p, p - floor(p) rounds to exactly 1.
-        p = glm::min(p, glm::vec2(0x1.fffffep-1f));
-        const Float4 f = bilinear(fine.texels.data(), fine.width, fine.height, p);
-        sum +=
-            blend > 0.0f
-                ? f + blend * (bilinear(coarse.texels.data(), coarse.width, coarse.height, p) - f)
-                : f;
+    int most = 1;
+    for (std::uint32_t m = lanes; m; m &= m - 1) most = std::max(most, probes[std::countr_zero(m)]);
+
+    // 2. Probe by probe: every lane's texel corners at its two levels, then the texels.
+    Float4 sum[N] = {};
+    for (int k = 0; k < most; ++k) {
+        CornerLanes fine, coarse;
+        for (int i = 0; i < N; ++i) {
+            float ps = s[i] + axis_s[i] * ((float(k) + 0.5f) * step[i] - 0.5f);
+            float pt = t[i] + axis_t[i] * ((float(k) + 0.5f) * step[i] - 0.5f);
+            ps -= std::floor(ps), pt -= std::floor(pt); // the texture repeats
+            // Tricky: for tiny negative p, p - floor(p) rounds to exactly 1.
+            ps = std::min(ps, 0x1.fffffep-1f), pt = std::min(pt, 0x1.fffffep-1f);
+            // Each level halves the one above, rounding down, to one texel at least.
+            const int lf = level[i], lc = std::min(lf + 1, last);
+            fine.set(i, corners(ps, pt, std::max(1, width0 >> lf), std::max(1, height0 >> lf)));
+            coarse.set(i, corners(ps, pt, std::max(1, width0 >> lc), std::max(1, height0 >> lc)));
+        }
+        for (std::uint32_t m = lanes; m; m &= m - 1) {
+            const int i = std::countr_zero(m);
+            if (k >= probes[i]) continue;
+            const Float4 f = bilinear(levels_[std::size_t(level[i])].texels.data(), fine, i);
+            if (blend[i] > 0.0f) {
+                const Level& next = levels_[std::size_t(std::min(level[i] + 1, last))];
+                sum[i] += f + blend[i] * (bilinear(next.texels.data(), coarse, i) - f);
+            } else {
+                sum[i] += f;
+            }
+        }
     }
-    return {sum[0] * step, sum[1] * step, sum[2] * step};
+    const glm::vec3 mean = levels_.back().texels.front(); // one texel: the whole texture's mean
+    for (std::uint32_t m = lanes; m; m &= m - 1) {
+        const int i = std::countr_zero(m);
+        for (int c = 0; c < 3; ++c) rgb[c][i] = finite[i] ? sum[i][c] * step[i] : mean[c];
+    }
 }
 
 } // namespace inkgrid

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -14,6 +15,15 @@ namespace inkgrid {
 /// The most probes a lookup spreads along its footprint's long axis; longer footprints are
 /// blurred across instead (as GPUs do with 8x or 16x anisotropic filtering).
 inline constexpr int kMaxAnisotropy = 8;
+
+/// Lanes of a lookup over a packet: MipPyramid::lookup_lanes() takes up to this many at once.
+inline constexpr int kMipLanes = 16;
+
+/// Footprints of up to kMipLanes lookups, one lane each, in the terms of MipPyramid::lookup().
+struct MipFootprints {
+    float s[kMipLanes], t[kMipLanes];
+    float dsdx[kMipLanes], dtdx[kMipLanes], dsdy[kMipLanes], dtdy[kMipLanes];
+};
 
 class MipPyramid {
   public:
@@ -27,6 +37,13 @@ class MipPyramid {
     /// repeating). Up to kMaxAnisotropy trilinear probes along the longer derivative, each at
     /// the MIP level whose texels match the probes' spacing or the shorter derivative.
     glm::vec3 lookup(glm::vec2 st, glm::vec2 dx, glm::vec2 dy) const;
+
+    /// lookup() for every lane whose bit is set in `lanes` (bit i for lane i): rgb[c][i] gets
+    /// channel c of lane i's colour, and the other lanes are left as they are. The footprints,
+    /// probe positions and texel indices are computed for all lanes at once; only the texel
+    /// loads go lane by lane.
+    void lookup_lanes(const MipFootprints& in, std::uint32_t lanes,
+                      float (&rgb)[3][kMipLanes]) const;
 
     int levels() const { return int(levels_.size()); }
     int width(int level) const { return levels_[std::size_t(level)].width; }

@@ -15,6 +15,7 @@
 #include <bit>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include <glm/geometric.hpp>
@@ -40,6 +41,7 @@ namespace {
 constexpr int kTileSize = 16; ///< pixels; tiles are split into 4x4 blocks, one packet each
 constexpr int kBlockSize = 4;
 static_assert(kBlockSize * kBlockSize == kPacketSize);
+static_assert(kTextureLanes == kPacketSize);
 
 /// What one sample gives each AOV (the beauty colour stays in ShadingLanes::beauty); all are
 /// box-filtered alike.
@@ -59,6 +61,17 @@ std::uint64_t trace_ticks() {
 
 /// Lanes of a packet, one float each: the structure-of-arrays form the shading loops run over.
 using LaneFloats = float[kPacketSize];
+
+/// Sets every lane to `value`.
+/// Tricky: a vector type (a GCC and Clang extension) rather than std::fill: GCC unrolls a fill
+/// this short into sixteen scalar stores, and the vector loads that then read them stall until
+/// every one of those has reached the cache.
+inline void fill_lanes(LaneFloats& lanes, float value) {
+    using Float8 = float __attribute__((vector_size(32)));
+    static_assert(kPacketSize % 8 == 0);
+    const Float8 v = Float8{} + value;
+    for (int i = 0; i < kPacketSize; i += 8) std::memcpy(&lanes[i], &v, sizeof v);
+}
 
 /// What a block's lanes know about their hits, for the loops that treat all lanes at once.
 struct alignas(64) LaneHits {
@@ -111,6 +124,7 @@ struct Scratch {
     std::int64_t primary_rays = 0;
     std::int64_t shadow_rays = 0;
     TextureSampler::ThreadStatePtr texture_state{nullptr, nullptr};
+    TextureLanes uv{};                 ///< the textured lanes' footprints in texture coordinates
     std::uint64_t trace_ticks = 0;     ///< time inside Embree calls, counted when not shading
     LaneFloats jitter_x{}, jitter_y{}; ///< sample offset from its stratum's centre, in strata
     /// The centre of each sample's stratum, from its pixel's centre: outline coverage is that of
@@ -197,8 +211,7 @@ class FrameRenderer {
                                   [&](RayHitPacket& probes, const LaneMask& mask) {
                                       traced(scratch, [&] { intersect(mask, probes); });
                                   });
-        for (auto& channel : scratch.beauty)
-            std::fill(std::begin(channel), std::end(channel), 0.0f);
+        for (auto& channel : scratch.beauty) fill_lanes(channel, 0.0f);
         const bool per_lane = outlines_.active() || !aovs_.empty();
         for (int s = 0; s < scene_.image.spp; ++s) {
             // 1. One primary ray per pixel of the 4x4 block, all for sample s.
@@ -373,10 +386,10 @@ class FrameRenderer {
         if (!first) return;
         if (uniform) {
             for (int c = 0; c < 3; ++c) {
-                std::fill(std::begin(out.kd[c]), std::end(out.kd[c]), first->diffuse[c]);
-                std::fill(std::begin(out.ks[c]), std::end(out.ks[c]), first->specular[c]);
+                fill_lanes(out.kd[c], first->diffuse[c]);
+                fill_lanes(out.ks[c], first->specular[c]);
             }
-            std::fill(std::begin(out.shininess), std::end(out.shininess), first->shininess);
+            fill_lanes(out.shininess, first->shininess);
             return;
         }
         for (int lane = 0; lane < kPacketSize; ++lane) {
@@ -515,7 +528,9 @@ class FrameRenderer {
             }
         }
 
-        // 2. Textures, looked up one lane at a time, for the lanes prepare_hit() marked.
+        // 2. Textures: each textured lane's footprint in texture coordinates, then one lookup
+        //    over the lanes of each texture the packet sees (usually one).
+        TextureLanes& uv = scratch.uv;
         for (std::uint32_t lanes = scratch.textured; lanes; lanes &= lanes - 1) {
             const int i = std::countr_zero(lanes);
             const Hit& hit = scratch.hits[i];
@@ -527,9 +542,23 @@ class FrameRenderer {
             const glm::vec2 duvdx = duv.dx * m.uv_scale, duvdy = duv.dy * m.uv_scale;
             const glm::vec2 centre =
                 hit.uv * m.uv_scale - scratch.jitter_x[i] * duvdx - scratch.jitter_y[i] * duvdy;
-            const glm::vec3 texel =
-                textures_.lookup(*scratch.texture_state, m.diffuse_texture, centre, duvdx, duvdy);
-            for (int c = 0; c < 3; ++c) out.kd[c][i] *= texel[c];
+            uv.u[i] = centre.x, uv.v[i] = centre.y;
+            uv.dudx[i] = duvdx.x, uv.dvdx[i] = duvdx.y, uv.dudy[i] = duvdy.x, uv.dvdy[i] = duvdy.y;
+        }
+        for (std::uint32_t pending = scratch.textured; pending;) {
+            const int texture = scratch.hits[std::countr_zero(pending)].material->diffuse_texture;
+            std::uint32_t mine = 0;
+            for (std::uint32_t lanes = pending; lanes; lanes &= lanes - 1) {
+                const int i = std::countr_zero(lanes);
+                if (scratch.hits[i].material->diffuse_texture == texture) mine |= 1u << i;
+            }
+            pending &= ~mine;
+            float texel[3][kPacketSize];
+            textures_.lookup_lanes(*scratch.texture_state, texture, uv, mine, texel);
+            for (std::uint32_t lanes = mine; lanes; lanes &= lanes - 1) {
+                const int i = std::countr_zero(lanes);
+                for (int c = 0; c < 3; ++c) out.kd[c][i] *= texel[c][i];
+            }
         }
 
         // 3. Phong: ambient + per visible light (kd N.L + ks (R.V)^n) x light colour.
@@ -569,8 +598,7 @@ class FrameRenderer {
                 in.normal[c][i] = h.normal[c][i];
             }
         }
-        for (int c = 0; c < 3; ++c)
-            std::fill(std::begin(out.beauty[c]), std::end(out.beauty[c]), scene_.background[c]);
+        for (int c = 0; c < 3; ++c) fill_lanes(out.beauty[c], scene_.background[c]);
         std::uint32_t pending = 0; // lanes whose object has not been hatched yet
         for (int i = 0; i < kPacketSize; ++i)
             if (scratch.hits[i].valid) pending |= 1u << i;
@@ -582,7 +610,7 @@ class FrameRenderer {
             if (object.style->width_in_pixels)
                 for (int i = 0; i < kPacketSize; ++i) in.width_scale[i] = out.pixel[i] / scale;
             else
-                std::fill(std::begin(in.width_scale), std::end(in.width_scale), 1.0f);
+                fill_lanes(in.width_scale, 1.0f);
             float ink[kPacketSize];
             hatch::ink_lanes(object.style->hatch, object.grid, in, ink);
             LaneMask mine;

@@ -3,6 +3,7 @@
 #include "renderer/mip_pyramid.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
@@ -209,6 +210,29 @@ glm::vec3 TextureSampler::lookup(ThreadState& state, int index, glm::vec2 uv, gl
     // close but not exact. Linear .tx files from maketx are filtered exactly.
     if (entry.srgb) c = glm::vec3(srgb_to_linear(c.r), srgb_to_linear(c.g), srgb_to_linear(c.b));
     return c;
+}
+
+void TextureSampler::lookup_lanes(ThreadState& state, int index, const TextureLanes& in,
+                                  std::uint32_t lanes, float (&rgb)[3][kTextureLanes]) const {
+    const Impl::Entry& entry = impl_->entries[std::size_t(index)];
+    if (entry.filter == TextureFilter::mipmap) {
+        static_assert(kTextureLanes == kMipLanes);
+        // As in lookup(): texture space has t down the image.
+        MipFootprints footprints;
+        for (int i = 0; i < kTextureLanes; ++i) {
+            footprints.s[i] = in.u[i], footprints.t[i] = 1.0f - in.v[i];
+            footprints.dsdx[i] = in.dudx[i], footprints.dtdx[i] = -in.dvdx[i];
+            footprints.dsdy[i] = in.dudy[i], footprints.dtdy[i] = -in.dvdy[i];
+        }
+        entry.pyramid->lookup_lanes(footprints, lanes, rgb);
+        return;
+    }
+    for (std::uint32_t m = lanes; m; m &= m - 1) {
+        const int i = std::countr_zero(m);
+        const glm::vec3 c = lookup(state, index, {in.u[i], in.v[i]}, {in.dudx[i], in.dvdx[i]},
+                                   {in.dudy[i], in.dvdy[i]});
+        for (int k = 0; k < 3; ++k) rgb[k][i] = c[k];
+    }
 }
 
 } // namespace inkgrid

@@ -4,12 +4,24 @@
 
 #include "renderer/scene.h"
 
+#include <cstdint>
 #include <memory>
 
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
 namespace inkgrid {
+
+/// Lanes of a lookup over a packet: TextureSampler::lookup_lanes() takes up to this many at once.
+inline constexpr int kTextureLanes = 16;
+
+/// Footprints of up to kTextureLanes lookups, one lane each, in the terms of
+/// TextureSampler::lookup(): the centre (u, v) and the differentials (du/dx, dv/dx), (du/dy,
+/// dv/dy).
+struct TextureLanes {
+    float u[kTextureLanes], v[kTextureLanes];
+    float dudx[kTextureLanes], dvdx[kTextureLanes], dudy[kTextureLanes], dvdy[kTextureLanes];
+};
 
 class TextureSampler {
   public:
@@ -29,6 +41,12 @@ class TextureSampler {
     /// the differentials `duvdx`, `duvdy` (texture coordinates: (0,0) bottom left, repeating).
     glm::vec3 lookup(ThreadState& state, int index, glm::vec2 uv, glm::vec2 duvdx,
                      glm::vec2 duvdy) const;
+
+    /// lookup() of texture `index` for every lane whose bit is set in `lanes` (bit i for lane
+    /// i): rgb[c][i] gets channel c of lane i's colour; the other lanes are left as they are.
+    /// The MIP filter treats the lanes together, the others one at a time.
+    void lookup_lanes(ThreadState& state, int index, const TextureLanes& in, std::uint32_t lanes,
+                      float (&rgb)[3][kTextureLanes]) const;
 
   private:
     struct Impl;

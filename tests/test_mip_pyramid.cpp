@@ -109,5 +109,56 @@ TEST_CASE("non-finite coordinates give a colour, not a crash", "[texture]") {
     CHECK(std::isfinite(c.x));
     const glm::vec3 d = p.lookup({0.5f, 0.5f}, {INFINITY, 0.0f}, {0.0f, 0.1f});
     CHECK(std::isfinite(d.x));
+    // A NaN in the shorter derivative: the footprint's axes cannot be ordered.
+    const glm::vec3 e = p.lookup({0.5f, 0.5f}, {0.1f, 0.0f}, {0.0f, nan});
+    CHECK(std::isfinite(e.x));
+    // All of them give the texture's mean, the one texel of the last level.
+    const glm::vec3 mean = p.texel(p.levels() - 1, 0, 0);
+    for (const glm::vec3& colour : {c, d, e}) CHECK(glm::length(colour - mean) == 0.0f);
     CHECK_THROWS(MipPyramid(4, 4, noise(3, 4)));
+}
+
+TEST_CASE("a packet's lookups give each lane what it gets alone, and leave other lanes alone",
+          "[texture]") {
+    const MipPyramid p(37, 100, noise(37, 100));
+    std::uint32_t state = 99;
+    const auto uniform = [&](float lo, float hi) {
+        state = state * 1664525u + 1013904223u;
+        return lo + (hi - lo) * float(state >> 8) * 0x1p-24f;
+    };
+    int compared = 0;
+    for (int round = 0; round < 200; ++round) {
+        MipFootprints in;
+        for (int i = 0; i < kMipLanes; ++i) {
+            // Point, isotropic and long footprints, from sub-texel to larger than the texture,
+            // with now and then a non-finite one.
+            const float size = std::exp2(uniform(-12.0f, 2.0f));
+            const float stretch = i % 3 == 0 ? 1.0f : std::exp2(uniform(0.0f, 5.0f));
+            const float angle = uniform(0.0f, 6.2832f);
+            in.s[i] = uniform(-3.0f, 3.0f), in.t[i] = uniform(-3.0f, 3.0f);
+            in.dsdx[i] = size * stretch * std::cos(angle),
+            in.dtdx[i] = size * stretch * std::sin(angle);
+            in.dsdy[i] = -size * std::sin(angle), in.dtdy[i] = size * std::cos(angle);
+            if (i % 7 == 6) in.dsdx[i] = in.dtdx[i] = in.dsdy[i] = in.dtdy[i] = 0.0f;
+            if (round % 5 == 0 && i == 3) in.t[i] = std::nanf("");
+            if (round % 5 == 1 && i == 9) in.dsdy[i] = INFINITY;
+        }
+        const std::uint32_t lanes = round == 0 ? 0xffffu : (state >> 7) & 0xffffu;
+        float rgb[3][kMipLanes];
+        for (auto& channel : rgb)
+            for (float& v : channel) v = -1.0f;
+        p.lookup_lanes(in, lanes, rgb);
+        for (int i = 0; i < kMipLanes; ++i) {
+            INFO("round " << round << ", lane " << i);
+            if (!(lanes >> i & 1u)) {
+                for (auto& channel : rgb) CHECK(channel[i] == -1.0f);
+                continue;
+            }
+            const glm::vec3 alone =
+                p.lookup({in.s[i], in.t[i]}, {in.dsdx[i], in.dtdx[i]}, {in.dsdy[i], in.dtdy[i]});
+            for (int c = 0; c < 3; ++c) CHECK(rgb[c][i] == alone[c]);
+            ++compared;
+        }
+    }
+    CHECK(compared > 1500);
 }

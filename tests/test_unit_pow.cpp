@@ -1,5 +1,6 @@
 // The specular term's power function against std::pow in double precision, over the whole range
 // of exponents a material may have (0 to 1e6) and bases from subnormal to 1.
+#include "renderer/fast_log2.h"
 #include "renderer/unit_pow.h"
 
 #include <cmath>
@@ -75,4 +76,22 @@ TEST_CASE("unit_pow stays in [0, 1] outside its domain", "[phong]") {
             CHECK(got <= 1.0f);
         }
     CHECK(unit_pow(std::nextafter(1.0f, 2.0f), 30.0f) == 1.0f);
+}
+
+TEST_CASE("log2_positive is within 3e-7 of log2, beyond its own rounding, and exact at powers "
+          "of two",
+          "[phong]") {
+    double worst = 0.0;
+    for (int i = 0; i <= 20000; ++i) {
+        // From the smallest subnormal to the largest float, evenly in log2.
+        const float x = float(std::exp2(-149.0 + (128.0 + 149.0) * i / 20000.0));
+        if (!(x > 0.0f) || !std::isfinite(x)) continue;
+        const double error = std::abs(double(log2_positive(x)) - std::log2(double(x)));
+        worst = std::max(worst, error);
+        // Rounding the result to float alone costs up to half a unit in its last place.
+        REQUIRE(error < 3e-7 + 0x1p-24 * std::abs(std::log2(double(x))));
+    }
+    INFO("worst absolute error " << worst);
+    for (int e = -149; e <= 127; ++e) CHECK(log2_positive(std::ldexp(1.0f, e)) == float(e));
+    CHECK(log2_positive(0.0f) == -151.0f);
 }
