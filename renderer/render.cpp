@@ -82,11 +82,24 @@ struct alignas(64) LaneHits {
 };
 
 /// What prepare_hit() gathers for each lane from its object, for the arithmetic that
-/// prepare_hits() then runs over all lanes at once.
+/// prepare_hits() then runs over all lanes at once. (The geometric normal stays in the packet,
+/// where Embree put it; prepare_hit() overwrites it only for spheres.)
 struct alignas(64) VertexLanes {
-    LaneFloats ng[3];  ///< unnormalised geometric normal
     LaneFloats n[3];   ///< the vertex normals interpolated, unnormalised
     LaneFloats smooth; ///< 1 where the vertex normals are interpolated, else 0
+};
+
+/// What prepare_hit() reads of one object, in one place: the pointers it would otherwise
+/// follow from the object through its mesh's vectors, for every lane.
+struct GeometryView {
+    const ObjectShading* shading = nullptr;
+    const Material* material = nullptr;            ///< the object's own
+    const std::uint32_t* face_materials = nullptr; ///< per triangle, or null: `material`
+    const glm::uvec3* triangles = nullptr;
+    const glm::vec3* positions = nullptr;
+    const glm::vec3* normals = nullptr; ///< null: flat shading
+    const glm::vec2* uvs = nullptr;     ///< null: no texture coordinates
+    bool sphere = false;
 };
 
 /// One light as seen from each lane.
@@ -149,6 +162,16 @@ class FrameRenderer {
             if (style.anchor_to_object)
                 grid = hatch::attach_grid_frame(grid, object.rotation, object.translation);
             objects_.push_back({&object, &style, grid, object_id_color(i)});
+        }
+        // After objects_ is complete, so that the pointers into it stay put.
+        for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+            const Object& object = scene.objects[i];
+            const Mesh& mesh = object.mesh;
+            const auto data_or_null = [](const auto& v) { return v.empty() ? nullptr : v.data(); };
+            geometry_.push_back({&objects_[i], &scene.materials[object.material],
+                                 data_or_null(mesh.materials), data_or_null(mesh.triangles),
+                                 data_or_null(mesh.positions), data_or_null(mesh.normals),
+                                 data_or_null(mesh.uvs), object.kind == ShapeKind::sphere});
         }
         const int w = scene.image.width, h = scene.image.height;
         frame_memory_ = MemoryReservation(options.memory, frame_bytes(scene, options.aovs),
@@ -221,9 +244,16 @@ class FrameRenderer {
 
             // 2. Surface points of the hits, and shadow rays towards every light.
             scratch.textured = 0;
+            std::uint32_t hits = 0;
+            for (int lane = 0; lane < kPacketSize; ++lane) {
+                const bool hit = active.lane[lane] && scratch.rays.geom_id[lane] != kNoHit;
+                scratch.lanes.valid.lane[lane] = hit ? -1 : 0;
+                scratch.hits[lane].valid = hit;
+                hits |= std::uint32_t(hit) << lane;
+            }
             for (int lane = 0; lane < kPacketSize; ++lane)
-                prepare_hit(scratch, lane, active.lane[lane] != 0);
-            prepare_hits(scratch.vertices, scratch.rays.ray, scratch.lanes);
+                if (hits >> lane & 1u) prepare_hit(scratch, lane);
+            prepare_hits(scratch.vertices, scratch.rays, scratch.lanes);
             if (options_.shade) gather_materials(scratch);
             for (std::size_t l = 0; l < scene_.lights.size(); ++l) trace_shadows(scratch, l);
 
@@ -309,34 +339,29 @@ class FrameRenderer {
         return s;
     }
 
-    /// Gathers what lane `lane`'s hit needs from its object; prepare_hits() finishes it.
+    /// Gathers what lane `lane`'s hit needs from its object; prepare_hits() finishes it. Only for
+    /// lanes that hit something: the others keep what they held, which stays finite, and
+    /// prepare_hits() masks them.
     /// Tricky: a core retires one store a cycle, and this runs once per lane, so it stores only
     /// what the lane loops need: the point and the normal are interpolated here rather than
     /// their vertices copied out, and texture coordinates only for textured materials.
-    void prepare_hit(Scratch& scratch, int lane, bool was_traced) const {
-        const RayHitPacket& rays = scratch.rays;
+    void prepare_hit(Scratch& scratch, int lane) const {
+        RayHitPacket& rays = scratch.rays;
         Hit& hit = scratch.hits[lane];
         VertexLanes& g = scratch.vertices;
         LaneHits& out = scratch.lanes;
-        const std::uint32_t geom = rays.geom_id[lane];
-        hit.valid = was_traced && geom != kNoHit;
-        out.valid.lane[lane] = hit.valid ? -1 : 0;
         const auto set = [lane](LaneFloats(&to)[3], glm::vec3 value) {
             to[0][lane] = value.x, to[1][lane] = value.y, to[2][lane] = value.z;
         };
-        // Whatever the lane held before stays finite; with no smooth normals, its normals are ng.
-        g.smooth[lane] = 0.0f;
-        if (!hit.valid) {
-            set(out.position, glm::vec3(0.0f)), set(g.ng, glm::vec3(0.0f, 0.0f, 1.0f));
-            return;
-        }
-        hit.object = &objects_[geom];
-        const Object& object = *hit.object->object;
+        const GeometryView& geometry = geometry_[rays.geom_id[lane]];
+        hit.object = geometry.shading;
         const std::uint32_t prim = rays.prim_id[lane];
-        hit.material = &scene_.materials[material_index(object, prim)];
+        hit.material = geometry.face_materials ? &scene_.materials[geometry.face_materials[prim]]
+                                               : geometry.material;
         const bool textured = hit.material->diffuse_texture != kNoTexture;
         scratch.textured |= std::uint32_t(textured) << lane;
-        if (object.kind == ShapeKind::sphere) {
+        if (geometry.sphere) {
+            const Object& object = *geometry.shading->object;
             const RayPacket& r = rays.ray;
             const glm::vec3 p = surface_point(
                 object, prim, {},
@@ -344,30 +369,29 @@ class FrameRenderer {
                     r.tfar[lane] * glm::vec3(r.dir_x[lane], r.dir_y[lane], r.dir_z[lane]));
             const glm::vec3 ng = glm::normalize(p - object.sphere.center);
             if (textured) hit.uv = sphere_uv(glm::transpose(object.rotation) * ng);
-            set(out.position, p), set(g.ng, ng);
+            set(out.position, p);
+            rays.ng_x[lane] = ng.x, rays.ng_y[lane] = ng.y, rays.ng_z[lane] = ng.z;
+            g.smooth[lane] = 0.0f;
             return;
         }
-        const Mesh& mesh = object.mesh;
-        const glm::uvec3 tri = mesh.triangles[prim];
-        const glm::vec3 v0 = mesh.positions[tri.x];
-        const glm::vec3 e1 = mesh.positions[tri.y] - v0, e2 = mesh.positions[tri.z] - v0;
+        const glm::uvec3 tri = geometry.triangles[prim];
+        const glm::vec3 v0 = geometry.positions[tri.x];
+        const glm::vec3 e1 = geometry.positions[tri.y] - v0, e2 = geometry.positions[tri.z] - v0;
         const float u = rays.u[lane], v = rays.v[lane], w = 1.0f - u - v;
         for (int c = 0; c < 3; ++c)
             out.position[c][lane] = triangle_point(v0[c], e1[c], e2[c], u, v);
-        set(g.ng, glm::vec3(rays.ng_x[lane], rays.ng_y[lane], rays.ng_z[lane]));
-        if (!mesh.normals.empty()) {
-            set(g.n, w * mesh.normals[tri.x] + u * mesh.normals[tri.y] + v * mesh.normals[tri.z]);
-            g.smooth[lane] = 1.0f;
-        }
+        const glm::vec3* normals = geometry.normals;
+        g.smooth[lane] = normals ? 1.0f : 0.0f;
+        if (normals) set(g.n, w * normals[tri.x] + u * normals[tri.y] + v * normals[tri.z]);
         if (!textured) return;
         // Without texture coordinates a texture shows its corner texel: uv and its changes 0.
         hit.uv = glm::vec2(0.0f);
         hit.duv1 = hit.duv2 = glm::vec2(0.0f);
-        if (!mesh.uvs.empty()) {
-            hit.uv = w * mesh.uvs[tri.x] + u * mesh.uvs[tri.y] + v * mesh.uvs[tri.z];
+        if (const glm::vec2* uvs = geometry.uvs) {
+            hit.uv = w * uvs[tri.x] + u * uvs[tri.y] + v * uvs[tri.z];
             hit.edge1 = e1, hit.edge2 = e2;
-            hit.duv1 = mesh.uvs[tri.y] - mesh.uvs[tri.x];
-            hit.duv2 = mesh.uvs[tri.z] - mesh.uvs[tri.x];
+            hit.duv1 = uvs[tri.y] - uvs[tri.x];
+            hit.duv2 = uvs[tri.z] - uvs[tri.x];
         }
     }
 
@@ -403,17 +427,20 @@ class FrameRenderer {
         }
     }
 
-    /// The unit normals of all lanes, from what prepare_hit() gathered.
-    static void prepare_hits(const VertexLanes& g, const RayPacket& r, LaneHits& out) {
+    /// The unit normals of all lanes, from what prepare_hit() gathered and the packet's geometric
+    /// normals; lanes that hit nothing get (0, 0, 1), whatever they held.
+    static void prepare_hits(const VertexLanes& g, const RayHitPacket& rays, LaneHits& out) {
+        const RayPacket& r = rays.ray;
         for (int i = 0; i < kPacketSize; ++i) {
-            float n[3], ng[3];
-            const float ng_length = std::sqrt(g.ng[0][i] * g.ng[0][i] + g.ng[1][i] * g.ng[1][i] +
-                                              g.ng[2][i] * g.ng[2][i]);
-            for (int c = 0; c < 3; ++c) ng[c] = g.ng[c][i] / ng_length;
+            const bool valid = out.valid.lane[i] != 0;
+            float n[3], ng[3] = {valid ? rays.ng_x[i] : 0.0f, valid ? rays.ng_y[i] : 0.0f,
+                                 valid ? rays.ng_z[i] : 1.0f};
+            const float ng_length = std::sqrt(ng[0] * ng[0] + ng[1] * ng[1] + ng[2] * ng[2]);
+            for (int c = 0; c < 3; ++c) ng[c] /= ng_length;
             // Opposing vertex normals can cancel: the facet's normal then, as for flat meshes.
             const float n_length =
                 std::sqrt(g.n[0][i] * g.n[0][i] + g.n[1][i] * g.n[1][i] + g.n[2][i] * g.n[2][i]);
-            const bool smooth = (g.smooth[i] > 0.0f) & (n_length > 1e-6f);
+            const bool smooth = valid & (g.smooth[i] > 0.0f) & (n_length > 1e-6f);
             for (int c = 0; c < 3; ++c) n[c] = smooth ? g.n[c][i] / n_length : ng[c];
             // Two-sided surfaces: both normals face the viewer.
             const bool back = ng[0] * r.dir_x[i] + ng[1] * r.dir_y[i] + ng[2] * r.dir_z[i] > 0.0f;
@@ -710,6 +737,7 @@ class FrameRenderer {
     glm::ivec2 strata_;
     float sample_weight_; ///< 1 / spp: a pixel is the mean of its samples
     std::vector<ObjectShading> objects_;
+    std::vector<GeometryView> geometry_; ///< per object, as Embree numbers its geometries
     OutlineTracer outlines_;
     MemoryReservation frame_memory_; ///< held while the frame renders
     Image beauty_;
