@@ -89,6 +89,15 @@ struct alignas(64) VertexLanes {
     LaneFloats smooth; ///< 1 where the vertex normals are interpolated, else 0
 };
 
+/// What prepare_hit() gathers for textured mesh lanes, for the texture footprints shade()
+/// computes over all lanes at once. Texture coordinates and their changes along the triangle's
+/// edges come scaled by the material's uv_scale.
+struct alignas(64) TexcoordLanes {
+    LaneFloats uv[2];
+    LaneFloats edge1[3], edge2[3];
+    LaneFloats duv1[2], duv2[2];
+};
+
 /// What prepare_hit() reads of one object, in one place: the pointers it would otherwise
 /// follow from the object through its mesh's vectors, for every lane.
 struct GeometryView {
@@ -129,7 +138,9 @@ struct Scratch {
     RayHitPacket rays{};
     RayPacket shadow{};
     std::array<Hit, kPacketSize> hits{};
-    std::uint32_t textured = 0; ///< bit i set: lane i's hit has a textured material
+    std::uint32_t textured = 0;         ///< bit i set: lane i's hit has a textured material
+    std::uint32_t textured_spheres = 0; ///< the same for the lanes that hit spheres
+    TexcoordLanes texcoords{};
     LaneHits lanes{};
     VertexLanes vertices{};
     std::vector<LightLanes> light; ///< per light
@@ -243,7 +254,7 @@ class FrameRenderer {
             traced(scratch, [&] { intersect(active, scratch.rays); });
 
             // 2. Surface points of the hits, and shadow rays towards every light.
-            scratch.textured = 0;
+            scratch.textured = scratch.textured_spheres = 0;
             std::uint32_t hits = 0;
             for (int lane = 0; lane < kPacketSize; ++lane) {
                 const bool hit = active.lane[lane] && scratch.rays.geom_id[lane] != kNoHit;
@@ -369,6 +380,7 @@ class FrameRenderer {
                     r.tfar[lane] * glm::vec3(r.dir_x[lane], r.dir_y[lane], r.dir_z[lane]));
             const glm::vec3 ng = glm::normalize(p - object.sphere.center);
             if (textured) hit.uv = sphere_uv(glm::transpose(object.rotation) * ng);
+            scratch.textured_spheres |= std::uint32_t(textured) << lane;
             set(out.position, p);
             rays.ng_x[lane] = ng.x, rays.ng_y[lane] = ng.y, rays.ng_z[lane] = ng.z;
             g.smooth[lane] = 0.0f;
@@ -385,13 +397,18 @@ class FrameRenderer {
         if (normals) set(g.n, w * normals[tri.x] + u * normals[tri.y] + v * normals[tri.z]);
         if (!textured) return;
         // Without texture coordinates a texture shows its corner texel: uv and its changes 0.
-        hit.uv = glm::vec2(0.0f);
-        hit.duv1 = hit.duv2 = glm::vec2(0.0f);
+        glm::vec2 uv(0.0f), duv1(0.0f), duv2(0.0f);
         if (const glm::vec2* uvs = geometry.uvs) {
-            hit.uv = w * uvs[tri.x] + u * uvs[tri.y] + v * uvs[tri.z];
-            hit.edge1 = e1, hit.edge2 = e2;
-            hit.duv1 = uvs[tri.y] - uvs[tri.x];
-            hit.duv2 = uvs[tri.z] - uvs[tri.x];
+            const glm::vec2 scale = hit.material->uv_scale;
+            uv = (w * uvs[tri.x] + u * uvs[tri.y] + v * uvs[tri.z]) * scale;
+            duv1 = (uvs[tri.y] - uvs[tri.x]) * scale;
+            duv2 = (uvs[tri.z] - uvs[tri.x]) * scale;
+        }
+        TexcoordLanes& t = scratch.texcoords;
+        set(t.edge1, e1), set(t.edge2, e2);
+        for (int c = 0; c < 2; ++c) {
+            t.uv[c][lane] = uv[c];
+            t.duv1[c][lane] = duv1[c], t.duv2[c][lane] = duv2[c];
         }
     }
 
@@ -523,6 +540,15 @@ class FrameRenderer {
                 out.cosine[i] = 0.0f;
     }
 
+    /// Lane i's texture footprint: centred on the sample's stratum, not on its jittered point
+    /// (as the surface footprint is), and spanned by the texture coordinates' differentials.
+    static void set_footprint(TextureLanes& out, int i, glm::vec2 uv, const UvDifferentials& d,
+                              float jitter_x, float jitter_y) {
+        const glm::vec2 centre = uv - jitter_x * d.dx - jitter_y * d.dy;
+        out.u[i] = centre.x, out.v[i] = centre.y;
+        out.dudx[i] = d.dx.x, out.dvdx[i] = d.dx.y, out.dudy[i] = d.dy.x, out.dvdy[i] = d.dy.y;
+    }
+
     /// Shades every lane of the block's packet: footprints, Phong and the hatch grid, each a loop
     /// over the lanes (the invalid ones computed and ignored). Results stay in scratch.shading.
     void shade(Scratch& scratch) const {
@@ -555,22 +581,33 @@ class FrameRenderer {
             }
         }
 
-        // 2. Textures: each textured lane's footprint in texture coordinates, then one lookup
-        //    over the lanes of each texture the packet sees (usually one).
+        // 2. Textures: every lane's footprint in texture coordinates (meshes a packet at a time,
+        //    spheres lane by lane), then one lookup over the lanes of each texture the packet
+        //    sees (usually one).
         TextureLanes& uv = scratch.uv;
-        for (std::uint32_t lanes = scratch.textured; lanes; lanes &= lanes - 1) {
+        if (scratch.textured) {
+            const TexcoordLanes& t = scratch.texcoords;
+            for (int i = 0; i < kPacketSize; ++i) {
+                const auto lane = [i](const LaneFloats(&v)[3]) {
+                    return glm::vec3(v[0][i], v[1][i], v[2][i]);
+                };
+                const UvDifferentials d = triangle_uv_differentials(
+                    lane(t.edge1), lane(t.edge2), {t.duv1[0][i], t.duv1[1][i]},
+                    {t.duv2[0][i], t.duv2[1][i]}, lane(in.dpdx), lane(in.dpdy));
+                set_footprint(uv, i, {t.uv[0][i], t.uv[1][i]}, d, scratch.jitter_x[i],
+                              scratch.jitter_y[i]);
+            }
+        }
+        for (std::uint32_t lanes = scratch.textured_spheres; lanes; lanes &= lanes - 1) {
             const int i = std::countr_zero(lanes);
             const Hit& hit = scratch.hits[i];
-            const Material& m = *hit.material;
-            const glm::vec3 position(h.position[0][i], h.position[1][i], h.position[2][i]);
-            const glm::vec3 dpdx(in.dpdx[0][i], in.dpdx[1][i], in.dpdx[2][i]);
-            const glm::vec3 dpdy(in.dpdy[0][i], in.dpdy[1][i], in.dpdy[2][i]);
-            const UvDifferentials duv = uv_differentials(hit, position, dpdx, dpdy);
-            const glm::vec2 duvdx = duv.dx * m.uv_scale, duvdy = duv.dy * m.uv_scale;
-            const glm::vec2 centre =
-                hit.uv * m.uv_scale - scratch.jitter_x[i] * duvdx - scratch.jitter_y[i] * duvdy;
-            uv.u[i] = centre.x, uv.v[i] = centre.y;
-            uv.dudx[i] = duvdx.x, uv.dvdx[i] = duvdx.y, uv.dudy[i] = duvdy.x, uv.dvdy[i] = duvdy.y;
+            const glm::vec2 scale = hit.material->uv_scale;
+            const UvDifferentials d = sphere_uv_differentials(
+                *hit.object->object, hit.uv, {h.position[0][i], h.position[1][i], h.position[2][i]},
+                {in.dpdx[0][i], in.dpdx[1][i], in.dpdx[2][i]},
+                {in.dpdy[0][i], in.dpdy[1][i], in.dpdy[2][i]});
+            set_footprint(uv, i, hit.uv * scale, {d.dx * scale, d.dy * scale}, scratch.jitter_x[i],
+                          scratch.jitter_y[i]);
         }
         for (std::uint32_t pending = scratch.textured; pending;) {
             const int texture = scratch.hits[std::countr_zero(pending)].material->diffuse_texture;

@@ -48,29 +48,14 @@ glm::vec2 sphere_uv(glm::vec3 local) {
             0.5f + std::asin(std::clamp(local.y, -1.0f, 1.0f)) / kPi};
 }
 
-UvDifferentials uv_differentials(const Hit& hit, glm::vec3 position, glm::vec3 dpdx,
-                                 glm::vec3 dpdy) {
-    if (hit.object->object->kind == ShapeKind::sphere) {
-        const Object& o = *hit.object->object;
-        const glm::mat3 to_local = glm::transpose(o.rotation);
-        const auto change = [&](glm::vec3 dp) {
-            const glm::vec3 moved = glm::normalize(position + dp - o.sphere.center);
-            glm::vec2 d = sphere_uv(to_local * moved) - hit.uv;
-            d.x -= std::round(d.x); // across the seam
-            return d;
-        };
-        return {change(dpdx), change(dpdy)};
-    }
-    // dp = a edge1 + b edge2 in the least-squares sense; uv changes by a duv1 + b duv2. The
-    // normal equations' matrix is the triangle's, shared by both displacements.
-    const float e11 = glm::dot(hit.edge1, hit.edge1), e12 = glm::dot(hit.edge1, hit.edge2);
-    const float e22 = glm::dot(hit.edge2, hit.edge2);
-    const float det = e11 * e22 - e12 * e12;
-    if (!(std::abs(det) > 0.0f)) return {glm::vec2(0.0f), glm::vec2(0.0f)};
+UvDifferentials sphere_uv_differentials(const Object& sphere, glm::vec2 uv, glm::vec3 position,
+                                        glm::vec3 dpdx, glm::vec3 dpdy) {
+    const glm::mat3 to_local = glm::transpose(sphere.rotation);
     const auto change = [&](glm::vec3 dp) {
-        const float p1 = glm::dot(dp, hit.edge1), p2 = glm::dot(dp, hit.edge2);
-        const float a = (p1 * e22 - p2 * e12) / det, b = (p2 * e11 - p1 * e12) / det;
-        return a * hit.duv1 + b * hit.duv2;
+        const glm::vec3 moved = glm::normalize(position + dp - sphere.sphere.center);
+        glm::vec2 d = sphere_uv(to_local * moved) - uv;
+        d.x -= std::round(d.x); // across the seam
+        return d;
     };
     return {change(dpdx), change(dpdy)};
 }

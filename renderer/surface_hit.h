@@ -29,11 +29,7 @@ struct Hit {
     bool valid = false;
     const ObjectShading* object = nullptr;
     const Material* material = nullptr;
-    glm::vec2 uv{0.0f};
-    // Texture-coordinate differentials come from the triangle's edges and their uv deltas (for
-    // spheres, from the analytic mapping).
-    glm::vec3 edge1{0.0f}, edge2{0.0f};
-    glm::vec2 duv1{0.0f}, duv2{0.0f};
+    glm::vec2 uv{0.0f}; ///< on textured spheres (meshes keep theirs in the packet's lanes)
 };
 
 /// Distinct colours for neighbouring ids: hues spaced by the golden ratio.
@@ -90,11 +86,32 @@ inline glm::vec3 offset_point(glm::vec3 p, glm::vec3 ng) {
 glm::vec2 sphere_uv(glm::vec3 local);
 
 /// The change of texture coordinates across each of two surface displacements (in the tangent
-/// plane) from the hit's point `position`.
+/// plane).
 struct UvDifferentials {
     glm::vec2 dx, dy;
 };
-UvDifferentials uv_differentials(const Hit& hit, glm::vec3 position, glm::vec3 dpdx,
-                                 glm::vec3 dpdy);
+
+/// On a triangle with edges `e1`, `e2`, along which the texture coordinates change by `duv1`,
+/// `duv2`: dp = a e1 + b e2 in the least-squares sense, and uv changes by a duv1 + b duv2. The
+/// normal equations' matrix is the triangle's, shared by both displacements; a degenerate
+/// triangle gives 0. Inline and branch-free, so that loops over a packet vectorise.
+inline UvDifferentials triangle_uv_differentials(glm::vec3 e1, glm::vec3 e2, glm::vec2 duv1,
+                                                 glm::vec2 duv2, glm::vec3 dpdx, glm::vec3 dpdy) {
+    const auto dot = [](glm::vec3 a, glm::vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; };
+    const float e11 = dot(e1, e1), e12 = dot(e1, e2), e22 = dot(e2, e2);
+    const float det = e11 * e22 - e12 * e12;
+    const bool solvable = std::abs(det) > 0.0f; // false for NaN too
+    const auto change = [&](glm::vec3 dp) {
+        const float p1 = dot(dp, e1), p2 = dot(dp, e2);
+        const float a = (p1 * e22 - p2 * e12) / det, b = (p2 * e11 - p1 * e12) / det;
+        const glm::vec2 d = a * duv1 + b * duv2;
+        return glm::vec2(solvable ? d.x : 0.0f, solvable ? d.y : 0.0f);
+    };
+    return {change(dpdx), change(dpdy)};
+}
+
+/// The same on a sphere whose hit at `position` has texture coordinates `uv` (sphere_uv()).
+UvDifferentials sphere_uv_differentials(const Object& sphere, glm::vec2 uv, glm::vec3 position,
+                                        glm::vec3 dpdx, glm::vec3 dpdy);
 
 } // namespace inkgrid
