@@ -108,6 +108,45 @@ inline LineOwner line_owner(const ProbeSurface& centre, const ProbeSurface& prob
     return owned_if(rule.crease && creased, centre);
 }
 
+/// A packet's samples as outline detection compares them, in structure-of-arrays form: lane i
+/// of each array is sample i (see ProbeSurface; `object` is kNoHit for the background).
+struct OutlineLanes {
+    const std::uint32_t* object;
+    const std::uint32_t* material;
+    const float* position[3];
+    const float* ng[3];
+    const float* dir[3];
+    const float* t;
+};
+
+/// Whether lane i of `lanes` certainly sees the surface `plain` with no line between them: both
+/// the background, or one object and material, continuous in depth, without a crease beyond
+/// `cos_crease` (plain's object's). line_owner() finds no line wherever this holds; where it
+/// does not, it may still find none. Branch-free, so that a loop over a packet vectorises.
+inline bool shares_surface(const ProbeSurface& plain, const OutlineLanes& lanes, int i,
+                           glm::vec3 eye, float depth_threshold, float cos_crease) {
+    const float px = lanes.position[0][i], py = lanes.position[1][i], pz = lanes.position[2][i];
+    const float nx = lanes.ng[0][i], ny = lanes.ng[1][i], nz = lanes.ng[2][i];
+    const float dx = lanes.dir[0][i], dy = lanes.dir[1][i], dz = lanes.dir[2][i];
+    const float t = lanes.t[i];
+    // plane_depth_error() both ways, each valid only where its plane faces the other's ray.
+    const float facing = dx * plain.ng.x + dy * plain.ng.y + dz * plain.ng.z;
+    const glm::vec3 from_eye = plain.position - eye;
+    const float predicted = glm::dot(from_eye, plain.ng) / facing;
+    const float facing_back = plain.dir.x * nx + plain.dir.y * ny + plain.dir.z * nz;
+    const float predicted_back =
+        ((px - eye.x) * nx + (py - eye.y) * ny + (pz - eye.z) * nz) / facing_back;
+    const bool continuous = ((facing < -1e-6f) & (std::abs(t - predicted) / t <= depth_threshold)) |
+                            ((facing_back < -1e-6f) &
+                             (std::abs(plain.t - predicted_back) / plain.t <= depth_threshold));
+    const bool smooth =
+        plain.curved | (plain.ng.x * nx + plain.ng.y * ny + plain.ng.z * nz >= cos_crease);
+    const bool same_object = lanes.object[i] == plain.object;
+    const bool background = plain.object == kNoHit;
+    return same_object &
+           (background | ((lanes.material[i] == plain.material) & continuous & smooth));
+}
+
 /// Distance from `p` to the line through `a` and `b` (to `a` when they coincide).
 float distance_to_line(glm::vec2 p, glm::vec2 a, glm::vec2 b);
 

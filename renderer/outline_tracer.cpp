@@ -189,19 +189,31 @@ ProbeSurface OutlineTracer::trace_one(glm::vec2 at, ProbeRings& rings,
     return surface(packet, 0);
 }
 
+std::uint32_t OutlineTracer::off_plain(const ProbeRings& rings, const OutlineLanes& lanes,
+                                       std::uint32_t candidates) const {
+    const ProbeSurface& plain = rings.plain;
+    const float cos_crease = plain.object == kNoHit ? 1.0f : rules_[plain.object].cos_crease;
+    const glm::vec3 eye = camera_.origin();
+    std::int32_t shares[kPacketSize];
+    for (int i = 0; i < kPacketSize; ++i)
+        shares[i] =
+            shares_surface(plain, lanes, i, eye, settings_.depth_threshold, cos_crease) ? -1 : 0;
+    std::uint32_t off = 0;
+    for (int i = 0; i < kPacketSize; ++i) off |= std::uint32_t(shares[i] == 0) << i;
+    return off & candidates;
+}
+
+bool OutlineTracer::needs_rings(const ProbeRings& rings, const ProbeSurface& centre) const {
+    // The screen saw one surface: a sample that sees it too is no nearer a line than the
+    // screen's spacing.
+    return line_owner(rings.plain, centre, rules_, camera_.origin(), settings_.depth_threshold)
+               .object != kNoHit;
+}
+
 OutlineSample OutlineTracer::sample(ProbeRings& rings, int lane, const ProbeSurface& centre,
                                     glm::vec2 offset, const EmbreeScene& embree) const {
     const glm::vec3 eye = camera_.origin();
-    if (!rings.traced) {
-        // The screen saw one surface: a sample that sees it too is no nearer a line than the
-        // screen's spacing. One that sees something else puts the rings to work after all.
-        if (line_owner(rings.plain, centre, rules_, eye, settings_.depth_threshold).object ==
-            kNoHit)
-            return {};
-        trace_rings(rings, [&](RayHitPacket& packet, const LaneMask& mask) {
-            embree.intersect(mask, packet);
-        });
-    }
+    if (!rings.traced) return {}; // see needs_rings()
     const std::size_t first = std::size_t(lane * count_);
     LineOwner owner;
     std::uint64_t differing = 0;

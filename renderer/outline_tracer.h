@@ -104,9 +104,20 @@ class OutlineTracer {
         rings.traced = true;
     }
 
-    /// The outline of one sample of a lane's pixel: `centre` is what the sample hit, `offset` its
-    /// position relative to the pixel centre, in pixels. Near a line's border the edge found by
-    /// the ring is refined by bisection with single rays traced through `embree`.
+    /// For a block whose rings are not traced: the lanes of `candidates` whose samples might not
+    /// see the surface the screen found around the block, and so might need the rings after all
+    /// (the screen's lattice can pass over a thin feature). Most packets have none; needs_rings()
+    /// decides for the others.
+    std::uint32_t off_plain(const ProbeRings& rings, const OutlineLanes& lanes,
+                            std::uint32_t candidates) const;
+    /// Whether the sample `centre` of a block whose rings are not traced needs them: whether a
+    /// line lies between it and the surface the screen found.
+    bool needs_rings(const ProbeRings& rings, const ProbeSurface& centre) const;
+
+    /// The outline of one sample of a lane's pixel, once the block's rings are traced: `centre`
+    /// is what the sample hit, `offset` its position relative to the pixel centre, in pixels.
+    /// Near a line's border the edge found by the ring is refined by bisection with single rays
+    /// traced through `embree`.
     OutlineSample sample(ProbeRings& rings, int lane, const ProbeSurface& centre, glm::vec2 offset,
                          const EmbreeScene& embree) const;
 

@@ -141,6 +141,7 @@ struct Scratch {
     std::uint32_t textured = 0;         ///< bit i set: lane i's hit has a textured material
     std::uint32_t textured_spheres = 0; ///< the same for the lanes that hit spheres
     TexcoordLanes texcoords{};
+    std::uint32_t material_id[kPacketSize]{}; ///< index into the scene's materials, lanes that hit
     LaneHits lanes{};
     VertexLanes vertices{};
     std::vector<LightLanes> light; ///< per light
@@ -246,7 +247,6 @@ class FrameRenderer {
                                       traced(scratch, [&] { intersect(mask, probes); });
                                   });
         for (auto& channel : scratch.beauty) fill_lanes(channel, 0.0f);
-        const bool per_lane = outlines_.active() || !aovs_.empty();
         for (int s = 0; s < scene_.image.spp; ++s) {
             // 1. One primary ray per pixel of the 4x4 block, all for sample s.
             camera_rays(scratch, bx, by, s);
@@ -272,11 +272,12 @@ class FrameRenderer {
             if (!options_.shade) continue;
             shade(scratch);
             ShadingLanes& shaded = scratch.shading;
-            if (per_lane)
+            const bool outlined = outlines_.active() && rings_needed(scratch, active);
+            if (outlined || !aovs_.empty())
                 for (int lane = 0; lane < kPacketSize; ++lane) {
                     if (!active.lane[lane]) continue;
                     OutlineSample line;
-                    if (outlines_.active()) {
+                    if (outlined) {
                         line = outlines_.sample(scratch.rings, lane, probe_surface(scratch, lane),
                                                 {scratch.centre_x[lane], scratch.centre_y[lane]},
                                                 embree_);
@@ -300,6 +301,32 @@ class FrameRenderer {
             float* b = beauty_.at(bx + lane % kBlockSize, by + lane / kBlockSize);
             for (int c = 0; c < 3; ++c) b[c] = scratch.beauty[c][lane] * sample_weight_;
         }
+    }
+
+    /// Whether this sample of the block needs its outline rings, which are then traced: if they
+    /// were not yet, only when some lane sees something other than what the screen saw. If
+    /// not, no sample of the packet is near a line.
+    bool rings_needed(Scratch& scratch, const LaneMask& active) const {
+        ProbeRings& rings = scratch.rings;
+        if (rings.traced) return true;
+        const RayPacket& r = scratch.rays.ray;
+        const LaneHits& h = scratch.lanes;
+        const OutlineLanes lanes{scratch.rays.geom_id,
+                                 scratch.material_id,
+                                 {h.position[0], h.position[1], h.position[2]},
+                                 {h.ng[0], h.ng[1], h.ng[2]},
+                                 {r.dir_x, r.dir_y, r.dir_z},
+                                 r.tfar};
+        std::uint32_t candidates = 0;
+        for (int i = 0; i < kPacketSize; ++i) candidates |= std::uint32_t(active.lane[i] != 0) << i;
+        for (std::uint32_t off = outlines_.off_plain(rings, lanes, candidates); off; off &= off - 1)
+            if (outlines_.needs_rings(rings, probe_surface(scratch, std::countr_zero(off)))) {
+                outlines_.trace_rings(rings, [&](RayHitPacket& probes, const LaneMask& mask) {
+                    traced(scratch, [&] { intersect(mask, probes); });
+                });
+                return true;
+            }
+        return false;
     }
 
     /// Fills the primary packet with sample s of each pixel of the block at (bx, by).
@@ -369,6 +396,7 @@ class FrameRenderer {
         const std::uint32_t prim = rays.prim_id[lane];
         hit.material = geometry.face_materials ? &scene_.materials[geometry.face_materials[prim]]
                                                : geometry.material;
+        scratch.material_id[lane] = std::uint32_t(hit.material - scene_.materials.data());
         const bool textured = hit.material->diffuse_texture != kNoTexture;
         scratch.textured |= std::uint32_t(textured) << lane;
         if (geometry.sphere) {

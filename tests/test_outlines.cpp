@@ -386,3 +386,67 @@ TEST_CASE("the coverage of a line and the distance to an edge", "[outline]") {
     }
     CHECK(distance_to_line({0, 0}, {1, -1}, {1, 1}) == Approx(1.0f));
 }
+
+TEST_CASE("a sample the packet test lets through is one line_owner finds no line for",
+          "[outline]") {
+    // Two objects: a sphere-like curved one (0) and a creasing mesh (1), every kind of line on.
+    std::vector<OutlineRule> rules(2);
+    for (OutlineRule& r : rules) {
+        r.silhouette = r.boundary = r.crease = r.intersection = true;
+        r.cos_crease = std::cos(glm::radians(30.0f));
+    }
+    const glm::vec3 eye(0.0f);
+    const float threshold = 0.02f;
+    std::uint32_t state = 5;
+    const auto uniform = [&](float lo, float hi) {
+        state = state * 1664525u + 1013904223u;
+        return lo + (hi - lo) * float(state >> 8) * 0x1p-24f;
+    };
+    const auto surface = [&](std::uint32_t object, glm::vec3 point, glm::vec3 normal) {
+        ProbeSurface s;
+        s.object = object;
+        s.curved = object == 0;
+        s.dir = glm::normalize(point - eye);
+        s.t = glm::length(point - eye);
+        s.position = point;
+        s.ng = glm::dot(normal, s.dir) > 0.0f ? -normal : normal;
+        return s;
+    };
+    int accepted = 0, compared = 0;
+    for (int round = 0; round < 4000; ++round) {
+        // A plain surface, and a sample near it: same or other object and material, on the same
+        // plane or off it, tilted a little or a lot, now and then the background.
+        const glm::vec3 normal = glm::normalize(glm::vec3(uniform(-1, 1), uniform(-1, 1), 1.0f));
+        const glm::vec3 point(uniform(-1, 1), uniform(-1, 1), uniform(4, 6));
+        ProbeSurface plain = surface(round % 2, point, normal);
+        if (round % 11 == 0) plain = ProbeSurface{};
+        glm::vec3 along = glm::cross(normal, glm::vec3(0.3f, 1.0f, 0.2f));
+        along = glm::normalize(along) * uniform(0.0f, 0.05f);
+        const float lift = round % 3 == 0 ? uniform(-0.3f, 0.3f) : 0.0f;
+        const float tilt = round % 4 == 0 ? uniform(0.0f, 1.5f) : uniform(0.0f, 0.1f);
+        const glm::vec3 tilted = glm::normalize(normal + tilt * glm::normalize(along + 1e-6f));
+        ProbeSurface lane = surface(plain.object == kNoHit ? std::uint32_t(round % 2)
+                                                           : plain.object ^ (round % 7 == 0),
+                                    point + along + lift * normal, tilted);
+        lane.curved = lane.object == 0;
+        lane.material = round % 13 == 0 ? 1 : 0;
+        if (round % 17 == 0) lane = ProbeSurface{};
+        const OutlineLanes lanes{&lane.object,
+                                 &lane.material,
+                                 {&lane.position.x, &lane.position.y, &lane.position.z},
+                                 {&lane.ng.x, &lane.ng.y, &lane.ng.z},
+                                 {&lane.dir.x, &lane.dir.y, &lane.dir.z},
+                                 &lane.t};
+        const float cos_crease = plain.object == kNoHit ? 1.0f : rules[plain.object].cos_crease;
+        const bool shares = shares_surface(plain, lanes, 0, eye, threshold, cos_crease);
+        INFO("round " << round);
+        if (shares) {
+            CHECK(line_owner(plain, lane, rules, eye, threshold).object == kNoHit);
+            ++accepted;
+        }
+        ++compared;
+    }
+    // The test lets most same-surface samples through, or it would save nothing.
+    CHECK(accepted > compared / 4);
+    CHECK(accepted < compared);
+}
