@@ -9,7 +9,6 @@
 #include <limits>
 #include <stdexcept>
 
-
 namespace inkgrid {
 
 namespace {
