@@ -568,8 +568,8 @@ class FrameRenderer {
                 out.cosine[i] = 0.0f;
     }
 
-    /// Lane i's texture footprint: centred on the sample's stratum, not on its jittered point
-    /// (as the surface footprint is), and spanned by the texture coordinates' differentials.
+    /// Lane i's texture footprint: centred, like the hatch's, on the sample's stratum rather than
+    /// on its jittered point, and spanned by the texture coordinates' differentials.
     static void set_footprint(TextureLanes& out, int i, glm::vec2 uv, const UvDifferentials& d,
                               float jitter_x, float jitter_y) {
         const glm::vec2 centre = uv - jitter_x * d.dx - jitter_y * d.dy;

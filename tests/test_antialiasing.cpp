@@ -282,3 +282,49 @@ TEST_CASE("width in pixels: a line is as wide on screen near and far", "[antiali
     INFO("world: near " << near_w << ", far " << far_w);
     CHECK(near_w > 2.0 * far_w);
 }
+
+TEST_CASE("a sphere under a constant texture renders as the untextured sphere of its colour, with "
+          "every filter",
+          "[antialias][texture][render]") {
+    // Magenta decodes from sRGB to linear exactly, so the texture scales the diffuse colour by
+    // exactly (1, 0, 1).
+    std::filesystem::create_directories(kOut);
+    const auto path = kOut / "magenta.png";
+    Image texture(8, 4, 3);
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 8; ++x)
+            texture.at(x, y)[0] = 1, texture.at(x, y)[1] = 0, texture.at(x, y)[2] = 1;
+    write_image(path, texture, ImageKind::color);
+    const auto sphere_scene = [&](const std::string& material, const char* pattern) {
+        return scene_from_json(R"({
+          "camera": { "position": [0, 0.3, 3], "look_at": [0, 0, 0], "fov": 40 },
+          "image": { "width": 48, "height": 40, "spp": 4 },
+          "lights": [ { "type": "point", "position": [2, 3, 3] } ],
+          "materials": { "m": )" +
+                               material + R"( },
+          "objects": [ { "type": "sphere", "center": [0, 0, 0], "radius": 0.8, "material": "m",
+                         "transform": { "rotate": [20, 30, 0] }, "style": { "pattern": ")" +
+                               pattern + R"(" } } ]
+        })");
+    };
+    for (const char* pattern : {"flat", "phong", "crosshatch"}) {
+        const Image plain =
+            render_with(sphere_scene(R"({ "diffuse": [0.8, 0, 0.4], "specular": [0.2, 0.2, 0.2] })",
+                                     pattern),
+                        {})
+                .beauty;
+        for (const char* filter : {"mipmap", "sat", "oiio"}) {
+            const Image textured =
+                render_with(
+                    sphere_scene(R"({ "diffuse": [0.8, 0.6, 0.4], "specular": [0.2, 0.2, 0.2],
+                                           "diffuse_texture": { "file": ")" +
+                                     path.string() + R"(", "filter": ")" + filter +
+                                     R"(", "scale": [3, 2] } })",
+                                 pattern),
+                    {})
+                    .beauty;
+            INFO("pattern " << pattern << ", filter " << filter);
+            CHECK(max_abs_difference(plain, textured) < 1e-4f);
+        }
+    }
+}
