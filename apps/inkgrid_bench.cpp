@@ -68,7 +68,7 @@ struct Result {
     Timing render; ///< at the highest thread count
     Timing render_1thread;
     long long primary = 0, shadow = 0, probe = 0;
-    double mrays = 0, raw16_mrays = 0, raw1_mrays = 0;
+    double mrays = 0, raw16_mrays = 0, raw8_mrays = 0, raw1_mrays = 0;
     double unshaded_s = 0; ///< frame time with ray set-up and tracing but no shading
     double speedup = 0;
     long long peak_bytes = 0, bytes_per_triangle = 0, load_peak_bytes = 0;
@@ -138,10 +138,17 @@ Result run(const Workload& w, int threads, int warmup, int frames) {
     const double rays = double(r.primary + r.shadow + r.probe);
     r.mrays = rays / r.render.median * 1e-6;
 
-    // The limit: the same rays, timed inside Embree's calls only (no ray set-up, no shading).
+    // The limit: the same rays, timed inside Embree's calls only (no ray set-up, no shading),
+    // in 16-ray packets, in their 8-ray halves, and one at a time. The unshaded frame is the one
+    // that calls Embree as the renderer does.
     RenderOptions raw = options;
     raw.shade = false;
-    r.raw16_mrays = rays / trace_time(scene, embree, raw, warmup, frames, &r.unshaded_s) * 1e-6;
+    double unshaded16 = 0, unshaded8 = 0;
+    raw.packet_call = PacketCall::sixteen;
+    r.raw16_mrays = rays / trace_time(scene, embree, raw, warmup, frames, &unshaded16) * 1e-6;
+    raw.packet_call = PacketCall::eight;
+    r.raw8_mrays = rays / trace_time(scene, embree, raw, warmup, frames, &unshaded8) * 1e-6;
+    r.unshaded_s = embree.native_packet_call() == PacketCall::eight ? unshaded8 : unshaded16;
     raw.packets = false;
     r.raw1_mrays = rays / trace_time(scene, embree, raw, warmup, frames) * 1e-6;
 
@@ -157,11 +164,16 @@ Result run(const Workload& w, int threads, int warmup, int frames) {
     return r;
 }
 
+/// The fastest of the raw figures: the limit the ratio is taken against.
+double fastest_raw(const Result& r) {
+    return std::max({r.raw16_mrays, r.raw8_mrays, r.raw1_mrays});
+}
+
 void print_header() {
-    std::printf("%-18s %9s %4s %9s %7s %7s %22s %8s %8s %8s %6s %6s %8s %6s %8s %11s\n", "workload",
-                "size", "spp", "triangles", "load s", "build s", "render ms med [min-max]",
-                "Mrays/s", "raw16", "raw1", "ratio", "1->2", "peak MB", "B/tri", "load MB",
-                "unshaded ms");
+    std::printf("%-18s %9s %4s %9s %7s %7s %22s %8s %8s %8s %8s %6s %6s %8s %6s %8s %11s\n",
+                "workload", "size", "spp", "triangles", "load s", "build s",
+                "render ms med [min-max]", "Mrays/s", "raw16", "raw8", "raw1", "ratio", "1->2",
+                "peak MB", "B/tri", "load MB", "unshaded ms");
 }
 
 void print_row(const Result& r) {
@@ -169,11 +181,10 @@ void print_row(const Result& r) {
     std::snprintf(size, sizeof size, "%dx%d", r.width, r.height);
     std::snprintf(timing, sizeof timing, "%.1f [%.1f-%.1f]", r.render.median * 1e3,
                   r.render.min * 1e3, r.render.max * 1e3);
-    const double fastest = std::max(r.raw16_mrays, r.raw1_mrays);
-    std::printf("%-18s %9s %4d %9lld %7.3f %7.3f %22s %8.1f %8.1f %8.1f %6.2f %6.2f %8.1f %6lld "
-                "%8.1f %11.1f\n",
+    std::printf("%-18s %9s %4d %9lld %7.3f %7.3f %22s %8.1f %8.1f %8.1f %8.1f %6.2f %6.2f %8.1f "
+                "%6lld %8.1f %11.1f\n",
                 r.name.c_str(), size, r.spp, r.triangles, r.load_s, r.build_s, timing, r.mrays,
-                r.raw16_mrays, r.raw1_mrays, r.mrays / fastest, r.speedup,
+                r.raw16_mrays, r.raw8_mrays, r.raw1_mrays, r.mrays / fastest_raw(r), r.speedup,
                 double(r.peak_bytes) / 1048576.0, r.bytes_per_triangle,
                 double(r.load_peak_bytes) / 1048576.0, r.unshaded_s * 1e3);
     std::fflush(stdout);
@@ -226,9 +237,10 @@ nlohmann::json to_json(const Result& r) {
             {"outline_probe_rays", r.probe},
             {"mrays_per_second", r.mrays},
             {"raw_packet16_mrays_per_second", r.raw16_mrays},
+            {"raw_packet8_mrays_per_second", r.raw8_mrays},
             {"raw_single_mrays_per_second", r.raw1_mrays},
             {"unshaded_frame_seconds", r.unshaded_s},
-            {"ratio_to_fastest_raw", r.mrays / std::max(r.raw16_mrays, r.raw1_mrays)},
+            {"ratio_to_fastest_raw", r.mrays / fastest_raw(r)},
             {"speedup_1_to_2_threads", r.speedup},
             {"peak_resident_bytes", r.peak_bytes},
             {"load_peak_resident_bytes", r.load_peak_bytes},

@@ -36,6 +36,7 @@ struct EmbreeScene::Impl {
     MemoryBudget* budget = nullptr;
     const std::atomic<bool>* cancel = nullptr;
     std::atomic<std::uint64_t> refused{0}; ///< size of the allocation the budget refused
+    PacketCall native = PacketCall::sixteen;
 
     /// Records the first error only: a C++ exception must never unwind through Embree's C frames.
     static void on_error(void* user, RTCError code, const char* message) noexcept {
@@ -174,6 +175,12 @@ EmbreeScene::EmbreeScene(const Scene& scene, int threads, MemoryBudget* budget,
         throw std::runtime_error("Embree: cannot create a device");
     }
     rtcSetDeviceErrorFunction(impl_->device, &Impl::on_error, impl_.get());
+    // Without AVX-512 Embree traces 16-ray packets by repacking them into 8-ray ones, which
+    // costs more than the two halves' copies into 8-ray packets here (measured: 11 % of the
+    // bunny's tracing time on an AVX2 machine).
+    if (!rtcGetDeviceProperty(impl_->device, RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED) &&
+        rtcGetDeviceProperty(impl_->device, RTC_DEVICE_PROPERTY_NATIVE_RAY8_SUPPORTED))
+        impl_->native = PacketCall::eight;
     impl_->budget = budget;
     impl_->cancel = cancel;
     if (budget) rtcSetDeviceMemoryMonitorFunction(impl_->device, &Impl::on_memory, impl_.get());
@@ -207,23 +214,85 @@ std::size_t EmbreeScene::dropped_triangles() const {
 
 EmbreeScene::~EmbreeScene() = default;
 
-void EmbreeScene::intersect(const LaneMask& active, RayHitPacket& rays, bool coherent) const {
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
-    context.flags =
-        coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-    rtcIntersect16(active.lane, impl_->scene, &context, reinterpret_cast<RTCRayHit16*>(&rays));
-}
-
-void EmbreeScene::occluded(const LaneMask& active, RayPacket& rays, bool coherent) const {
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
-    context.flags =
-        coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-    rtcOccluded16(active.lane, impl_->scene, &context, reinterpret_cast<RTCRay16*>(&rays));
+PacketCall EmbreeScene::native_call() const {
+    return impl_->native;
 }
 
 namespace {
+
+// A 16-lane packet is rows of 16 floats or ints (org_x, org_y, ..., geomID), in Embree's
+// RTCRay16 / RTCRayHit16 layout; its 8-lane halves have the same rows of 8.
+static_assert(sizeof(RTCRay16) == 12 * 64 && sizeof(RTCRay8) == 12 * 32);
+static_assert(sizeof(RTCRayHit16) == 20 * 64 && sizeof(RTCRayHit8) == 20 * 32);
+static_assert(sizeof(RayPacket) == sizeof(RTCRay16) && sizeof(RayHitPacket) == sizeof(RTCRayHit16));
+
+/// Copies half `half` (lanes 0-7 or 8-15) of each of `rows` rows between a 16-lane packet and an
+/// 8-lane one.
+void copy_half(const void* packet16, void* packet8, int rows, int half) {
+    for (int r = 0; r < rows; ++r)
+        std::memcpy(static_cast<char*>(packet8) + 32 * r,
+                    static_cast<const char*>(packet16) + 64 * r + 32 * half, 32);
+}
+void copy_half_back(const void* packet8, void* packet16, int rows, int half) {
+    for (int r = 0; r < rows; ++r)
+        std::memcpy(static_cast<char*>(packet16) + 64 * r + 32 * half,
+                    static_cast<const char*>(packet8) + 32 * r, 32);
+}
+
+RTCIntersectContext make_context(bool coherent) {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    context.flags =
+        coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+    return context;
+}
+
+bool any_active(const LaneMask& active, int half) {
+    bool any = false;
+    for (int i = 8 * half; i < 8 * half + 8; ++i) any |= active.lane[i] != 0;
+    return any;
+}
+
+} // namespace
+
+void EmbreeScene::intersect(const LaneMask& active, RayHitPacket& rays, bool coherent,
+                            PacketCall call) const {
+    RTCIntersectContext context = make_context(coherent);
+    if (call == PacketCall::native) call = impl_->native;
+    if (call == PacketCall::sixteen) {
+        rtcIntersect16(active.lane, impl_->scene, &context, reinterpret_cast<RTCRayHit16*>(&rays));
+        return;
+    }
+    constexpr int kRows = sizeof(RTCRayHit8) / 32;
+    for (int half = 0; half < 2; ++half) {
+        if (!any_active(active, half)) continue;
+        alignas(64) RTCRayHit8 packet;
+        copy_half(&rays, &packet, kRows, half);
+        rtcIntersect8(active.lane + 8 * half, impl_->scene, &context, &packet);
+        copy_half_back(&packet, &rays, kRows, half);
+    }
+}
+
+void EmbreeScene::occluded(const LaneMask& active, RayPacket& rays, bool coherent,
+                           PacketCall call) const {
+    RTCIntersectContext context = make_context(coherent);
+    if (call == PacketCall::native) call = impl_->native;
+    if (call == PacketCall::sixteen) {
+        rtcOccluded16(active.lane, impl_->scene, &context, reinterpret_cast<RTCRay16*>(&rays));
+        return;
+    }
+    constexpr int kRows = sizeof(RTCRay8) / 32;
+    for (int half = 0; half < 2; ++half) {
+        if (!any_active(active, half)) continue;
+        alignas(64) RTCRay8 packet;
+        copy_half(&rays, &packet, kRows, half);
+        rtcOccluded8(active.lane + 8 * half, impl_->scene, &context, &packet);
+        copy_half_back(&packet, &rays, kRows, half);
+    }
+}
+
+namespace {
+
 RTCRay lane_ray(const RayPacket& p, int i) {
     RTCRay r;
     r.org_x = p.org_x[i], r.org_y = p.org_y[i], r.org_z = p.org_z[i], r.tnear = p.tnear[i];

@@ -36,9 +36,13 @@ class EmbreeScene {
     std::size_t dropped_triangles() const;
 
     /// Closest hits for the active lanes; `coherent` hints that the rays are neighbours.
-    void intersect(const LaneMask& active, RayHitPacket& rays, bool coherent = true) const;
+    void intersect(const LaneMask& active, RayHitPacket& rays, bool coherent = true,
+                   PacketCall call = PacketCall::native) const;
     /// Occlusion for the active lanes: occluded lanes get tfar = -infinity.
-    void occluded(const LaneMask& active, RayPacket& rays, bool coherent = true) const;
+    void occluded(const LaneMask& active, RayPacket& rays, bool coherent = true,
+                  PacketCall call = PacketCall::native) const;
+    /// What PacketCall::native means on this CPU: sixteen or eight.
+    PacketCall native_call() const;
 
     /// The same, one ray at a time (rtcIntersect1 / rtcOccluded1), for comparison.
     void intersect_each(const LaneMask& active, RayHitPacket& rays) const;

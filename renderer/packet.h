@@ -1,5 +1,6 @@
 // Sixteen-wide ray packets in structure-of-arrays form. The layouts match Embree's RTCRay16 and
-// RTCRayHit16 (checked in embree_scene.cpp), so the tracer passes them through without copying.
+// RTCRayHit16 (checked in embree_scene.cpp), so a 16-wide call takes them as they are; two 8-wide
+// calls copy each half.
 #pragma once
 
 #include <cstdint>
@@ -11,6 +12,13 @@ namespace inkgrid {
 
 inline constexpr int kPacketSize = 16;
 inline constexpr std::uint32_t kNoHit = 0xffffffffu; ///< geom_id of a lane that hit nothing
+
+/// How a 16-ray packet goes to Embree.
+enum class PacketCall {
+    native,  ///< the widest packet the CPU traces natively: sixteen with AVX-512, else eight
+    sixteen, ///< one rtcIntersect16 / rtcOccluded16, which Embree emulates without AVX-512
+    eight,   ///< two rtcIntersect8 / rtcOccluded8 calls, on lanes 0-7 and 8-15
+};
 
 /// Rays to trace for occlusion only. After tracing, tfar of an occluded lane is -infinity.
 struct alignas(64) RayPacket {

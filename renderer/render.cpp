@@ -500,7 +500,7 @@ class FrameRenderer {
 
     void intersect(const LaneMask& active, RayHitPacket& rays) const {
         if (options_.packets)
-            embree_.intersect(active, rays);
+            embree_.intersect(active, rays, true, options_.packet_call);
         else
             embree_.intersect_each(active, rays);
     }
@@ -559,7 +559,7 @@ class FrameRenderer {
         if (count == 0) return;
         traced(scratch, [&] {
             if (options_.packets)
-                embree_.occluded(active, shadow, true);
+                embree_.occluded(active, shadow, true, options_.packet_call);
             else
                 embree_.occluded_each(active, shadow);
         });
@@ -836,6 +836,10 @@ PreparedScene::PreparedScene(const Scene& scene, int threads, MemoryBudget* memo
 }
 
 PreparedScene::~PreparedScene() = default;
+
+PacketCall PreparedScene::native_packet_call() const {
+    return embree_->native_call();
+}
 
 RenderResult render(const Scene& scene, const RenderOptions& options) {
     const PreparedScene prepared(scene, options.threads, options.memory, options.cancel);

@@ -3,6 +3,7 @@
 
 #include "renderer/aov.h"
 #include "renderer/image.h"
+#include "renderer/packet.h"
 #include "renderer/scene.h"
 
 #include <atomic>
@@ -25,8 +26,9 @@ struct RenderOptions {
     std::vector<Aov> aovs; ///< extra images to produce
     RenderProgress* progress = nullptr;
     bool packets = true; ///< trace 16-wide packets over 4x4 pixel blocks; false: one ray at a time
-    bool shade = true;   ///< false: trace exactly the same rays, but shade nothing (the limit
-                         ///< the benchmark measures); the images stay black
+    PacketCall packet_call = PacketCall::native; ///< how the packets go to Embree
+    bool shade = true; ///< false: trace exactly the same rays, but shade nothing (the limit
+                       ///< the benchmark measures); the images stay black
     /// Set (by a signal handler, say) to stop: the BVH build throws RenderCancelled, a frame
     /// stops within one 4x4 block per thread and returns with RenderResult::complete false.
     const std::atomic<bool>* cancel = nullptr;
@@ -88,6 +90,8 @@ class PreparedScene {
     const EmbreeScene& embree() const { return *embree_; }
     const TextureSampler& textures() const { return *textures_; }
     double build_seconds() const { return build_seconds_; }
+    /// What PacketCall::native traces with on this CPU.
+    PacketCall native_packet_call() const;
 
   private:
     std::unique_ptr<EmbreeScene> embree_;

@@ -49,6 +49,25 @@ TEST_CASE("the image is the same for 1 and 2 threads", "[render]") {
     CHECK(one.stats.shadow_rays == two.stats.shadow_rays);
 }
 
+TEST_CASE("the image is the same whether Embree gets 16-ray packets or their 8-ray halves",
+          "[render]") {
+    // 97 rows: the last blocks have one row of pixels, so their second half has no ray at all.
+    Scene scene = load_default_scene().scene; // with its outlines, whose probes are packets too
+    scene.image.width = 130, scene.image.height = 97, scene.image.spp = 2;
+    const PreparedScene prepared(scene, 2);
+    RenderOptions options;
+    options.aovs = {Aov::depth, Aov::normal};
+    options.packet_call = PacketCall::sixteen;
+    const RenderResult sixteen = render(scene, prepared, options);
+    options.packet_call = PacketCall::eight;
+    const RenderResult eight = render(scene, prepared, options);
+    CHECK(max_abs_difference(sixteen.beauty, eight.beauty) == 0.0f);
+    for (Aov aov : {Aov::depth, Aov::normal})
+        CHECK(max_abs_difference(*sixteen.aov(aov), *eight.aov(aov)) == 0.0f);
+    CHECK(sixteen.stats.primary_rays == eight.stats.primary_rays);
+    CHECK(sixteen.stats.probe_rays == eight.stats.probe_rays);
+}
+
 TEST_CASE("nesting on a render: dimming the light never takes a pixel off the grid",
           "[invariant][render]") {
     for (const char* pattern : {"01111111", "00010111", "01011111", "00111111"}) {
