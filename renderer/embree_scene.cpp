@@ -220,24 +220,10 @@ PacketCall EmbreeScene::native_call() const {
 
 namespace {
 
-// A 16-lane packet is rows of 16 floats or ints (org_x, org_y, ..., geomID), in Embree's
-// RTCRay16 / RTCRayHit16 layout; its 8-lane halves have the same rows of 8.
+// A 16-lane packet is rows of 16 floats or ints (org_x, org_y, ..., geomID) in Embree's layout;
+// its 8-lane halves have the same rows of 8.
 static_assert(sizeof(RTCRay16) == 12 * 64 && sizeof(RTCRay8) == 12 * 32);
 static_assert(sizeof(RTCRayHit16) == 20 * 64 && sizeof(RTCRayHit8) == 20 * 32);
-static_assert(sizeof(RayPacket) == sizeof(RTCRay16) && sizeof(RayHitPacket) == sizeof(RTCRayHit16));
-
-/// Copies half `half` (lanes 0-7 or 8-15) of each of `rows` rows between a 16-lane packet and an
-/// 8-lane one.
-void copy_half(const void* packet16, void* packet8, int rows, int half) {
-    for (int r = 0; r < rows; ++r)
-        std::memcpy(static_cast<char*>(packet8) + 32 * r,
-                    static_cast<const char*>(packet16) + 64 * r + 32 * half, 32);
-}
-void copy_half_back(const void* packet8, void* packet16, int rows, int half) {
-    for (int r = 0; r < rows; ++r)
-        std::memcpy(static_cast<char*>(packet16) + 64 * r + 32 * half,
-                    static_cast<const char*>(packet8) + 32 * r, 32);
-}
 
 RTCIntersectContext make_context(bool coherent) {
     RTCIntersectContext context;
@@ -247,10 +233,26 @@ RTCIntersectContext make_context(bool coherent) {
     return context;
 }
 
-bool any_active(const LaneMask& active, int half) {
-    bool any = false;
-    for (int i = 8 * half; i < 8 * half + 8; ++i) any |= active.lane[i] != 0;
-    return any;
+/// Traces a 16-lane packet as its two 8-lane halves (lanes 0-7, then 8-15), skipping a half with
+/// no active lane: copies each half's rows into a `Packet8`, runs `trace8(valid, packet8)` on it
+/// and copies the rows back.
+template <class Packet8, class Packet16, class Trace8>
+void trace_halves(const LaneMask& active, Packet16& rays, Trace8&& trace8) {
+    constexpr int kRows = sizeof(Packet8) / 32;
+    static_assert(sizeof(Packet16) == 64 * kRows);
+    auto* rows16 = reinterpret_cast<char*>(&rays);
+    for (int half = 0; half < 2; ++half) {
+        bool any = false;
+        for (int i = 8 * half; i < 8 * half + 8; ++i) any |= active.lane[i] != 0;
+        if (!any) continue;
+        alignas(64) Packet8 packet;
+        auto* rows8 = reinterpret_cast<char*>(&packet);
+        for (int r = 0; r < kRows; ++r)
+            std::memcpy(rows8 + 32 * r, rows16 + 64 * r + 32 * half, 32);
+        trace8(active.lane + 8 * half, packet);
+        for (int r = 0; r < kRows; ++r)
+            std::memcpy(rows16 + 64 * r + 32 * half, rows8 + 32 * r, 32);
+    }
 }
 
 } // namespace
@@ -259,36 +261,24 @@ void EmbreeScene::intersect(const LaneMask& active, RayHitPacket& rays, bool coh
                             PacketCall call) const {
     RTCIntersectContext context = make_context(coherent);
     if (call == PacketCall::native) call = impl_->native;
-    if (call == PacketCall::sixteen) {
-        rtcIntersect16(active.lane, impl_->scene, &context, reinterpret_cast<RTCRayHit16*>(&rays));
-        return;
-    }
-    constexpr int kRows = sizeof(RTCRayHit8) / 32;
-    for (int half = 0; half < 2; ++half) {
-        if (!any_active(active, half)) continue;
-        alignas(64) RTCRayHit8 packet;
-        copy_half(&rays, &packet, kRows, half);
-        rtcIntersect8(active.lane + 8 * half, impl_->scene, &context, &packet);
-        copy_half_back(&packet, &rays, kRows, half);
-    }
+    if (call == PacketCall::sixteen)
+        return rtcIntersect16(active.lane, impl_->scene, &context,
+                              reinterpret_cast<RTCRayHit16*>(&rays));
+    trace_halves<RTCRayHit8>(active, rays, [&](const int* valid, RTCRayHit8& packet) {
+        rtcIntersect8(valid, impl_->scene, &context, &packet);
+    });
 }
 
 void EmbreeScene::occluded(const LaneMask& active, RayPacket& rays, bool coherent,
                            PacketCall call) const {
     RTCIntersectContext context = make_context(coherent);
     if (call == PacketCall::native) call = impl_->native;
-    if (call == PacketCall::sixteen) {
-        rtcOccluded16(active.lane, impl_->scene, &context, reinterpret_cast<RTCRay16*>(&rays));
-        return;
-    }
-    constexpr int kRows = sizeof(RTCRay8) / 32;
-    for (int half = 0; half < 2; ++half) {
-        if (!any_active(active, half)) continue;
-        alignas(64) RTCRay8 packet;
-        copy_half(&rays, &packet, kRows, half);
-        rtcOccluded8(active.lane + 8 * half, impl_->scene, &context, &packet);
-        copy_half_back(&packet, &rays, kRows, half);
-    }
+    if (call == PacketCall::sixteen)
+        return rtcOccluded16(active.lane, impl_->scene, &context,
+                             reinterpret_cast<RTCRay16*>(&rays));
+    trace_halves<RTCRay8>(active, rays, [&](const int* valid, RTCRay8& packet) {
+        rtcOccluded8(valid, impl_->scene, &context, &packet);
+    });
 }
 
 namespace {
