@@ -1,6 +1,7 @@
 // inkgrid-bench: how fast, how big, how it grows. Renders each workload, traces exactly the same
-// rays through Embree with no shading (16-wide packets and one ray at a time), and reports the
-// renderer's throughput as a fraction of the fastest raw figure. See docs/benchmarks.md.
+// rays through Embree with no shading (16-ray packets, their 8-ray halves and one ray at a time),
+// and reports the renderer's throughput as a fraction of the fastest raw figure. See
+// docs/benchmarks.md.
 #include "apps/bench_workloads.h"
 #include "io/obj_loader.h"
 #include "io/scene_loader.h"
@@ -149,7 +150,7 @@ Result run(const Workload& w, int threads, int warmup, int frames) {
     raw.packet_call = PacketCall::eight;
     r.raw8_mrays = rays / trace_time(scene, embree, raw, warmup, frames, &unshaded8) * 1e-6;
     r.unshaded_s = embree.native_packet_call() == PacketCall::eight ? unshaded8 : unshaded16;
-    raw.packets = false;
+    raw.packet_call = PacketCall::single;
     r.raw1_mrays = rays / trace_time(scene, embree, raw, warmup, frames) * 1e-6;
 
     if (w.scaling && threads > 1) {

@@ -225,6 +225,14 @@ namespace {
 static_assert(sizeof(RTCRay16) == 12 * 64 && sizeof(RTCRay8) == 12 * 32);
 static_assert(sizeof(RTCRayHit16) == 20 * 64 && sizeof(RTCRayHit8) == 20 * 32);
 
+RTCRay lane_ray(const RayPacket& p, int i) {
+    RTCRay r;
+    r.org_x = p.org_x[i], r.org_y = p.org_y[i], r.org_z = p.org_z[i], r.tnear = p.tnear[i];
+    r.dir_x = p.dir_x[i], r.dir_y = p.dir_y[i], r.dir_z = p.dir_z[i], r.time = p.time[i];
+    r.tfar = p.tfar[i], r.mask = p.mask[i], r.id = p.id[i], r.flags = p.flags[i];
+    return r;
+}
+
 RTCIntersectContext make_context(bool coherent) {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
@@ -259,6 +267,7 @@ void trace_halves(const LaneMask& active, Packet16& rays, Trace8&& trace8) {
 
 void EmbreeScene::intersect(const LaneMask& active, RayHitPacket& rays, bool coherent,
                             PacketCall call) const {
+    if (call == PacketCall::single) return intersect_each(active, rays);
     RTCIntersectContext context = make_context(coherent);
     if (call == PacketCall::native) call = impl_->native;
     if (call == PacketCall::sixteen)
@@ -271,6 +280,7 @@ void EmbreeScene::intersect(const LaneMask& active, RayHitPacket& rays, bool coh
 
 void EmbreeScene::occluded(const LaneMask& active, RayPacket& rays, bool coherent,
                            PacketCall call) const {
+    if (call == PacketCall::single) return occluded_each(active, rays);
     RTCIntersectContext context = make_context(coherent);
     if (call == PacketCall::native) call = impl_->native;
     if (call == PacketCall::sixteen)
@@ -281,20 +291,8 @@ void EmbreeScene::occluded(const LaneMask& active, RayPacket& rays, bool coheren
     });
 }
 
-namespace {
-
-RTCRay lane_ray(const RayPacket& p, int i) {
-    RTCRay r;
-    r.org_x = p.org_x[i], r.org_y = p.org_y[i], r.org_z = p.org_z[i], r.tnear = p.tnear[i];
-    r.dir_x = p.dir_x[i], r.dir_y = p.dir_y[i], r.dir_z = p.dir_z[i], r.time = p.time[i];
-    r.tfar = p.tfar[i], r.mask = p.mask[i], r.id = p.id[i], r.flags = p.flags[i];
-    return r;
-}
-} // namespace
-
 void EmbreeScene::intersect_each(const LaneMask& active, RayHitPacket& rays) const {
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
+    RTCIntersectContext context = make_context(false);
     for (int i = 0; i < kPacketSize; ++i) {
         if (!active.lane[i]) continue;
         RTCRayHit hit;
@@ -311,8 +309,7 @@ void EmbreeScene::intersect_each(const LaneMask& active, RayHitPacket& rays) con
 }
 
 void EmbreeScene::occluded_each(const LaneMask& active, RayPacket& rays) const {
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
+    RTCIntersectContext context = make_context(false);
     for (int i = 0; i < kPacketSize; ++i) {
         if (!active.lane[i]) continue;
         RTCRay ray = lane_ray(rays, i);

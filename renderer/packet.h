@@ -18,6 +18,7 @@ enum class PacketCall {
     native,  ///< the widest packet the CPU traces natively: sixteen with AVX-512, else eight
     sixteen, ///< one rtcIntersect16 / rtcOccluded16, which Embree emulates without AVX-512
     eight,   ///< two rtcIntersect8 / rtcOccluded8 calls, on lanes 0-7 and 8-15
+    single,  ///< one rtcIntersect1 / rtcOccluded1 per ray, for comparison
 };
 
 /// Rays to trace for occlusion only. After tracing, tfar of an occluded lane is -infinity.

@@ -138,6 +138,7 @@ struct Scratch {
     RayHitPacket rays{};
     RayPacket shadow{};
     std::array<Hit, kPacketSize> hits{};
+    std::uint32_t hit_lanes = 0;        ///< bit i set: lane i was traced and hit something
     std::uint32_t textured = 0;         ///< bit i set: lane i's hit has a textured material
     std::uint32_t textured_spheres = 0; ///< the same for the lanes that hit spheres
     TexcoordLanes texcoords{};
@@ -233,12 +234,13 @@ class FrameRenderer {
 
     void render_block(int bx, int by, int x1, int y1, Scratch& scratch) {
         LaneMask active{};
-        int count = 0;
+        std::uint32_t inside_lanes = 0; // the same, a bit per lane
         for (int lane = 0; lane < kPacketSize; ++lane) {
             const bool inside = bx + lane % kBlockSize < x1 && by + lane / kBlockSize < y1;
             active.lane[lane] = inside ? -1 : 0;
-            count += inside;
+            inside_lanes |= std::uint32_t(inside) << lane;
         }
+        const int count = std::popcount(inside_lanes);
         // 0. Outline probes around the block, then around each pixel where the block needs them;
         //    all the pixel's samples share them.
         if (outlines_.active())
@@ -255,15 +257,15 @@ class FrameRenderer {
 
             // 2. Surface points of the hits, and shadow rays towards every light.
             scratch.textured = scratch.textured_spheres = 0;
-            std::uint32_t hits = 0;
+            scratch.hit_lanes = 0;
             for (int lane = 0; lane < kPacketSize; ++lane) {
                 const bool hit = active.lane[lane] && scratch.rays.geom_id[lane] != kNoHit;
                 scratch.lanes.valid.lane[lane] = hit ? -1 : 0;
                 scratch.hits[lane].valid = hit;
-                hits |= std::uint32_t(hit) << lane;
+                scratch.hit_lanes |= std::uint32_t(hit) << lane;
             }
             for (int lane = 0; lane < kPacketSize; ++lane)
-                if (hits >> lane & 1u) prepare_hit(scratch, lane);
+                if (scratch.hit_lanes >> lane & 1u) prepare_hit(scratch, lane);
             prepare_hits(scratch.vertices, scratch.rays, scratch.lanes);
             if (options_.shade) gather_materials(scratch);
             for (std::size_t l = 0; l < scene_.lights.size(); ++l) trace_shadows(scratch, l);
@@ -272,7 +274,7 @@ class FrameRenderer {
             if (!options_.shade) continue;
             shade(scratch);
             ShadingLanes& shaded = scratch.shading;
-            const bool outlined = outlines_.active() && rings_needed(scratch, active);
+            const bool outlined = outlines_.active() && rings_needed(scratch, inside_lanes);
             if (outlined || !aovs_.empty())
                 for (int lane = 0; lane < kPacketSize; ++lane) {
                     if (!active.lane[lane]) continue;
@@ -306,7 +308,7 @@ class FrameRenderer {
     /// Whether this sample of the block needs its outline rings, which are then traced: if they
     /// were not yet, only when some lane sees something other than what the screen saw. If
     /// not, no sample of the packet is near a line.
-    bool rings_needed(Scratch& scratch, const LaneMask& active) const {
+    bool rings_needed(Scratch& scratch, std::uint32_t inside_lanes) const {
         ProbeRings& rings = scratch.rings;
         if (rings.traced) return true;
         const RayPacket& r = scratch.rays.ray;
@@ -317,9 +319,8 @@ class FrameRenderer {
                                  {h.ng[0], h.ng[1], h.ng[2]},
                                  {r.dir_x, r.dir_y, r.dir_z},
                                  r.tfar};
-        std::uint32_t candidates = 0;
-        for (int i = 0; i < kPacketSize; ++i) candidates |= std::uint32_t(active.lane[i] != 0) << i;
-        for (std::uint32_t off = outlines_.off_plain(rings, lanes, candidates); off; off &= off - 1)
+        for (std::uint32_t off = outlines_.off_plain(rings, lanes, inside_lanes); off;
+             off &= off - 1)
             if (outlines_.needs_rings(rings, probe_surface(scratch, std::countr_zero(off)))) {
                 outlines_.trace_rings(rings, [&](RayHitPacket& probes, const LaneMask& mask) {
                     traced(scratch, [&] { intersect(mask, probes); });
@@ -366,8 +367,8 @@ class FrameRenderer {
         const Hit& hit = scratch.hits[lane];
         if (!hit.valid) return s;
         const LaneHits& h = scratch.lanes;
-        s.object = std::uint32_t(hit.object - objects_.data());
-        s.material = std::uint32_t(hit.material - scene_.materials.data());
+        s.object = scratch.rays.geom_id[lane];
+        s.material = scratch.material_id[lane];
         s.curved = hit.object->object->kind == ShapeKind::sphere;
         s.position = glm::vec3(h.position[0][lane], h.position[1][lane], h.position[2][lane]);
         s.ng = glm::vec3(h.ng[0][lane], h.ng[1][lane], h.ng[2][lane]);
@@ -499,10 +500,7 @@ class FrameRenderer {
     }
 
     void intersect(const LaneMask& active, RayHitPacket& rays) const {
-        if (options_.packets)
-            embree_.intersect(active, rays, true, options_.packet_call);
-        else
-            embree_.intersect_each(active, rays);
+        embree_.intersect(active, rays, true, options_.packet_call);
     }
 
     /// Shadow rays of every lane towards a point light at `light` (kPoint) or along the unit
@@ -557,12 +555,7 @@ class FrameRenderer {
         for (int i = 0; i < kPacketSize; ++i) count += active.lane[i] != 0;
         scratch.shadow_rays += count;
         if (count == 0) return;
-        traced(scratch, [&] {
-            if (options_.packets)
-                embree_.occluded(active, shadow, true, options_.packet_call);
-            else
-                embree_.occluded_each(active, shadow);
-        });
+        traced(scratch, [&] { embree_.occluded(active, shadow, true, options_.packet_call); });
         for (int i = 0; i < kPacketSize; ++i)
             if (active.lane[i] && shadow.tfar[i] == -std::numeric_limits<float>::infinity())
                 out.cosine[i] = 0.0f;
@@ -613,7 +606,7 @@ class FrameRenderer {
         //    spheres lane by lane), then one lookup over the lanes of each texture the packet
         //    sees (usually one).
         TextureLanes& uv = scratch.uv;
-        if (scratch.textured) {
+        if (scratch.textured & ~scratch.textured_spheres) {
             const TexcoordLanes& t = scratch.texcoords;
             for (int i = 0; i < kPacketSize; ++i) {
                 const auto lane = [i](const LaneFloats(&v)[3]) {
@@ -691,10 +684,7 @@ class FrameRenderer {
             }
         }
         for (int c = 0; c < 3; ++c) fill_lanes(out.beauty[c], scene_.background[c]);
-        std::uint32_t pending = 0; // lanes whose object has not been hatched yet
-        for (int i = 0; i < kPacketSize; ++i)
-            if (scratch.hits[i].valid) pending |= 1u << i;
-        while (pending) {
+        for (std::uint32_t pending = scratch.hit_lanes; pending;) { // lanes not hatched yet
             const ObjectShading& object = *scratch.hits[std::countr_zero(pending)].object;
             const float scale = object.grid.scale;
             // One pixel at this depth, in grid units: widths given in pixels keep their size

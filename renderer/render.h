@@ -25,8 +25,8 @@ struct RenderOptions {
     int threads = 0;       ///< 0: all cores
     std::vector<Aov> aovs; ///< extra images to produce
     RenderProgress* progress = nullptr;
-    bool packets = true; ///< trace 16-wide packets over 4x4 pixel blocks; false: one ray at a time
-    PacketCall packet_call = PacketCall::native; ///< how the packets go to Embree
+    /// How each 4x4 pixel block's packet of rays goes to Embree.
+    PacketCall packet_call = PacketCall::native;
     bool shade = true; ///< false: trace exactly the same rays, but shade nothing (the limit
                        ///< the benchmark measures); the images stay black
     /// Set (by a signal handler, say) to stop: the BVH build throws RenderCancelled, a frame
