@@ -264,16 +264,24 @@ class FrameRenderer {
                 scratch.hits[lane].valid = hit;
                 scratch.hit_lanes |= std::uint32_t(hit) << lane;
             }
-            for (int lane = 0; lane < kPacketSize; ++lane)
-                if (scratch.hit_lanes >> lane & 1u) prepare_hit(scratch, lane);
-            prepare_hits(scratch.vertices, scratch.rays, scratch.lanes);
-            if (options_.shade) gather_materials(scratch);
-            for (std::size_t l = 0; l < scene_.lights.size(); ++l) trace_shadows(scratch, l);
+            // A packet that saw only the background (the sky above a floor, often a third of
+            // the image) has nothing to light or hatch: its lanes are the background colour.
+            const bool any_hit = scratch.hit_lanes != 0;
+            if (any_hit) {
+                for (int lane = 0; lane < kPacketSize; ++lane)
+                    if (scratch.hit_lanes >> lane & 1u) prepare_hit(scratch, lane);
+                prepare_hits(scratch.vertices, scratch.rays, scratch.lanes);
+                if (options_.shade) gather_materials(scratch);
+                for (std::size_t l = 0; l < scene_.lights.size(); ++l) trace_shadows(scratch, l);
+            }
 
             // 3. Shade all lanes, ink the outlines over the hatching, and accumulate.
             if (!options_.shade) continue;
-            shade(scratch);
             ShadingLanes& shaded = scratch.shading;
+            if (any_hit)
+                shade(scratch);
+            else
+                for (int c = 0; c < 3; ++c) fill_lanes(shaded.beauty[c], scene_.background[c]);
             const bool outlined = outlines_.active() && rings_needed(scratch, inside_lanes);
             if (outlined || !aovs_.empty())
                 for (int lane = 0; lane < kPacketSize; ++lane) {
