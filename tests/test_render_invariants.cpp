@@ -165,3 +165,59 @@ TEST_CASE("a red light draws red lines", "[invariant][render]") {
         }
     CHECK(lines > 100);
 }
+
+TEST_CASE("pixels that see only the background are exactly its colour, in every image",
+          "[render]") {
+    // A small sphere off-centre, its silhouette outlined, at 4 spp: whole 4x4 blocks see only
+    // the background, others see both (61x47 also leaves partial blocks at the edges).
+    const std::string camera_towards = R"({
+      "camera": { "position": [0, 0, 6], "look_at": [LOOK], "up": [0, 1, 0], "fov": 40 },
+      "image": { "width": 61, "height": 47, "spp": 4 },
+      "background": [0.2, 0.45, 0.7],
+      "lights": [ { "type": "point", "position": [3, 4, 5], "color": [1, 1, 1] } ],
+      "materials": { "m": { "diffuse": [0.8, 0.3, 0.2], "specular": [0.3, 0.3, 0.3], "shininess": 20 } },
+      "outline": { "width": 1.5 },
+      "objects": [ { "type": "sphere", "center": [0.8, 0.3, 0], "radius": 0.7, "material": "m" } ]
+    })";
+    const auto scene_looking_at = [&](const std::string& target) {
+        std::string json = camera_towards;
+        json.replace(json.find("LOOK"), 4, target);
+        return scene_from_json(json);
+    };
+    const glm::vec3 background(0.2f, 0.45f, 0.7f);
+    const std::vector<Aov> aovs = {Aov::phong, Aov::surface, Aov::ink,
+                                   Aov::depth, Aov::normal,  Aov::outline};
+
+    SECTION("beside a sphere") {
+        const RenderResult r = render_with(scene_looking_at("0, 0, 0"), aovs);
+        int empty = 0, seen = 0;
+        for (int y = 0; y < r.beauty.height; ++y)
+            for (int x = 0; x < r.beauty.width; ++x) {
+                if (r.aov(Aov::depth)->at(x, y)[0] > 0.0f) {
+                    ++seen;
+                    continue;
+                }
+                // No sample hit anything; a line may still cover the pixel next to the sphere.
+                if (r.aov(Aov::outline)->at(x, y)[0] > 0.0f) continue;
+                ++empty;
+                for (int c = 0; c < 3; ++c) {
+                    CHECK(r.beauty.at(x, y)[c] == background[c]);
+                    CHECK(r.aov(Aov::phong)->at(x, y)[c] == background[c]);
+                    CHECK(r.aov(Aov::surface)->at(x, y)[c] == background[c]);
+                    CHECK(r.aov(Aov::normal)->at(x, y)[c] == 0.0f);
+                }
+                CHECK(r.aov(Aov::ink)->at(x, y)[0] == 0.0f);
+            }
+        CHECK(empty > 61 * 47 / 2); // the sphere covers a small part of the frame
+        CHECK(seen > 100);
+    }
+
+    SECTION("looking away from everything") {
+        const RenderResult r = render_with(scene_looking_at("0, 0, 12"), aovs);
+        for (std::size_t i = 0; i < r.beauty.pixels.size(); ++i)
+            REQUIRE(r.beauty.pixels[i] == background[int(i % 3)]);
+        CHECK(r.stats.primary_rays == 61 * 47 * 4);
+        CHECK(r.stats.shadow_rays == 0);
+        CHECK(max_abs_difference(*r.aov(Aov::outline), Image(61, 47, 1)) == 0.0f);
+    }
+}
