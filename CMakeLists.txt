@@ -21,6 +21,9 @@ if(INKGRID_SANITIZE)
   add_compile_options(-fsanitize=${INKGRID_SANITIZE} -fno-sanitize-recover=undefined
                       -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${INKGRID_SANITIZE})
+  # Buffers made uninitialised (Image::uninitialised) start as NaN, so that a test reading a
+  # pixel nothing wrote fails here; ASan does not see uninitialised reads.
+  add_compile_definitions(INKGRID_POISON_UNINITIALISED)
   # Tricky: with the sanitizers' instrumentation GCC's flow analysis reports std::function inside
   # Catch2's std::regex as maybe uninitialised (a false positive); the normal build keeps it.
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")

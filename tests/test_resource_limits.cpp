@@ -5,8 +5,10 @@
 #include "renderer/memory_budget.h"
 #include "renderer/render.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <thread>
 
 #include <catch2/catch.hpp>
@@ -121,6 +123,9 @@ TEST_CASE("a cancelled render stops within a block and says it is incomplete", "
     CHECK(seconds < 5.0);
     CHECK(progress.tiles_done < progress.tiles_total);
     // The finished tiles are drawn and the others black: as many drawn as were counted done.
+    // (Every pixel is written: sanitizer builds start the image as NaN.)
+    CHECK(std::all_of(result.beauty.pixels.begin(), result.beauty.pixels.end(),
+                      [](float v) { return std::isfinite(v); }));
     int drawn = 0;
     for (int ty = 0; ty < 384; ty += 16)
         for (int tx = 0; tx < 512; tx += 16) {
