@@ -191,8 +191,8 @@ class FrameRenderer {
                                           "the " + std::to_string(w) + "x" + std::to_string(h) +
                                               " image buffers");
         // Every pixel is written by its tile (render_tile() or clear_tile()); the AOVs, which
-        // sum their samples, are zeroed there too. Unshaded frames leave the beauty unwritten.
-        beauty_ = options.shade ? Image::uninitialised(w, h, 3) : Image(w, h, 3);
+        // sum their samples, are zeroed there too, as is the beauty of an unshaded frame.
+        beauty_ = Image::uninitialised(w, h, 3);
         for (Aov aov : options.aovs)
             aovs_.emplace_back(aov, Image::uninitialised(w, h, aov_info(aov).channels));
     }
@@ -203,8 +203,10 @@ class FrameRenderer {
         const int x0 = tile_x * kTileSize, y0 = tile_y * kTileSize;
         const int x1 = std::min(x0 + kTileSize, scene_.image.width);
         const int y1 = std::min(y0 + kTileSize, scene_.image.height);
-        for (auto& [aov, image] : aovs_)
-            for (int y = y0; y < y1; ++y) std::fill(image.at(x0, y), image.at(x1, y), 0.0f);
+        for (int y = y0; y < y1; ++y) {
+            if (!options_.shade) std::fill(beauty_.at(x0, y), beauty_.at(x1, y), 0.0f);
+            for (auto& [aov, image] : aovs_) std::fill(image.at(x0, y), image.at(x1, y), 0.0f);
+        }
         if (outlines_.active()) outlines_.begin_tile(x0, y0, kTileSize, scratch.rings);
         // The cancel flag is read per block, not per tile: at high spp one tile takes seconds.
         for (int by = y0; by < y1; by += kBlockSize)

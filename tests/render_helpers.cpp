@@ -32,8 +32,11 @@ float max_abs_difference(const Image& a, const Image& b) {
     if (a.width != b.width || a.height != b.height || a.channels != b.channels)
         return std::numeric_limits<float>::infinity();
     float worst = 0.0f;
-    for (std::size_t i = 0; i < a.pixels.size(); ++i)
-        worst = std::max(worst, std::abs(a.pixels[i] - b.pixels[i]));
+    for (std::size_t i = 0; i < a.pixels.size(); ++i) {
+        const float difference = std::abs(a.pixels[i] - b.pixels[i]);
+        if (std::isnan(difference)) return std::numeric_limits<float>::infinity();
+        worst = std::max(worst, difference);
+    }
     return worst;
 }
 

@@ -17,7 +17,8 @@ Scene small_kitchen(int width = 128, int height = 96, int spp = 4);
 /// Renders with the given AOVs and thread count.
 RenderResult render_with(const Scene& scene, std::vector<Aov> aovs, int threads = 2);
 
-/// Largest absolute difference between two images of the same shape (infinity if shapes differ).
+/// Largest absolute difference between two images of the same shape (infinity if the shapes
+/// differ or a difference is NaN).
 float max_abs_difference(const Image& a, const Image& b);
 
 } // namespace inkgrid::test

@@ -221,3 +221,20 @@ TEST_CASE("pixels that see only the background are exactly its colour, in every 
         CHECK(max_abs_difference(*r.aov(Aov::outline), Image(61, 47, 1)) == 0.0f);
     }
 }
+
+TEST_CASE("an unshaded frame traces the same rays as the shaded one and leaves the image black",
+          "[render]") {
+    const Scene scene = small_kitchen(70, 45, 2); // partial tiles and blocks
+    const PreparedScene prepared(scene, 2);
+    RenderOptions options;
+    options.threads = 2;
+    const RenderResult shaded = render(scene, prepared, options);
+    options.shade = false;
+    const RenderResult unshaded = render(scene, prepared, options);
+    CHECK(unshaded.stats.primary_rays == shaded.stats.primary_rays);
+    CHECK(unshaded.stats.shadow_rays == shaded.stats.shadow_rays);
+    CHECK(unshaded.stats.trace_seconds > 0.0);
+    CHECK(unshaded.stats.trace_seconds <= unshaded.stats.render_seconds);
+    CHECK(max_abs_difference(unshaded.beauty, Image(70, 45, 3)) == 0.0f);
+    CHECK(max_abs_difference(shaded.beauty, Image(70, 45, 3)) > 0.0f);
+}
