@@ -6,7 +6,6 @@
 #include <limits>
 #include <memory>
 #include <new>
-#include <utility>
 #include <vector>
 
 namespace inkgrid {
@@ -23,12 +22,10 @@ struct UninitialisedAllocator : std::allocator<T> {
     template <class U>
     UninitialisedAllocator(const UninitialisedAllocator<U>&) noexcept {}
 
-    template <class U, class... Args>
-    void construct(U* p, Args&&... args) {
-        if constexpr (sizeof...(Args) == 0)
-            ::new (static_cast<void*>(p)) U;
-        else
-            ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+    /// Default-initialisation; constructions with a value use std::construct_at as usual.
+    template <class U>
+    void construct(U* p) {
+        ::new (static_cast<void*>(p)) U;
     }
 };
 

@@ -190,8 +190,8 @@ class FrameRenderer {
         frame_memory_ = MemoryReservation(options.memory, frame_bytes(scene, options.aovs),
                                           "the " + std::to_string(w) + "x" + std::to_string(h) +
                                               " image buffers");
-        // Every pixel is written by its tile (render_tile() or clear_tile()); the AOVs, which
-        // sum their samples, are zeroed there too, as is the beauty of an unshaded frame.
+        // Every pixel is written by its tile (render_tile(), which zeroes what it sums, or
+        // zero_tile() when cancelled).
         beauty_ = Image::uninitialised(w, h, 3);
         for (Aov aov : options.aovs)
             aovs_.emplace_back(aov, Image::uninitialised(w, h, aov_info(aov).channels));
@@ -203,16 +203,14 @@ class FrameRenderer {
         const int x0 = tile_x * kTileSize, y0 = tile_y * kTileSize;
         const int x1 = std::min(x0 + kTileSize, scene_.image.width);
         const int y1 = std::min(y0 + kTileSize, scene_.image.height);
-        for (int y = y0; y < y1; ++y) {
-            if (!options_.shade) std::fill(beauty_.at(x0, y), beauty_.at(x1, y), 0.0f);
-            for (auto& [aov, image] : aovs_) std::fill(image.at(x0, y), image.at(x1, y), 0.0f);
-        }
+        // The AOVs sum their samples; the beauty is written pixel by pixel, unless unshaded.
+        zero_tile(x0, y0, x1, y1, !options_.shade);
         if (outlines_.active()) outlines_.begin_tile(x0, y0, kTileSize, scratch.rings);
         // The cancel flag is read per block, not per tile: at high spp one tile takes seconds.
         for (int by = y0; by < y1; by += kBlockSize)
             for (int bx = x0; bx < x1; bx += kBlockSize) {
                 if (cancelled()) {
-                    clear_tile(x0, y0, x1, y1);
+                    zero_tile(x0, y0, x1, y1, true);
                     return false;
                 }
                 render_block(bx, by, x1, y1, scratch);
@@ -232,9 +230,10 @@ class FrameRenderer {
     RenderResult take_result() { return {std::move(beauty_), std::move(aovs_), {}}; }
 
   private:
-    void clear_tile(int x0, int y0, int x1, int y1) {
+    /// Zeroes the tile's pixels in every AOV, and in the beauty image if `beauty`.
+    void zero_tile(int x0, int y0, int x1, int y1, bool beauty) {
         for (int y = y0; y < y1; ++y) {
-            std::fill(beauty_.at(x0, y), beauty_.at(x1, y), 0.0f);
+            if (beauty) std::fill(beauty_.at(x0, y), beauty_.at(x1, y), 0.0f);
             for (auto& [aov, image] : aovs_) std::fill(image.at(x0, y), image.at(x1, y), 0.0f);
         }
     }
@@ -268,7 +267,6 @@ class FrameRenderer {
             for (int lane = 0; lane < kPacketSize; ++lane) {
                 const bool hit = active.lane[lane] && scratch.rays.geom_id[lane] != kNoHit;
                 scratch.lanes.valid.lane[lane] = hit ? -1 : 0;
-                scratch.hits[lane].valid = hit;
                 scratch.hit_lanes |= std::uint32_t(hit) << lane;
             }
             // A packet that saw only the background (the sky above a floor, often a third of
@@ -285,10 +283,8 @@ class FrameRenderer {
             // 3. Shade all lanes, ink the outlines over the hatching, and accumulate.
             if (!options_.shade) continue;
             ShadingLanes& shaded = scratch.shading;
-            if (any_hit)
-                shade(scratch);
-            else
-                for (int c = 0; c < 3; ++c) fill_lanes(shaded.beauty[c], scene_.background[c]);
+            for (int c = 0; c < 3; ++c) fill_lanes(shaded.beauty[c], scene_.background[c]);
+            if (any_hit) shade(scratch);
             const bool outlined = outlines_.active() && rings_needed(scratch, inside_lanes);
             if (outlined || !aovs_.empty())
                 for (int lane = 0; lane < kPacketSize; ++lane) {
@@ -379,8 +375,8 @@ class FrameRenderer {
     /// A prepared hit as outline detection compares it.
     ProbeSurface probe_surface(const Scratch& scratch, int lane) const {
         ProbeSurface s;
+        if (!(scratch.hit_lanes >> lane & 1u)) return s;
         const Hit& hit = scratch.hits[lane];
-        if (!hit.valid) return s;
         const LaneHits& h = scratch.lanes;
         s.object = scratch.rays.geom_id[lane];
         s.material = scratch.material_id[lane];
@@ -463,10 +459,10 @@ class FrameRenderer {
         ShadingLanes& out = scratch.shading;
         const Material* first = nullptr;
         bool uniform = true;
-        for (const Hit& hit : scratch.hits) {
-            if (!hit.valid) continue;
-            if (!first) first = hit.material;
-            uniform &= hit.material == first;
+        for (std::uint32_t lanes = scratch.hit_lanes; lanes; lanes &= lanes - 1) {
+            const Material* material = scratch.hits[std::countr_zero(lanes)].material;
+            if (!first) first = material;
+            uniform &= material == first;
         }
         if (!first) return;
         if (uniform) {
@@ -478,8 +474,8 @@ class FrameRenderer {
             return;
         }
         for (int lane = 0; lane < kPacketSize; ++lane) {
-            const Hit& hit = scratch.hits[lane];
-            const Material& m = hit.valid ? *hit.material : *first;
+            const Material& m =
+                scratch.hit_lanes >> lane & 1u ? *scratch.hits[lane].material : *first;
             for (int c = 0; c < 3; ++c) {
                 out.kd[c][lane] = m.diffuse[c];
                 out.ks[c][lane] = m.specular[c];
@@ -698,7 +694,6 @@ class FrameRenderer {
                 in.normal[c][i] = h.normal[c][i];
             }
         }
-        for (int c = 0; c < 3; ++c) fill_lanes(out.beauty[c], scene_.background[c]);
         for (std::uint32_t pending = scratch.hit_lanes; pending;) { // lanes not hatched yet
             const ObjectShading& object = *scratch.hits[std::countr_zero(pending)].object;
             const float scale = object.grid.scale;
@@ -747,11 +742,11 @@ class FrameRenderer {
     /// What lane `lane` of the shaded packet contributes to each AOV.
     SampleValues sample_values(const Scratch& scratch, int lane) const {
         SampleValues v;
-        const Hit& hit = scratch.hits[lane];
-        if (!hit.valid) {
+        if (!(scratch.hit_lanes >> lane & 1u)) {
             v.phong = v.surface = scene_.background;
             return v;
         }
+        const Hit& hit = scratch.hits[lane];
         const ShadingLanes& s = scratch.shading;
         const Style& style = *hit.object->style;
         const glm::vec3 lit(s.lit[0][lane], s.lit[1][lane], s.lit[2][lane]);

@@ -24,9 +24,9 @@ struct ObjectShading {
 };
 
 /// Hit data of one lane, gathered from the packet for shading. The ray, the surface point and
-/// normals stay in structure-of-arrays form (the packet, render.cpp's LaneHits).
+/// normals stay in structure-of-arrays form (the packet, render.cpp's LaneHits), and which lanes
+/// hit is a bit mask beside them.
 struct Hit {
-    bool valid = false;
     const ObjectShading* object = nullptr;
     const Material* material = nullptr;
     glm::vec2 uv{0.0f}; ///< on textured spheres (meshes keep theirs in the packet's lanes)
