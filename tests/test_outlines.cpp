@@ -363,12 +363,23 @@ TEST_CASE("outlines ink over the hatching and nothing else", "[outline][invarian
 TEST_CASE("outlined images are the same for 1 and 2 threads", "[outline][render]") {
     Scene scene = small_kitchen(150, 101, 4);
     for (Style& style : scene.styles) style.outline.enabled = true;
-    const RenderResult one = render_with(scene, {Aov::outline}, 1);
-    const RenderResult two = render_with(scene, {Aov::outline}, 2);
-    CHECK(identical(one.beauty, two.beauty));
-    CHECK(identical(*one.aov(Aov::outline), *two.aov(Aov::outline)));
-    CHECK(one.stats.probe_rays == two.stats.probe_rays);
-    CHECK(one.stats.probe_rays >= 150 * 101 * 2); // the screen around every block, at least
+    // The tiles are chosen per thread count (32 pixels for one thread here, 16 for two), and
+    // the probes traced depend on them; with the tiles fixed, so do the probes.
+    const PreparedScene prepared(scene, 2);
+    RenderOptions options;
+    options.aovs = {Aov::outline};
+    for (int tile_size : {0, 16}) {
+        INFO("tile size " << tile_size);
+        options.tile_size = tile_size;
+        options.threads = 1;
+        const RenderResult one = render(scene, prepared, options);
+        options.threads = 2;
+        const RenderResult two = render(scene, prepared, options);
+        CHECK(identical(one.beauty, two.beauty));
+        CHECK(identical(*one.aov(Aov::outline), *two.aov(Aov::outline)));
+        if (tile_size != 0) CHECK(one.stats.probe_rays == two.stats.probe_rays);
+        CHECK(one.stats.probe_rays >= 150 * 101 * 2); // the screen around every block, at least
+    }
 }
 
 TEST_CASE("the coverage of a line and the distance to an edge", "[outline]") {

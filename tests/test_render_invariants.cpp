@@ -4,6 +4,7 @@
 #include "hatch/pattern.h"
 
 #include <cstring>
+#include <stdexcept>
 
 #include <catch2/catch.hpp>
 
@@ -47,6 +48,37 @@ TEST_CASE("the image is the same for 1 and 2 threads", "[render]") {
     CHECK(identical(*one.aov(Aov::depth), *two.aov(Aov::depth)));
     CHECK(one.stats.primary_rays == 150 * 101 * 4);
     CHECK(one.stats.shadow_rays == two.stats.shadow_rays);
+}
+
+TEST_CASE("the image is the same for every tile size; larger tiles trace fewer outline probes",
+          "[render]") {
+    Scene scene = load_default_scene().scene; // outlined, so tiles trace their own screens
+    scene.image.width = 150, scene.image.height = 101, scene.image.spp = 2;
+    const PreparedScene prepared(scene, 2);
+    const std::vector<Aov> aovs = {Aov::ink, Aov::outline, Aov::normal};
+    const auto render_tiled = [&](int tile_size) {
+        RenderOptions options;
+        options.threads = 2;
+        options.aovs = aovs;
+        options.tile_size = tile_size;
+        return render(scene, prepared, options);
+    };
+    const RenderResult reference = render_tiled(16);
+    std::int64_t probes = reference.stats.probe_rays;
+    for (int tile_size : {4, 20, 32, 64, 0}) {
+        INFO("tile size " << tile_size);
+        const RenderResult r = render_tiled(tile_size);
+        CHECK(max_abs_difference(r.beauty, reference.beauty) == 0.0f);
+        for (Aov aov : aovs) CHECK(max_abs_difference(*r.aov(aov), *reference.aov(aov)) == 0.0f);
+        CHECK(r.stats.primary_rays == reference.stats.primary_rays);
+        CHECK(r.stats.shadow_rays == reference.stats.shadow_rays);
+        if (tile_size == 4) CHECK(r.stats.probe_rays > probes);
+        if (tile_size == 32 || tile_size == 64) {
+            CHECK(r.stats.probe_rays < probes); // each larger than the size before
+            probes = r.stats.probe_rays;
+        }
+    }
+    for (int bad : {-4, 2, 30}) CHECK_THROWS_AS(render_tiled(bad), std::invalid_argument);
 }
 
 TEST_CASE("the image is the same whether Embree gets 16-ray packets or their 8-ray halves",

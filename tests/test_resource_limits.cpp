@@ -109,6 +109,7 @@ TEST_CASE("a cancelled render stops within a block and says it is incomplete", "
     options.threads = 2;
     options.cancel = &cancel;
     options.progress = &progress;
+    options.tile_size = 16; // 384 tiles: the count below compares them one by one
     std::thread stopper([&] {
         while (progress.tiles_done.load() < 3)
             std::this_thread::sleep_for(std::chrono::milliseconds(1));
