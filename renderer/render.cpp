@@ -49,12 +49,16 @@ static_assert(kTextureLanes == kPacketSize);
 /// screen among its blocks and traces it again only for the margin it shares with its neighbours,
 /// so larger tiles trace fewer probes (the default kitchen at 640x480: 10 % faster at 64 pixels
 /// than at 16).
+constexpr int kLargestTile = 256; ///< pixels, for RenderOptions::tile_size
+
 int tile_side(const ImageSettings& image, const RenderOptions& options) {
     if (options.tile_size != 0) {
-        if (options.tile_size < kBlockSize || options.tile_size % kBlockSize != 0)
+        // The bound keeps a tile's outline screen, held per thread, to a few megabytes.
+        if (options.tile_size < kBlockSize || options.tile_size > kLargestTile ||
+            options.tile_size % kBlockSize != 0)
             throw std::invalid_argument("RenderOptions::tile_size " +
                                         std::to_string(options.tile_size) +
-                                        " is not a positive multiple of 4");
+                                        " is not a multiple of 4 from 4 to 256");
         return options.tile_size;
     }
     const int threads = options.threads > 0 ? options.threads : default_thread_count();

@@ -35,9 +35,9 @@ struct RenderOptions {
     /// The BVH and the image buffers are counted against it; beyond it the render throws
     /// MemoryLimitError before allocating. nullptr: no limit.
     MemoryBudget* memory = nullptr;
-    /// The side of the square tiles the frame is split into, pixels: a positive multiple of 4
-    /// (else render() throws std::invalid_argument), or 0 to choose from the image size and the
-    /// thread count. Only the speed depends on it, and the outline probes traced.
+    /// The side of the square tiles the frame is split into, pixels: a multiple of 4 from 4 to
+    /// 256 (else render() throws std::invalid_argument), or 0 to choose from the image size and
+    /// the thread count. Only the speed depends on it, and the outline probes traced.
     int tile_size = 0;
 };
 

@@ -65,7 +65,7 @@ TEST_CASE("the image is the same for every tile size; larger tiles trace fewer o
     };
     const RenderResult reference = render_tiled(16);
     std::int64_t probes = reference.stats.probe_rays;
-    for (int tile_size : {4, 20, 32, 64, 0}) {
+    for (int tile_size : {4, 20, 32, 64, 256, 0}) { // 256: one tile, larger than the image
         INFO("tile size " << tile_size);
         const RenderResult r = render_tiled(tile_size);
         CHECK(max_abs_difference(r.beauty, reference.beauty) == 0.0f);
@@ -73,12 +73,12 @@ TEST_CASE("the image is the same for every tile size; larger tiles trace fewer o
         CHECK(r.stats.primary_rays == reference.stats.primary_rays);
         CHECK(r.stats.shadow_rays == reference.stats.shadow_rays);
         if (tile_size == 4) CHECK(r.stats.probe_rays > probes);
-        if (tile_size == 32 || tile_size == 64) {
+        if (tile_size == 32 || tile_size == 64 || tile_size == 256) {
             CHECK(r.stats.probe_rays < probes); // each larger than the size before
             probes = r.stats.probe_rays;
         }
     }
-    for (int bad : {-4, 2, 30}) CHECK_THROWS_AS(render_tiled(bad), std::invalid_argument);
+    for (int bad : {-4, 2, 30, 260}) CHECK_THROWS_AS(render_tiled(bad), std::invalid_argument);
 }
 
 TEST_CASE("the image is the same whether Embree gets 16-ray packets or their 8-ray halves",
