@@ -13,8 +13,8 @@
 
 namespace inkgrid {
 
-OutlineTracer::OutlineTracer(const Scene& scene, const PinholeCamera& camera)
-    : scene_(scene), camera_(camera), settings_(scene.outline) {
+OutlineTracer::OutlineTracer(const Scene& scene, const PinholeCamera& camera, bool screen)
+    : scene_(scene), camera_(camera), settings_(scene.outline), screen_(screen) {
     // The loader keeps probes x rings within the 64 bits of a sample's mask; so does this, for
     // scenes built in code.
     settings_.probes = std::clamp(settings_.probes, 3, 64);
@@ -67,87 +67,113 @@ void OutlineTracer::fill_packet(int bx, int by, int ring, int k, ProbeRings& rin
     }
 }
 
-void OutlineTracer::begin_tile(int x0, int y0, int tile, ProbeRings& rings) const {
-    // The lattice covers every block's screen: the tile grown by the rings' radius.
-    rings.screen_i0 = int(std::floor((float(x0) - radius_) / kScreenSpacing));
-    rings.screen_j0 = int(std::floor((float(y0) - radius_) / kScreenSpacing));
-    const int i1 = int(std::ceil((float(x0 + tile) + radius_) / kScreenSpacing));
-    rings.screen_side = i1 - rings.screen_i0 + 1;
-    const std::size_t points = std::size_t(rings.screen_side) * std::size_t(rings.screen_side);
-    rings.screen.resize(points);
-    rings.screen_state.assign(points, 0);
+namespace {
+
+/// The first lattice point at or before coordinate `from` less `radius`, and the first at or
+/// after the far side of a 4-pixel block at `from` plus `radius`: the reach of a block's rings
+/// along one axis, in lattice indices.
+int first_point(int from, float radius) {
+    return int(std::floor((float(from) - radius) / OutlineTracer::kScreenSpacing));
+}
+int last_point(int from, float radius) {
+    return int(std::ceil((float(from + 4) + radius) / OutlineTracer::kScreenSpacing));
+}
+
+/// Whether any of bits `from` to `to` (inclusive) of a row of 64-bit words is set.
+bool any_bit(const std::uint64_t* row, int from, int to) {
+    while (from <= to) {
+        const int word = from / 64, low = from % 64;
+        const int count = std::min(to - from + 1, 64 - low);
+        const std::uint64_t bits =
+            (count == 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << count) - 1) << low;
+        if (row[word] & bits) return true;
+        from += count;
+    }
+    return false;
+}
+
+} // namespace
+
+void OutlineTracer::lay_screen(int x0, int y0, int x1, int y1, ProbeRings& rings) const {
+    // The blocks' reaches grow with their positions and overlap, so their union runs from the
+    // first block's first point to the last block's last.
+    const int last_bx = x0 + (x1 - x0 - 1) / 4 * 4, last_by = y0 + (y1 - y0 - 1) / 4 * 4;
+    rings.screen_i0 = first_point(x0, radius_);
+    rings.screen_j0 = first_point(y0, radius_);
+    rings.screen_width = last_point(last_bx, radius_) - rings.screen_i0 + 1;
+    rings.screen_height = last_point(last_by, radius_) - rings.screen_j0 + 1;
+    rings.screen.resize(std::size_t(rings.screen_width) * std::size_t(rings.screen_height));
+    rings.screen_words = (rings.screen_width + 63) / 64;
+    const std::size_t words = std::size_t(rings.screen_words) * std::size_t(rings.screen_height);
+    rings.apart_left.assign(words, 0);
+    rings.apart_up.assign(words, 0);
 }
 
 OutlineTracer::ScreenRange OutlineTracer::screen_range(int bx, int by,
                                                        const ProbeRings& rings) const {
-    // From the last lattice point at or before the block's reach to the first at or after it.
-    const auto first = [&](int from, int origin) {
-        return int(std::floor((float(from) - radius_) / kScreenSpacing)) - origin;
-    };
-    const auto last = [&](int from, int origin) {
-        return int(std::ceil((float(from + 4) + radius_) / kScreenSpacing)) - origin;
-    };
-    const int side = rings.screen_side - 1;
-    return {std::clamp(first(bx, rings.screen_i0), 0, side),
-            std::clamp(first(by, rings.screen_j0), 0, side),
-            std::clamp(last(bx, rings.screen_i0), 0, side),
-            std::clamp(last(by, rings.screen_j0), 0, side)};
+    return {std::clamp(first_point(bx, radius_) - rings.screen_i0, 0, rings.screen_width - 1),
+            std::clamp(first_point(by, radius_) - rings.screen_j0, 0, rings.screen_height - 1),
+            std::clamp(last_point(bx, radius_) - rings.screen_i0, 0, rings.screen_width - 1),
+            std::clamp(last_point(by, radius_) - rings.screen_j0, 0, rings.screen_height - 1)};
 }
 
-LaneMask OutlineTracer::fill_screen_packet(std::size_t first, ProbeRings& rings) const {
+LaneMask OutlineTracer::fill_screen_packet(int first, ProbeRings& rings) const {
     const glm::vec3 eye = camera_.origin();
-    const std::size_t count = rings.screen_pending.size();
+    const int points = rings.screen_width * rings.screen_height;
     LaneMask mask{};
     for (int lane = 0; lane < kPacketSize; ++lane) {
-        const std::size_t k = std::min(first + std::size_t(lane), count - 1);
-        mask.lane[lane] = first + std::size_t(lane) < count ? -1 : 0;
-        const int point = rings.screen_pending[k];
-        const int i = rings.screen_i0 + point % rings.screen_side;
-        const int j = rings.screen_j0 + point / rings.screen_side;
+        const int point = std::min(first + lane, points - 1);
+        mask.lane[lane] = first + lane < points ? -1 : 0;
+        const int i = rings.screen_i0 + point % rings.screen_width;
+        const int j = rings.screen_j0 + point / rings.screen_width;
         const glm::vec3 d = camera_.direction(float(i) * kScreenSpacing, float(j) * kScreenSpacing);
         aim(rings.packet, lane, eye, d);
     }
     return mask;
 }
 
-void OutlineTracer::store_screen(std::size_t first, const LaneMask& mask, ProbeRings& rings) const {
+void OutlineTracer::store_screen(int first, const LaneMask& mask, ProbeRings& rings) const {
     for (int lane = 0; lane < kPacketSize; ++lane) {
         if (!mask.lane[lane]) continue;
         ++rings.rays;
-        const auto point = std::size_t(rings.screen_pending[first + std::size_t(lane)]);
-        rings.screen[point] = surface(rings.packet, lane);
-        rings.screen_state[point] = kTraced;
+        rings.screen[std::size_t(first + lane)] = surface(rings.packet, lane);
     }
 }
 
-bool OutlineTracer::screen_is_plain(const ScreenRange& range, ProbeRings& rings) const {
+void OutlineTracer::mark_apart(ProbeRings& rings) const {
     const glm::vec3 eye = camera_.origin();
+    const float threshold = 0.5f * settings_.depth_threshold;
     // Whether two screen rays might see a line between them, whoever would draw it.
     const auto apart = [&](const ProbeSurface& a, const ProbeSurface& b) {
         if (a.object != b.object || a.material != b.material) return true;
         if (a.object == kNoHit) return false;
-        const float threshold = 0.5f * settings_.depth_threshold;
         if (!(plane_depth_error(a, b, eye) <= threshold ||
               plane_depth_error(b, a, eye) <= threshold))
             return true;
         return !a.curved && glm::dot(a.ng, b.ng) < rules_[a.object].screen_cos_crease;
     };
-    const int side = rings.screen_side;
-    const auto at = [&](int i, int j) -> const ProbeSurface& {
-        return rings.screen[std::size_t(j * side + i)];
-    };
-    // Whether point (i, j) and its neighbour (i - di, j - dj) are apart, worked out once.
-    const auto edge = [&](int i, int j, int di, int dj, std::uint8_t known, std::uint8_t bit) {
-        std::uint8_t& state = rings.screen_state[std::size_t(j * side + i)];
-        if (!(state & known)) state |= known | (apart(at(i, j), at(i - di, j - dj)) ? bit : 0);
-        return (state & bit) != 0;
-    };
-    rings.plain = at(range.i0, range.j0);
-    for (int j = range.j0; j <= range.j1; ++j)
-        for (int i = range.i0; i <= range.i1; ++i) {
-            if (i > range.i0 && edge(i, j, 1, 0, kLeftKnown, kLeftApart)) return false;
-            if (j > range.j0 && edge(i, j, 0, 1, kUpKnown, kUpApart)) return false;
+    const int width = rings.screen_width;
+    for (int j = 0; j < rings.screen_height; ++j)
+        for (int i = 0; i < width; ++i) {
+            const ProbeSurface& point = rings.screen[std::size_t(j * width + i)];
+            const auto word = std::size_t(j * rings.screen_words + i / 64);
+            const std::uint64_t bit = std::uint64_t(1) << (i % 64);
+            if (i > 0 && apart(point, rings.screen[std::size_t(j * width + i - 1)]))
+                rings.apart_left[word] |= bit;
+            if (j > 0 && apart(point, rings.screen[std::size_t((j - 1) * width + i)]))
+                rings.apart_up[word] |= bit;
         }
+}
+
+bool OutlineTracer::screen_is_plain(const ScreenRange& range, ProbeRings& rings) const {
+    rings.plain = rings.screen[std::size_t(range.j0 * rings.screen_width + range.i0)];
+    // Neighbours both inside the range: left edges from its second column, upper edges from
+    // its second row.
+    for (int j = range.j0; j <= range.j1; ++j) {
+        const std::size_t row = std::size_t(j * rings.screen_words);
+        if (any_bit(&rings.apart_left[row], range.i0 + 1, range.i1)) return false;
+        if (j > range.j0 && any_bit(&rings.apart_up[row], range.i0, range.i1)) return false;
+    }
     return true;
 }
 

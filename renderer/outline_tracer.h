@@ -30,14 +30,14 @@ struct ProbeRings {
     std::int64_t rays = 0;
 
     // The screen of the tile being rendered: lattice points (i, j) at (i, j) x kScreenSpacing
-    // in pixel coordinates, from (screen_i0, screen_j0), traced when a block first needs them
-    // and shared by the tile's blocks, whose screens overlap.
-    int screen_i0 = 0, screen_j0 = 0, screen_side = 0;
+    // in pixel coordinates, from (screen_i0, screen_j0), over every block's surroundings,
+    // traced when the tile starts and shared by its blocks, whose screens overlap.
+    int screen_i0 = 0, screen_j0 = 0, screen_width = 0, screen_height = 0;
     std::vector<ProbeSurface> screen; ///< what the screen rays saw, by rows
-    /// Per point: traced yet, and whether it is apart from its left and upper neighbours, once
-    /// known (ScreenState bits). Blocks' screens overlap, so both are worked out once.
-    std::vector<std::uint8_t> screen_state;
-    std::vector<int> screen_pending; ///< points to trace for the current block
+    /// Bit rows, screen_words words a row: bit i of row j is set where point (i, j) is apart
+    /// from its left neighbour (apart_left) or from the one above it (apart_up).
+    int screen_words = 0;
+    std::vector<std::uint64_t> apart_left, apart_up;
 
     // The block being rendered. Its rings are traced only once something in or around it
     // differs from what the screen saw; `plain` stands for a block the screen found plain.
@@ -55,39 +55,41 @@ struct OutlineSample {
 
 class OutlineTracer {
   public:
-    /// Rules for every object of `scene`, for its image settings.
-    OutlineTracer(const Scene& scene, const PinholeCamera& camera);
+    /// Rules for every object of `scene`, for its image settings. Without `screen`, every block
+    /// traces its rings (RenderOptions::outline_screen).
+    OutlineTracer(const Scene& scene, const PinholeCamera& camera, bool screen = true);
 
     /// False when no object draws any line: then nothing here needs to run.
     bool active() const { return active_; }
 
     ProbeRings make_rings() const;
 
-    /// Starts the tile whose top-left pixel is (x0, y0) (`tile` pixels square): forgets the
-    /// screen of the tile before.
-    void begin_tile(int x0, int y0, int tile, ProbeRings& rings) const;
-
-    /// Starts the block at (bx, by): screens it and its surroundings out to the rings' radius on
-    /// the lattice of rays kScreenSpacing apart, and traces the rings of its pixels only if two
-    /// neighbours of the lattice might see a line between them. Most blocks show one surface
-    /// and need no rings. `trace(packet, mask)` runs Embree on one packet.
+    /// Starts the tile of pixels [x0, x1) x [y0, y1): traces its screen, the lattice of rays
+    /// kScreenSpacing apart over each of its 4x4 blocks and their surroundings out to the
+    /// rings' radius, and marks which neighbours on it might see a line between them.
+    /// `trace(packet, mask)` runs Embree on one packet.
     template <class Trace>
-    void trace_block(int bx, int by, const LaneMask& active, ProbeRings& rings,
-                     Trace&& trace) const {
-        rings.bx = bx, rings.by = by, rings.active = active, rings.traced = false;
-        const ScreenRange range = screen_range(bx, by, rings);
-        // The points no block of this tile has traced yet, 16 at a time.
-        rings.screen_pending.clear();
-        for (int j = range.j0; j <= range.j1; ++j)
-            for (int i = range.i0; i <= range.i1; ++i)
-                if (!(rings.screen_state[std::size_t(j * rings.screen_side + i)] & kTraced))
-                    rings.screen_pending.push_back(j * rings.screen_side + i);
-        for (std::size_t first = 0; first < rings.screen_pending.size(); first += kPacketSize) {
+    void begin_tile(int x0, int y0, int x1, int y1, ProbeRings& rings, Trace&& trace) const {
+        if (!screen_) return;
+        lay_screen(x0, y0, x1, y1, rings);
+        const int points = rings.screen_width * rings.screen_height;
+        for (int first = 0; first < points; first += kPacketSize) {
             const LaneMask mask = fill_screen_packet(first, rings);
             trace(rings.packet, mask);
             store_screen(first, mask, rings);
         }
-        if (!screen_is_plain(range, rings)) trace_rings(rings, trace);
+        mark_apart(rings);
+    }
+
+    /// Starts the block at (bx, by) of the tile begin_tile() started: traces the rings of its
+    /// pixels only if two neighbours of the screen around it might see a line between them.
+    /// Most blocks show one surface and need no rings.
+    template <class Trace>
+    void trace_block(int bx, int by, const LaneMask& active, ProbeRings& rings,
+                     Trace&& trace) const {
+        rings.bx = bx, rings.by = by, rings.active = active, rings.traced = false;
+        if (!screen_ || !screen_is_plain(screen_range(bx, by, rings), rings))
+            trace_rings(rings, trace);
     }
 
     /// Traces the rings of the block's pixels.
@@ -126,25 +128,21 @@ class OutlineTracer {
     static constexpr float kScreenSpacing = 1.25f;
 
   private:
-    /// ProbeRings::screen_state bits.
-    enum ScreenState : std::uint8_t {
-        kTraced = 1,
-        kLeftKnown = 2,
-        kLeftApart = 4,
-        kUpKnown = 8,
-        kUpApart = 16,
-    };
     /// The lattice points around one block, as indices into the tile's screen.
     struct ScreenRange {
         int i0, j0, i1, j1;
     };
     ScreenRange screen_range(int bx, int by, const ProbeRings& rings) const;
+    /// Sizes the screen for the tile [x0, x1) x [y0, y1): the union of its blocks' ranges.
+    void lay_screen(int x0, int y0, int x1, int y1, ProbeRings& rings) const;
+    /// Fills ProbeRings::apart_left and apart_up from the traced screen.
+    void mark_apart(ProbeRings& rings) const;
     /// What a lane of a traced packet found.
     ProbeSurface surface(const RayHitPacket& rays, int lane) const;
     void fill_packet(int bx, int by, int ring, int k, ProbeRings& rings) const;
-    /// Pending screen points `first` to `first + 15`; returns the lanes that hold one.
-    LaneMask fill_screen_packet(std::size_t first, ProbeRings& rings) const;
-    void store_screen(std::size_t first, const LaneMask& mask, ProbeRings& rings) const;
+    /// Screen points `first` to `first + 15`, by rows; returns the lanes that hold one.
+    LaneMask fill_screen_packet(int first, ProbeRings& rings) const;
+    void store_screen(int first, const LaneMask& mask, ProbeRings& rings) const;
     /// Whether the screen around the block shows no line between lattice neighbours.
     bool screen_is_plain(const ScreenRange& range, ProbeRings& rings) const;
     void store_hits(int ring, int k, ProbeRings& rings) const;
@@ -159,6 +157,7 @@ class OutlineTracer {
     float radius_ = 0.0f;            ///< the outermost ring, pixels
     int count_ = 0;                  ///< probes per pixel, rings x probes
     bool active_ = false;
+    bool screen_ = true; ///< blocks the screen finds plain skip their rings
 };
 
 } // namespace inkgrid

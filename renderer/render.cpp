@@ -194,7 +194,8 @@ class FrameRenderer {
         : scene_(scene), embree_(embree), textures_(textures), options_(options),
           camera_(scene.camera, scene.image.width, scene.image.height),
           tile_(tile_side(scene.image, options)), strata_(stratum_grid(scene.image.spp)),
-          sample_weight_(1.0f / float(scene.image.spp)), outlines_(scene, camera_) {
+          sample_weight_(1.0f / float(scene.image.spp)),
+          outlines_(scene, camera_, options.outline_screen) {
         for (std::size_t i = 0; i < scene.objects.size(); ++i) {
             const Object& object = scene.objects[i];
             const Style& style = scene.styles[object.style];
@@ -232,7 +233,11 @@ class FrameRenderer {
         const int y1 = std::min(y0 + tile_, scene_.image.height);
         // The AOVs sum their samples; the beauty is written pixel by pixel, unless unshaded.
         zero_tile(x0, y0, x1, y1, !options_.shade);
-        if (outlines_.active()) outlines_.begin_tile(x0, y0, tile_, scratch.rings);
+        if (outlines_.active())
+            outlines_.begin_tile(x0, y0, x1, y1, scratch.rings,
+                                 [&](RayHitPacket& probes, const LaneMask& mask) {
+                                     traced(scratch, [&] { intersect(mask, probes); });
+                                 });
         // The cancel flag is read per block, not per tile: at high spp one tile takes seconds.
         for (int by = y0; by < y1; by += kBlockSize)
             for (int bx = x0; bx < x1; bx += kBlockSize) {

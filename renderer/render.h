@@ -39,6 +39,10 @@ struct RenderOptions {
     /// 256 (else render() throws std::invalid_argument), or 0 to choose from the image size and
     /// the thread count. Only the speed depends on it, and the outline probes traced.
     int tile_size = 0;
+    /// false: every 4x4 block traces its outline probe rings, instead of only those near a
+    /// line on the screen of rays a tile first traces (slower; tests check the image is the
+    /// same).
+    bool outline_screen = true;
 };
 
 struct RenderStats {

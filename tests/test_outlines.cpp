@@ -3,12 +3,14 @@
 #include "render_helpers.h"
 
 #include "hatch/pattern.h"
+#include "io/scene_loader.h"
 #include "renderer/outline.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <limits>
 #include <vector>
 
@@ -380,6 +382,32 @@ TEST_CASE("outlined images are the same for 1 and 2 threads", "[outline][render]
         if (tile_size != 0) CHECK(one.stats.probe_rays == two.stats.probe_rays);
         CHECK(one.stats.probe_rays >= 150 * 101 * 2); // the screen around every block, at least
     }
+}
+
+TEST_CASE("the screen only saves rays: every block tracing its rings gives the same image",
+          "[outline][render]") {
+    // Scenes with silhouettes, creases, intersections, material boundaries, spheres and thin
+    // features; at 1 spp the samples sit at the pixel centres, at 4 they are jittered.
+    const std::filesystem::path scenes =
+        std::filesystem::path(INKGRID_SOURCE_DIR) / "assets/scenes";
+    for (const char* name : {"kitchen.json", "outlines.json", "suzanne.json", "showcase.json"})
+        for (int spp : {1, 4}) {
+            INFO(name << " at " << spp << " spp");
+            Scene scene = load_scene(scenes / name).scene;
+            scene.image.spp = spp; // at the scenes' own 640x480
+            const PreparedScene prepared(scene, 2);
+            RenderOptions options;
+            options.threads = 2;
+            options.aovs = {Aov::outline};
+            const RenderResult screened = render(scene, prepared, options);
+            options.outline_screen = false;
+            const RenderResult everywhere = render(scene, prepared, options);
+            CHECK(max_abs_difference(*screened.aov(Aov::outline), *everywhere.aov(Aov::outline)) ==
+                  0.0f);
+            CHECK(max_abs_difference(screened.beauty, everywhere.beauty) == 0.0f);
+            CHECK(screened.stats.probe_rays < everywhere.stats.probe_rays);
+            CHECK(max_abs_difference(*screened.aov(Aov::outline), Image(640, 480, 1)) > 0.0f);
+        }
 }
 
 TEST_CASE("the coverage of a line and the distance to an edge", "[outline]") {
