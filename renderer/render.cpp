@@ -44,13 +44,13 @@ constexpr int kBlockSize = 4; ///< pixels; tiles are split into 4x4 blocks, one 
 static_assert(kBlockSize * kBlockSize == kPacketSize);
 static_assert(kTextureLanes == kPacketSize);
 
+constexpr int kLargestTile = 256; ///< pixels, for RenderOptions::tile_size
+
 /// The side of the frame's square tiles: RenderOptions::tile_size, or else the largest of 64, 32
 /// and 16 pixels that leaves every thread 16 tiles or more to balance. A tile shares its outline
 /// screen among its blocks and traces it again only for the margin it shares with its neighbours,
 /// so larger tiles trace fewer probes (the default kitchen at 640x480: 10 % faster at 64 pixels
 /// than at 16).
-constexpr int kLargestTile = 256; ///< pixels, for RenderOptions::tile_size
-
 int tile_side(const ImageSettings& image, const RenderOptions& options) {
     if (options.tile_size != 0) {
         // The bound keeps a tile's outline screen, held per thread, to a few megabytes.
