@@ -53,6 +53,60 @@ void stepped_lanes(const HatchParams& params, const GridFrame& frame, const Samp
     std::copy(result, result + kLanes, out);
 }
 
+/// The smooth tone under one anti-aliasing mode, as ink() has it: the planes of the octave above
+/// keep a width that shrinks as w0 2^-kE, and the planes between them fade out with the octave's
+/// fraction.
+template <Antialias mode>
+void smooth_lanes(const HatchParams& params, const GridFrame& frame, const SampleLanes& in,
+                  float out[kLanes]) {
+    const float inv_scale = 1.0f / frame.scale;
+    const std::uint8_t table = params.pattern.table;
+    const glm::vec3 origin = frame.origin;
+    const glm::vec3 a0 = frame.axes[0], a1 = frame.axes[1], a2 = frame.axes[2];
+    const float g0 = params.gap, w0 = params.width, k = params.k;
+    // Tricky: std::exp2 is a call into libm, which keeps a loop scalar; in a loop of its own it
+    // leaves the one below free to vectorise, with the same widths as ink().
+    float width[kLanes];
+    for (int i = 0; i < kLanes; ++i) width[i] = w0 * std::exp2(-(k * in.energy[i]));
+    float result[kLanes];
+    for (int i = 0; i < kLanes; ++i) {
+        const float x = k * in.energy[i];
+        const float octave = std::floor(x);
+        const float f = x - octave;
+        const float fine_gap = g0 * detail::pow2i(int(octave));
+        const float coarse_gap = 2.0f * fine_gap, inv_coarse_gap = 1.0f / coarse_gap;
+        const float rx = in.point[0][i] - origin.x, ry = in.point[1][i] - origin.y,
+                    rz = in.point[2][i] - origin.z;
+        const auto slab = [&](glm::vec3 axis) {
+            const float u = (axis.x * rx + axis.y * ry + axis.z * rz) * inv_scale;
+            const float cosine =
+                axis.x * in.normal[0][i] + axis.y * in.normal[1][i] + axis.z * in.normal[2][i];
+            const float w =
+                width[i] * (detail::width_factor_from_cosine(cosine) * in.width_scale[i]);
+            float kept = 0.0f, fading = 0.0f;
+            if constexpr (mode == Antialias::paper) {
+                kept = detail::paper_blend(u, coarse_gap, w);
+                fading = detail::paper_blend(u - fine_gap, coarse_gap, w * (1.0f - f));
+            } else {
+                float half_extent = 0.0f;
+                if constexpr (mode == Antialias::coverage) {
+                    const float ax =
+                        axis.x * in.dpdx[0][i] + axis.y * in.dpdx[1][i] + axis.z * in.dpdx[2][i];
+                    const float ay =
+                        axis.x * in.dpdy[0][i] + axis.y * in.dpdy[1][i] + axis.z * in.dpdy[2][i];
+                    half_extent = 0.5f * std::sqrt(ax * ax + ay * ay) * inv_scale;
+                }
+                kept = detail::slab_coverage(u, coarse_gap, inv_coarse_gap, w, half_extent);
+                fading = detail::slab_coverage(u - fine_gap, coarse_gap, inv_coarse_gap,
+                                               w * (1.0f - f), half_extent);
+            }
+            return std::min(1.0f, kept + fading);
+        };
+        result[i] = detail::pattern_coverage(table, slab(a0), slab(a1), slab(a2));
+    }
+    std::copy(result, result + kLanes, out);
+}
+
 } // namespace
 
 void ink_lanes(const HatchParams& params, const GridFrame& frame, const SampleLanes& in,
@@ -61,17 +115,15 @@ void ink_lanes(const HatchParams& params, const GridFrame& frame, const SampleLa
         for (int i = 0; i < kLanes; ++i) out[i] = params.pattern.table ? 1.0f : 0.0f;
         return;
     }
-    if (params.tone == Tone::smooth) { // exp2 per sample: left to the one-sample path
-        for (int i = 0; i < kLanes; ++i) {
-            const auto lane = [&](const float(&v)[3][kLanes]) {
-                return glm::vec3(v[0][i], v[1][i], v[2][i]);
-            };
-            SlabSample s = make_slab_sample(frame, lane(in.point), lane(in.normal), lane(in.dpdx),
-                                            lane(in.dpdy));
-            s.width_factor *= in.width_scale[i];
-            out[i] = ink(params, in.energy[i], s);
+    if (params.tone == Tone::smooth) {
+        switch (params.antialias) {
+        case Antialias::coverage:
+            return smooth_lanes<Antialias::coverage>(params, frame, in, out);
+        case Antialias::paper:
+            return smooth_lanes<Antialias::paper>(params, frame, in, out);
+        case Antialias::none:
+            return smooth_lanes<Antialias::none>(params, frame, in, out);
         }
-        return;
     }
     switch (params.antialias) {
     case Antialias::coverage:
