@@ -9,6 +9,31 @@ namespace inkgrid::hatch {
 
 namespace {
 
+/// What one slab set needs of lane i, in grid units: its coordinate u, its width factor times the
+/// lane's width scale, and the footprint's half-extent along it (0 unless `mode` filters).
+struct SlabLane {
+    float u, width_factor, half_extent;
+};
+
+/// The SlabLane of lane i for the set with unit normal `axis`, the lane's point at (rx, ry, rz)
+/// from the grid's origin. Inline, so that the lane loops vectorise.
+template <Antialias mode>
+inline SlabLane slab_lane(const SampleLanes& in, int i, glm::vec3 axis, float rx, float ry,
+                          float rz, float inv_scale) {
+    SlabLane s;
+    s.u = (axis.x * rx + axis.y * ry + axis.z * rz) * inv_scale;
+    const float cosine =
+        axis.x * in.normal[0][i] + axis.y * in.normal[1][i] + axis.z * in.normal[2][i];
+    s.width_factor = detail::width_factor_from_cosine(cosine) * in.width_scale[i];
+    s.half_extent = 0.0f;
+    if constexpr (mode == Antialias::coverage) {
+        const float ax = axis.x * in.dpdx[0][i] + axis.y * in.dpdx[1][i] + axis.z * in.dpdx[2][i];
+        const float ay = axis.x * in.dpdy[0][i] + axis.y * in.dpdy[1][i] + axis.z * in.dpdy[2][i];
+        s.half_extent = 0.5f * std::sqrt(ax * ax + ay * ay) * inv_scale;
+    }
+    return s;
+}
+
 /// The stepped tone under one anti-aliasing mode; `mode` is a template argument so that the loop
 /// body has no branch left.
 template <Antialias mode>
@@ -30,23 +55,11 @@ void stepped_lanes(const HatchParams& params, const GridFrame& frame, const Samp
         const float rx = in.point[0][i] - origin.x, ry = in.point[1][i] - origin.y,
                     rz = in.point[2][i] - origin.z;
         const auto slab = [&](glm::vec3 axis) {
-            const float u = (axis.x * rx + axis.y * ry + axis.z * rz) * inv_scale;
-            const float cosine =
-                axis.x * in.normal[0][i] + axis.y * in.normal[1][i] + axis.z * in.normal[2][i];
-            const float half_width =
-                width * (detail::width_factor_from_cosine(cosine) * in.width_scale[i]);
-            if constexpr (mode == Antialias::coverage) {
-                const float ax =
-                    axis.x * in.dpdx[0][i] + axis.y * in.dpdx[1][i] + axis.z * in.dpdx[2][i];
-                const float ay =
-                    axis.x * in.dpdy[0][i] + axis.y * in.dpdy[1][i] + axis.z * in.dpdy[2][i];
-                const float half_extent = 0.5f * std::sqrt(ax * ax + ay * ay) * inv_scale;
-                return detail::slab_coverage(u, gap, inv_gap, half_width, half_extent);
-            } else if constexpr (mode == Antialias::paper) {
-                return detail::paper_blend(u, gap, half_width);
-            } else {
-                return detail::slab_coverage(u, gap, inv_gap, half_width, 0.0f);
-            }
+            const SlabLane s = slab_lane<mode>(in, i, axis, rx, ry, rz, inv_scale);
+            const float half_width = width * s.width_factor;
+            if constexpr (mode == Antialias::paper)
+                return detail::paper_blend(s.u, gap, half_width);
+            return detail::slab_coverage(s.u, gap, inv_gap, half_width, s.half_extent);
         };
         result[i] = detail::pattern_coverage(table, slab(a0), slab(a1), slab(a2));
     }
@@ -78,27 +91,16 @@ void smooth_lanes(const HatchParams& params, const GridFrame& frame, const Sampl
         const float rx = in.point[0][i] - origin.x, ry = in.point[1][i] - origin.y,
                     rz = in.point[2][i] - origin.z;
         const auto slab = [&](glm::vec3 axis) {
-            const float u = (axis.x * rx + axis.y * ry + axis.z * rz) * inv_scale;
-            const float cosine =
-                axis.x * in.normal[0][i] + axis.y * in.normal[1][i] + axis.z * in.normal[2][i];
-            const float w =
-                width[i] * (detail::width_factor_from_cosine(cosine) * in.width_scale[i]);
+            const SlabLane s = slab_lane<mode>(in, i, axis, rx, ry, rz, inv_scale);
+            const float w = width[i] * s.width_factor;
             float kept = 0.0f, fading = 0.0f;
             if constexpr (mode == Antialias::paper) {
-                kept = detail::paper_blend(u, coarse_gap, w);
-                fading = detail::paper_blend(u - fine_gap, coarse_gap, w * (1.0f - f));
+                kept = detail::paper_blend(s.u, coarse_gap, w);
+                fading = detail::paper_blend(s.u - fine_gap, coarse_gap, w * (1.0f - f));
             } else {
-                float half_extent = 0.0f;
-                if constexpr (mode == Antialias::coverage) {
-                    const float ax =
-                        axis.x * in.dpdx[0][i] + axis.y * in.dpdx[1][i] + axis.z * in.dpdx[2][i];
-                    const float ay =
-                        axis.x * in.dpdy[0][i] + axis.y * in.dpdy[1][i] + axis.z * in.dpdy[2][i];
-                    half_extent = 0.5f * std::sqrt(ax * ax + ay * ay) * inv_scale;
-                }
-                kept = detail::slab_coverage(u, coarse_gap, inv_coarse_gap, w, half_extent);
-                fading = detail::slab_coverage(u - fine_gap, coarse_gap, inv_coarse_gap,
-                                               w * (1.0f - f), half_extent);
+                kept = detail::slab_coverage(s.u, coarse_gap, inv_coarse_gap, w, s.half_extent);
+                fading = detail::slab_coverage(s.u - fine_gap, coarse_gap, inv_coarse_gap,
+                                               w * (1.0f - f), s.half_extent);
             }
             return std::min(1.0f, kept + fading);
         };
