@@ -34,11 +34,21 @@ inline SlabLane slab_lane(const SampleLanes& in, int i, glm::vec3 axis, float rx
     return s;
 }
 
-/// The stepped tone under one anti-aliasing mode; `mode` is a template argument so that the loop
-/// body has no branch left.
+/// One slab set's value in [0, 1] under `mode`: the box-filtered coverage, Hall's blend, or the
+/// point test (coverage with no footprint, which slab_lane() leaves at 0).
 template <Antialias mode>
-void stepped_lanes(const HatchParams& params, const GridFrame& frame, const SampleLanes& in,
-                   float out[kLanes]) {
+inline float slab_value(float u, float gap, float inv_gap, float half_width, float half_extent) {
+    if constexpr (mode == Antialias::paper) return detail::paper_blend(u, gap, half_width);
+    return detail::slab_coverage(u, gap, inv_gap, half_width, half_extent);
+}
+
+/// ink() of every lane in one tone and anti-aliasing mode, both template arguments so that the
+/// loop body has no branch left. The smooth tone, as ink() has it: the planes of the octave above
+/// keep a width that shrinks as w0 2^-kE, and the planes between them fade out with the octave's
+/// fraction.
+template <Tone tone, Antialias mode>
+void tone_lanes(const HatchParams& params, const GridFrame& frame, const SampleLanes& in,
+                float out[kLanes]) {
     const float inv_scale = 1.0f / frame.scale;
     const std::uint8_t table = params.pattern.table;
     const glm::vec3 origin = frame.origin;
@@ -47,66 +57,58 @@ void stepped_lanes(const HatchParams& params, const GridFrame& frame, const Samp
     // The same for the parameters, which `out` could otherwise alias.
     const glm::vec3 a0 = frame.axes[0], a1 = frame.axes[1], a2 = frame.axes[2];
     const float g0 = params.gap, w0 = params.width, k = params.k;
+    // Tricky: std::exp2 is a call into libm, which keeps a loop scalar; in a loop of its own it
+    // leaves the one below free to vectorise, with the same widths as ink().
+    [[maybe_unused]] float smooth_width[kLanes];
+    if constexpr (tone == Tone::smooth)
+        for (int i = 0; i < kLanes; ++i) smooth_width[i] = w0 * std::exp2(-(k * in.energy[i]));
     float result[kLanes];
     for (int i = 0; i < kLanes; ++i) {
         const float e = in.energy[i];
-        const float gap = detail::adapted_gap(g0, k, e), inv_gap = 1.0f / gap;
-        const float width = detail::adapted_width(w0, k, e);
+        // The gap of the planes drawn at full width, and that width; the smooth tone also fades
+        // the planes halfway between them (fine_gap off), thinned by the octave's fraction f.
+        float gap = 0.0f, width = 0.0f;
+        [[maybe_unused]] float fine_gap = 0.0f, f = 0.0f;
+        if constexpr (tone == Tone::stepped) {
+            gap = detail::adapted_gap(g0, k, e);
+            width = detail::adapted_width(w0, k, e);
+        } else {
+            const float x = k * e;
+            const float octave = std::floor(x);
+            f = x - octave;
+            fine_gap = g0 * detail::pow2i(int(octave));
+            gap = 2.0f * fine_gap;
+            width = smooth_width[i];
+        }
+        const float inv_gap = 1.0f / gap;
         const float rx = in.point[0][i] - origin.x, ry = in.point[1][i] - origin.y,
                     rz = in.point[2][i] - origin.z;
         const auto slab = [&](glm::vec3 axis) {
             const SlabLane s = slab_lane<mode>(in, i, axis, rx, ry, rz, inv_scale);
-            const float half_width = width * s.width_factor;
-            if constexpr (mode == Antialias::paper)
-                return detail::paper_blend(s.u, gap, half_width);
-            return detail::slab_coverage(s.u, gap, inv_gap, half_width, s.half_extent);
+            const float w = width * s.width_factor;
+            const float kept = slab_value<mode>(s.u, gap, inv_gap, w, s.half_extent);
+            if constexpr (tone == Tone::stepped) return kept;
+            const float fading =
+                slab_value<mode>(s.u - fine_gap, gap, inv_gap, w * (1.0f - f), s.half_extent);
+            return std::min(1.0f, kept + fading);
         };
         result[i] = detail::pattern_coverage(table, slab(a0), slab(a1), slab(a2));
     }
     std::copy(result, result + kLanes, out);
 }
 
-/// The smooth tone under one anti-aliasing mode, as ink() has it: the planes of the octave above
-/// keep a width that shrinks as w0 2^-kE, and the planes between them fade out with the octave's
-/// fraction.
-template <Antialias mode>
-void smooth_lanes(const HatchParams& params, const GridFrame& frame, const SampleLanes& in,
-                  float out[kLanes]) {
-    const float inv_scale = 1.0f / frame.scale;
-    const std::uint8_t table = params.pattern.table;
-    const glm::vec3 origin = frame.origin;
-    const glm::vec3 a0 = frame.axes[0], a1 = frame.axes[1], a2 = frame.axes[2];
-    const float g0 = params.gap, w0 = params.width, k = params.k;
-    // Tricky: std::exp2 is a call into libm, which keeps a loop scalar; in a loop of its own it
-    // leaves the one below free to vectorise, with the same widths as ink().
-    float width[kLanes];
-    for (int i = 0; i < kLanes; ++i) width[i] = w0 * std::exp2(-(k * in.energy[i]));
-    float result[kLanes];
-    for (int i = 0; i < kLanes; ++i) {
-        const float x = k * in.energy[i];
-        const float octave = std::floor(x);
-        const float f = x - octave;
-        const float fine_gap = g0 * detail::pow2i(int(octave));
-        const float coarse_gap = 2.0f * fine_gap, inv_coarse_gap = 1.0f / coarse_gap;
-        const float rx = in.point[0][i] - origin.x, ry = in.point[1][i] - origin.y,
-                    rz = in.point[2][i] - origin.z;
-        const auto slab = [&](glm::vec3 axis) {
-            const SlabLane s = slab_lane<mode>(in, i, axis, rx, ry, rz, inv_scale);
-            const float w = width[i] * s.width_factor;
-            float kept = 0.0f, fading = 0.0f;
-            if constexpr (mode == Antialias::paper) {
-                kept = detail::paper_blend(s.u, coarse_gap, w);
-                fading = detail::paper_blend(s.u - fine_gap, coarse_gap, w * (1.0f - f));
-            } else {
-                kept = detail::slab_coverage(s.u, coarse_gap, inv_coarse_gap, w, s.half_extent);
-                fading = detail::slab_coverage(s.u - fine_gap, coarse_gap, inv_coarse_gap,
-                                               w * (1.0f - f), s.half_extent);
-            }
-            return std::min(1.0f, kept + fading);
-        };
-        result[i] = detail::pattern_coverage(table, slab(a0), slab(a1), slab(a2));
+/// tone_lanes() for the anti-aliasing mode of `params`.
+template <Tone tone>
+void mode_lanes(const HatchParams& params, const GridFrame& frame, const SampleLanes& in,
+                float out[kLanes]) {
+    switch (params.antialias) {
+    case Antialias::coverage:
+        return tone_lanes<tone, Antialias::coverage>(params, frame, in, out);
+    case Antialias::paper:
+        return tone_lanes<tone, Antialias::paper>(params, frame, in, out);
+    case Antialias::none:
+        return tone_lanes<tone, Antialias::none>(params, frame, in, out);
     }
-    std::copy(result, result + kLanes, out);
 }
 
 } // namespace
@@ -117,24 +119,8 @@ void ink_lanes(const HatchParams& params, const GridFrame& frame, const SampleLa
         for (int i = 0; i < kLanes; ++i) out[i] = params.pattern.table ? 1.0f : 0.0f;
         return;
     }
-    if (params.tone == Tone::smooth) {
-        switch (params.antialias) {
-        case Antialias::coverage:
-            return smooth_lanes<Antialias::coverage>(params, frame, in, out);
-        case Antialias::paper:
-            return smooth_lanes<Antialias::paper>(params, frame, in, out);
-        case Antialias::none:
-            return smooth_lanes<Antialias::none>(params, frame, in, out);
-        }
-    }
-    switch (params.antialias) {
-    case Antialias::coverage:
-        return stepped_lanes<Antialias::coverage>(params, frame, in, out);
-    case Antialias::paper:
-        return stepped_lanes<Antialias::paper>(params, frame, in, out);
-    case Antialias::none:
-        return stepped_lanes<Antialias::none>(params, frame, in, out);
-    }
+    if (params.tone == Tone::smooth) return mode_lanes<Tone::smooth>(params, frame, in, out);
+    return mode_lanes<Tone::stepped>(params, frame, in, out);
 }
 
 } // namespace inkgrid::hatch

@@ -103,8 +103,7 @@ void OutlineTracer::lay_screen(int x0, int y0, int x1, int y1, ProbeRings& rings
     rings.screen_width = last_point(last_bx, radius_) - rings.screen_i0 + 1;
     rings.screen_height = last_point(last_by, radius_) - rings.screen_j0 + 1;
     rings.screen.resize(std::size_t(rings.screen_width) * std::size_t(rings.screen_height));
-    rings.screen_words = (rings.screen_width + 63) / 64;
-    const std::size_t words = std::size_t(rings.screen_words) * std::size_t(rings.screen_height);
+    const std::size_t words = std::size_t(rings.screen_words()) * std::size_t(rings.screen_height);
     rings.apart_left.assign(words, 0);
     rings.apart_up.assign(words, 0);
 }
@@ -156,7 +155,7 @@ void OutlineTracer::mark_apart(ProbeRings& rings) const {
     for (int j = 0; j < rings.screen_height; ++j)
         for (int i = 0; i < width; ++i) {
             const ProbeSurface& point = rings.screen[std::size_t(j * width + i)];
-            const auto word = std::size_t(j * rings.screen_words + i / 64);
+            const auto word = std::size_t(j * rings.screen_words() + i / 64);
             const std::uint64_t bit = std::uint64_t(1) << (i % 64);
             if (i > 0 && apart(point, rings.screen[std::size_t(j * width + i - 1)]))
                 rings.apart_left[word] |= bit;
@@ -170,7 +169,7 @@ bool OutlineTracer::screen_is_plain(const ScreenRange& range, ProbeRings& rings)
     // Neighbours both inside the range: left edges from its second column, upper edges from
     // its second row.
     for (int j = range.j0; j <= range.j1; ++j) {
-        const std::size_t row = std::size_t(j * rings.screen_words);
+        const std::size_t row = std::size_t(j * rings.screen_words());
         if (any_bit(&rings.apart_left[row], range.i0 + 1, range.i1)) return false;
         if (j > range.j0 && any_bit(&rings.apart_up[row], range.i0, range.i1)) return false;
     }

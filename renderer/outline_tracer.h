@@ -34,10 +34,10 @@ struct ProbeRings {
     // traced when the tile starts and shared by its blocks, whose screens overlap.
     int screen_i0 = 0, screen_j0 = 0, screen_width = 0, screen_height = 0;
     std::vector<ProbeSurface> screen; ///< what the screen rays saw, by rows
-    /// Bit rows, screen_words words a row: bit i of row j is set where point (i, j) is apart
+    /// Bit rows, screen_words() words a row: bit i of row j is set where point (i, j) is apart
     /// from its left neighbour (apart_left) or from the one above it (apart_up).
-    int screen_words = 0;
     std::vector<std::uint64_t> apart_left, apart_up;
+    int screen_words() const { return (screen_width + 63) / 64; }
 
     // The block being rendered. Its rings are traced only once something in or around it
     // differs from what the screen saw; `plain` stands for a block the screen found plain.

@@ -225,6 +225,13 @@ class FrameRenderer {
             aovs_.emplace_back(aov, Image::uninitialised(w, h, aov_info(aov).channels));
     }
 
+    /// How the outline tracer traces a packet of probes: as the primary rays are, timed alike.
+    auto probe_tracer(Scratch& scratch) const {
+        return [this, &scratch](RayHitPacket& probes, const LaneMask& mask) {
+            traced(scratch, [&] { intersect(mask, probes); });
+        };
+    }
+
     /// Renders one tile; safe to call concurrently for different tiles. False when cancelled
     /// before the tile was done: then it is left black.
     bool render_tile(int tile_x, int tile_y, Scratch& scratch) {
@@ -234,10 +241,7 @@ class FrameRenderer {
         // The AOVs sum their samples; the beauty is written pixel by pixel, unless unshaded.
         zero_tile(x0, y0, x1, y1, !options_.shade);
         if (outlines_.active())
-            outlines_.begin_tile(x0, y0, x1, y1, scratch.rings,
-                                 [&](RayHitPacket& probes, const LaneMask& mask) {
-                                     traced(scratch, [&] { intersect(mask, probes); });
-                                 });
+            outlines_.begin_tile(x0, y0, x1, y1, scratch.rings, probe_tracer(scratch));
         // The cancel flag is read per block, not per tile: at high spp one tile takes seconds.
         for (int by = y0; by < y1; by += kBlockSize)
             for (int bx = x0; bx < x1; bx += kBlockSize) {
@@ -282,10 +286,7 @@ class FrameRenderer {
         // 0. Outline probes around the block, then around each pixel where the block needs them;
         //    all the pixel's samples share them.
         if (outlines_.active())
-            outlines_.trace_block(bx, by, active, scratch.rings,
-                                  [&](RayHitPacket& probes, const LaneMask& mask) {
-                                      traced(scratch, [&] { intersect(mask, probes); });
-                                  });
+            outlines_.trace_block(bx, by, active, scratch.rings, probe_tracer(scratch));
         for (auto& channel : scratch.beauty) fill_lanes(channel, 0.0f);
         for (int s = 0; s < scene_.image.spp; ++s) {
             // 1. One primary ray per pixel of the 4x4 block, all for sample s.
@@ -365,9 +366,7 @@ class FrameRenderer {
         for (std::uint32_t off = outlines_.off_plain(rings, lanes, inside_lanes); off;
              off &= off - 1)
             if (outlines_.needs_rings(rings, probe_surface(scratch, std::countr_zero(off)))) {
-                outlines_.trace_rings(rings, [&](RayHitPacket& probes, const LaneMask& mask) {
-                    traced(scratch, [&] { intersect(mask, probes); });
-                });
+                outlines_.trace_rings(rings, probe_tracer(scratch));
                 return true;
             }
         return false;
