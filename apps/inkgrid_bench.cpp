@@ -204,19 +204,35 @@ void print_sweeps(const std::vector<Result>& results) {
         if (it == sweeps.end()) it = sweeps.insert(sweeps.end(), {scene, {}});
         it->second.push_back(&r);
     }
+    // Each size's time per megapixel, and how far apart the sizes are, as a printed line.
+    const auto spread = [](const std::vector<double>& per_mp) {
+        std::string text;
+        for (const double ms : per_mp) {
+            char figure[32];
+            std::snprintf(figure, sizeof figure, "%s%.1f", text.empty() ? "" : ", ", ms);
+            text += figure;
+        }
+        const auto [low, high] = std::minmax_element(per_mp.begin(), per_mp.end());
+        char apart[64];
+        std::snprintf(apart, sizeof apart, " ms per megapixel: %.1f %% apart",
+                      100.0 * (*high / *low - 1.0));
+        return text + apart;
+    };
     for (const auto& [scene, rows] : sweeps) {
         if (rows.size() < 2) continue;
-        std::string per_mp;
-        double low = std::numeric_limits<double>::infinity(), high = 0;
+        // The limit's own time for the same rays (the fastest raw figure): when Embree alone
+        // is not linear in the pixel count, no renderer built on it can be.
+        std::vector<double> render_per_mp, raw_per_mp;
         for (const Result* r : rows) {
-            const double ms = r->render.median * 1e3 / (double(r->width) * r->height * 1e-6);
-            low = std::min(low, ms), high = std::max(high, ms);
-            char text[32];
-            std::snprintf(text, sizeof text, "%s%.1f", per_mp.empty() ? "" : ", ", ms);
-            per_mp += text;
+            const double megapixels = double(r->width) * r->height * 1e-6;
+            const double rays = r->mrays * r->render.median;
+            render_per_mp.push_back(r->render.median * 1e3 / megapixels);
+            raw_per_mp.push_back(rays / fastest_raw(*r) * 1e3 / megapixels);
         }
-        std::printf("sweep %-13s %s ms per megapixel: %.1f %% apart (linear: within 10 %%)\n",
-                    scene.c_str(), per_mp.c_str(), 100.0 * (high / low - 1.0));
+        std::printf("sweep %-13s %s (linear: within 10 %%)\n", scene.c_str(),
+                    spread(render_per_mp).c_str());
+        std::printf("      %-13s %s inside Embree (the raw limit)\n", "",
+                    spread(raw_per_mp).c_str());
     }
 }
 
