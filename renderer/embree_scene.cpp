@@ -9,6 +9,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include <embree3/rtcore.h>
 #include <glm/geometric.hpp>
@@ -243,11 +244,16 @@ RTCIntersectContext make_context(bool coherent) {
 
 /// Traces a 16-lane packet as its two 8-lane halves (lanes 0-7, then 8-15), skipping a half with
 /// no active lane: copies each half's rows into a `Packet8`, runs `trace8(valid, packet8)` on it
-/// and copies the rows back.
+/// and copies back the rows Embree writes: tfar, and the hit of a closest-hit packet. (Copying
+/// back only those is a third of the copies a closest-hit packet costs, and all but one twelfth
+/// of an occlusion packet's.)
 template <class Packet8, class Packet16, class Trace8>
 void trace_halves(const LaneMask& active, Packet16& rays, Trace8&& trace8) {
     constexpr int kRows = sizeof(Packet8) / 32;
     static_assert(sizeof(Packet16) == 64 * kRows);
+    constexpr int kTfarRow = offsetof(RTCRay8, tfar) / 32;
+    constexpr int kFirstHitRow =
+        std::is_same_v<Packet8, RTCRayHit8> ? int(offsetof(RTCRayHit8, hit) / 32) : kRows;
     auto* rows16 = reinterpret_cast<char*>(&rays);
     for (int half = 0; half < 2; ++half) {
         bool any = false;
@@ -258,8 +264,11 @@ void trace_halves(const LaneMask& active, Packet16& rays, Trace8&& trace8) {
         for (int r = 0; r < kRows; ++r)
             std::memcpy(rows8 + 32 * r, rows16 + 64 * r + 32 * half, 32);
         trace8(active.lane + 8 * half, packet);
-        for (int r = 0; r < kRows; ++r)
+        const auto copy_back = [&](int r) {
             std::memcpy(rows16 + 64 * r + 32 * half, rows8 + 32 * r, 32);
+        };
+        copy_back(kTfarRow);
+        for (int r = kFirstHitRow; r < kRows; ++r) copy_back(r);
     }
 }
 
