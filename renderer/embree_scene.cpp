@@ -256,9 +256,11 @@ void trace_halves(const LaneMask& active, Packet16& rays, Trace8&& trace8) {
         std::is_same_v<Packet8, RTCRayHit8> ? int(offsetof(RTCRayHit8, hit) / 32) : kRows;
     auto* rows16 = reinterpret_cast<char*>(&rays);
     for (int half = 0; half < 2; ++half) {
-        bool any = false;
-        for (int i = 8 * half; i < 8 * half + 8; ++i) any |= active.lane[i] != 0;
-        if (!any) continue;
+        // Tricky: the half's eight lanes tested as four words; a loop over them compiles to a
+        // compare and branch per lane.
+        std::uint64_t words[4];
+        std::memcpy(words, active.lane + 8 * half, sizeof words);
+        if ((words[0] | words[1] | words[2] | words[3]) == 0) continue;
         alignas(64) Packet8 packet;
         auto* rows8 = reinterpret_cast<char*>(&packet);
         for (int r = 0; r < kRows; ++r)
