@@ -3,7 +3,9 @@
 // and reports the renderer's throughput as a fraction of the fastest raw figure. See
 // docs/benchmarks.md.
 #include "apps/bench_workloads.h"
+#include "io/input_error.h"
 #include "io/obj_loader.h"
+#include "io/output_file.h"
 #include "io/scene_loader.h"
 #include "renderer/render.h"
 
@@ -283,6 +285,13 @@ int main(int argc, char** argv) {
                    "Run only workloads whose name contains this text (repeatable: any of them)");
     CLI11_PARSE(app, argc, argv);
     if (quick) warmup = std::min(warmup, 1), frames = std::min(frames, 2);
+    try {
+        // Before minutes of measuring, not after.
+        if (!json_path.empty()) check_writable_file(json_path);
+    } catch (const InputError& e) {
+        std::fprintf(stderr, "inkgrid-bench: %s\n", e.what());
+        return 2;
+    }
 
     const std::filesystem::path scenes = default_scene_dir();
     // The bunny on a floor quad, one point light: the scene tools/povray-compare.sh converts.
@@ -400,6 +409,21 @@ int main(int argc, char** argv) {
                      {"bunny 1spp", bunny_scene(512, 512, 1)},
                      {"mesh 82k (obj)", mesh_from_obj(6, "sphere-82k.obj")}};
 
+    const auto chosen = [&](const Workload& w) {
+        const auto named = [&](const std::string& text) {
+            return w.name.find(text) != std::string::npos;
+        };
+        return only.empty() || std::any_of(only.begin(), only.end(), named);
+    };
+    if (std::none_of(workloads.begin(), workloads.end(), chosen)) {
+        std::string names;
+        for (const Workload& w : workloads) names += (names.empty() ? "" : ", ") + w.name;
+        std::fprintf(stderr,
+                     "inkgrid-bench: --only: no workload%s matches; the workloads are: %s\n",
+                     quick ? " of --quick" : "", names.c_str());
+        return 2;
+    }
+
     std::printf(
         "inkgrid-bench: %d threads, %d warm-up + %d measured frames per figure; ratio = renderer "
         "Mrays/s / fastest raw Embree Mrays/s on the same rays\n",
@@ -407,17 +431,19 @@ int main(int argc, char** argv) {
     print_header();
     nlohmann::json out = nlohmann::json::array();
     std::vector<Result> results;
-    for (const Workload& w : workloads) {
-        const auto named = [&](const std::string& text) {
-            return w.name.find(text) != std::string::npos;
-        };
-        if (!only.empty() && std::none_of(only.begin(), only.end(), named)) continue;
-        const Result r = run(w, threads, warmup, frames);
-        print_row(r);
-        out.push_back(to_json(r));
-        results.push_back(r);
+    try {
+        for (const Workload& w : workloads) {
+            if (!chosen(w)) continue;
+            const Result r = run(w, threads, warmup, frames);
+            print_row(r);
+            out.push_back(to_json(r));
+            results.push_back(r);
+        }
+        print_sweeps(results);
+        if (!json_path.empty()) write_text_file(json_path, out.dump(2) + "\n");
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "inkgrid-bench: %s\n", e.what());
+        return 1;
     }
-    print_sweeps(results);
-    if (!json_path.empty()) std::ofstream(json_path) << out.dump(2) << "\n";
     return 0;
 }

@@ -1,15 +1,11 @@
 #include "io/image_file.h"
 
 #include "io/input_error.h"
+#include "io/output_file.h"
 #include "io/texture_file.h"
 
 #include <algorithm>
-#include <cstdio>
-#include <fstream>
 #include <string>
-#include <system_error>
-
-#include <unistd.h>
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
@@ -45,27 +41,11 @@ Format format_of(const std::filesystem::path& path) {
                      "unsupported image format \"" + ext + "\" (use .png, .jpg, .tif or .exr)");
 }
 
-std::filesystem::path temporary_beside(const std::filesystem::path& path) {
-    // Built with append: GCC 12 warns falsely (-Wrestrict) on "." + std::string.
-    std::string name(".");
-    name.append(path.filename().string()).append(".tmp").append(std::to_string(::getpid()));
-    return path.parent_path() / name;
-}
-
 } // namespace
 
 void check_output_path(const std::filesystem::path& path) {
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec))
-        throw InputError(path.string(), "", "cannot write: it is a folder, not a file name");
+    check_writable_file(path);
     format_of(path);
-    const std::filesystem::path folder = path.parent_path().empty() ? "." : path.parent_path();
-    if (!std::filesystem::is_directory(folder, ec))
-        throw InputError(path.string(), "",
-                         "cannot write: folder " + folder.string() + " does not exist");
-    if (::access(folder.c_str(), W_OK) != 0)
-        throw InputError(path.string(), "",
-                         "cannot write: folder " + folder.string() + " is not writable");
 }
 
 void write_image(const std::filesystem::path& path, const Image& image, ImageKind kind) {
@@ -96,12 +76,7 @@ void write_image(const std::filesystem::path& path, const Image& image, ImageKin
         if (error.empty()) error = "unknown error";
         throw InputError(path.string(), "", "cannot write: " + error);
     }
-    std::error_code ec;
-    std::filesystem::rename(temporary, path, ec);
-    if (ec) {
-        std::filesystem::remove(temporary, ec);
-        throw InputError(path.string(), "", "cannot write: " + ec.message());
-    }
+    move_into_place(temporary, path);
 }
 
 Image read_image(const std::filesystem::path& path) {

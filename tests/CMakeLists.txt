@@ -16,7 +16,7 @@ add_executable(test_render test_render_invariants.cpp test_phong.cpp test_scene_
                            test_image_file.cpp test_input_validation.cpp test_antialiasing.cpp
                            test_regression.cpp test_outlines.cpp test_outline_settings.cpp
                            test_self_intersection.cpp test_resource_limits.cpp test_mip_pyramid.cpp
-                           test_unit_pow.cpp
+                           test_unit_pow.cpp test_output_file.cpp
                            render_helpers.cpp image_compare.cpp)
 target_link_libraries(test_render PRIVATE inkgrid::io inkgrid::renderer OpenImageIO::OpenImageIO
                                           test_main inkgrid_warnings)
@@ -25,10 +25,12 @@ target_compile_definitions(test_render PRIVATE INKGRID_SOURCE_DIR="${PROJECT_SOU
 catch_discover_tests(test_render)
 
 # The command line as a user runs it: exit codes, messages, files written or not.
-add_executable(test_cli test_cli.cpp test_cli_runtime.cpp test_bad_inputs.cpp)
-target_link_libraries(test_cli PRIVATE OpenImageIO::OpenImageIO test_main inkgrid_warnings)
+add_executable(test_cli test_cli.cpp test_cli_runtime.cpp test_bad_inputs.cpp test_bench_cli.cpp)
+target_link_libraries(test_cli PRIVATE OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json
+                                       test_main inkgrid_warnings)
 target_compile_definitions(test_cli PRIVATE INKGRID_EXE="$<TARGET_FILE:inkgrid>"
+                                            INKGRID_BENCH_EXE="$<TARGET_FILE:inkgrid-bench>"
                                             INKGRID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(test_cli inkgrid)
+add_dependencies(test_cli inkgrid inkgrid-bench)
 # Every run has its own 60 s timeout; this one is the whole corpus, should the binary hang.
 catch_discover_tests(test_cli PROPERTIES TIMEOUT 300)

@@ -1,4 +1,4 @@
-// Running the inkgrid binary from a test, as a user runs it: status and output. Safe to call from
+// Running inkgrid's programs from a test, as a user runs them: status and output. Safe to call from
 // several threads at once (it asserts nothing itself).
 #pragma once
 
@@ -16,13 +16,13 @@ struct Run {
     std::string err;      ///< stderr and stdout together
 };
 
-/// Runs `inkgrid ARGS` (ARGS as shell words) through the shell, under `timeout SECONDS` when
-/// `timeout_seconds` is above 0, so that a hang fails instead of stalling the suite.
-inline Run run_inkgrid(const std::string& args, int timeout_seconds = 0) {
+/// Runs the program `exe` with ARGS (as shell words) through the shell, under `timeout SECONDS`
+/// when `timeout_seconds` is above 0, so that a hang fails instead of stalling the suite.
+inline Run run_program(const std::string& exe, const std::string& args, int timeout_seconds = 0) {
     Run r;
     const std::string timeout =
         timeout_seconds > 0 ? "timeout " + std::to_string(timeout_seconds) + " " : "";
-    FILE* pipe = ::popen((timeout + INKGRID_EXE + " " + args + " 2>&1").c_str(), "r");
+    FILE* pipe = ::popen((timeout + exe + " " + args + " 2>&1").c_str(), "r");
     if (!pipe) return r;
     r.started = true;
     std::array<char, 4096> buffer;
@@ -31,6 +31,11 @@ inline Run run_inkgrid(const std::string& args, int timeout_seconds = 0) {
     const int raw = ::pclose(pipe);
     r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
     return r;
+}
+
+/// run_program() of `inkgrid`.
+inline Run run_inkgrid(const std::string& args, int timeout_seconds = 0) {
+    return run_program(INKGRID_EXE, args, timeout_seconds);
 }
 
 } // namespace inkgrid::test

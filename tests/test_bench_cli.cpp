@@ -1,0 +1,71 @@
+// inkgrid-bench as a user runs it: its refusals come before any measuring, and its JSON is
+// written whole or not at all.
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include "run_inkgrid.h"
+#include "scratch_dir.h"
+
+using Catch::Matchers::Contains;
+using inkgrid::test::run_program;
+
+namespace {
+const inkgrid::test::ScratchDir scratch("inkgrid-test-bench");
+
+inkgrid::test::Run bench(const std::string& args, int timeout_seconds) {
+    return run_program(INKGRID_BENCH_EXE, args, timeout_seconds);
+}
+} // namespace
+
+TEST_CASE("bench: --only that matches nothing is an error naming the workloads", "[bench][error]") {
+    const auto run = bench("--only no-such-workload", 20);
+    CHECK(run.status == 2);
+    CHECK_THAT(run.err, Contains("--only: no workload matches"));
+    CHECK_THAT(run.err, Contains("kitchen 1spp"));
+    CHECK_THAT(run.err, Contains("bunny 4MP"));
+    const auto quick = bench("--quick --only \"kitchen 4spp\"", 20);
+    CHECK(quick.status == 2);
+    CHECK_THAT(quick.err, Contains("no workload of --quick matches"));
+}
+
+TEST_CASE("bench: an unwritable --json is refused before measuring", "[bench][error]") {
+    // A timeout far below a measured workload's time: the refusal must come first.
+    const auto missing = scratch.path() / "no-folder" / "out.json";
+    const auto run = bench("--json '" + missing.string() + "'", 20);
+    CHECK(run.status == 2);
+    CHECK_THAT(run.err, Contains(missing.string() + ": cannot write: folder"));
+    CHECK_THAT(run.err, Contains("does not exist"));
+    CHECK_THAT(run.err, !Contains("workload"));
+    const auto folder = bench("--json '" + scratch.path().string() + "'", 20);
+    CHECK(folder.status == 2);
+    CHECK_THAT(folder.err, Contains("it is a folder, not a file name"));
+}
+
+TEST_CASE("bench: --json holds every measured workload's figures", "[bench]") {
+    const auto path = scratch.path() / "bench.json";
+    std::ofstream(path) << "stale";
+    const auto run = bench("--quick --only \"kitchen 1spp\" --warmup 0 --frames 1 --json '" +
+                               path.string() + "'",
+                           120);
+    REQUIRE(run.status == 0);
+    CHECK_THAT(run.err, Contains("kitchen 1spp"));
+    std::ifstream in(path);
+    const nlohmann::json rows = nlohmann::json::parse(in);
+    REQUIRE(rows.is_array());
+    REQUIRE(rows.size() == 1);
+    const nlohmann::json& row = rows[0];
+    CHECK(row.at("workload") == "kitchen 1spp");
+    CHECK(row.at("width") == 640);
+    CHECK(row.at("primary_rays") == 640 * 480);
+    CHECK(row.at("shadow_rays").get<long long>() > 0);
+    CHECK(row.at("render_seconds").at("median").get<double>() > 0.0);
+    const double ratio = row.at("ratio_to_fastest_raw").get<double>();
+    CHECK(ratio > 0.0);
+    CHECK(ratio < 1.5);
+    for (const auto& entry : std::filesystem::directory_iterator(scratch.path()))
+        CHECK_THAT(entry.path().filename().string(), !Contains(".tmp"));
+}
