@@ -60,7 +60,6 @@ Timing summarise(std::vector<double> t) {
 struct Workload {
     std::string name;
     std::function<Scene()> load; ///< timed as "load"
-    bool scaling = true;         ///< run at 1 thread too
 };
 
 struct Result {
@@ -155,7 +154,7 @@ Result run(const Workload& w, int threads, int warmup, int frames) {
     raw.packet_call = PacketCall::single;
     r.raw1_mrays = rays / trace_time(scene, embree, raw, warmup, frames) * 1e-6;
 
-    if (w.scaling && threads > 1) {
+    if (threads > 1) {
         RenderOptions one = options;
         one.threads = 1;
         r.render_1thread = time_frames(scene, embree, one, warmup, frames, nullptr);
@@ -173,22 +172,24 @@ double fastest_raw(const Result& r) {
 }
 
 void print_header() {
-    std::printf("%-18s %9s %4s %9s %7s %7s %22s %8s %8s %8s %8s %6s %6s %8s %6s %8s %11s\n",
+    std::printf("%-18s %9s %4s %9s %7s %7s %22s %20s %8s %8s %8s %8s %6s %6s %8s %6s %8s %11s\n",
                 "workload", "size", "spp", "triangles", "load s", "build s",
-                "render ms med [min-max]", "Mrays/s", "raw16", "raw8", "raw1", "ratio", "1->2",
-                "peak MB", "B/tri", "load MB", "unshaded ms");
+                "render ms med [min-max]", "M rays prim/shad/prb", "Mrays/s", "raw16", "raw8",
+                "raw1", "ratio", "1->2", "peak MB", "B/tri", "load MB", "unshaded ms");
 }
 
 void print_row(const Result& r) {
-    char size[32], timing[48];
+    char size[32], timing[48], rays[64];
     std::snprintf(size, sizeof size, "%dx%d", r.width, r.height);
     std::snprintf(timing, sizeof timing, "%.1f [%.1f-%.1f]", r.render.median * 1e3,
                   r.render.min * 1e3, r.render.max * 1e3);
-    std::printf("%-18s %9s %4d %9lld %7.3f %7.3f %22s %8.1f %8.1f %8.1f %8.1f %6.2f %6.2f %8.1f "
-                "%6lld %8.1f %11.1f\n",
-                r.name.c_str(), size, r.spp, r.triangles, r.load_s, r.build_s, timing, r.mrays,
-                r.raw16_mrays, r.raw8_mrays, r.raw1_mrays, r.mrays / fastest_raw(r), r.speedup,
-                double(r.peak_bytes) / 1048576.0, r.bytes_per_triangle,
+    std::snprintf(rays, sizeof rays, "%.2f/%.2f/%.2f", double(r.primary) * 1e-6,
+                  double(r.shadow) * 1e-6, double(r.probe) * 1e-6);
+    std::printf("%-18s %9s %4d %9lld %7.3f %7.3f %22s %20s %8.1f %8.1f %8.1f %8.1f %6.2f %6.2f "
+                "%8.1f %6lld %8.1f %11.1f\n",
+                r.name.c_str(), size, r.spp, r.triangles, r.load_s, r.build_s, timing, rays,
+                r.mrays, r.raw16_mrays, r.raw8_mrays, r.raw1_mrays, r.mrays / fastest_raw(r),
+                r.speedup, double(r.peak_bytes) / 1048576.0, r.bytes_per_triangle,
                 double(r.load_peak_bytes) / 1048576.0, r.unshaded_s * 1e3);
     std::fflush(stdout);
 }
@@ -369,39 +370,31 @@ int main(int argc, char** argv) {
         };
     };
     const std::vector<Workload> methods = {
-        {"method coverage", kitchen_with([](Scene&) {}), true},
+        {"method coverage", kitchen_with([](Scene&) {})},
         {"method paper",
-         kitchen_with(each_style([](Style& st) { st.hatch.antialias = hatch::Antialias::paper; })),
-         false},
+         kitchen_with(each_style([](Style& st) { st.hatch.antialias = hatch::Antialias::paper; }))},
         {"method none",
-         kitchen_with(each_style([](Style& st) { st.hatch.antialias = hatch::Antialias::none; })),
-         false},
+         kitchen_with(each_style([](Style& st) { st.hatch.antialias = hatch::Antialias::none; }))},
         {"method smooth",
-         kitchen_with(each_style([](Style& st) { st.hatch.tone = hatch::Tone::smooth; })), false},
+         kitchen_with(each_style([](Style& st) { st.hatch.tone = hatch::Tone::smooth; }))},
         {"method px widths", kitchen_with(each_style([](Style& st) {
              st.width_in_pixels = true;
              st.hatch.width = 1.0f;
-         })),
-         false},
+         }))},
         {"method no outline", kitchen_with([](Scene& s) {
              for (Style& st : s.styles) st.outline.enabled = false;
-         }),
-         false},
+         })},
         {"method phong",
-         kitchen_with(each_style([](Style& st) { st.hatch.pattern = hatch::Pattern{0xff}; })),
-         false},
+         kitchen_with(each_style([](Style& st) { st.hatch.pattern = hatch::Pattern{0xff}; }))},
         {"method tex oiio", kitchen_with([](Scene& s) {
              for (Texture& t : s.textures) t.filter = TextureFilter::oiio;
-         }),
-         true},
+         })},
         {"method tex sat", kitchen_with([](Scene& s) {
              for (Texture& t : s.textures) t.filter = TextureFilter::sat;
-         }),
-         true},
+         })},
         {"method no tex", kitchen_with([](Scene& s) {
              for (Material& m : s.materials) m.diffuse_texture = kNoTexture;
-         }),
-         true},
+         })},
     };
     workloads.insert(workloads.end(), methods.begin(), methods.end());
     if (quick)
