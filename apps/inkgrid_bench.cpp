@@ -14,7 +14,6 @@
 #include <cstdio>
 #include <fstream>
 #include <functional>
-#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -75,6 +74,11 @@ struct Result {
     double speedup = 0;
     long long peak_bytes = 0, bytes_per_triangle = 0, load_peak_bytes = 0;
 };
+
+/// Every ray one frame traces: primary, shadow and outline probe.
+double rays_per_frame(const Result& r) {
+    return double(r.primary + r.shadow + r.probe);
+}
 
 long long triangle_count(const Scene& scene) {
     long long n = 0;
@@ -137,7 +141,7 @@ Result run(const Workload& w, int threads, int warmup, int frames) {
     r.primary = stats.primary_rays, r.shadow = stats.shadow_rays, r.probe = stats.probe_rays;
     // Outline probes are rays too. The unshaded frames trace the probe rings but not the few
     // bisection rays that refine edges, so the raw figures err on the fast side.
-    const double rays = double(r.primary + r.shadow + r.probe);
+    const double rays = rays_per_frame(r);
     r.mrays = rays / r.render.median * 1e-6;
 
     // The limit: the same rays, timed inside Embree's calls only (no ray set-up, no shading),
@@ -228,9 +232,8 @@ void print_sweeps(const std::vector<Result>& results) {
         std::vector<double> render_per_mp, raw_per_mp;
         for (const Result* r : rows) {
             const double megapixels = double(r->width) * r->height * 1e-6;
-            const double rays = r->mrays * r->render.median;
             render_per_mp.push_back(r->render.median * 1e3 / megapixels);
-            raw_per_mp.push_back(rays / fastest_raw(*r) * 1e3 / megapixels);
+            raw_per_mp.push_back(rays_per_frame(*r) * 1e-6 / fastest_raw(*r) * 1e3 / megapixels);
         }
         std::printf("sweep %-13s %s (linear: within 10 %%)\n", scene.c_str(),
                     spread(render_per_mp).c_str());

@@ -244,9 +244,8 @@ RTCIntersectContext make_context(bool coherent) {
 
 /// Traces a 16-lane packet as its two 8-lane halves (lanes 0-7, then 8-15), skipping a half with
 /// no active lane: copies each half's rows into a `Packet8`, runs `trace8(valid, packet8)` on it
-/// and copies back the rows Embree writes: tfar, and the hit of a closest-hit packet. (Copying
-/// back only those is a third of the copies a closest-hit packet costs, and all but one twelfth
-/// of an occlusion packet's.)
+/// and copies back only the rows Embree writes: tfar, and the hit of a closest-hit packet (9 of
+/// its 20 rows; 1 of an occlusion packet's 12).
 template <class Packet8, class Packet16, class Trace8>
 void trace_halves(const LaneMask& active, Packet16& rays, Trace8&& trace8) {
     constexpr int kRows = sizeof(Packet8) / 32;
