@@ -135,7 +135,7 @@ void OutlineTracer::store_screen(int first, const LaneMask& mask, ProbeRings& ri
     for (int lane = 0; lane < kPacketSize; ++lane) {
         if (!mask.lane[lane]) continue;
         ++rings.rays;
-        rings.screen[std::size_t(first + lane)] = surface(rings.packet, lane);
+        surface(rings.packet, lane, rings.screen[std::size_t(first + lane)]);
     }
 }
 
@@ -179,28 +179,25 @@ bool OutlineTracer::screen_is_plain(const ScreenRange& range, ProbeRings& rings)
 void OutlineTracer::store_hits(int ring, int k, ProbeRings& rings) const {
     const int i = ring * settings_.probes + k;
     for (int lane = 0; lane < kPacketSize; ++lane)
-        rings.hits[std::size_t(lane * count_ + i)] = surface(rings.packet, lane);
+        surface(rings.packet, lane, rings.hits[std::size_t(lane * count_ + i)]);
 }
 
-ProbeSurface OutlineTracer::surface(const RayHitPacket& rays, int lane) const {
-    ProbeSurface s;
+void OutlineTracer::surface(const RayHitPacket& rays, int lane, ProbeSurface& s) const {
     const RayPacket& r = rays.ray;
     s.dir = glm::vec3(r.dir_x[lane], r.dir_y[lane], r.dir_z[lane]);
     s.object = rays.geom_id[lane];
-    if (s.object == kNoHit) return s;
+    if (s.object == kNoHit) {
+        s.material = 0, s.curved = false, s.position = s.ng = glm::vec3(0.0f), s.t = 0.0f;
+        return;
+    }
     s.t = r.tfar[lane];
     s.position = camera_.origin() + s.t * s.dir;
     const Object& object = scene_.objects[s.object];
-    const std::uint32_t prim = rays.prim_id[lane];
-    s.material = material_index(object, prim);
-    if (object.kind == ShapeKind::sphere) {
-        s.curved = true;
-        s.ng = glm::normalize(s.position - object.sphere.center);
-    } else {
-        s.ng = glm::normalize(glm::vec3(rays.ng_x[lane], rays.ng_y[lane], rays.ng_z[lane]));
-    }
+    s.material = material_index(object, rays.prim_id[lane]);
+    s.curved = object.kind == ShapeKind::sphere;
+    s.ng = s.curved ? glm::normalize(s.position - object.sphere.center)
+                    : glm::normalize(glm::vec3(rays.ng_x[lane], rays.ng_y[lane], rays.ng_z[lane]));
     if (glm::dot(s.ng, s.dir) > 0.0f) s.ng = -s.ng;
-    return s;
 }
 
 ProbeSurface OutlineTracer::trace_one(glm::vec2 at, ProbeRings& rings,
@@ -211,7 +208,9 @@ ProbeSurface OutlineTracer::trace_one(glm::vec2 at, ProbeRings& rings,
     first.lane[0] = -1;
     embree.intersect_each(first, packet);
     ++rings.rays;
-    return surface(packet, 0);
+    ProbeSurface found;
+    surface(packet, 0, found);
+    return found;
 }
 
 std::uint32_t OutlineTracer::off_plain(const ProbeRings& rings, const OutlineLanes& lanes,
@@ -310,21 +309,25 @@ OutlineSample OutlineTracer::sample(ProbeRings& rings, int lane, const ProbeSurf
     const auto on_ring = [&](float angle) {
         return radius * glm::vec2(std::cos(angle), std::sin(angle));
     };
-    const auto coverage_between = [&](float a0, float a1) {
-        return line_coverage(distance_to_line(offset, on_ring(a0), on_ring(a1)), width, footprint_);
-    };
+    // The arcs' ends as points too, each computed once: the loop below reads each four times.
+    glm::vec2 same_point[2], other_point[2];
+    for (int j = 0; j < 2; ++j) same_point[j] = on_ring(same[j]), other_point[j] = on_ring(other[j]);
     for (int step = 0; step < settings_.refine; ++step) {
         // Stop once the crossings are pinned down as far as the coverage can tell.
         float lowest = 1.0f, highest = 0.0f;
-        for (float a0 : {same[0], other[0]})
-            for (float a1 : {same[1], other[1]}) {
-                const float c = coverage_between(a0, a1);
+        for (glm::vec2 p0 : {same_point[0], other_point[0]})
+            for (glm::vec2 p1 : {same_point[1], other_point[1]}) {
+                const float c = line_coverage(distance_to_line(offset, p0, p1), width, footprint_);
                 lowest = std::min(lowest, c), highest = std::max(highest, c);
             }
         if (highest - lowest < 0.02f) break;
         for (int j = 0; j < 2; ++j) {
             const float middle = 0.5f * (same[j] + other[j]);
-            (differs_at_point(on_ring(middle)) ? other[j] : same[j]) = middle;
+            const glm::vec2 point = on_ring(middle);
+            if (differs_at_point(point))
+                other[j] = middle, other_point[j] = point;
+            else
+                same[j] = middle, same_point[j] = point;
         }
     }
     const glm::vec2 p0 = on_ring(0.5f * (same[0] + other[0]));

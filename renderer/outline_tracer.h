@@ -137,8 +137,10 @@ class OutlineTracer {
     void lay_screen(int x0, int y0, int x1, int y1, ProbeRings& rings) const;
     /// Fills ProbeRings::apart_left and apart_up from the traced screen.
     void mark_apart(ProbeRings& rings) const;
-    /// What a lane of a traced packet found.
-    ProbeSurface surface(const RayHitPacket& rays, int lane) const;
+    /// What a lane of a traced packet found, written into `s` field by field: building it
+    /// whole and copying it in stalls on the copy's wide loads of the narrow stores (about 2 %
+    /// of the kitchen's frame).
+    void surface(const RayHitPacket& rays, int lane, ProbeSurface& s) const;
     void fill_packet(int bx, int by, int ring, int k, ProbeRings& rings) const;
     /// Screen points `first` to `first + 15`, by rows; returns the lanes that hold one.
     LaneMask fill_screen_packet(int first, ProbeRings& rings) const;
