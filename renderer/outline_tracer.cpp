@@ -79,6 +79,15 @@ int last_point(int from, float radius) {
     return int(std::ceil((float(from + 4) + radius) / OutlineTracer::kScreenSpacing));
 }
 
+/// plane_depth_error(a, b, eye) <= threshold, without its two divisions, on whose latency the
+/// screen's loop would wait for every pair of neighbours.
+bool predicts_depth(const ProbeSurface& a, const ProbeSurface& b, glm::vec3 eye, float threshold) {
+    const float facing = glm::dot(b.dir, a.ng);
+    const float along = glm::dot(a.position - eye, a.ng);
+    // |b.t - along / facing| / b.t <= threshold, both sides times b.t |facing| (facing < 0).
+    return (facing < -1e-6f) & (std::abs(b.t * facing - along) <= -threshold * b.t * facing);
+}
+
 /// Whether any of bits `from` to `to` (inclusive) of a row of 64-bit words is set.
 bool any_bit(const std::uint64_t* row, int from, int to) {
     while (from <= to) {
@@ -146,8 +155,7 @@ void OutlineTracer::mark_apart(ProbeRings& rings) const {
     const auto apart = [&](const ProbeSurface& a, const ProbeSurface& b) {
         if (a.object != b.object || a.material != b.material) return true;
         if (a.object == kNoHit) return false;
-        if (!(plane_depth_error(a, b, eye) <= threshold ||
-              plane_depth_error(b, a, eye) <= threshold))
+        if (!(predicts_depth(a, b, eye, threshold) || predicts_depth(b, a, eye, threshold)))
             return true;
         return !a.curved && glm::dot(a.ng, b.ng) < rules_[a.object].screen_cos_crease;
     };
