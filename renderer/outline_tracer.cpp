@@ -192,32 +192,34 @@ void OutlineTracer::store_hits(int ring, int k, ProbeRings& rings) const {
 
 void OutlineTracer::surface(const RayHitPacket& rays, int lane, ProbeSurface& s) const {
     const RayPacket& r = rays.ray;
-    s.dir = glm::vec3(r.dir_x[lane], r.dir_y[lane], r.dir_z[lane]);
-    s.object = rays.geom_id[lane];
+    surface(glm::vec3(r.dir_x[lane], r.dir_y[lane], r.dir_z[lane]),
+            {rays.geom_id[lane], rays.prim_id[lane], r.tfar[lane],
+             glm::vec3(rays.ng_x[lane], rays.ng_y[lane], rays.ng_z[lane])},
+            s);
+}
+
+void OutlineTracer::surface(glm::vec3 dir, const SingleHit& hit, ProbeSurface& s) const {
+    s.dir = dir;
+    s.object = hit.geom_id;
     if (s.object == kNoHit) {
         s.material = 0, s.curved = false, s.position = s.ng = glm::vec3(0.0f), s.t = 0.0f;
         return;
     }
-    s.t = r.tfar[lane];
+    s.t = hit.t;
     s.position = camera_.origin() + s.t * s.dir;
     const Object& object = scene_.objects[s.object];
-    s.material = material_index(object, rays.prim_id[lane]);
+    s.material = material_index(object, hit.prim_id);
     s.curved = object.kind == ShapeKind::sphere;
-    s.ng = s.curved ? glm::normalize(s.position - object.sphere.center)
-                    : glm::normalize(glm::vec3(rays.ng_x[lane], rays.ng_y[lane], rays.ng_z[lane]));
+    s.ng = s.curved ? glm::normalize(s.position - object.sphere.center) : glm::normalize(hit.ng);
     if (glm::dot(s.ng, s.dir) > 0.0f) s.ng = -s.ng;
 }
 
 ProbeSurface OutlineTracer::trace_one(glm::vec2 at, ProbeRings& rings,
                                       const EmbreeScene& embree) const {
-    RayHitPacket& packet = rings.packet;
-    set_ray(packet, 0, camera_.origin(), camera_.direction(at.x, at.y));
-    LaneMask first{};
-    first.lane[0] = -1;
-    embree.intersect_each(first, packet);
+    const glm::vec3 dir = camera_.direction(at.x, at.y);
     ++rings.rays;
     ProbeSurface found;
-    surface(packet, 0, found);
+    surface(dir, embree.intersect_one(camera_.origin(), dir), found);
     return found;
 }
 

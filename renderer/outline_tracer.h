@@ -19,6 +19,7 @@
 namespace inkgrid {
 
 class EmbreeScene;
+struct SingleHit;
 
 /// One worker's probes for the block it is rendering; reused across blocks.
 struct ProbeRings {
@@ -141,6 +142,8 @@ class OutlineTracer {
     /// whole and copying it in stalls on the copy's wide loads of the narrow stores (about 2 %
     /// of the kitchen's frame).
     void surface(const RayHitPacket& rays, int lane, ProbeSurface& s) const;
+    /// The same for a single ray along `dir`.
+    void surface(glm::vec3 dir, const SingleHit& hit, ProbeSurface& s) const;
     void fill_packet(int bx, int by, int ring, int k, ProbeRings& rings) const;
     /// Screen points `first` to `first + 15`, by rows; returns the lanes that hold one.
     LaneMask fill_screen_packet(int first, ProbeRings& rings) const;
@@ -148,7 +151,7 @@ class OutlineTracer {
     /// Whether the screen around the block shows no line between lattice neighbours.
     bool screen_is_plain(const ScreenRange& range, ProbeRings& rings) const;
     void store_hits(int ring, int k, ProbeRings& rings) const;
-    /// Traces one ray through image point `at` with lane 0 of the rings' packet.
+    /// Traces one ray through image point `at`.
     ProbeSurface trace_one(glm::vec2 at, ProbeRings& rings, const EmbreeScene& embree) const;
 
     const Scene& scene_;
