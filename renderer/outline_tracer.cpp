@@ -69,14 +69,12 @@ void OutlineTracer::fill_packet(int bx, int by, int ring, int k, ProbeRings& rin
 
 namespace {
 
-/// The first lattice point at or before coordinate `from` less `radius`, and the first at or
-/// after the far side of a 4-pixel block at `from` plus `radius`: the reach of a block's rings
-/// along one axis, in lattice indices.
-int first_point(int from, float radius) {
-    return int(std::floor((float(from) - radius) / OutlineTracer::kScreenSpacing));
+/// The last lattice index at or before image coordinate `x`, and the first at or after it.
+int point_before(float x) {
+    return int(std::floor(x / OutlineTracer::kScreenSpacing));
 }
-int last_point(int from, float radius) {
-    return int(std::ceil((float(from + 4) + radius) / OutlineTracer::kScreenSpacing));
+int point_after(float x) {
+    return int(std::ceil(x / OutlineTracer::kScreenSpacing));
 }
 
 /// plane_depth_error(a, b, eye) <= threshold, without its two divisions, on whose latency the
@@ -104,25 +102,47 @@ bool any_bit(const std::uint64_t* row, int from, int to) {
 } // namespace
 
 void OutlineTracer::lay_screen(int x0, int y0, int x1, int y1, ProbeRings& rings) const {
-    // The blocks' reaches grow with their positions and overlap, so their union runs from the
-    // first block's first point to the last block's last.
-    const int last_bx = x0 + (x1 - x0 - 1) / 4 * 4, last_by = y0 + (y1 - y0 - 1) / 4 * 4;
-    rings.screen_i0 = first_point(x0, radius_);
-    rings.screen_j0 = first_point(y0, radius_);
-    rings.screen_width = last_point(last_bx, radius_) - rings.screen_i0 + 1;
-    rings.screen_height = last_point(last_by, radius_) - rings.screen_j0 + 1;
+    // Pixel centres are half a pixel in, and the rings reach radius_ beyond them.
+    rings.screen_i0 = point_before(float(x0) + 0.5f - radius_);
+    rings.screen_j0 = point_before(float(y0) + 0.5f - radius_);
+    rings.screen_width = point_after(float(x1 - 1) + 0.5f + radius_) - rings.screen_i0 + 1;
+    rings.screen_height = point_after(float(y1 - 1) + 0.5f + radius_) - rings.screen_j0 + 1;
     rings.screen.resize(std::size_t(rings.screen_width) * std::size_t(rings.screen_height));
     const std::size_t words = std::size_t(rings.screen_words()) * std::size_t(rings.screen_height);
     rings.apart_left.assign(words, 0);
     rings.apart_up.assign(words, 0);
 }
 
-OutlineTracer::ScreenRange OutlineTracer::screen_range(int bx, int by,
+OutlineTracer::ScreenRange OutlineTracer::screen_range(int x0, int y0, int x1, int y1,
                                                        const ProbeRings& rings) const {
-    return {std::clamp(first_point(bx, radius_) - rings.screen_i0, 0, rings.screen_width - 1),
-            std::clamp(first_point(by, radius_) - rings.screen_j0, 0, rings.screen_height - 1),
-            std::clamp(last_point(bx, radius_) - rings.screen_i0, 0, rings.screen_width - 1),
-            std::clamp(last_point(by, radius_) - rings.screen_j0, 0, rings.screen_height - 1)};
+    const auto column = [&](int x, bool after) {
+        const float at = float(x) + 0.5f + (after ? radius_ : -radius_);
+        const int i = after ? point_after(at) : point_before(at);
+        return std::clamp(i - rings.screen_i0, 0, rings.screen_width - 1);
+    };
+    const auto row = [&](int y, bool after) {
+        const float at = float(y) + 0.5f + (after ? radius_ : -radius_);
+        const int j = after ? point_after(at) : point_before(at);
+        return std::clamp(j - rings.screen_j0, 0, rings.screen_height - 1);
+    };
+    return {column(x0, false), row(y0, false), column(x1, true), row(y1, true)};
+}
+
+std::uint32_t OutlineTracer::near_lanes(ProbeRings& rings) const {
+    const ScreenRange block = screen_range(rings.bx, rings.by, rings.bx + 3, rings.by + 3, rings);
+    rings.plain = rings.screen[std::size_t(block.j0 * rings.screen_width + block.i0)];
+    rings.plain_block = screen_is_plain(block, rings);
+    if (rings.plain_block) return 0;
+    std::uint32_t near = 0;
+    for (int lane = 0; lane < kPacketSize; ++lane) {
+        const int x = rings.bx + lane % 4, y = rings.by + lane / 4;
+        const ScreenRange own = screen_range(x, y, x, y, rings);
+        if (!screen_is_plain(own, rings))
+            near |= 1u << lane;
+        else
+            rings.plain_point[std::size_t(lane)] = own.j0 * rings.screen_width + own.i0;
+    }
+    return near;
 }
 
 LaneMask OutlineTracer::fill_screen_packet(int first, ProbeRings& rings) const {
@@ -172,8 +192,7 @@ void OutlineTracer::mark_apart(ProbeRings& rings) const {
         }
 }
 
-bool OutlineTracer::screen_is_plain(const ScreenRange& range, ProbeRings& rings) const {
-    rings.plain = rings.screen[std::size_t(range.j0 * rings.screen_width + range.i0)];
+bool OutlineTracer::screen_is_plain(const ScreenRange& range, const ProbeRings& rings) const {
     // Neighbours both inside the range: left edges from its second column, upper edges from
     // its second row.
     for (int j = range.j0; j <= range.j1; ++j) {
@@ -184,10 +203,12 @@ bool OutlineTracer::screen_is_plain(const ScreenRange& range, ProbeRings& rings)
     return true;
 }
 
-void OutlineTracer::store_hits(int ring, int k, ProbeRings& rings) const {
+void OutlineTracer::store_hits(int ring, int k, std::uint32_t lanes, ProbeRings& rings) const {
     const int i = ring * settings_.probes + k;
-    for (int lane = 0; lane < kPacketSize; ++lane)
+    for (; lanes; lanes &= lanes - 1) {
+        const int lane = std::countr_zero(lanes);
         surface(rings.packet, lane, rings.hits[std::size_t(lane * count_ + i)]);
+    }
 }
 
 void OutlineTracer::surface(const RayHitPacket& rays, int lane, ProbeSurface& s) const {
@@ -237,17 +258,21 @@ std::uint32_t OutlineTracer::off_plain(const ProbeRings& rings, const OutlineLan
     return off & candidates;
 }
 
-bool OutlineTracer::needs_rings(const ProbeRings& rings, const ProbeSurface& centre) const {
-    // The screen saw one surface: a sample that sees it too is no nearer a line than the
-    // screen's spacing.
-    return line_owner(rings.plain, centre, rules_, camera_.origin(), settings_.depth_threshold)
-               .object != kNoHit;
+bool OutlineTracer::needs_rings(const ProbeRings& rings, int lane,
+                                const ProbeSurface& centre) const {
+    // The screen saw one surface around the pixel: a sample that sees it too is no nearer a line
+    // than the screen's spacing.
+    const ProbeSurface& plain =
+        rings.plain_block ? rings.plain
+                          : rings.screen[std::size_t(rings.plain_point[std::size_t(lane)])];
+    return line_owner(plain, centre, rules_, camera_.origin(), settings_.depth_threshold).object !=
+           kNoHit;
 }
 
 OutlineSample OutlineTracer::sample(ProbeRings& rings, int lane, const ProbeSurface& centre,
                                     glm::vec2 offset, const EmbreeScene& embree) const {
     const glm::vec3 eye = camera_.origin();
-    if (!rings.traced) return {}; // see needs_rings()
+    if (!(rings.ringed >> lane & 1u)) return {}; // see needs_rings()
     const std::size_t first = std::size_t(lane * count_);
     LineOwner owner;
     std::uint64_t differing = 0;
@@ -321,7 +346,8 @@ OutlineSample OutlineTracer::sample(ProbeRings& rings, int lane, const ProbeSurf
     };
     // The arcs' ends as points too, each computed once: the loop below reads each four times.
     glm::vec2 same_point[2], other_point[2];
-    for (int j = 0; j < 2; ++j) same_point[j] = on_ring(same[j]), other_point[j] = on_ring(other[j]);
+    for (int j = 0; j < 2; ++j)
+        same_point[j] = on_ring(same[j]), other_point[j] = on_ring(other[j]);
     for (int step = 0; step < settings_.refine; ++step) {
         // Stop once the crossings are pinned down as far as the coverage can tell.
         float lowest = 1.0f, highest = 0.0f;

@@ -11,6 +11,7 @@
 #include "renderer/scene.h"
 
 #include <array>
+#include <bit>
 #include <cstdint>
 #include <vector>
 
@@ -40,12 +41,16 @@ struct ProbeRings {
     std::vector<std::uint64_t> apart_left, apart_up;
     int screen_words() const { return (screen_width + 63) / 64; }
 
-    // The block being rendered. Its rings are traced only once something in or around it
-    // differs from what the screen saw; `plain` stands for a block the screen found plain.
+    // The block being rendered. Its rings are traced lane by lane: when the block starts for
+    // the lanes around whose pixel the screen saw two neighbours apart (`near`), and later for
+    // any other lane whose sample sees something other than what the screen saw around it.
     int bx = 0, by = 0;
-    LaneMask active{};
-    bool traced = false; ///< `hits` holds this block's rings
-    ProbeSurface plain;  ///< the screen's first point around the block
+    std::uint32_t near = 0;   ///< bit i: lane i's reach on the screen is not plain
+    std::uint32_t ringed = 0; ///< bit i: `hits` holds lane i's rings
+    bool plain_block = true;  ///< the screen is plain around the whole block ...
+    ProbeSurface plain;       ///< ... and this is its first point there
+    /// Otherwise, for each lane not near: a screen point (index) of its reach.
+    std::array<std::int32_t, kPacketSize> plain_point{};
 };
 
 /// A sample's outline: how much of it is ink, and the ink's colour.
@@ -82,42 +87,48 @@ class OutlineTracer {
         mark_apart(rings);
     }
 
-    /// Starts the block at (bx, by) of the tile begin_tile() started: traces the rings of its
-    /// pixels only if two neighbours of the screen around it might see a line between them.
-    /// Most blocks show one surface and need no rings.
+    /// Starts the block at (bx, by) of the tile begin_tile() started: traces the rings of the
+    /// pixels around which two neighbours of the screen might see a line between them (all
+    /// active pixels without a screen). Most blocks show one surface and need no rings.
     template <class Trace>
     void trace_block(int bx, int by, const LaneMask& active, ProbeRings& rings,
                      Trace&& trace) const {
-        rings.bx = bx, rings.by = by, rings.active = active, rings.traced = false;
-        if (!screen_ || !screen_is_plain(screen_range(bx, by, rings), rings))
-            trace_rings(rings, trace);
+        rings.bx = bx, rings.by = by, rings.ringed = 0, rings.plain_block = true;
+        std::uint32_t lanes = 0;
+        for (int lane = 0; lane < kPacketSize; ++lane)
+            lanes |= std::uint32_t(active.lane[lane] != 0) << lane;
+        rings.near = screen_ ? near_lanes(rings) & lanes : lanes;
+        if (rings.near) trace_rings(rings, rings.near, trace);
     }
 
-    /// Traces the rings of the block's pixels.
+    /// Traces the rings of the pixels of `lanes` (bit i: lane i) that have none yet.
     template <class Trace>
-    void trace_rings(ProbeRings& rings, Trace&& trace) const {
+    void trace_rings(ProbeRings& rings, std::uint32_t lanes, Trace&& trace) const {
+        lanes &= ~rings.ringed;
+        LaneMask mask{};
+        for (int lane = 0; lane < kPacketSize; ++lane)
+            mask.lane[lane] = lanes >> lane & 1u ? -1 : 0;
         for (int ring = 0; ring < settings_.rings; ++ring)
             for (int k = 0; k < settings_.probes; ++k) {
                 fill_packet(rings.bx, rings.by, ring, k, rings);
-                trace(rings.packet, rings.active);
-                for (int lane = 0; lane < kPacketSize; ++lane)
-                    rings.rays += rings.active.lane[lane] != 0;
-                store_hits(ring, k, rings);
+                trace(rings.packet, mask);
+                rings.rays += std::popcount(lanes);
+                store_hits(ring, k, lanes, rings);
             }
-        rings.traced = true;
+        rings.ringed |= lanes;
     }
 
-    /// For a block whose rings are not traced: the lanes of `candidates` whose samples might not
-    /// see the surface the screen found around the block, and so might need the rings after all
-    /// (the screen's lattice can pass over a thin feature). Most packets have none; needs_rings()
+    /// For a block the screen found plain: the lanes of `candidates` whose samples might not see
+    /// the surface the screen found around the block, and so might need their rings after all (the
+    /// screen's lattice can pass over a thin feature). Most packets have none; needs_rings()
     /// decides for the others.
     std::uint32_t off_plain(const ProbeRings& rings, const OutlineLanes& lanes,
                             std::uint32_t candidates) const;
-    /// Whether the sample `centre` of a block whose rings are not traced needs them: whether a
-    /// line lies between it and the surface the screen found.
-    bool needs_rings(const ProbeRings& rings, const ProbeSurface& centre) const;
+    /// Whether the sample `centre` of a lane without rings needs them: whether a line lies
+    /// between it and the surface the screen found around the lane's pixel.
+    bool needs_rings(const ProbeRings& rings, int lane, const ProbeSurface& centre) const;
 
-    /// The outline of one sample of a lane's pixel, once the block's rings are traced: `centre`
+    /// The outline of one sample of a lane's pixel (none for a lane without rings): `centre`
     /// is what the sample hit, `offset` its position relative to the pixel centre, in pixels.
     /// Near a line's border the edge found by the ring is refined by bisection with single rays
     /// traced through `embree`.
@@ -129,11 +140,16 @@ class OutlineTracer {
     static constexpr float kScreenSpacing = 1.25f;
 
   private:
-    /// The lattice points around one block, as indices into the tile's screen.
+    /// Lattice points, as indices into the tile's screen.
     struct ScreenRange {
         int i0, j0, i1, j1;
     };
-    ScreenRange screen_range(int bx, int by, const ProbeRings& rings) const;
+    /// The lattice points around pixels x0 to x1 and y0 to y1 (inclusive): from their centres
+    /// out to the rings' radius, which every probe of theirs stays within.
+    ScreenRange screen_range(int x0, int y0, int x1, int y1, const ProbeRings& rings) const;
+    /// The lanes of the block whose reach shows two screen neighbours apart. Sets
+    /// rings.plain_block and rings.plain or, for a block that is not plain, rings.plain_point.
+    std::uint32_t near_lanes(ProbeRings& rings) const;
     /// Sizes the screen for the tile [x0, x1) x [y0, y1): the union of its blocks' ranges.
     void lay_screen(int x0, int y0, int x1, int y1, ProbeRings& rings) const;
     /// Fills ProbeRings::apart_left and apart_up from the traced screen.
@@ -148,9 +164,9 @@ class OutlineTracer {
     /// Screen points `first` to `first + 15`, by rows; returns the lanes that hold one.
     LaneMask fill_screen_packet(int first, ProbeRings& rings) const;
     void store_screen(int first, const LaneMask& mask, ProbeRings& rings) const;
-    /// Whether the screen around the block shows no line between lattice neighbours.
-    bool screen_is_plain(const ScreenRange& range, ProbeRings& rings) const;
-    void store_hits(int ring, int k, ProbeRings& rings) const;
+    /// Whether the screen shows no line between lattice neighbours within `range`.
+    bool screen_is_plain(const ScreenRange& range, const ProbeRings& rings) const;
+    void store_hits(int ring, int k, std::uint32_t lanes, ProbeRings& rings) const;
     /// Traces one ray through image point `at`.
     ProbeSurface trace_one(glm::vec2 at, ProbeRings& rings, const EmbreeScene& embree) const;
 

@@ -349,27 +349,36 @@ class FrameRenderer {
         }
     }
 
-    /// Whether this sample of the block needs its outline rings, which are then traced: if they
-    /// were not yet, only when some lane sees something other than what the screen saw. If
-    /// not, no sample of the packet is near a line.
+    /// Whether any lane of this sample of the block has its outline rings, once those of the
+    /// lanes that need them are traced: lanes whose sample sees something other than what the
+    /// screen saw around their pixel (the lanes near a line have them from the block's start).
+    /// If none has, no sample of the packet is near a line.
     bool rings_needed(Scratch& scratch, std::uint32_t inside_lanes) const {
         ProbeRings& rings = scratch.rings;
-        if (rings.traced) return true;
-        const RayPacket& r = scratch.rays.ray;
-        const LaneHits& h = scratch.lanes;
-        const OutlineLanes lanes{scratch.rays.geom_id,
-                                 scratch.material_id,
-                                 {h.position[0], h.position[1], h.position[2]},
-                                 {h.ng[0], h.ng[1], h.ng[2]},
-                                 {r.dir_x, r.dir_y, r.dir_z},
-                                 r.tfar};
-        for (std::uint32_t off = outlines_.off_plain(rings, lanes, inside_lanes); off;
-             off &= off - 1)
-            if (outlines_.needs_rings(rings, probe_surface(scratch, std::countr_zero(off)))) {
-                outlines_.trace_rings(rings, probe_tracer(scratch));
-                return true;
-            }
-        return false;
+        const std::uint32_t without = inside_lanes & ~rings.ringed;
+        if (!without) return rings.ringed != 0;
+        std::uint32_t candidates = without;
+        if (rings.plain_block) {
+            // One surface around the whole block: one vector test finds the lanes that see
+            // something else.
+            const RayPacket& r = scratch.rays.ray;
+            const LaneHits& h = scratch.lanes;
+            const OutlineLanes lanes{scratch.rays.geom_id,
+                                     scratch.material_id,
+                                     {h.position[0], h.position[1], h.position[2]},
+                                     {h.ng[0], h.ng[1], h.ng[2]},
+                                     {r.dir_x, r.dir_y, r.dir_z},
+                                     r.tfar};
+            candidates = outlines_.off_plain(rings, lanes, without);
+        }
+        std::uint32_t need = 0;
+        for (std::uint32_t off = candidates; off; off &= off - 1) {
+            const int lane = std::countr_zero(off);
+            if (outlines_.needs_rings(rings, lane, probe_surface(scratch, lane)))
+                need |= 1u << lane;
+        }
+        if (need) outlines_.trace_rings(rings, need, probe_tracer(scratch));
+        return rings.ringed != 0;
     }
 
     /// Fills the primary packet with sample s of each pixel of the block at (bx, by).
