@@ -5,6 +5,7 @@
 #include "renderer/surface_hit.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 
@@ -44,11 +45,14 @@ ProbeRings OutlineTracer::make_rings() const {
     return rings;
 }
 
-void OutlineTracer::fill_packet(int bx, int by, int ring, int k, ProbeRings& rings) const {
+void OutlineTracer::fill_packet(int bx, int by, int ring, int k, std::uint32_t lanes,
+                                ProbeRings& rings) const {
     constexpr float kTwoPi = 6.28318530718f;
     const float radius = radius_ * float(ring + 1) / float(settings_.rings);
     const glm::vec3 eye = camera_.origin();
-    for (int lane = 0; lane < kPacketSize; ++lane) {
+    // Only the lanes traced: the loop calls sincos, so it is scalar either way.
+    for (; lanes; lanes &= lanes - 1) {
+        const int lane = std::countr_zero(lanes);
         const int x = bx + lane % 4, y = by + lane / 4;
         rings.pixel_centre[std::size_t(lane)] = glm::vec2(float(x) + 0.5f, float(y) + 0.5f);
         // Each pixel turns its rings by a hash of its own, so that the probes' directions do not

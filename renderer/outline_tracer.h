@@ -110,7 +110,7 @@ class OutlineTracer {
             mask.lane[lane] = lanes >> lane & 1u ? -1 : 0;
         for (int ring = 0; ring < settings_.rings; ++ring)
             for (int k = 0; k < settings_.probes; ++k) {
-                fill_packet(rings.bx, rings.by, ring, k, rings);
+                fill_packet(rings.bx, rings.by, ring, k, lanes, rings);
                 trace(rings.packet, mask);
                 rings.rays += std::popcount(lanes);
                 store_hits(ring, k, lanes, rings);
@@ -160,7 +160,8 @@ class OutlineTracer {
     void surface(const RayHitPacket& rays, int lane, ProbeSurface& s) const;
     /// The same for a single ray along `dir`.
     void surface(glm::vec3 dir, const SingleHit& hit, ProbeSurface& s) const;
-    void fill_packet(int bx, int by, int ring, int k, ProbeRings& rings) const;
+    /// Aims the lanes of `lanes` at their probe k of ring `ring`.
+    void fill_packet(int bx, int by, int ring, int k, std::uint32_t lanes, ProbeRings& rings) const;
     /// Screen points `first` to `first + 15`, by rows; returns the lanes that hold one.
     LaneMask fill_screen_packet(int first, ProbeRings& rings) const;
     void store_screen(int first, const LaneMask& mask, ProbeRings& rings) const;
