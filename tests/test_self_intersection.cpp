@@ -164,9 +164,9 @@ Counts run_configuration(Shape shape, float scale, float distance, int batches,
             const glm::vec3 d(primary.ray.dir_x[lane], primary.ray.dir_y[lane],
                               primary.ray.dir_z[lane]);
             // As render.cpp does: the point on the surface, the normal facing the ray.
-            const glm::vec3 p = surface_point(object, primary.prim_id[lane],
-                                              {primary.u[lane], primary.v[lane]},
-                                              o + primary.ray.tfar[lane] * d);
+            const glm::vec3 p =
+                surface_point(object, primary.prim_id[lane], {primary.u[lane], primary.v[lane]},
+                              o + primary.ray.tfar[lane] * d);
             glm::vec3 ng = shape == Shape::sphere
                                ? glm::normalize(p - center)
                                : glm::normalize(glm::vec3(primary.ng_x[lane], primary.ng_y[lane],
