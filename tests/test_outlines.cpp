@@ -5,6 +5,7 @@
 #include "hatch/pattern.h"
 #include "io/scene_loader.h"
 #include "renderer/outline.h"
+#include "renderer/outline_tracer.h"
 
 #include <algorithm>
 #include <array>
@@ -408,6 +409,74 @@ TEST_CASE("the screen only saves rays: every block tracing its rings gives the s
             CHECK(screened.stats.probe_rays < everywhere.stats.probe_rays);
             CHECK(max_abs_difference(*screened.aov(Aov::outline), Image(640, 480, 1)) > 0.0f);
         }
+}
+
+TEST_CASE("a feature the screen's lattice passes over still gets its line where it is seen",
+          "[outline][render]") {
+    // A post 0.3 pixels wide in front of a wall, between two columns of the screen's lattice
+    // (1.25 pixels apart): every screen ray near it sees the wall. The samples that see the post
+    // must find that out themselves and trace their rings: in a block the screen finds plain, and
+    // in one where it saw another line (the edge of a box 3.4 pixels to the left), beyond the
+    // reach of the post's pixel.
+    const std::string post =
+        R"({ "type": "box", "center": [-0.0087, 0, 0.25], "size": [0.0066, 1, 0.5] })";
+    const std::string box =
+        R"({ "type": "box", "center": [-0.5415, 0, 0.25], "size": [0.917, 1, 0.5] })";
+    for (bool beside_a_line : {false, true}) {
+        INFO((beside_a_line ? "beside another line" : "alone"));
+        const Scene scene = scene_from_json(R"({
+          "camera": { "position": [0, 0, 5], "look_at": [0, 0, 0], "fov": 40 },
+          "image": { "width": 200, "height": 150, "spp": 1, "jitter": false },
+          "outline": { "width": 2, "units": "pixels" },
+          "objects": [
+            { "type": "plane", "point": [0, 0, 0], "normal": [0, 0, 1], "size": [20, 20] },
+            )" + post + (beside_a_line ? ", " + box : std::string()) +
+                                            "]}");
+        const Projector project(scene);
+        const auto span = [&](float x0, float x1) {
+            float left = std::numeric_limits<float>::infinity(), right = -left;
+            for (float x : {x0, x1})
+                for (float z : {0.0f, 0.5f}) {
+                    const float at = project({x, 0.0f, z}).x;
+                    left = std::min(left, at), right = std::max(right, at);
+                }
+            return std::pair{left, right};
+        };
+        const auto [left, right] = span(-0.0087f - 0.0033f, -0.0087f + 0.0033f);
+        INFO("the post spans x = " << left << " to " << right);
+        REQUIRE(right - left < 0.5f);
+        REQUIRE(std::floor(right / OutlineTracer::kScreenSpacing) ==
+                std::floor(left / OutlineTracer::kScreenSpacing)); // no lattice column on it
+        const int column = int(std::floor(left));
+        const float centre = float(column) + 0.5f; // where the pixel's sample is
+        REQUIRE(centre > left);
+        REQUIRE(centre < right);
+        if (beside_a_line) {
+            // The box's edge lies in the post's 4x4 block, but more than the rings' radius and
+            // a lattice step from the post's pixel centre.
+            const float edge = span(-0.5415f + 0.4585f, -0.5415f + 0.4585f).second;
+            INFO("the box's edge is at x = " << edge);
+            REQUIRE(int(edge) / 4 == column / 4);
+            REQUIRE(edge < centre - probe_radius(2.0f, 1.0f) - OutlineTracer::kScreenSpacing);
+        }
+
+        // The post covers rows of about 60 to 90. Its pixels get the ink that rings everywhere
+        // give them: ink where the ring finds the post's edges (a ring that lands on the post
+        // itself sees a sliver, which the edge model inks less).
+        const PreparedScene prepared(scene, 2);
+        RenderOptions options;
+        options.aovs = {Aov::outline};
+        const Image screened = *render(scene, prepared, options).aov(Aov::outline);
+        options.outline_screen = false;
+        const Image everywhere = *render(scene, prepared, options).aov(Aov::outline);
+        int inked = 0;
+        for (int y = 65; y <= 85; ++y) {
+            INFO("row " << y);
+            CHECK(screened.at(column, y)[0] == everywhere.at(column, y)[0]);
+            inked += screened.at(column, y)[0] > 0.5f;
+        }
+        CHECK(inked >= 18);
+    }
 }
 
 TEST_CASE("the coverage of a line and the distance to an edge", "[outline]") {
