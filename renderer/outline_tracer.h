@@ -42,14 +42,13 @@ struct ProbeRings {
     int screen_words() const { return (screen_width + 63) / 64; }
 
     // The block being rendered. Its rings are traced lane by lane: when the block starts for
-    // the lanes around whose pixel the screen saw two neighbours apart (`near`), and later for
-    // any other lane whose sample sees something other than what the screen saw around it.
+    // the lanes around whose pixel the screen saw two neighbours apart (near_lanes()), and later
+    // for any other lane whose sample sees something other than what the screen saw around it.
     int bx = 0, by = 0;
-    std::uint32_t near = 0;   ///< bit i: lane i's reach on the screen is not plain
     std::uint32_t ringed = 0; ///< bit i: `hits` holds lane i's rings
     bool plain_block = true;  ///< the screen is plain around the whole block ...
     ProbeSurface plain;       ///< ... and this is its first point there
-    /// Otherwise, for each lane not near: a screen point (index) of its reach.
+    /// Otherwise, for each lane whose own reach is plain: a screen point (index) of it.
     std::array<std::int32_t, kPacketSize> plain_point{};
 };
 
@@ -97,8 +96,8 @@ class OutlineTracer {
         std::uint32_t lanes = 0;
         for (int lane = 0; lane < kPacketSize; ++lane)
             lanes |= std::uint32_t(active.lane[lane] != 0) << lane;
-        rings.near = screen_ ? near_lanes(rings) & lanes : lanes;
-        if (rings.near) trace_rings(rings, rings.near, trace);
+        const std::uint32_t near = screen_ ? near_lanes(rings) & lanes : lanes;
+        if (near) trace_rings(rings, near, trace);
     }
 
     /// Traces the rings of the pixels of `lanes` (bit i: lane i) that have none yet.
