@@ -34,6 +34,10 @@ OutlineTracer::OutlineTracer(const Scene& scene, const PinholeCamera& camera, bo
     const bool centred = image.spp == 1 && !image.jitter;
     radius_ = probe_radius(max_width, footprint_) + (centred ? 0.0f : 0.70710678f);
     count_ = settings_.rings * settings_.probes;
+    for (int k = 0; k < settings_.probes; ++k) {
+        const float angle = 6.28318530718f * float(k) / float(settings_.probes);
+        probe_steps_.emplace_back(std::cos(angle), std::sin(angle));
+    }
 }
 
 ProbeRings OutlineTracer::make_rings() const {
@@ -45,29 +49,40 @@ ProbeRings OutlineTracer::make_rings() const {
     return rings;
 }
 
-void OutlineTracer::fill_packet(int bx, int by, int ring, int k, std::uint32_t lanes,
-                                ProbeRings& rings) const {
+void OutlineTracer::start_ring(int ring, std::uint32_t lanes, ProbeRings& rings) const {
     constexpr float kTwoPi = 6.28318530718f;
-    const float radius = radius_ * float(ring + 1) / float(settings_.rings);
-    const glm::vec3 eye = camera_.origin();
-    // Only the lanes traced: the loop calls sincos, so it is scalar either way.
     for (; lanes; lanes &= lanes - 1) {
         const int lane = std::countr_zero(lanes);
-        const int x = bx + lane % 4, y = by + lane / 4;
-        rings.pixel_centre[std::size_t(lane)] = glm::vec2(float(x) + 0.5f, float(y) + 0.5f);
+        const auto i = std::size_t(lane);
+        const int x = rings.bx + lane % 4, y = rings.by + lane / 4;
+        rings.pixel_centre[i] = glm::vec2(float(x) + 0.5f, float(y) + 0.5f);
         // Each pixel turns its rings by a hash of its own, so that the probes' directions do not
         // alias with the lines they look for; rings are staggered by half a probe.
         const std::uint32_t h = hash_u32(std::uint32_t(x) * 0x9e3779b1u ^
                                          std::uint32_t(y) * 0x85ebca77u ^ scene_.image.seed);
-        const float turn = float(h >> 8) * 0x1p-24f;
-        const float angle =
-            kTwoPi * (float(k) + turn + 0.5f * float(ring)) / float(settings_.probes);
-        const glm::vec2 offset = radius * glm::vec2(std::cos(angle), std::sin(angle));
-        rings.angles[std::size_t(lane * count_ + ring * settings_.probes + k)] = angle;
-        rings.offsets[std::size_t(lane * count_ + ring * settings_.probes + k)] = offset;
-        const glm::vec3 d =
-            camera_.direction(float(x) + 0.5f + offset.x, float(y) + 0.5f + offset.y);
-        aim(rings.packet, lane, eye, d);
+        rings.turn[i] = float(h >> 8) * 0x1p-24f + 0.5f * float(ring);
+        const float first = kTwoPi * rings.turn[i] / float(settings_.probes);
+        rings.first_probe[i] = glm::vec2(std::cos(first), std::sin(first));
+    }
+}
+
+void OutlineTracer::fill_packet(int ring, int k, std::uint32_t lanes, ProbeRings& rings) const {
+    constexpr float kTwoPi = 6.28318530718f;
+    const float radius = radius_ * float(ring + 1) / float(settings_.rings);
+    const glm::vec3 eye = camera_.origin();
+    const glm::vec2 step = probe_steps_[std::size_t(k)];
+    for (; lanes; lanes &= lanes - 1) {
+        const int lane = std::countr_zero(lanes);
+        const auto i = std::size_t(lane);
+        // The ring's first probe turned by k probes' angle: a rotation in place of sincos.
+        const glm::vec2 first = rings.first_probe[i];
+        const glm::vec2 offset = radius * glm::vec2(first.x * step.x - first.y * step.y,
+                                                    first.y * step.x + first.x * step.y);
+        const std::size_t probe = std::size_t(lane * count_ + ring * settings_.probes + k);
+        rings.angles[probe] = kTwoPi * (float(k) + rings.turn[i]) / float(settings_.probes);
+        rings.offsets[probe] = offset;
+        const glm::vec2 at = rings.pixel_centre[i] + offset;
+        aim(rings.packet, lane, eye, camera_.direction(at.x, at.y));
     }
 }
 

@@ -29,6 +29,10 @@ struct ProbeRings {
     std::vector<glm::vec2> offsets; ///< the same probes' offsets from their pixel centre
     std::vector<float> angles;      ///< ... and their angles, radians
     std::array<glm::vec2, kPacketSize> pixel_centre{}; ///< each lane's, in pixel coordinates
+    /// Each lane's ring being traced: how far it is turned (in probes), and its first probe's
+    /// direction (cos, sin).
+    std::array<float, kPacketSize> turn{};
+    std::array<glm::vec2, kPacketSize> first_probe{};
     std::int64_t rays = 0;
 
     // The screen of the tile being rendered: lattice points (i, j) at (i, j) x kScreenSpacing
@@ -107,13 +111,15 @@ class OutlineTracer {
         LaneMask mask{};
         for (int lane = 0; lane < kPacketSize; ++lane)
             mask.lane[lane] = lanes >> lane & 1u ? -1 : 0;
-        for (int ring = 0; ring < settings_.rings; ++ring)
+        for (int ring = 0; ring < settings_.rings; ++ring) {
+            start_ring(ring, lanes, rings);
             for (int k = 0; k < settings_.probes; ++k) {
-                fill_packet(rings.bx, rings.by, ring, k, lanes, rings);
+                fill_packet(ring, k, lanes, rings);
                 trace(rings.packet, mask);
                 rings.rays += std::popcount(lanes);
                 store_hits(ring, k, lanes, rings);
             }
+        }
         rings.ringed |= lanes;
     }
 
@@ -159,8 +165,10 @@ class OutlineTracer {
     void surface(const RayHitPacket& rays, int lane, ProbeSurface& s) const;
     /// The same for a single ray along `dir`.
     void surface(glm::vec3 dir, const SingleHit& hit, ProbeSurface& s) const;
-    /// Aims the lanes of `lanes` at their probe k of ring `ring`.
-    void fill_packet(int bx, int by, int ring, int k, std::uint32_t lanes, ProbeRings& rings) const;
+    /// Each lane of `lanes`: its pixel centre, and the turn and first probe of its ring `ring`.
+    void start_ring(int ring, std::uint32_t lanes, ProbeRings& rings) const;
+    /// Aims the lanes of `lanes` at their probe k of the ring start_ring() started.
+    void fill_packet(int ring, int k, std::uint32_t lanes, ProbeRings& rings) const;
     /// Screen points `first` to `first + 15`, by rows; returns the lanes that hold one.
     LaneMask fill_screen_packet(int first, ProbeRings& rings) const;
     void store_screen(int first, const LaneMask& mask, ProbeRings& rings) const;
@@ -177,6 +185,8 @@ class OutlineTracer {
     float footprint_ = 1.0f;         ///< a sample's stratum width, pixels
     float radius_ = 0.0f;            ///< the outermost ring, pixels
     int count_ = 0;                  ///< probes per pixel, rings x probes
+    /// (cos, sin) of each probe's angle from its ring's first.
+    std::vector<glm::vec2> probe_steps_;
     bool active_ = false;
     bool screen_ = true; ///< blocks the screen finds plain skip their rings
 };
