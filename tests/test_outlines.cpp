@@ -388,27 +388,37 @@ TEST_CASE("outlined images are the same for 1 and 2 threads", "[outline][render]
 TEST_CASE("the screen only saves rays: every block tracing its rings gives the same image",
           "[outline][render]") {
     // Scenes with silhouettes, creases, intersections, material boundaries, spheres and thin
-    // features; at 1 spp the samples sit at the pixel centres, at 4 they are jittered.
+    // features; at 1 spp the samples sit at the pixel centres, at 4 they are jittered. The last
+    // case traces two rings of 12 probes a pixel instead of the scenes' one ring of 8.
     const std::filesystem::path scenes =
         std::filesystem::path(INKGRID_SOURCE_DIR) / "assets/scenes";
-    for (const char* name : {"kitchen.json", "outlines.json", "suzanne.json", "showcase.json"})
-        for (int spp : {1, 4}) {
-            INFO(name << " at " << spp << " spp");
-            Scene scene = load_scene(scenes / name).scene;
-            scene.image.spp = spp; // at the scenes' own 640x480
-            const PreparedScene prepared(scene, 2);
-            RenderOptions options;
-            options.threads = 2;
-            options.aovs = {Aov::outline};
-            const RenderResult screened = render(scene, prepared, options);
-            options.outline_screen = false;
-            const RenderResult everywhere = render(scene, prepared, options);
-            CHECK(max_abs_difference(*screened.aov(Aov::outline), *everywhere.aov(Aov::outline)) ==
-                  0.0f);
-            CHECK(max_abs_difference(screened.beauty, everywhere.beauty) == 0.0f);
-            CHECK(screened.stats.probe_rays < everywhere.stats.probe_rays);
-            CHECK(max_abs_difference(*screened.aov(Aov::outline), Image(640, 480, 1)) > 0.0f);
-        }
+    struct Case {
+        const char* name;
+        int spp;
+        bool two_rings;
+    };
+    for (const Case& c : {Case{"kitchen.json", 1, false}, Case{"kitchen.json", 4, false},
+                          Case{"outlines.json", 1, false}, Case{"outlines.json", 4, false},
+                          Case{"suzanne.json", 1, false}, Case{"suzanne.json", 4, false},
+                          Case{"showcase.json", 1, false}, Case{"showcase.json", 4, false},
+                          Case{"outlines.json", 4, true}}) {
+        INFO(c.name << " at " << c.spp << " spp" << (c.two_rings ? ", two rings of 12" : ""));
+        Scene scene = load_scene(scenes / c.name).scene;
+        scene.image.spp = c.spp; // at the scenes' own 640x480
+        if (c.two_rings) scene.outline.probes = 12, scene.outline.rings = 2;
+        const PreparedScene prepared(scene, 2);
+        RenderOptions options;
+        options.threads = 2;
+        options.aovs = {Aov::outline};
+        const RenderResult screened = render(scene, prepared, options);
+        options.outline_screen = false;
+        const RenderResult everywhere = render(scene, prepared, options);
+        CHECK(max_abs_difference(*screened.aov(Aov::outline), *everywhere.aov(Aov::outline)) ==
+              0.0f);
+        CHECK(max_abs_difference(screened.beauty, everywhere.beauty) == 0.0f);
+        CHECK(screened.stats.probe_rays < everywhere.stats.probe_rays);
+        CHECK(max_abs_difference(*screened.aov(Aov::outline), Image(640, 480, 1)) > 0.0f);
+    }
 }
 
 TEST_CASE("a feature the screen's lattice passes over still gets its line where it is seen",
