@@ -349,10 +349,10 @@ class FrameRenderer {
         }
     }
 
-    /// Whether any lane of this sample of the block has its outline rings, once those of the
-    /// lanes that need them are traced: lanes whose sample sees something other than what the
-    /// screen saw around their pixel (the lanes near a line have them from the block's start).
-    /// If none has, no sample of the packet is near a line.
+    /// Whether any lane of this sample of the block has its outline rings, once they are traced
+    /// where needed: the lanes near a line have them from the block's start, and when a sample
+    /// sees something other than what the screen saw around its pixel, every lane of the block
+    /// gets them. If none has, no sample of the packet is near a line.
     bool rings_needed(Scratch& scratch, std::uint32_t inside_lanes) const {
         ProbeRings& rings = scratch.rings;
         const std::uint32_t without = inside_lanes & ~rings.ringed;
@@ -371,13 +371,15 @@ class FrameRenderer {
                                      r.tfar};
             candidates = outlines_.off_plain(rings, lanes, without);
         }
-        std::uint32_t need = 0;
         for (std::uint32_t off = candidates; off; off &= off - 1) {
             const int lane = std::countr_zero(off);
-            if (outlines_.needs_rings(rings, lane, probe_surface(scratch, lane)))
-                need |= 1u << lane;
+            if (outlines_.needs_rings(rings, lane, probe_surface(scratch, lane))) {
+                // What the screen passed over is thin, and its line reaches the pixels beside
+                // it, whose samples see the surface around it.
+                outlines_.trace_rings(rings, without, probe_tracer(scratch));
+                break;
+            }
         }
-        if (need) outlines_.trace_rings(rings, need, probe_tracer(scratch));
         return rings.ringed != 0;
     }
 
