@@ -88,12 +88,13 @@ void OutlineTracer::fill_packet(int ring, int k, std::uint32_t lanes, ProbeRings
 
 namespace {
 
-/// The last lattice index at or before image coordinate `x`, and the first at or after it.
-int point_before(float x) {
-    return int(std::floor(x / OutlineTracer::kScreenSpacing));
+/// The last lattice index at or before the centre of pixel column (or row) `x` less `radius`,
+/// and the first at or after it plus `radius`: the reach of that pixel's rings along one axis.
+int first_point(int x, float radius) {
+    return int(std::floor((float(x) + 0.5f - radius) / OutlineTracer::kScreenSpacing));
 }
-int point_after(float x) {
-    return int(std::ceil(x / OutlineTracer::kScreenSpacing));
+int last_point(int x, float radius) {
+    return int(std::ceil((float(x) + 0.5f + radius) / OutlineTracer::kScreenSpacing));
 }
 
 /// plane_depth_error(a, b, eye) <= threshold, without its two divisions, on whose latency the
@@ -121,11 +122,10 @@ bool any_bit(const std::uint64_t* row, int from, int to) {
 } // namespace
 
 void OutlineTracer::lay_screen(int x0, int y0, int x1, int y1, ProbeRings& rings) const {
-    // Pixel centres are half a pixel in, and the rings reach radius_ beyond them.
-    rings.screen_i0 = point_before(float(x0) + 0.5f - radius_);
-    rings.screen_j0 = point_before(float(y0) + 0.5f - radius_);
-    rings.screen_width = point_after(float(x1 - 1) + 0.5f + radius_) - rings.screen_i0 + 1;
-    rings.screen_height = point_after(float(y1 - 1) + 0.5f + radius_) - rings.screen_j0 + 1;
+    rings.screen_i0 = first_point(x0, radius_);
+    rings.screen_j0 = first_point(y0, radius_);
+    rings.screen_width = last_point(x1 - 1, radius_) - rings.screen_i0 + 1;
+    rings.screen_height = last_point(y1 - 1, radius_) - rings.screen_j0 + 1;
     rings.screen.resize(std::size_t(rings.screen_width) * std::size_t(rings.screen_height));
     const std::size_t words = std::size_t(rings.screen_words()) * std::size_t(rings.screen_height);
     rings.apart_left.assign(words, 0);
@@ -134,17 +134,10 @@ void OutlineTracer::lay_screen(int x0, int y0, int x1, int y1, ProbeRings& rings
 
 OutlineTracer::ScreenRange OutlineTracer::screen_range(int x0, int y0, int x1, int y1,
                                                        const ProbeRings& rings) const {
-    const auto column = [&](int x, bool after) {
-        const float at = float(x) + 0.5f + (after ? radius_ : -radius_);
-        const int i = after ? point_after(at) : point_before(at);
-        return std::clamp(i - rings.screen_i0, 0, rings.screen_width - 1);
-    };
-    const auto row = [&](int y, bool after) {
-        const float at = float(y) + 0.5f + (after ? radius_ : -radius_);
-        const int j = after ? point_after(at) : point_before(at);
-        return std::clamp(j - rings.screen_j0, 0, rings.screen_height - 1);
-    };
-    return {column(x0, false), row(y0, false), column(x1, true), row(y1, true)};
+    return {std::clamp(first_point(x0, radius_) - rings.screen_i0, 0, rings.screen_width - 1),
+            std::clamp(first_point(y0, radius_) - rings.screen_j0, 0, rings.screen_height - 1),
+            std::clamp(last_point(x1, radius_) - rings.screen_i0, 0, rings.screen_width - 1),
+            std::clamp(last_point(y1, radius_) - rings.screen_j0, 0, rings.screen_height - 1)};
 }
 
 std::uint32_t OutlineTracer::near_lanes(ProbeRings& rings) const {

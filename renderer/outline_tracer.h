@@ -160,8 +160,8 @@ class OutlineTracer {
     /// Fills ProbeRings::apart_left and apart_up from the traced screen.
     void mark_apart(ProbeRings& rings) const;
     /// What a lane of a traced packet found, written into `s` field by field: building it
-    /// whole and copying it in stalls on the copy's wide loads of the narrow stores (about 2 %
-    /// of the kitchen's frame).
+    /// whole and copying it in stalls on the copy's wide loads of the narrow stores (1 to 1.5 %
+    /// of the kitchen's frame in the bench).
     void surface(const RayHitPacket& rays, int lane, ProbeSurface& s) const;
     /// The same for a single ray along `dir`.
     void surface(glm::vec3 dir, const SingleHit& hit, ProbeSurface& s) const;
