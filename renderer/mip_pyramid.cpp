@@ -188,10 +188,9 @@ void MipPyramid::lookup_lanes(const MipFootprints& in, std::uint32_t lanes,
     int most = 1;
     for (std::uint32_t m = lanes; m; m &= m - 1) most = std::max(most, probes[std::countr_zero(m)]);
 
-    // 2. Probe by probe: every lane's texel corners at its two levels, then the texels.
-    Float4 sum[N] = {};
-    for (int k = 0; k < most; ++k) {
-        CornerLanes fine, coarse;
+    // 2. Every lane's texel corners at its two levels, a probe at a time over all lanes.
+    CornerLanes fine[kMaxAnisotropy], coarse[kMaxAnisotropy];
+    for (int k = 0; k < most; ++k)
         for (int i = 0; i < N; ++i) {
             float ps = s[i] + axis_s[i] * ((float(k) + 0.5f) * step[i] - 0.5f);
             float pt = t[i] + axis_t[i] * ((float(k) + 0.5f) * step[i] - 0.5f);
@@ -200,25 +199,27 @@ void MipPyramid::lookup_lanes(const MipFootprints& in, std::uint32_t lanes,
             ps = std::min(ps, 0x1.fffffep-1f), pt = std::min(pt, 0x1.fffffep-1f);
             // Each level halves the one above, rounding down, to one texel at least.
             const int lf = level[i], lc = std::min(lf + 1, last);
-            fine.set(i, corners(ps, pt, std::max(1, width0 >> lf), std::max(1, height0 >> lf)));
-            coarse.set(i, corners(ps, pt, std::max(1, width0 >> lc), std::max(1, height0 >> lc)));
+            fine[k].set(i, corners(ps, pt, std::max(1, width0 >> lf), std::max(1, height0 >> lf)));
+            coarse[k].set(i,
+                          corners(ps, pt, std::max(1, width0 >> lc), std::max(1, height0 >> lc)));
         }
-        for (std::uint32_t m = lanes; m; m &= m - 1) {
-            const int i = std::countr_zero(m);
-            if (k >= probes[i]) continue;
-            const Float4 f = bilinear(levels_[std::size_t(level[i])].texels.data(), fine, i);
-            if (blend[i] > 0.0f) {
-                const Level& next = levels_[std::size_t(std::min(level[i] + 1, last))];
-                sum[i] += f + blend[i] * (bilinear(next.texels.data(), coarse, i) - f);
-            } else {
-                sum[i] += f;
-            }
-        }
-    }
+
+    // 3. Then the texels, lane by lane: each lane sums its own probes.
     const glm::vec3 mean = levels_.back().texels.front(); // one texel: the whole texture's mean
     for (std::uint32_t m = lanes; m; m &= m - 1) {
         const int i = std::countr_zero(m);
-        for (int c = 0; c < 3; ++c) rgb[c][i] = finite[i] ? sum[i][c] * step[i] : mean[c];
+        const glm::vec3* texels = levels_[std::size_t(level[i])].texels.data();
+        const glm::vec3* next = levels_[std::size_t(std::min(level[i] + 1, last))].texels.data();
+        Float4 sum = {};
+        if (blend[i] > 0.0f) {
+            for (int k = 0; k < probes[i]; ++k) {
+                const Float4 f = bilinear(texels, fine[k], i);
+                sum += f + blend[i] * (bilinear(next, coarse[k], i) - f);
+            }
+        } else {
+            for (int k = 0; k < probes[i]; ++k) sum += bilinear(texels, fine[k], i);
+        }
+        for (int c = 0; c < 3; ++c) rgb[c][i] = finite[i] ? sum[c] * step[i] : mean[c];
     }
 }
 
