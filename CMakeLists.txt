@@ -11,6 +11,7 @@ endif()
 
 option(INKGRID_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(INKGRID_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang only; tools/fuzz.sh)" OFF)
+option(INKGRID_WERROR "Fail the build on any warning in inkgrid's own code (.ci/run sets it)" OFF)
 set(INKGRID_SANITIZE "" CACHE STRING
     "Sanitizers for every target, e.g. address,undefined (./inkgrid.sh test-asan)")
 
@@ -72,6 +73,9 @@ add_compile_options(-fno-math-errno -fno-trapping-math)
 # Warnings for our own targets only, through an INTERFACE target.
 add_library(inkgrid_warnings INTERFACE)
 target_compile_options(inkgrid_warnings INTERFACE -Wall -Wextra -Wpedantic)
+if(INKGRID_WERROR)
+  target_compile_options(inkgrid_warnings INTERFACE -Werror)
+endif()
 
 find_package(glm REQUIRED)
 find_package(embree 3 REQUIRED)

@@ -11,7 +11,9 @@
 #                                   Sanitizer in build-asan/ and run them (ARGS go to ctest)
 #   ./inkgrid.sh bench [ARGS...]    run the benchmark harness (ARGS go to inkgrid-bench)
 #
-# Environment: BUILD_DIR (default: build), JOBS (default: all cores).
+# Environment: BUILD_DIR (default: build), JOBS (default: all cores), INKGRID_WERROR=ON (a
+# warning in inkgrid's own code fails the build; .ci/run sets it; read when a build directory is
+# first configured).
 set -euo pipefail
 cd "$(dirname "$0")"
 root=$(pwd)
@@ -44,7 +46,8 @@ install_missing() {
 build() {
   install_missing
   if [ ! -f "$build_dir/build.ninja" ]; then
-    cmake -S "$root" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+    cmake -S "$root" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+      -DINKGRID_WERROR="${INKGRID_WERROR:-OFF}" >/dev/null
   fi
   local targets=()
   for t in "$@"; do targets+=(--target "$t"); done
@@ -76,7 +79,8 @@ case $command in
     install_missing
     if [ ! -f "$build_dir/build.ninja" ]; then
       cmake -S "$root" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-        -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DINKGRID_SANITIZE=address,undefined >/dev/null
+        -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DINKGRID_SANITIZE=address,undefined \
+        -DINKGRID_WERROR="${INKGRID_WERROR:-OFF}" >/dev/null
     fi
     cmake --build "$build_dir" --parallel "${JOBS:-$(nproc)}" \
       --target inkgrid test_hatch test_render test_cli
@@ -94,7 +98,7 @@ case $command in
     exec "$build_dir/apps/inkgrid-bench" "$@"
     ;;
   *)
-    sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//' >&2
+    sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//' >&2
     exit 2
     ;;
 esac

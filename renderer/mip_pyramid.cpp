@@ -167,8 +167,9 @@ void MipPyramid::lookup_lanes(const MipFootprints& in, std::uint32_t lanes,
         // Tricky: comparisons in place of std::isfinite, which GCC does not vectorise; a NaN
         // fails them. A lane that fails gets a point footprint at (0, 0), so that everything
         // below stays finite, and the texture's mean at the end.
-        const bool ok = (la <= kLargest) & (lb <= kLargest) & (std::abs(in.s[i]) <= kLargest) &
-                        (std::abs(in.t[i]) <= kLargest);
+        const float abs_s = std::abs(in.s[i]), abs_t = std::abs(in.t[i]);
+        const bool ok =
+            (la <= kLargest) & (lb <= kLargest) & (abs_s <= kLargest) & (abs_t <= kLargest);
         finite[i] = ok ? -1 : 0;
         const float major = ok ? (a_major ? la : lb) : 0.0f;
         const float minor = ok ? (a_major ? lb : la) : 0.0f;

@@ -136,9 +136,10 @@ inline bool shares_surface(const ProbeSurface& plain, const OutlineLanes& lanes,
     const float facing_back = plain.dir.x * nx + plain.dir.y * ny + plain.dir.z * nz;
     const float predicted_back =
         ((px - eye.x) * nx + (py - eye.y) * ny + (pz - eye.z) * nz) / facing_back;
-    const bool continuous = ((facing < -1e-6f) & (std::abs(t - predicted) / t <= depth_threshold)) |
-                            ((facing_back < -1e-6f) &
-                             (std::abs(plain.t - predicted_back) / plain.t <= depth_threshold));
+    const float error = std::abs(t - predicted) / t;
+    const float error_back = std::abs(plain.t - predicted_back) / plain.t;
+    const bool continuous = ((facing < -1e-6f) & (error <= depth_threshold)) |
+                            ((facing_back < -1e-6f) & (error_back <= depth_threshold));
     const bool smooth =
         plain.curved | (plain.ng.x * nx + plain.ng.y * ny + plain.ng.z * nz >= cos_crease);
     const bool same_object = lanes.object[i] == plain.object;

@@ -715,7 +715,7 @@ class FrameRenderer {
                 const float rz = 2.0f * c * h.normal[2][i] - light.to_light[2][i];
                 const float rv = -(rx * r.dir_x[i] + ry * r.dir_y[i] + rz * r.dir_z[i]);
                 const float power = unit_pow(std::max(rv, 0.0f), out.shininess[i]);
-                out.specular[i] = (c > 0.0f) & (rv > 0.0f) ? power : 0.0f;
+                out.specular[i] = ((c > 0.0f) & (rv > 0.0f)) ? power : 0.0f;
             }
             const glm::vec3 color = scene_.lights[l].color;
             for (int i = 0; i < kPacketSize; ++i)

@@ -10,7 +10,8 @@
 # timeout-, oom-); once the bug is fixed, copy it into fuzz/corpus/NAME/ so that it stays
 # tested. New inputs found along the way go to build-fuzz/corpus/NAME/, not into the source tree.
 # Needs clang and libclang-rt-dev (libFuzzer's runtime): installed with apt-get when missing.
-# Environment: BUILD_DIR (default: build-fuzz), JOBS (default: all cores).
+# Environment: BUILD_DIR (default: build-fuzz), JOBS (default: all cores), INKGRID_WERROR=ON
+# (a warning in inkgrid's own code fails the build, as in .ci/run).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
@@ -37,7 +38,7 @@ fi
 if [ ! -f "$build_dir/build.ninja" ]; then
   cmake -S "$root" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_COMPILER=clang++ -DINKGRID_FUZZ=ON -DINKGRID_SANITIZE=address,undefined \
-    -DINKGRID_BUILD_TESTS=OFF >/dev/null
+    -DINKGRID_BUILD_TESTS=OFF -DINKGRID_WERROR="${INKGRID_WERROR:-OFF}" >/dev/null
 fi
 targets=()
 for h in "${harnesses[@]}"; do targets+=(--target "fuzz_$h"); done
