@@ -94,6 +94,7 @@ foreach(prop INTERFACE_INCLUDE_DIRECTORIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES)
     set_target_properties(OpenImageIO::OpenImageIO PROPERTIES ${prop} "${dirs}")
   endif()
 endforeach()
+include(cmake/oiio_load_order.cmake)
 
 add_subdirectory(hatch)
 add_subdirectory(renderer)
