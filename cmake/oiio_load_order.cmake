@@ -8,9 +8,10 @@
 # 0.25, the default render 0.48 s instead of 0.57, the test suite 30 s instead of 39.
 # The same libraries are loaded either way. A symbol defined once binds as before; one that
 # several libraries carry copies of (C++ template instantiations, inline functions) may bind to
-# another, identical copy. The six were chosen from LD_DEBUG=bindings: the references each library
-# receives times its place in the load order. Only those that OpenImageIO pulls in here are named
-# (read from `ldd` when configuring); where it pulls in none of them, nothing changes.
+# another, identical copy. The six are the heaviest that tools/loader-weights.sh lists (the
+# references bound to a library times its place in the load order). Only those that OpenImageIO
+# pulls in here are named (read from `ldd` when configuring); where it pulls in none of them,
+# nothing changes.
 set(inkgrid_early_libraries xerces-c openvdb geos gdal crypto proj)
 
 get_target_property(oiio_library OpenImageIO::OpenImageIO LOCATION)
