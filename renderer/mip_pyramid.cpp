@@ -19,11 +19,21 @@ int wrap(int i, int n) {
     return r < 0 ? r + n : r;
 }
 
+/// The mean of two texels as shrink_axis() computes it where an axis halves exactly (overlaps of
+/// 1, a ratio of 2), bit for bit.
+glm::vec3 mean_of_two(glm::vec3 a, glm::vec3 b) {
+    return glm::vec3((glm::dvec3(a) + glm::dvec3(b)) / 2.0);
+}
+
 /// Shrinks one axis from n to m texels (m <= n), each output texel the exact mean over the
 /// interval [k n / m, (k + 1) n / m) of input texels, read through `at(i)` and written through
 /// `put(k, value)`.
 template <class At, class Put>
 void shrink_axis(int n, int m, At&& at, Put&& put) {
+    if (n == 2 * m) { // the usual case, without the overlaps and wrapping
+        for (int k = 0; k < m; ++k) put(k, mean_of_two(at(2 * k), at(2 * k + 1)));
+        return;
+    }
     const double ratio = double(n) / double(m);
     for (int k = 0; k < m; ++k) {
         const double begin = k * ratio, end = (k + 1) * ratio;
@@ -45,14 +55,34 @@ MipPyramid::MipPyramid(int width, int height, std::vector<glm::vec3> texels) {
     while (levels_.back().width > 1 || levels_.back().height > 1) {
         const Level& above = levels_.back();
         const int w = std::max(1, above.width / 2), h = std::max(1, above.height / 2);
+        Level next{w, h, std::vector<glm::vec3>(std::size_t(w) * h)};
+        const auto in = [&](int x, int y) {
+            return above.texels[std::size_t(y) * above.width + x];
+        };
+        if (above.width == 2 * w && above.height == 2 * h) {
+            // The usual case, each texel the mean of a 2x2 square: the rows-then-columns passes
+            // below, bit for bit, two rows at a time. Their walk down each column misses the cache
+            // at every texel of a large level (a 4096x4096 texture's levels took 0.68 s that way).
+            // Tricky: the two halved rows go through memory. Written as one nested expression,
+            // GCC 12's SLP vectoriser kept the inner means in double and the results moved.
+            std::vector<glm::vec3> halved(2 * std::size_t(w));
+            for (int y = 0; y < h; ++y) {
+                for (int r = 0; r < 2; ++r)
+                    for (int x = 0; x < w; ++x)
+                        halved[std::size_t(r) * w + x] =
+                            mean_of_two(in(2 * x, 2 * y + r), in(2 * x + 1, 2 * y + r));
+                for (int x = 0; x < w; ++x)
+                    next.texels[std::size_t(y) * w + x] = mean_of_two(halved[x], halved[w + x]);
+            }
+            levels_.push_back(std::move(next));
+            continue;
+        }
         // Rows first, then columns: the box filter is separable.
         std::vector<glm::vec3> rows(std::size_t(w) * above.height);
         for (int y = 0; y < above.height; ++y)
             shrink_axis(
-                above.width, w,
-                [&](int x) { return above.texels[std::size_t(y) * above.width + x]; },
+                above.width, w, [&](int x) { return in(x, y); },
                 [&](int x, glm::vec3 v) { rows[std::size_t(y) * w + x] = v; });
-        Level next{w, h, std::vector<glm::vec3>(std::size_t(w) * h)};
         for (int x = 0; x < w; ++x)
             shrink_axis(
                 above.height, h, [&](int y) { return rows[std::size_t(y) * w + x]; },

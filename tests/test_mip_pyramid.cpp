@@ -60,6 +60,31 @@ TEST_CASE("MIP levels halve down to one texel and keep the image's mean, odd siz
     }
 }
 
+TEST_CASE("a level that halves both sides is its rows' means, then their columns' means",
+          "[texture]") {
+    // The exact arithmetic, rounded to float after each pass, which the 2x2 fast path must
+    // reproduce bit for bit.
+    const auto halve = [](glm::vec3 a, glm::vec3 b) {
+        return glm::vec3((glm::dvec3(a) + glm::dvec3(b)) / 2.0);
+    };
+    for (const auto& [w, h] : {std::pair{10, 6}, std::pair{64, 32}, std::pair{2, 8}}) {
+        const std::vector<glm::vec3> texels = noise(w, h);
+        const MipPyramid p(w, h, texels);
+        REQUIRE(p.width(1) == w / 2);
+        REQUIRE(p.height(1) == h / 2);
+        const auto at = [&](int x, int y) { return texels[std::size_t(y) * w + x]; };
+        int differ = 0;
+        for (int y = 0; y < h / 2; ++y)
+            for (int x = 0; x < w / 2; ++x) {
+                const glm::vec3 top = halve(at(2 * x, 2 * y), at(2 * x + 1, 2 * y));
+                const glm::vec3 bottom = halve(at(2 * x, 2 * y + 1), at(2 * x + 1, 2 * y + 1));
+                differ += p.texel(1, x, y) != halve(top, bottom);
+            }
+        INFO(w << "x" << h);
+        CHECK(differ == 0);
+    }
+}
+
 TEST_CASE("a constant texture looks up as that constant at any footprint", "[texture]") {
     const glm::vec3 colour(0.3f, 0.55f, 0.8f);
     const MipPyramid p(16, 8, std::vector<glm::vec3>(16 * 8, colour));
