@@ -64,7 +64,8 @@ MipPyramid::MipPyramid(int width, int height, std::vector<glm::vec3> texels) {
             // below, bit for bit, two rows at a time. Their walk down each column misses the cache
             // at every texel of a large level (a 4096x4096 texture's levels took 0.68 s that way).
             // Tricky: the two halved rows go through memory. Written as one nested expression,
-            // GCC 12's SLP vectoriser kept the inner means in double and the results moved.
+            // GCC 12's SLP vectoriser gave other values, as if the inner means were not rounded
+            // to float (a test checks the arithmetic).
             std::vector<glm::vec3> halved(2 * std::size_t(w));
             for (int y = 0; y < h; ++y) {
                 for (int r = 0; r < 2; ++r)
