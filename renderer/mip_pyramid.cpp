@@ -19,31 +19,18 @@ int wrap(int i, int n) {
     return r < 0 ? r + n : r;
 }
 
-/// The mean of two texels as shrink_axis() computes it where an axis halves exactly (overlaps of
-/// 1, a ratio of 2), bit for bit.
-glm::vec3 mean_of_two(glm::vec3 a, glm::vec3 b) {
-    return glm::vec3((glm::dvec3(a) + glm::dvec3(b)) / 2.0);
-}
-
-/// Shrinks one axis from n to m texels (m <= n), each output texel the exact mean over the
-/// interval [k n / m, (k + 1) n / m) of input texels, read through `at(i)` and written through
-/// `put(k, value)`.
-template <class At, class Put>
-void shrink_axis(int n, int m, At&& at, Put&& put) {
-    if (n == 2 * m) { // the usual case, without the overlaps and wrapping
-        for (int k = 0; k < m; ++k) put(k, mean_of_two(at(2 * k), at(2 * k + 1)));
-        return;
-    }
+/// Output texel k of an axis shrunk from n to m texels (m <= n) is the exact mean over the
+/// interval [k n / m, (k + 1) n / m) of input texels: calls `add(i, overlap)` for each input
+/// texel i it covers (wrapping), in order, and returns the interval's length, to divide by.
+template <class Add>
+double shrink_span(int n, int m, int k, Add&& add) {
     const double ratio = double(n) / double(m);
-    for (int k = 0; k < m; ++k) {
-        const double begin = k * ratio, end = (k + 1) * ratio;
-        glm::dvec3 sum(0.0);
-        for (int i = int(std::floor(begin)); double(i) < end; ++i) {
-            const double overlap = std::min(end, i + 1.0) - std::max(begin, double(i));
-            if (overlap > 0.0) sum += overlap * glm::dvec3(at(wrap(i, n)));
-        }
-        put(k, glm::vec3(sum / ratio));
+    const double begin = k * ratio, end = (k + 1) * ratio;
+    for (int i = int(std::floor(begin)); double(i) < end; ++i) {
+        const double overlap = std::min(end, i + 1.0) - std::max(begin, double(i));
+        if (overlap > 0.0) add(wrap(i, n), overlap);
     }
+    return ratio;
 }
 
 } // namespace
@@ -56,38 +43,31 @@ MipPyramid::MipPyramid(int width, int height, std::vector<glm::vec3> texels) {
         const Level& above = levels_.back();
         const int w = std::max(1, above.width / 2), h = std::max(1, above.height / 2);
         Level next{w, h, std::vector<glm::vec3>(std::size_t(w) * h)};
-        const auto in = [&](int x, int y) {
-            return above.texels[std::size_t(y) * above.width + x];
-        };
-        if (above.width == 2 * w && above.height == 2 * h) {
-            // The usual case, each texel the mean of a 2x2 square: the rows-then-columns passes
-            // below, bit for bit, two rows at a time. Their walk down each column misses the cache
-            // at every texel of a large level (a 4096x4096 texture's levels took 0.68 s that way).
-            // Tricky: the two halved rows go through memory. Written as one nested expression,
-            // GCC 12's SLP vectoriser gave other values, as if the inner means were not rounded
-            // to float (a test checks the arithmetic).
-            std::vector<glm::vec3> halved(2 * std::size_t(w));
-            for (int y = 0; y < h; ++y) {
-                for (int r = 0; r < 2; ++r)
-                    for (int x = 0; x < w; ++x)
-                        halved[std::size_t(r) * w + x] =
-                            mean_of_two(in(2 * x, 2 * y + r), in(2 * x + 1, 2 * y + r));
-                for (int x = 0; x < w; ++x)
-                    next.texels[std::size_t(y) * w + x] = mean_of_two(halved[x], halved[w + x]);
-            }
-            levels_.push_back(std::move(next));
-            continue;
-        }
-        // Rows first, then columns: the box filter is separable.
+        // Rows first, then columns: the box filter is separable. Both passes go row by row, so
+        // that the columns' pass reads whole rows rather than walking down each column, which
+        // misses the cache at every texel of a large level (a 4096x4096 texture's levels took
+        // 0.68 s that way).
         std::vector<glm::vec3> rows(std::size_t(w) * above.height);
-        for (int y = 0; y < above.height; ++y)
-            shrink_axis(
-                above.width, w, [&](int x) { return in(x, y); },
-                [&](int x, glm::vec3 v) { rows[std::size_t(y) * w + x] = v; });
-        for (int x = 0; x < w; ++x)
-            shrink_axis(
-                above.height, h, [&](int y) { return rows[std::size_t(y) * w + x]; },
-                [&](int y, glm::vec3 v) { next.texels[std::size_t(y) * w + x] = v; });
+        for (int y = 0; y < above.height; ++y) {
+            const glm::vec3* row = above.texels.data() + std::size_t(y) * above.width;
+            for (int x = 0; x < w; ++x) {
+                glm::dvec3 sum(0.0);
+                const double length = shrink_span(above.width, w, x, [&](int i, double overlap) {
+                    sum += overlap * glm::dvec3(row[i]);
+                });
+                rows[std::size_t(y) * w + x] = glm::vec3(sum / length);
+            }
+        }
+        std::vector<glm::dvec3> sums(static_cast<std::size_t>(w));
+        for (int y = 0; y < h; ++y) {
+            std::fill(sums.begin(), sums.end(), glm::dvec3(0.0));
+            const double length = shrink_span(above.height, h, y, [&](int j, double overlap) {
+                const glm::vec3* row = rows.data() + std::size_t(j) * w;
+                for (int x = 0; x < w; ++x) sums[std::size_t(x)] += overlap * glm::dvec3(row[x]);
+            });
+            for (int x = 0; x < w; ++x)
+                next.texels[std::size_t(y) * w + x] = glm::vec3(sums[std::size_t(x)] / length);
+        }
         levels_.push_back(std::move(next));
     }
     // The spare texel load_texel() reads past a level's last one.

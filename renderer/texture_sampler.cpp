@@ -6,7 +6,6 @@
 #include <array>
 #include <bit>
 #include <cmath>
-#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -31,10 +30,12 @@ float srgb_to_linear(float c) {
 /// srgb_to_linear() of it.
 class SrgbDecoder {
   public:
+    SrgbDecoder() { value_.fill(-1.0f); } // no value seen: never equal to one in [0, 1]
+
     float operator()(float c) {
         if (!(c >= 0.0f && c <= 1.0f)) return srgb_to_linear(c);
         const int code = int(c * 255.0f + 0.5f);
-        if (!(value_[code] == c)) { // NaN at first: never equal
+        if (value_[code] != c) {
             value_[code] = c;
             linear_[code] = srgb_to_linear(c);
         }
@@ -42,14 +43,7 @@ class SrgbDecoder {
     }
 
   private:
-    std::array<float, 256> value_ = filled(std::numeric_limits<float>::quiet_NaN());
-    std::array<float, 256> linear_{};
-
-    static std::array<float, 256> filled(float v) {
-        std::array<float, 256> a;
-        a.fill(v);
-        return a;
-    }
+    std::array<float, 256> value_, linear_{};
 };
 
 /// Integer files hold sRGB unless they say otherwise; float files hold linear values.

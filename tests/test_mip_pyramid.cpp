@@ -62,7 +62,7 @@ TEST_CASE("MIP levels halve down to one texel and keep the image's mean, odd siz
 
 TEST_CASE("a level that halves both sides is its rows' means, then their columns' means",
           "[texture]") {
-    // The exact arithmetic, rounded to float after each pass, which the 2x2 fast path must
+    // The exact arithmetic, rounded to float after each pass, which the passes row by row must
     // reproduce bit for bit.
     const auto halve = [](glm::vec3 a, glm::vec3 b) {
         return glm::vec3((glm::dvec3(a) + glm::dvec3(b)) / 2.0);
