@@ -83,6 +83,14 @@ inline void aim(RayHitPacket& rays, int lane, glm::vec3 origin, glm::vec3 dir) {
     rays.geom_id[lane] = kNoHit;
 }
 
+/// Sets lane `lane` of a closest-hit packet to a ray along `dir` over [0, infinity) from the
+/// origin it already holds, and no hit: for packets whose rays all leave one point, set once.
+inline void aim_from_origin(RayHitPacket& rays, int lane, glm::vec3 dir) {
+    rays.ray.dir_x[lane] = dir.x, rays.ray.dir_y[lane] = dir.y, rays.ray.dir_z[lane] = dir.z;
+    rays.ray.tfar[lane] = std::numeric_limits<float>::infinity();
+    rays.geom_id[lane] = kNoHit;
+}
+
 /// Sets every field of lane `lane`: a ray from `origin` along `dir` over [0, tfar].
 inline void set_ray(RayPacket& rays, int lane, glm::vec3 origin, glm::vec3 dir,
                     float tfar = std::numeric_limits<float>::infinity()) {

@@ -158,11 +158,13 @@ struct alignas(64) ShadingLanes {
 
 /// One worker's packets and per-lane state for a 4x4 block; reused across the blocks of a tile.
 struct Scratch {
-    explicit Scratch(std::size_t lights) : light(lights) {
+    /// `eye`: where every camera ray starts.
+    Scratch(std::size_t lights, glm::vec3 eye) : light(lights) {
         reset_lanes(rays);
         reset_lanes(shadow);
+        for (int lane = 0; lane < kPacketSize; ++lane) aim(rays, lane, eye, {0.0f, 0.0f, 1.0f});
     }
-    RayHitPacket rays{};
+    RayHitPacket rays{}; ///< the camera rays, which only camera_rays() aims
     RayPacket shadow{};
     std::array<Hit, kPacketSize> hits{};
     std::uint32_t hit_lanes = 0;        ///< bit i set: lane i was traced and hit something
@@ -180,9 +182,9 @@ struct Scratch {
     TextureLanes uv{};                 ///< the textured lanes' footprints in texture coordinates
     std::uint64_t trace_ticks = 0;     ///< time inside Embree calls, counted when not shading
     LaneFloats jitter_x{}, jitter_y{}; ///< sample offset from its stratum's centre, in strata
-    /// The centre of each sample's stratum, from its pixel's centre: outline coverage is that of
+    /// The centre of the samples' stratum, from their pixel's centre: outline coverage is that of
     /// the stratum's box, so that the boxes of a pixel tile it.
-    LaneFloats centre_x{}, centre_y{};
+    glm::vec2 centre{0.0f};
     ProbeRings rings;       ///< the block's outline probes
     LaneFloats beauty[3]{}; ///< the block's sum over its samples so far
 };
@@ -261,6 +263,7 @@ class FrameRenderer {
     bool cancelled() const { return options_.cancel && options_.cancel->load(); }
 
     ProbeRings outline_rings() const { return outlines_.make_rings(); }
+    glm::vec3 eye() const { return camera_.origin(); }
     int tiles_x() const { return (scene_.image.width + tile_ - 1) / tile_; }
     int tiles_y() const { return (scene_.image.height + tile_ - 1) / tile_; }
     RenderResult take_result() { return {std::move(beauty_), std::move(aovs_), {}}; }
@@ -325,8 +328,7 @@ class FrameRenderer {
                     OutlineSample line;
                     if (outlined) {
                         line = outlines_.sample(scratch.rings, lane, probe_surface(scratch, lane),
-                                                {scratch.centre_x[lane], scratch.centre_y[lane]},
-                                                embree_);
+                                                scratch.centre, embree_);
                         for (int c = 0; c < 3; ++c) {
                             float& b = shaded.beauty[c][lane];
                             b += line.coverage * (line.color[c] - b);
@@ -386,7 +388,6 @@ class FrameRenderer {
     /// Fills the primary packet with sample s of each pixel of the block at (bx, by).
     void camera_rays(Scratch& scratch, int bx, int by, int s) const {
         const ImageSettings& settings = scene_.image;
-        const glm::vec3 eye = camera_.origin();
         const glm::ivec2 strata = strata_;
         const std::uint32_t seed = settings.seed;
         const bool jitter = settings.jitter;
@@ -399,10 +400,9 @@ class FrameRenderer {
             // that the boxes of a pixel tile it exactly.
             scratch.jitter_x[lane] = sample.jitter.x;
             scratch.jitter_y[lane] = sample.jitter.y;
-            scratch.centre_x[lane] = sample.offset.x - 0.5f - sample.jitter.x / float(strata.x);
-            scratch.centre_y[lane] = sample.offset.y - 0.5f - sample.jitter.y / float(strata.y);
-            aim(scratch.rays, lane, eye, d);
+            aim_from_origin(scratch.rays, lane, d);
         }
+        scratch.centre = stratum_centre(strata, s);
     }
 
     /// Runs an Embree call; when not shading, its time counts towards the raw trace time.
@@ -910,7 +910,7 @@ RenderResult render(const Scene& scene, const PreparedScene& prepared,
     // Tricky: held through unique_ptr because the packets need 64-byte alignment, which aligned
     // new guarantees and thread-local storage slots need not.
     tbb::enumerable_thread_specific<std::unique_ptr<Scratch>> scratches([&] {
-        auto scratch = std::make_unique<Scratch>(scene.lights.size());
+        auto scratch = std::make_unique<Scratch>(scene.lights.size(), frame.eye());
         scratch->rings = frame.outline_rings();
         scratch->texture_state = textures.make_thread_state();
         return scratch;

@@ -46,9 +46,19 @@ inline PixelSample sample_offset(glm::ivec2 strata, int s, int x, int y, std::ui
     // (h - 0.5 and 0.5 + (h - 0.5) are representable for h on the 2^-24 grid in [0, 1)).
     const float jittered = jitter ? 1.0f : 0.0f;
     const glm::vec2 within(0.5f + jittered * (hx - 0.5f), 0.5f + jittered * (hy - 0.5f));
-    const glm::vec2 offset((float(s % strata.x) + within.x) / float(strata.x),
-                           (float(s / strata.x) + within.y) / float(strata.y));
+    // Tricky: times the reciprocal rather than divided, which is exact for the grids of 1, 2, 4,
+    // 8 and 16 strata a side and within a unit in the last place for the others: a division per
+    // lane was a fifth of the camera rays' time.
+    const glm::vec2 offset((float(s % strata.x) + within.x) * (1.0f / float(strata.x)),
+                           (float(s / strata.x) + within.y) * (1.0f / float(strata.y)));
     return {offset, within - glm::vec2(0.5f)};
+}
+
+/// The centre of sample s's stratum, from the centre of its pixel, in pixels: the same for every
+/// pixel.
+inline glm::vec2 stratum_centre(glm::ivec2 strata, int s) {
+    return {(float(s % strata.x) + 0.5f) / float(strata.x) - 0.5f,
+            (float(s / strata.x) + 0.5f) / float(strata.y) - 0.5f};
 }
 
 } // namespace inkgrid
