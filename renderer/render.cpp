@@ -170,6 +170,7 @@ struct Scratch {
     std::uint32_t hit_lanes = 0;        ///< bit i set: lane i was traced and hit something
     std::uint32_t textured = 0;         ///< bit i set: lane i's hit has a textured material
     std::uint32_t textured_spheres = 0; ///< the same for the lanes that hit spheres
+    bool specular = false;              ///< whether any lane's material has a specular colour
     TexcoordLanes texcoords{};
     std::uint32_t material_id[kPacketSize]{}; ///< index into the scene's materials, lanes that hit
     LaneHits lanes{};
@@ -506,6 +507,8 @@ class FrameRenderer {
             if (!first) first = material;
             uniform &= material == first;
         }
+        const auto has_specular = [](const Material& m) { return m.specular != glm::vec3(0.0f); };
+        scratch.specular = first && has_specular(*first);
         if (!first) return;
         if (uniform) {
             for (int c = 0; c < 3; ++c) {
@@ -523,6 +526,7 @@ class FrameRenderer {
                 out.ks[c][lane] = m.specular[c];
             }
             out.shininess[lane] = m.shininess;
+            scratch.specular |= has_specular(m);
         }
     }
 
@@ -704,18 +708,25 @@ class FrameRenderer {
         // is innermost, and then cannot prove the unrolled loads and stores apart, so they stay
         // scalar.
         const glm::vec3 ambient = scene_.ambient;
+        const bool specular = scratch.specular;
         for (int i = 0; i < kPacketSize; ++i)
             for (int c = 0; c < 3; ++c) out.lit[c][i] = ambient[c] * out.kd[c][i];
         for (std::size_t l = 0; l < scene_.lights.size(); ++l) {
             const LightLanes& light = scratch.light[l];
-            for (int i = 0; i < kPacketSize; ++i) {
-                const float c = light.cosine[i];
-                const float rx = 2.0f * c * h.normal[0][i] - light.to_light[0][i];
-                const float ry = 2.0f * c * h.normal[1][i] - light.to_light[1][i];
-                const float rz = 2.0f * c * h.normal[2][i] - light.to_light[2][i];
-                const float rv = -(rx * r.dir_x[i] + ry * r.dir_y[i] + rz * r.dir_z[i]);
-                const float power = unit_pow(std::max(rv, 0.0f), out.shininess[i]);
-                out.specular[i] = ((c > 0.0f) & (rv > 0.0f)) ? power : 0.0f;
+            // A packet without specular materials (a matte floor, say) skips the power, a fifth
+            // of the shading: its ks are 0, and 0 times any power in [0, 1] is 0 as before.
+            if (!specular) {
+                fill_lanes(out.specular, 0.0f);
+            } else {
+                for (int i = 0; i < kPacketSize; ++i) {
+                    const float c = light.cosine[i];
+                    const float rx = 2.0f * c * h.normal[0][i] - light.to_light[0][i];
+                    const float ry = 2.0f * c * h.normal[1][i] - light.to_light[1][i];
+                    const float rz = 2.0f * c * h.normal[2][i] - light.to_light[2][i];
+                    const float rv = -(rx * r.dir_x[i] + ry * r.dir_y[i] + rz * r.dir_z[i]);
+                    const float power = unit_pow(std::max(rv, 0.0f), out.shininess[i]);
+                    out.specular[i] = ((c > 0.0f) & (rv > 0.0f)) ? power : 0.0f;
+                }
             }
             const glm::vec3 color = scene_.lights[l].color;
             for (int i = 0; i < kPacketSize; ++i)
