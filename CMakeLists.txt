@@ -70,6 +70,14 @@ endif()
 # will not vectorise floor(), so the loops that shade a whole ray packet at once stay scalar.
 add_compile_options(-fno-math-errno -fno-trapping-math)
 
+# GCC's first instruction-scheduling pass (off by default on x86), made register-pressure aware:
+# the lane loops of the hatch grid and the shading hold more vector values than AVX2 has
+# registers, and ordered this way fewer of them spill to the stack (the bunny 2 to 3 % faster).
+# Scheduling only reorders instructions, so no result changes.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-fschedule-insns -fsched-pressure)
+endif()
+
 # Warnings for our own targets only, through an INTERFACE target.
 add_library(inkgrid_warnings INTERFACE)
 target_compile_options(inkgrid_warnings INTERFACE -Wall -Wextra -Wpedantic)
