@@ -713,8 +713,9 @@ class FrameRenderer {
             for (int c = 0; c < 3; ++c) out.lit[c][i] = ambient[c] * out.kd[c][i];
         for (std::size_t l = 0; l < scene_.lights.size(); ++l) {
             const LightLanes& light = scratch.light[l];
-            // A packet without specular materials (a matte floor, say) skips the power, a fifth
-            // of the shading: its ks are 0, and 0 times any power in [0, 1] is 0 as before.
+            // A packet without specular materials (a matte floor, say) skips the power, about a
+            // third of this function on the bunny: its ks are 0, and 0 times any power in [0, 1]
+            // is 0, as before.
             if (!specular) {
                 fill_lanes(out.specular, 0.0f);
             } else {

@@ -46,9 +46,9 @@ inline PixelSample sample_offset(glm::ivec2 strata, int s, int x, int y, std::ui
     // (h - 0.5 and 0.5 + (h - 0.5) are representable for h on the 2^-24 grid in [0, 1)).
     const float jittered = jitter ? 1.0f : 0.0f;
     const glm::vec2 within(0.5f + jittered * (hx - 0.5f), 0.5f + jittered * (hy - 0.5f));
-    // Tricky: times the reciprocal rather than divided, which is exact for the grids of 1, 2, 4,
-    // 8 and 16 strata a side and within a unit in the last place for the others: a division per
-    // lane was a fifth of the camera rays' time.
+    // Times the reciprocal, which a loop over a packet's lanes computes once, rather than divided
+    // in every lane: exact for grids of a power of two a side (1, 2, 4, 8, 16 strata), within a
+    // unit in the last place for the others.
     const glm::vec2 offset((float(s % strata.x) + within.x) * (1.0f / float(strata.x)),
                            (float(s / strata.x) + within.y) * (1.0f / float(strata.y)));
     return {offset, within - glm::vec2(0.5f)};

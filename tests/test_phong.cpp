@@ -75,3 +75,94 @@ TEST_CASE("Phong on a sphere lit by a point light matches the closed form to 1e-
     CHECK(lit > 200);
     CHECK(worst < 1e-5);
 }
+
+namespace {
+/// The nearer hit of the ray o + t d (d unit) with the sphere (c, r), or -1.
+double ray_sphere(dvec3 o, dvec3 d, dvec3 c, double r) {
+    const dvec3 oc = o - c;
+    const double b = glm::dot(oc, d), disc = b * b - (glm::dot(oc, oc) - r * r);
+    return disc < 0 ? -1.0 : -b - std::sqrt(disc);
+}
+} // namespace
+
+TEST_CASE("Phong of a matte and a shiny sphere matches the closed form, in packets that see one "
+          "material or both",
+          "[phong][render]") {
+    // The renderer skips the specular power for packets whose materials have none: whole packets
+    // of either sphere and packets that see both must all match the formula.
+    const Scene scene = scene_from_json(R"({
+      "camera": { "position": [0, 0, 5], "look_at": [0, 0, 0], "up": [0, 1, 0], "fov": 30 },
+      "image": { "width": 41, "height": 41, "spp": 1, "jitter": false },
+      "background": [0, 0, 0],
+      "ambient": [0.05, 0.06, 0.07],
+      "lights": [ { "type": "point", "position": [-3, 2, 6], "color": [1, 0.9, 0.8] } ],
+      "materials": {
+        "matte": { "diffuse": [0.3, 0.6, 0.8] },
+        "shiny": { "diffuse": [0.7, 0.5, 0.3], "specular": [0.5, 0.5, 0.5], "shininess": 3 }
+      },
+      "objects": [
+        { "type": "sphere", "center": [-0.55, 0.1, -0.8], "radius": 0.9, "material": "matte", "style": { "pattern": "phong" } },
+        { "type": "sphere", "center": [0.35, -0.1, 0], "radius": 0.7, "material": "shiny", "style": { "pattern": "phong" } }
+      ]
+    })");
+    const RenderResult result = render_with(scene, {Aov::phong});
+    const Image& phong = *result.aov(Aov::phong);
+
+    struct Ball {
+        dvec3 centre;
+        double radius;
+        dvec3 kd, ks;
+    };
+    const Ball balls[2] = {{dvec3(-0.55, 0.1, -0.8), 0.9, dvec3(0.3, 0.6, 0.8), dvec3(0.0)},
+                           {dvec3(0.35, -0.1, 0.0), 0.7, dvec3(0.7, 0.5, 0.3), dvec3(0.5)}};
+    const dvec3 eye(0, 0, 5), light(-3, 2, 6), light_color(1, 0.9, 0.8);
+    const dvec3 ambient(0.05, 0.06, 0.07);
+    int checked[2] = {0, 0}, shadowed = 0;
+    unsigned seen[11][11] = {}; // per 4x4 block: bit b set if a checked pixel showed ball b
+    double worst = 0;
+    for (int y = 0; y < 41; ++y)
+        for (int x = 0; x < 41; ++x) {
+            const dvec3 d = pixel_direction(eye, dvec3(0), dvec3(0, 1, 0), 30.0, 41, 41, x, y);
+            int which = -1;
+            double t = 1e30;
+            for (int b = 0; b < 2; ++b) {
+                const double tb = ray_sphere(eye, d, balls[b].centre, balls[b].radius);
+                if (tb > 0 && tb < t) t = tb, which = b;
+            }
+            if (which < 0) continue;
+            const Ball& ball = balls[which];
+            const dvec3 p = eye + t * d;
+            const dvec3 n = glm::normalize(p - ball.centre), v = -d;
+            if (glm::dot(n, v) < 0.3) continue; // keep away from the silhouettes' float error
+            const dvec3 l = glm::normalize(light - p);
+            // The other ball's shadow; points whose shadow ray grazes it are left out.
+            const Ball& other = balls[1 - which];
+            const double along = glm::dot(other.centre - p, l);
+            const double miss = glm::length(other.centre - p - along * l);
+            if (along > 0 && std::abs(miss - other.radius) < 0.02) continue;
+            const bool in_shadow = along > 0 && miss < other.radius;
+            dvec3 expected = ambient * ball.kd;
+            const double nl = glm::dot(n, l);
+            if (nl > 0 && !in_shadow) {
+                const dvec3 r = 2.0 * nl * n - l;
+                expected +=
+                    (ball.kd * nl + ball.ks * std::pow(std::max(0.0, glm::dot(r, v)), 3.0)) *
+                    light_color;
+            }
+            shadowed += in_shadow;
+            for (int ch = 0; ch < 3; ++ch)
+                worst = std::max(worst, std::abs(double(phong.at(x, y)[ch]) - expected[ch]));
+            ++checked[which];
+            seen[y / 4][x / 4] |= 1u << which;
+        }
+    int mixed_blocks = 0;
+    for (const auto& row : seen)
+        for (unsigned bits : row) mixed_blocks += bits == 3u;
+    INFO("largest error " << worst << "; matte " << checked[0] << ", shiny " << checked[1]
+                          << " pixels, " << shadowed << " in shadow, " << mixed_blocks
+                          << " blocks with both");
+    CHECK(checked[0] > 150);
+    CHECK(checked[1] > 150);
+    CHECK(mixed_blocks >= 3);
+    CHECK(worst < 1e-5);
+}
