@@ -87,32 +87,27 @@ long long triangle_count(const Scene& scene) {
     return n;
 }
 
-Timing time_frames(const Scene& scene, const PreparedScene& embree, RenderOptions options,
-                   int warmup, int frames, RenderStats* stats) {
-    for (int i = 0; i < warmup; ++i) render(scene, embree, options);
-    std::vector<double> t;
-    for (int i = 0; i < frames; ++i) {
-        const RenderResult r = render(scene, embree, options);
-        t.push_back(r.stats.render_seconds);
-        if (stats) *stats = r.stats;
-    }
-    return summarise(t);
-}
+/// One configuration a workload is measured in, and the times of its measured frames.
+struct Measurement {
+    RenderOptions options;
+    std::vector<double> frame, trace; ///< whole frame; inside Embree's calls only
+    RenderStats stats;                ///< of the last frame
+};
 
-/// Median over frames of the time spent inside Embree when tracing without shading.
-/// `frame_seconds`, if given, gets the median whole frame time of the same unshaded frames
-/// (ray set-up and tracing, no shading).
-double trace_time(const Scene& scene, const PreparedScene& prepared, const RenderOptions& options,
-                  int warmup, int frames, double* frame_seconds = nullptr) {
-    for (int i = 0; i < warmup; ++i) render(scene, prepared, options);
-    std::vector<double> t, whole;
-    for (int i = 0; i < frames; ++i) {
-        const RenderStats stats = render(scene, prepared, options).stats;
-        t.push_back(stats.trace_seconds);
-        whole.push_back(stats.render_seconds);
-    }
-    if (frame_seconds) *frame_seconds = summarise(whole).median;
-    return summarise(t).median;
+/// Renders one frame of every configuration in turn, `warmup` rounds unrecorded and then
+/// `frames` recorded. Taking turns frame by frame means that a machine whose speed drifts
+/// (other tenants, clock changes) slows every configuration alike, so the ratios between them
+/// (the headline ratio, the thread speed-up) hold even when the times themselves move.
+void measure_in_turns(const Scene& scene, const PreparedScene& prepared,
+                      std::vector<Measurement>& configurations, int warmup, int frames) {
+    for (int round = 0; round < warmup + frames; ++round)
+        for (Measurement& m : configurations) {
+            const RenderStats stats = render(scene, prepared, m.options).stats;
+            if (round < warmup) continue;
+            m.frame.push_back(stats.render_seconds);
+            m.trace.push_back(stats.trace_seconds);
+            m.stats = stats;
+        }
 }
 
 Result run(const Workload& w, int threads, int warmup, int frames) {
@@ -134,34 +129,38 @@ Result run(const Workload& w, int threads, int warmup, int frames) {
     r.width = scene.image.width, r.height = scene.image.height, r.spp = scene.image.spp;
     r.triangles = triangle_count(scene);
 
-    RenderOptions options;
-    options.threads = threads;
-    RenderStats stats;
-    r.render = time_frames(scene, embree, options, warmup, frames, &stats);
+    // The renderer as users run it; then the limit: the same rays, timed inside Embree's calls
+    // only (no ray set-up, no shading), in 16-ray packets, in their 8-ray halves and one at a
+    // time; then, for the speed-up, the renderer on one thread. The unshaded frame is the raw
+    // configuration that calls Embree as the renderer does.
+    enum { kShaded, kRaw16, kRaw8, kRaw1, kOneThread };
+    std::vector<Measurement> m(threads > 1 ? 5 : 4);
+    m[kShaded].options.threads = threads;
+    for (int raw : {kRaw16, kRaw8, kRaw1}) {
+        m[raw].options = m[kShaded].options;
+        m[raw].options.shade = false;
+    }
+    m[kRaw16].options.packet_call = PacketCall::sixteen;
+    m[kRaw8].options.packet_call = PacketCall::eight;
+    m[kRaw1].options.packet_call = PacketCall::single;
+    if (threads > 1) m[kOneThread].options.threads = 1;
+    measure_in_turns(scene, embree, m, warmup, frames);
+
+    r.render = summarise(m[kShaded].frame);
+    const RenderStats& stats = m[kShaded].stats;
     r.primary = stats.primary_rays, r.shadow = stats.shadow_rays, r.probe = stats.probe_rays;
     // Outline probes are rays too. The unshaded frames trace the probe rings but not the few
     // bisection rays that refine edges, so the raw figures err on the fast side.
     const double rays = rays_per_frame(r);
     r.mrays = rays / r.render.median * 1e-6;
-
-    // The limit: the same rays, timed inside Embree's calls only (no ray set-up, no shading),
-    // in 16-ray packets, in their 8-ray halves, and one at a time. The unshaded frame is the one
-    // that calls Embree as the renderer does.
-    RenderOptions raw = options;
-    raw.shade = false;
-    double unshaded16 = 0, unshaded8 = 0;
-    raw.packet_call = PacketCall::sixteen;
-    r.raw16_mrays = rays / trace_time(scene, embree, raw, warmup, frames, &unshaded16) * 1e-6;
-    raw.packet_call = PacketCall::eight;
-    r.raw8_mrays = rays / trace_time(scene, embree, raw, warmup, frames, &unshaded8) * 1e-6;
-    r.unshaded_s = embree.native_packet_call() == PacketCall::eight ? unshaded8 : unshaded16;
-    raw.packet_call = PacketCall::single;
-    r.raw1_mrays = rays / trace_time(scene, embree, raw, warmup, frames) * 1e-6;
-
+    const auto raw_mrays = [&](int raw) { return rays / summarise(m[raw].trace).median * 1e-6; };
+    r.raw16_mrays = raw_mrays(kRaw16);
+    r.raw8_mrays = raw_mrays(kRaw8);
+    r.raw1_mrays = raw_mrays(kRaw1);
+    const int native = embree.native_packet_call() == PacketCall::eight ? kRaw8 : kRaw16;
+    r.unshaded_s = summarise(m[native].frame).median;
     if (threads > 1) {
-        RenderOptions one = options;
-        one.threads = 1;
-        r.render_1thread = time_frames(scene, embree, one, warmup, frames, nullptr);
+        r.render_1thread = summarise(m[kOneThread].frame);
         r.speedup = r.render_1thread.median / r.render.median;
     }
     // Allocator noise can leave a small scene below the baseline: that reads as 0.
@@ -276,14 +275,17 @@ int main(int argc, char** argv) {
     CLI::App app{"inkgrid-bench: renderer throughput against raw Embree, scaling, memory"};
     bool quick = false;
     std::string json_path;
-    int threads = 2, warmup = 1, frames = 3;
+    int threads = 2, warmup = 1, frames = 5;
     std::vector<std::string> only;
     app.add_flag("--quick", quick, "A subset that runs in under 30 seconds");
     app.add_option("--json", json_path, "Also write the results as JSON to this file");
     app.add_option("--threads", threads, "Threads for the main figures (default 2)")
         ->check(CLI::Range(1, 1024));
-    app.add_option("--warmup", warmup, "Warm-up frames per measurement")->check(CLI::Range(0, 100));
-    app.add_option("--frames", frames, "Measured frames per measurement (median, min, max)")
+    app.add_option("--warmup", warmup,
+                   "Warm-up rounds (one unrecorded frame of each configuration)")
+        ->check(CLI::Range(0, 100));
+    app.add_option("--frames", frames,
+                   "Measured rounds, one frame of each configuration in turn (median, min, max)")
         ->check(CLI::Range(1, 1000));
     app.add_option("--only", only,
                    "Run only workloads whose name contains this text (repeatable: any of them)");
@@ -421,7 +423,8 @@ int main(int argc, char** argv) {
     }
 
     std::printf(
-        "inkgrid-bench: %d threads, %d warm-up + %d measured frames per figure; ratio = renderer "
+        "inkgrid-bench: %d threads, %d warm-up + %d measured frames per figure, configurations in "
+        "turn; ratio = renderer "
         "Mrays/s / fastest raw Embree Mrays/s on the same rays\n",
         threads, warmup, frames);
     print_header();
