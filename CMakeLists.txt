@@ -53,12 +53,26 @@ if(INKGRID_ARCH)
   check_cxx_compiler_flag(-march=${INKGRID_ARCH} INKGRID_HAS_ARCH_${INKGRID_ARCH})
   if(INKGRID_HAS_ARCH_${INKGRID_ARCH})
     add_compile_options(-march=${INKGRID_ARCH})
-    # Tricky: GCC's tuning for AMD's first Zen cores (which split a 256-bit operation in two)
-    # keeps vector loops 4 lanes wide even with AVX2; 8 lanes still run the packet loops with
-    # fewer instructions there, about 3 % faster on the bunny. Other CPUs default to 256 already.
-    check_cxx_compiler_flag(-mprefer-vector-width=256 INKGRID_HAS_VECTOR_WIDTH)
+    # The width of the vectors the packet loops are compiled to. A ray packet has 16 lanes: with
+    # AVX-512 one 512-bit vector holds a whole packet's values, and the loops run in about half
+    # the instructions (the ratio to raw Embree 5 to 8 % higher on a Zen 5 EPYC, alternating
+    # builds in one run). Without it, 256 bits (8 lanes). Tricky: GCC's tuning for AMD's first
+    # Zen cores (which split a 256-bit operation in two) keeps loops 4 lanes wide even with AVX2,
+    # and it tunes every newer AMD core it has no name for as the latest it knows, so the width
+    # is always given; 8 lanes are still about 3 % faster on the bunny on a first Zen.
+    include(CheckCXXSourceCompiles)
+    set(CMAKE_REQUIRED_FLAGS -march=${INKGRID_ARCH})
+    check_cxx_source_compiles("#ifndef __AVX512F__\n#error no AVX-512\n#endif\nint main() {}"
+                              INKGRID_ARCH_HAS_AVX512_${INKGRID_ARCH})
+    unset(CMAKE_REQUIRED_FLAGS)
+    if(INKGRID_ARCH_HAS_AVX512_${INKGRID_ARCH})
+      set(vector_width 512)
+    else()
+      set(vector_width 256)
+    endif()
+    check_cxx_compiler_flag(-mprefer-vector-width=${vector_width} INKGRID_HAS_VECTOR_WIDTH)
     if(INKGRID_HAS_VECTOR_WIDTH)
-      add_compile_options(-mprefer-vector-width=256)
+      add_compile_options(-mprefer-vector-width=${vector_width})
     endif()
   else()
     message(WARNING "The compiler does not take -march=${INKGRID_ARCH}; using its default")
