@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <fstream>
 #include <functional>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -89,6 +90,8 @@ long long triangle_count(const Scene& scene) {
 
 /// One configuration a workload is measured in, and the times of its measured frames.
 struct Measurement {
+    const Scene* scene = nullptr;
+    const PreparedScene* prepared = nullptr;
     RenderOptions options;
     std::vector<double> frame, trace; ///< whole frame; inside Embree's calls only
     RenderStats stats;                ///< of the last frame
@@ -98,11 +101,10 @@ struct Measurement {
 /// `frames` recorded. Taking turns frame by frame means that a machine whose speed drifts
 /// (other tenants, clock changes) slows every configuration alike, so the ratios between them
 /// (the headline ratio, the thread speed-up) hold even when the times themselves move.
-void measure_in_turns(const Scene& scene, const PreparedScene& prepared,
-                      std::vector<Measurement>& configurations, int warmup, int frames) {
+void measure_in_turns(std::vector<Measurement>& configurations, int warmup, int frames) {
     for (int round = 0; round < warmup + frames; ++round)
         for (Measurement& m : configurations) {
-            const RenderStats stats = render(scene, prepared, m.options).stats;
+            const RenderStats stats = render(*m.scene, *m.prepared, m.options).stats;
             if (round < warmup) continue;
             m.frame.push_back(stats.render_seconds);
             m.trace.push_back(stats.trace_seconds);
@@ -135,6 +137,7 @@ Result run(const Workload& w, int threads, int warmup, int frames) {
     // configuration that calls Embree as the renderer does.
     enum { kShaded, kRaw16, kRaw8, kRaw1, kOneThread };
     std::vector<Measurement> m(threads > 1 ? 5 : 4);
+    for (Measurement& each : m) each.scene = &scene, each.prepared = &embree;
     m[kShaded].options.threads = threads;
     for (int raw : {kRaw16, kRaw8, kRaw1}) {
         m[raw].options = m[kShaded].options;
@@ -144,7 +147,7 @@ Result run(const Workload& w, int threads, int warmup, int frames) {
     m[kRaw8].options.packet_call = PacketCall::eight;
     m[kRaw1].options.packet_call = PacketCall::single;
     if (threads > 1) m[kOneThread].options.threads = 1;
-    measure_in_turns(scene, embree, m, warmup, frames);
+    measure_in_turns(m, warmup, frames);
 
     r.render = summarise(m[kShaded].frame);
     const RenderStats& stats = m[kShaded].stats;
@@ -197,48 +200,74 @@ void print_row(const Result& r) {
     std::fflush(stdout);
 }
 
-/// For each resolution sweep among `results` (rows named "<scene> <n>MP"), the render time per
-/// megapixel at each size and how far apart they are: the test of linear growth.
-void print_sweeps(const std::vector<Result>& results) {
-    std::vector<std::pair<std::string, std::vector<const Result*>>> sweeps;
-    for (const Result& r : results) {
-        const std::size_t at = r.name.rfind(' ');
-        if (at == std::string::npos || !r.name.ends_with("MP")) continue;
-        const std::string scene = r.name.substr(0, at);
+/// The resolution sweeps among `workloads`: the rows named "<scene> <n>MP", by scene.
+std::vector<std::pair<std::string, std::vector<const Workload*>>>
+find_sweeps(const std::vector<const Workload*>& workloads) {
+    std::vector<std::pair<std::string, std::vector<const Workload*>>> sweeps;
+    for (const Workload* w : workloads) {
+        const std::size_t at = w->name.rfind(' ');
+        if (at == std::string::npos || !w->name.ends_with("MP")) continue;
+        const std::string scene = w->name.substr(0, at);
         auto it = std::find_if(sweeps.begin(), sweeps.end(),
                                [&](const auto& sweep) { return sweep.first == scene; });
         if (it == sweeps.end()) it = sweeps.insert(sweeps.end(), {scene, {}});
-        it->second.push_back(&r);
+        it->second.push_back(w);
     }
-    // Each size's time per megapixel, and how far apart the sizes are, as a printed line.
-    const auto spread = [](const std::vector<double>& per_mp) {
-        std::string text;
-        for (const double ms : per_mp) {
-            char figure[32];
-            std::snprintf(figure, sizeof figure, "%s%.1f", text.empty() ? "" : ", ", ms);
-            text += figure;
-        }
-        const auto [low, high] = std::minmax_element(per_mp.begin(), per_mp.end());
-        char apart[64];
-        std::snprintf(apart, sizeof apart, " ms per megapixel: %.1f %% apart",
-                      100.0 * (*high / *low - 1.0));
-        return text + apart;
-    };
-    for (const auto& [scene, rows] : sweeps) {
-        if (rows.size() < 2) continue;
-        // The limit's own time for the same rays (the fastest raw figure): when Embree alone
-        // is not linear in the pixel count, no renderer built on it can be.
-        std::vector<double> render_per_mp, raw_per_mp;
-        for (const Result* r : rows) {
-            const double megapixels = double(r->width) * r->height * 1e-6;
-            render_per_mp.push_back(r->render.median * 1e3 / megapixels);
-            raw_per_mp.push_back(rays_per_frame(*r) * 1e-6 / fastest_raw(*r) * 1e3 / megapixels);
-        }
-        std::printf("sweep %-13s %s (linear: within 10 %%)\n", scene.c_str(),
-                    spread(render_per_mp).c_str());
-        std::printf("      %-13s %s inside Embree (the raw limit)\n", "",
-                    spread(raw_per_mp).c_str());
+    return sweeps;
+}
+
+/// Each size's time per megapixel, and how far apart the sizes are, as a printed line.
+std::string spread(const std::vector<double>& per_mp) {
+    std::string text;
+    for (const double ms : per_mp) {
+        char figure[32];
+        std::snprintf(figure, sizeof figure, "%s%.1f", text.empty() ? "" : ", ", ms);
+        text += figure;
     }
+    const auto [low, high] = std::minmax_element(per_mp.begin(), per_mp.end());
+    char apart[64];
+    std::snprintf(apart, sizeof apart, " ms per megapixel: %.1f %% apart",
+                  100.0 * (*high / *low - 1.0));
+    return text + apart;
+}
+
+/// A resolution sweep's test of linear growth: the render time per megapixel at each size, and
+/// how far apart they are. The sizes are measured again here, all in turns (one frame of each
+/// size, then the next round), since the rows above were measured one after another, minutes
+/// apart on a shared machine. Beside them, the limit's own time for the same rays (in the way
+/// Embree was fastest for that row): when Embree alone is not linear in the pixel count, no
+/// renderer built on it can be.
+void print_sweep(const std::string& name, const std::vector<const Workload*>& sizes,
+                 const std::vector<Result>& rows, int threads, int warmup, int frames) {
+    std::vector<Scene> scenes;
+    scenes.reserve(sizes.size());
+    std::vector<std::unique_ptr<PreparedScene>> prepared;
+    std::vector<Measurement> m;
+    for (std::size_t i = 0; i < sizes.size(); ++i) {
+        scenes.push_back(sizes[i]->load());
+        prepared.push_back(std::make_unique<PreparedScene>(scenes.back(), threads));
+        const Result& row = rows[i];
+        Measurement shaded{&scenes.back(), prepared.back().get(), {}, {}, {}, {}};
+        shaded.options.threads = threads;
+        Measurement raw = shaded;
+        raw.options.shade = false;
+        raw.options.packet_call = fastest_raw(row) == row.raw16_mrays  ? PacketCall::sixteen
+                                  : fastest_raw(row) == row.raw8_mrays ? PacketCall::eight
+                                                                       : PacketCall::single;
+        m.push_back(shaded);
+        m.push_back(raw);
+    }
+    measure_in_turns(m, warmup, frames);
+    std::vector<double> render_per_mp, raw_per_mp;
+    for (std::size_t i = 0; i < sizes.size(); ++i) {
+        const double megapixels = double(scenes[i].image.width) * scenes[i].image.height * 1e-6;
+        render_per_mp.push_back(summarise(m[2 * i].frame).median * 1e3 / megapixels);
+        raw_per_mp.push_back(summarise(m[2 * i + 1].trace).median * 1e3 / megapixels);
+    }
+    std::printf("sweep %-13s %s (linear: within 10 %%; sizes in turn)\n", name.c_str(),
+                spread(render_per_mp).c_str());
+    std::printf("      %-13s %s inside Embree (the raw limit)\n", "", spread(raw_per_mp).c_str());
+    std::fflush(stdout);
 }
 
 nlohmann::json to_json(const Result& r) {
@@ -429,6 +458,7 @@ int main(int argc, char** argv) {
         threads, warmup, frames);
     print_header();
     nlohmann::json out = nlohmann::json::array();
+    std::vector<const Workload*> ran;
     std::vector<Result> results;
     try {
         for (const Workload& w : workloads) {
@@ -436,9 +466,17 @@ int main(int argc, char** argv) {
             const Result r = run(w, threads, warmup, frames);
             print_row(r);
             out.push_back(to_json(r));
+            ran.push_back(&w);
             results.push_back(r);
         }
-        print_sweeps(results);
+        for (const auto& [name, sizes] : find_sweeps(ran)) {
+            if (sizes.size() < 2) continue;
+            std::vector<Result> rows;
+            for (const Workload* w : sizes)
+                rows.push_back(
+                    results[std::size_t(std::find(ran.begin(), ran.end(), w) - ran.begin())]);
+            print_sweep(name, sizes, rows, threads, warmup, frames);
+        }
         if (!json_path.empty()) write_text_file(json_path, out.dump(2) + "\n");
     } catch (const std::exception& e) {
         std::fprintf(stderr, "inkgrid-bench: %s\n", e.what());
