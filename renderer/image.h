@@ -3,17 +3,30 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstdlib>
 #include <limits>
 #include <memory>
 #include <new>
 #include <vector>
 
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
 namespace inkgrid {
 
 /// std::allocator, except that an element made without a value is left uninitialised instead
-/// of zeroed: for buffers whose every element is written before it is read.
+/// of zeroed: for buffers whose every element is written before it is read. Large buffers are
+/// also asked to be backed by 2 MB pages where the kernel offers them (Linux's transparent huge
+/// pages in "madvise" mode, Debian's default): a 4-megapixel RGB image is 48 MB, which malloc
+/// maps afresh for every frame, and first touching it 4 KB page by page took 12,000 page faults,
+/// 80 ms a frame on a virtual machine; in 2 MB pages it is 24.
 template <class T>
 struct UninitialisedAllocator : std::allocator<T> {
+    static constexpr std::size_t kHugePage = std::size_t(2) << 20;
+    /// Smaller buffers are left to malloc, which keeps them in its heap after the first frame.
+    static constexpr std::size_t kHugeBuffer = 2 * kHugePage;
+
     template <class U>
     struct rebind {
         using other = UninitialisedAllocator<U>;
@@ -21,6 +34,25 @@ struct UninitialisedAllocator : std::allocator<T> {
     UninitialisedAllocator() = default;
     template <class U>
     UninitialisedAllocator(const UninitialisedAllocator<U>&) noexcept {}
+
+    T* allocate(std::size_t n) {
+        const std::size_t bytes = n * sizeof(T);
+        if (bytes < kHugeBuffer) return std::allocator<T>::allocate(n);
+        if (n > std::size_t(-1) / sizeof(T) - kHugePage) throw std::bad_array_new_length();
+        const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
+        void* p = std::aligned_alloc(kHugePage, rounded);
+        if (!p) throw std::bad_alloc();
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+        ::madvise(p, rounded, MADV_HUGEPAGE); // a hint: without huge pages, small ones serve
+#endif
+        return static_cast<T*>(p);
+    }
+    void deallocate(T* p, std::size_t n) {
+        if (n * sizeof(T) < kHugeBuffer)
+            std::allocator<T>::deallocate(p, n);
+        else
+            std::free(p);
+    }
 
     /// Default-initialisation; constructions with a value use std::construct_at as usual.
     template <class U>
