@@ -131,14 +131,16 @@ Result run(const Workload& w, int threads, int warmup, int frames) {
     r.width = scene.image.width, r.height = scene.image.height, r.spp = scene.image.spp;
     r.triangles = triangle_count(scene);
 
-    // The renderer as users run it; then the limit: the same rays, timed inside Embree's calls
-    // only (no ray set-up, no shading), in 16-ray packets, in their 8-ray halves and one at a
-    // time; then, for the speed-up, the renderer on one thread. The unshaded frame is the raw
-    // configuration that calls Embree as the renderer does.
-    enum { kShaded, kRaw16, kRaw8, kRaw1, kOneThread };
-    std::vector<Measurement> m(threads > 1 ? 5 : 4);
+    // The renderer as users run it, and right after it, for the speed-up, the same on one
+    // thread (with --threads 1, a second measurement of the same); then the limit: the same rays,
+    // timed inside Embree's calls only (no ray set-up, no shading), in 16-ray packets, in their
+    // 8-ray halves and one at a time. The unshaded frame is the raw configuration that calls
+    // Embree as the renderer does.
+    enum { kShaded, kOneThread, kRaw16, kRaw8, kRaw1, kConfigurations };
+    std::vector<Measurement> m(kConfigurations);
     for (Measurement& each : m) each.scene = &scene, each.prepared = &embree;
     m[kShaded].options.threads = threads;
+    m[kOneThread].options.threads = 1;
     for (int raw : {kRaw16, kRaw8, kRaw1}) {
         m[raw].options = m[kShaded].options;
         m[raw].options.shade = false;
@@ -146,7 +148,6 @@ Result run(const Workload& w, int threads, int warmup, int frames) {
     m[kRaw16].options.packet_call = PacketCall::sixteen;
     m[kRaw8].options.packet_call = PacketCall::eight;
     m[kRaw1].options.packet_call = PacketCall::single;
-    if (threads > 1) m[kOneThread].options.threads = 1;
     measure_in_turns(m, warmup, frames);
 
     r.render = summarise(m[kShaded].frame);
@@ -164,7 +165,11 @@ Result run(const Workload& w, int threads, int warmup, int frames) {
     r.unshaded_s = summarise(m[native].frame).median;
     if (threads > 1) {
         r.render_1thread = summarise(m[kOneThread].frame);
-        r.speedup = r.render_1thread.median / r.render.median;
+        // The median of each round's own ratio: the two frames of a round ran back to back.
+        std::vector<double> speedups;
+        for (std::size_t i = 0; i < m[kShaded].frame.size(); ++i)
+            speedups.push_back(m[kOneThread].frame[i] / m[kShaded].frame[i]);
+        r.speedup = summarise(speedups).median;
     }
     // Allocator noise can leave a small scene below the baseline: that reads as 0.
     r.peak_bytes = std::max(0LL, status_bytes("VmHWM") - baseline);
