@@ -36,9 +36,9 @@ struct UninitialisedAllocator : std::allocator<T> {
     UninitialisedAllocator(const UninitialisedAllocator<U>&) noexcept {}
 
     T* allocate(std::size_t n) {
+        if (n < kHugeBuffer / sizeof(T)) return std::allocator<T>::allocate(n);
+        if (n > (std::size_t(-1) - kHugePage) / sizeof(T)) throw std::bad_array_new_length();
         const std::size_t bytes = n * sizeof(T);
-        if (bytes < kHugeBuffer) return std::allocator<T>::allocate(n);
-        if (n > std::size_t(-1) / sizeof(T) - kHugePage) throw std::bad_array_new_length();
         const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
         void* p = std::aligned_alloc(kHugePage, rounded);
         if (!p) throw std::bad_alloc();
@@ -48,7 +48,7 @@ struct UninitialisedAllocator : std::allocator<T> {
         return static_cast<T*>(p);
     }
     void deallocate(T* p, std::size_t n) {
-        if (n * sizeof(T) < kHugeBuffer)
+        if (n < kHugeBuffer / sizeof(T))
             std::allocator<T>::deallocate(p, n);
         else
             std::free(p);

@@ -2,7 +2,9 @@
 // that the kernel can back them with huge pages), both holding what is written to them.
 #include "renderer/image.h"
 
+#include <cstddef>
 #include <cstdint>
+#include <new>
 
 #include <catch2/catch.hpp>
 
@@ -39,4 +41,10 @@ TEST_CASE("a zeroed large image is all zeros; a small one comes from malloc", "[
     const Image small(64, 64, 3); // 48 KB: below the threshold, any alignment malloc gives
     REQUIRE(small.pixels.size() * sizeof(float) < UninitialisedAllocator<float>::kHugeBuffer);
     CHECK(small.at(63, 63)[2] == 0.0f);
+}
+
+TEST_CASE("an image buffer too large to address is refused, not wrapped around", "[image]") {
+    UninitialisedAllocator<float> allocator;
+    // n * sizeof(float) would wrap to a small number of bytes.
+    CHECK_THROWS_AS(allocator.allocate(std::size_t(-1) / 2), std::bad_array_new_length);
 }
