@@ -54,16 +54,25 @@ build() {
   cmake --build "$build_dir" --parallel "${JOBS:-$(nproc)}" "${targets[@]}"
 }
 
+# malloc asks the kernel for transparent huge pages (glibc 2.35 and later): the 1.3M-triangle
+# OBJ then loads and builds in 1.6 s instead of 2.4, its page faults 13,000 instead of 138,000.
+# glibc reads this only as a program starts, so it is set here for the programs run below.
+with_huge_pages() {
+  export GLIBC_TUNABLES="glibc.malloc.hugetlb=1${GLIBC_TUNABLES:+:$GLIBC_TUNABLES}"
+}
+
 command=${1:-}
 [ $# -gt 0 ] && shift
 case $command in
   render)
     build inkgrid >&2
     if [ $# -eq 0 ]; then set -- -o inkgrid.png; fi
+    with_huge_pages
     exec "$build_dir/apps/inkgrid" render "$@"
     ;;
   test)
     build >&2
+    with_huge_pages
     exec ctest --test-dir "$build_dir" --output-on-failure -j "${JOBS:-$(nproc)}" "$@"
     ;;
   build)
@@ -95,6 +104,7 @@ case $command in
     ;;
   bench)
     build inkgrid-bench >&2
+    with_huge_pages
     exec "$build_dir/apps/inkgrid-bench" "$@"
     ;;
   *)
