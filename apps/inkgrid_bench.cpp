@@ -182,6 +182,14 @@ double fastest_raw(const Result& r) {
     return std::max({r.raw16_mrays, r.raw8_mrays, r.raw1_mrays});
 }
 
+/// The Embree call that gave the fastest raw figure.
+PacketCall fastest_call(const Result& r) {
+    const double fastest = fastest_raw(r);
+    return fastest == r.raw16_mrays  ? PacketCall::sixteen
+           : fastest == r.raw8_mrays ? PacketCall::eight
+                                     : PacketCall::single;
+}
+
 void print_header() {
     std::printf("%-18s %9s %4s %9s %7s %7s %22s %20s %8s %8s %8s %8s %6s %6s %8s %6s %8s %11s\n",
                 "workload", "size", "spp", "triangles", "load s", "build s",
@@ -205,18 +213,19 @@ void print_row(const Result& r) {
     std::fflush(stdout);
 }
 
-/// The resolution sweeps among `workloads`: the rows named "<scene> <n>MP", by scene.
-std::vector<std::pair<std::string, std::vector<const Workload*>>>
-find_sweeps(const std::vector<const Workload*>& workloads) {
-    std::vector<std::pair<std::string, std::vector<const Workload*>>> sweeps;
-    for (const Workload* w : workloads) {
-        const std::size_t at = w->name.rfind(' ');
-        if (at == std::string::npos || !w->name.ends_with("MP")) continue;
-        const std::string scene = w->name.substr(0, at);
+/// The resolution sweeps among `rows`: those named "<scene> <n>MP", by scene, as indices.
+std::vector<std::pair<std::string, std::vector<std::size_t>>>
+find_sweeps(const std::vector<Result>& rows) {
+    std::vector<std::pair<std::string, std::vector<std::size_t>>> sweeps;
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+        const std::string& name = rows[i].name;
+        const std::size_t at = name.rfind(' ');
+        if (at == std::string::npos || !name.ends_with("MP")) continue;
+        const std::string scene = name.substr(0, at);
         auto it = std::find_if(sweeps.begin(), sweeps.end(),
                                [&](const auto& sweep) { return sweep.first == scene; });
         if (it == sweeps.end()) it = sweeps.insert(sweeps.end(), {scene, {}});
-        it->second.push_back(w);
+        it->second.push_back(i);
     }
     return sweeps;
 }
@@ -242,23 +251,22 @@ std::string spread(const std::vector<double>& per_mp) {
 /// apart on a shared machine. Beside them, the limit's own time for the same rays (in the way
 /// Embree was fastest for that row): when Embree alone is not linear in the pixel count, no
 /// renderer built on it can be.
-void print_sweep(const std::string& name, const std::vector<const Workload*>& sizes,
-                 const std::vector<Result>& rows, int threads, int warmup, int frames) {
+/// `sizes` indexes `workloads` and their `rows`.
+void print_sweep(const std::string& name, const std::vector<std::size_t>& sizes,
+                 const std::vector<const Workload*>& workloads, const std::vector<Result>& rows,
+                 int threads, int warmup, int frames) {
     std::vector<Scene> scenes;
     scenes.reserve(sizes.size());
     std::vector<std::unique_ptr<PreparedScene>> prepared;
     std::vector<Measurement> m;
-    for (std::size_t i = 0; i < sizes.size(); ++i) {
-        scenes.push_back(sizes[i]->load());
+    for (const std::size_t size : sizes) {
+        scenes.push_back(workloads[size]->load());
         prepared.push_back(std::make_unique<PreparedScene>(scenes.back(), threads));
-        const Result& row = rows[i];
         Measurement shaded{&scenes.back(), prepared.back().get(), {}, {}, {}, {}};
         shaded.options.threads = threads;
         Measurement raw = shaded;
         raw.options.shade = false;
-        raw.options.packet_call = fastest_raw(row) == row.raw16_mrays  ? PacketCall::sixteen
-                                  : fastest_raw(row) == row.raw8_mrays ? PacketCall::eight
-                                                                       : PacketCall::single;
+        raw.options.packet_call = fastest_call(rows[size]);
         m.push_back(shaded);
         m.push_back(raw);
     }
@@ -474,14 +482,8 @@ int main(int argc, char** argv) {
             ran.push_back(&w);
             results.push_back(r);
         }
-        for (const auto& [name, sizes] : find_sweeps(ran)) {
-            if (sizes.size() < 2) continue;
-            std::vector<Result> rows;
-            for (const Workload* w : sizes)
-                rows.push_back(
-                    results[std::size_t(std::find(ran.begin(), ran.end(), w) - ran.begin())]);
-            print_sweep(name, sizes, rows, threads, warmup, frames);
-        }
+        for (const auto& [name, sizes] : find_sweeps(results))
+            if (sizes.size() >= 2) print_sweep(name, sizes, ran, results, threads, warmup, frames);
         if (!json_path.empty()) write_text_file(json_path, out.dump(2) + "\n");
     } catch (const std::exception& e) {
         std::fprintf(stderr, "inkgrid-bench: %s\n", e.what());
