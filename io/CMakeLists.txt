@@ -11,7 +11,7 @@ set(INKGRID_INSTALLED_SCENES ${CMAKE_INSTALL_FULL_DATADIR}/inkgrid/scenes)
 configure_file(default_scene.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp @ONLY)
 
 add_library(inkgrid_io
-  json_fields.cpp outline_reader.cpp style_reader.cpp obj_loader.cpp scene_loader.cpp
+  json_fields.cpp outline_reader.cpp style_reader.cpp obj_checker.cpp obj_loader.cpp scene_loader.cpp
   image_file.cpp output_file.cpp input_file.cpp printable_text.cpp json_document.cpp texture_file.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp)
 add_library(inkgrid::io ALIAS inkgrid_io)

@@ -2,6 +2,7 @@
 
 #include "io/input_error.h"
 
+#include <algorithm>
 #include <fstream>
 #include <system_error>
 
@@ -42,15 +43,23 @@ std::string read_input_file(const std::filesystem::path& path, std::uintmax_t ma
     if (!in) throw InputError(file, "", "cannot open the file");
     // Read at most one byte past the limit: a file can grow after its size was checked, and
     // some (in /proc) say they are empty and are not.
-    std::string text;
-    char buffer[1 << 16];
-    while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
-        text.append(buffer, std::size_t(in.gcount()));
-        if (text.size() > max_bytes)
+    // The string is sized once from the size just checked (a 50 MB OBJ appended 64 KB at a time
+    // was copied and faulted in again at every doubling), then grows only if the file did.
+    std::error_code ec;
+    const std::uintmax_t expected = std::filesystem::file_size(path, ec);
+    std::string text(ec ? 0 : std::min(expected, max_bytes) + 1, '\0');
+    std::size_t size = 0;
+    while (true) {
+        if (size == text.size()) text.resize(std::max<std::size_t>(2 * size, 1 << 16));
+        in.read(text.data() + size, std::streamsize(text.size() - size));
+        size += std::size_t(in.gcount());
+        if (size > max_bytes)
             throw InputError(file, "",
                              "too large: more than " + std::to_string(max_bytes) + " bytes");
+        if (!in) break;
     }
     if (in.bad()) throw InputError(file, "", "cannot read the file");
+    text.resize(size);
     return text;
 }
 

@@ -3,13 +3,16 @@
 #include "io/input_error.h"
 #include "io/input_file.h"
 #include "io/input_limits.h"
+#include "io/obj_checker.h"
 
-#include <charconv>
+#include <algorithm>
 #include <cmath>
-#include <cstdlib>
+#include <exception>
 #include <fstream>
+#include <istream>
 #include <map>
 #include <sstream>
+#include <streambuf>
 #include <string_view>
 #include <unordered_map>
 
@@ -19,145 +22,6 @@
 namespace inkgrid {
 
 namespace {
-
-/// Line numbers of the `f` statements, from a strict pass over the file that tinyobjloader
-/// would be lenient about: it reads "1.0x" as 1 and "nan" as a number, turns 1e39 into infinity,
-/// returns relative indices before the first vertex as negative indices and out-of-range ones
-/// with no more than a warning.
-struct ObjLines {
-    std::vector<int> faces; ///< line of face k, in file order
-};
-
-/// Splits off the next whitespace-separated token of `rest`.
-std::string_view next_token(std::string_view& rest) {
-    std::size_t begin = 0;
-    while (begin < rest.size() && (rest[begin] == ' ' || rest[begin] == '\t')) ++begin;
-    std::size_t end = begin;
-    while (end < rest.size() && rest[end] != ' ' && rest[end] != '\t') ++end;
-    const std::string_view token = rest.substr(begin, end - begin);
-    rest.remove_prefix(end);
-    return token;
-}
-
-/// The next line of `text` from `start`, ended as tinyobjloader ends lines: "\n", "\r\n" or a
-/// lone "\r" (so that both passes count the same lines).
-std::string_view next_line(std::string_view text, std::size_t& start) {
-    std::size_t stop = start;
-    while (stop < text.size() && text[stop] != '\n' && text[stop] != '\r') ++stop;
-    const std::string_view line = text.substr(start, stop - start);
-    start = stop;
-    if (start < text.size())
-        start += text[start] == '\r' && start + 1 < text.size() && text[start + 1] == '\n' ? 2 : 1;
-    return line;
-}
-
-/// Counts of the attributes defined so far, which face indices refer to.
-struct AttributeCounts {
-    long positions = 0, texcoords = 0, normals = 0;
-};
-
-class ObjChecker {
-  public:
-    ObjChecker(std::string file) : file_(std::move(file)) {}
-
-    ObjLines check(std::string_view text) {
-        ObjLines lines;
-        std::size_t start = 0;
-        for (line_ = 1; start < text.size(); ++line_) {
-            std::string_view rest = next_line(text, start);
-            const std::string_view keyword = next_token(rest);
-            if (keyword == "v") {
-                numbers(rest, 3, 3, "a vertex needs three coordinates", "vertex coordinate");
-                ++counts_.positions;
-            } else if (keyword == "vt") {
-                numbers(rest, 1, 2, "a texture coordinate needs at least one number",
-                        "texture coordinate");
-                ++counts_.texcoords;
-            } else if (keyword == "vn") {
-                numbers(rest, 3, 3, "a normal needs three numbers", "normal coordinate");
-                ++counts_.normals;
-            } else if (keyword == "f") {
-                face(rest);
-                lines.faces.push_back(line_);
-            }
-        }
-        return lines;
-    }
-
-  private:
-    [[noreturn]] void fail(const std::string& problem) const {
-        throw InputError(file_, "line " + std::to_string(line_), problem);
-    }
-
-    /// Checks the first `checked` numbers of a statement (`required` of them must be there):
-    /// each a plain decimal number, finite, at most limits::kMaxCoordinate in magnitude.
-    void numbers(std::string_view rest, int required, int checked, const char* too_few,
-                 const char* what) const {
-        for (int count = 0; count < checked; ++count) {
-            const std::string_view token = next_token(rest);
-            if (token.empty()) {
-                if (count < required) fail(too_few);
-                return;
-            }
-            const std::string_view digits = token[0] == '+' ? token.substr(1) : token;
-            double x = 0;
-            const auto [end, error] =
-                std::from_chars(digits.data(), digits.data() + digits.size(), x);
-            if (error == std::errc::invalid_argument || end != digits.data() + digits.size())
-                fail(std::string(what) + " " + quote(token) + " is not a number");
-            if (error == std::errc::result_out_of_range || !std::isfinite(x))
-                fail(std::string(what) + " " + quote(token) + " is not finite");
-            if (std::abs(x) > limits::kMaxCoordinate)
-                fail(std::string(what) + " " + quote(token) + " is out of range (|x| > 1e15)");
-        }
-    }
-
-    /// Checks one index of a face corner against the count of what it refers to; OBJ indices
-    /// start at 1 and negative ones count back from the last defined.
-    void index(std::string_view token, std::string_view digits, long count,
-               const char* what) const {
-        long value = 0;
-        const char* first = digits.data() + (!digits.empty() && digits[0] == '+' ? 1 : 0);
-        const auto [end, error] = std::from_chars(first, digits.data() + digits.size(), value);
-        if (digits.empty() || error != std::errc() || end != digits.data() + digits.size())
-            fail("face vertex " + quote(token) + " is not an index");
-        if (value == 0) fail(std::string("face refers to ") + what + " 0 (OBJ indices start at 1)");
-        if (value > count || -value > count)
-            fail(std::string("face refers to ") + what + " " + std::to_string(value) +
-                 " but only " + std::to_string(count) + " are defined before it");
-    }
-
-    void face(std::string_view rest) const {
-        std::size_t corners = 0;
-        for (std::string_view probe = rest; !next_token(probe).empty();) ++corners;
-        // Before anything else looks at the face: counting is linear, triangulating may not be.
-        if (corners > limits::kMaxFaceVertices)
-            fail("a face has " + std::to_string(corners) + " vertices (at most " +
-                 std::to_string(limits::kMaxFaceVertices) + ")");
-        if (corners < 3) fail("a face needs at least three vertices");
-        for (std::string_view token = next_token(rest); !token.empty(); token = next_token(rest)) {
-            // v, v/t, v//n or v/t/n
-            const std::size_t slash1 = token.find('/');
-            const std::size_t slash2 =
-                slash1 == std::string_view::npos ? slash1 : token.find('/', slash1 + 1);
-            if (slash2 != std::string_view::npos && token.find('/', slash2 + 1) != token.npos)
-                fail("face vertex " + quote(token) + " is not an index");
-            index(token, token.substr(0, slash1), counts_.positions, "vertex");
-            if (slash1 == std::string_view::npos) continue;
-            const std::string_view uv = token.substr(slash1 + 1, slash2 - slash1 - 1);
-            if (!uv.empty()) index(token, uv, counts_.texcoords, "texture coordinate");
-            if (slash2 == std::string_view::npos) {
-                if (uv.empty()) fail("face vertex " + quote(token) + " is not an index");
-                continue;
-            }
-            index(token, token.substr(slash2 + 1), counts_.normals, "normal");
-        }
-    }
-
-    std::string file_;
-    int line_ = 0;
-    AttributeCounts counts_;
-};
 
 /// Reads the MTL files an OBJ names, from the OBJ's folder, only if they are plain files of a sane
 /// size (tinyobjloader would open "mtllib /dev/zero" and read it forever).
@@ -215,11 +79,223 @@ Material to_material(const tinyobj::material_t& m, const std::string& file) {
     return out;
 }
 
-/// tinyobjloader's warnings about indices would be silent garbage in the mesh: errors.
-bool is_index_warning(const std::string& line) {
-    return line.find("out of bounds") != std::string::npos ||
-           line.find("invalid vertex index") != std::string::npos;
-}
+/// An input stream over text already in memory: std::istringstream would copy it first.
+class TextStreamBuffer : public std::streambuf {
+  public:
+    explicit TextStreamBuffer(const std::string& text) {
+        // The get area is only read from; std::streambuf has no const form of it.
+        char* begin = const_cast<char*>(text.data());
+        setg(begin, begin, begin + text.size());
+    }
+};
+
+/// The mesh vertex of each distinct (position, normal, texture coordinate) triple of OBJ
+/// indices. Most positions come with one triple only, found by position index in an array; a
+/// hash map holds the others (a position on a crease, say, with one normal per side).
+class VertexIndex {
+  public:
+    struct Key {
+        int v, n, t;
+        bool operator==(const Key&) const = default;
+    };
+
+    void reserve(std::size_t positions) { first_.reserve(positions); }
+
+    /// Called for each position the file defines, in order.
+    void add_position() { first_.push_back({{-1, -1, -1}, 0}); }
+
+    /// The vertex of `key` and true when it is new (then it is `next`), or the one it has.
+    /// key.v must be a position already added.
+    std::pair<std::uint32_t, bool> find_or_add(const Key& key, std::uint32_t next) {
+        auto& [first_key, first_vertex] = first_[std::size_t(key.v)];
+        if (first_key == key) return {first_vertex, false};
+        if (first_key.v < 0) {
+            first_key = key, first_vertex = next;
+            return {next, true};
+        }
+        const auto [it, inserted] = others_.try_emplace(key, next);
+        return {it->second, inserted};
+    }
+
+  private:
+    struct KeyHash {
+        std::size_t operator()(const Key& k) const {
+            return std::hash<std::uint64_t>()((std::uint64_t(std::uint32_t(k.v)) << 32) ^
+                                              (std::uint64_t(std::uint32_t(k.n)) << 16) ^
+                                              std::uint32_t(k.t));
+        }
+    };
+    std::vector<std::pair<Key, std::uint32_t>> first_; ///< by position index; v -1: none yet
+    std::unordered_map<Key, std::uint32_t, KeyHash> others_;
+};
+
+/// Builds the mesh from what tinyobjloader's callbacks hand over, in file order: positions,
+/// normals and texture coordinates as the file defines them, each face fanned into triangles of
+/// mesh vertices as it comes. No face is kept: tinyobjloader's LoadObj would keep each as a
+/// vector of its own (1.3 million allocations for a 1.3M-triangle mesh), then copy them all.
+class ObjBuilder {
+  public:
+    /// `warnings`: where tinyobjloader writes its warnings, so that the builder's come in order.
+    ObjBuilder(std::string file, const ObjLines& lines, Mesh& mesh, std::string& warnings)
+        : file_(std::move(file)), lines_(lines), mesh_(mesh), warnings_(warnings) {
+        positions_.reserve(std::size_t(lines.positions));
+        normals_.reserve(std::size_t(lines.normals));
+        texcoords_.reserve(std::size_t(lines.texcoords));
+        vertex_of_.reserve(std::size_t(lines.positions));
+        // A triangle per face and a vertex per position, as in most meshes; more grow.
+        mesh.triangles.reserve(lines.faces.size());
+        triangle_materials_.reserve(lines.faces.size());
+        mesh.positions.reserve(std::size_t(lines.positions));
+        mesh.normals.reserve(std::size_t(lines.positions));
+        if (lines.texcoords > 0) mesh.uvs.reserve(std::size_t(lines.positions));
+    }
+
+    /// The callbacks, each passed this builder as its user data.
+    static tinyobj::callback_t callbacks() {
+        tinyobj::callback_t c;
+        using tinyobj::real_t;
+        c.vertex_cb = [](void* self, real_t x, real_t y, real_t z, real_t) {
+            of(self).guarded([&](ObjBuilder& b) {
+                b.positions_.emplace_back(x, y, z);
+                b.vertex_of_.add_position();
+            });
+        };
+        c.normal_cb = [](void* self, real_t x, real_t y, real_t z) {
+            of(self).guarded([&](ObjBuilder& b) { b.normals_.emplace_back(x, y, z); });
+        };
+        c.texcoord_cb = [](void* self, real_t u, real_t v, real_t) {
+            of(self).guarded([&](ObjBuilder& b) { b.texcoords_.emplace_back(u, v); });
+        };
+        c.index_cb = [](void* self, tinyobj::index_t* corners, int count) {
+            of(self).guarded([&](ObjBuilder& b) { b.face(corners, std::size_t(count)); });
+        };
+        c.usemtl_cb = [](void* self, const char* name, int) {
+            of(self).guarded([&](ObjBuilder& b) { b.use_material(name); });
+        };
+        c.mtllib_cb = [](void* self, const tinyobj::material_t* materials, int count) {
+            of(self).guarded(
+                [&](ObjBuilder& b) { b.materials_.assign(materials, materials + count); });
+        };
+        return c;
+    }
+
+    /// Throws the first error a callback met, if any.
+    void rethrow_failure() const {
+        if (failure_) std::rethrow_exception(failure_);
+    }
+
+    bool has_normals() const { return !normals_.empty(); }
+    bool has_texcoords() const { return !texcoords_.empty(); }
+    /// The materials of the last `mtllib` (tinyobjloader's list holds every file read so far).
+    const std::vector<tinyobj::material_t>& materials() const { return materials_; }
+    /// The material in force for each triangle of the mesh: an index into materials(), or -1.
+    const std::vector<int>& triangle_materials() const { return triangle_materials_; }
+    std::size_t degenerate() const { return degenerate_; }
+    int first_degenerate_line() const { return first_degenerate_line_; }
+
+  private:
+    static ObjBuilder& of(void* self) { return *static_cast<ObjBuilder*>(self); }
+
+    /// Runs `work` unless a callback has failed already, and keeps what it throws: the
+    /// exception would otherwise have to unwind through tinyobjloader's parser.
+    template <class Work>
+    void guarded(Work&& work) {
+        if (failure_) return;
+        try {
+            work(*this);
+        } catch (...) {
+            failure_ = std::current_exception();
+        }
+    }
+
+    /// `usemtl`, as LoadObj reads it: the name is the statement's first word (tinyobjloader hands
+    /// the callback the rest of the line, trailing blanks and all), and names the first material
+    /// of that name.
+    void use_material(std::string_view rest) {
+        const std::size_t begin = std::min(rest.find_first_not_of(" \t"), rest.size());
+        const std::string_view name =
+            rest.substr(begin, rest.find_first_of(" \t\r", begin) - begin);
+        material_ = -1;
+        for (std::size_t i = 0; i < materials_.size() && material_ < 0; ++i)
+            if (materials_[i].name == name) material_ = int(i);
+        if (material_ < 0)
+            warnings_ += "material [ '" + std::string(name) + "' ] not found in .mtl\n";
+    }
+
+    /// The 0-based index of a 1-based or negative (counting back) OBJ index into `count`
+    /// things, or -1 when it names none of them. Raw 0 is tinyobjloader's "not given".
+    static int resolve(int raw, std::size_t count) {
+        const long index = raw > 0 ? long(raw) - 1 : raw < 0 ? long(count) + raw : -1;
+        return index >= 0 && std::size_t(index) < count ? int(index) : -1;
+    }
+
+    void face(const tinyobj::index_t* raw, std::size_t count) {
+        const std::size_t face = faces_++;
+        vertices_.clear();
+        for (std::size_t c = 0; c < count; ++c) {
+            // The strict pass checked every index; this checks again before anything is
+            // dereferenced, in case the two ever read a line differently.
+            const VertexIndex::Key key{resolve(raw[c].vertex_index, positions_.size()),
+                                       resolve(raw[c].normal_index, normals_.size()),
+                                       resolve(raw[c].texcoord_index, texcoords_.size())};
+            if (key.v < 0 || (raw[c].normal_index != 0 && key.n < 0) ||
+                (raw[c].texcoord_index != 0 && key.t < 0))
+                throw InputError(file_,
+                                 face < lines_.faces.size()
+                                     ? "line " + std::to_string(lines_.faces[face])
+                                     : "face " + std::to_string(face + 1),
+                                 "face refers to a vertex, normal or texture coordinate that does "
+                                 "not exist");
+            vertices_.push_back(key);
+        }
+        for (std::size_t c = 1; c + 1 < count; ++c) {
+            const VertexIndex::Key& a = vertices_[0];
+            const VertexIndex::Key& b = vertices_[c];
+            const VertexIndex::Key& d = vertices_[c + 1];
+            const glm::vec3 area =
+                glm::cross(positions_[std::size_t(b.v)] - positions_[std::size_t(a.v)],
+                           positions_[std::size_t(d.v)] - positions_[std::size_t(a.v)]);
+            if (!(glm::dot(area, area) > 0.0f)) {
+                if (degenerate_++ == 0 && face < lines_.faces.size())
+                    first_degenerate_line_ = lines_.faces[face];
+                continue;
+            }
+            // In turn: the vertices are numbered in the order the file names them.
+            const std::uint32_t va = vertex(a), vb = vertex(b), vd = vertex(d);
+            mesh_.triangles.emplace_back(va, vb, vd);
+            triangle_materials_.push_back(material_);
+        }
+    }
+
+    /// The mesh vertex of a face corner: OBJ indexes positions, normals and texture coordinates
+    /// separately, Embree cannot.
+    std::uint32_t vertex(const VertexIndex::Key& key) {
+        const auto [found, inserted] =
+            vertex_of_.find_or_add(key, std::uint32_t(mesh_.positions.size()));
+        if (inserted) {
+            mesh_.positions.push_back(positions_[std::size_t(key.v)]);
+            mesh_.normals.push_back(key.n >= 0 ? normals_[std::size_t(key.n)] : glm::vec3(0.0f));
+            // Every vertex gets one; load_obj() drops them all when the file has none.
+            mesh_.uvs.push_back(key.t >= 0 ? texcoords_[std::size_t(key.t)] : glm::vec2(0.0f));
+        }
+        return found;
+    }
+
+    std::string file_;
+    const ObjLines& lines_;
+    Mesh& mesh_;
+    std::vector<glm::vec3> positions_, normals_; ///< as the file defines them
+    std::vector<glm::vec2> texcoords_;
+    VertexIndex vertex_of_;
+    std::vector<VertexIndex::Key> vertices_; ///< the current face's corners, resolved
+    std::vector<tinyobj::material_t> materials_;
+    std::vector<int> triangle_materials_;
+    int material_ = -1; ///< the `usemtl` in force
+    std::size_t faces_ = 0, degenerate_ = 0;
+    int first_degenerate_line_ = 0;
+    std::string& warnings_;
+    std::exception_ptr failure_;
+};
 
 } // namespace
 
@@ -241,33 +317,31 @@ ObjMesh load_obj(const std::filesystem::path& path) {
     const std::string file = path.string();
     // One read: both passes see the same bytes, and tinyobjloader never opens the path itself.
     const std::string text = read_input_file(path, limits::kMaxObjFileBytes);
-    const ObjLines lines = ObjChecker(file).check(text);
+    const ObjLines lines = check_obj(file, text);
 
-    tinyobj::attrib_t attrib;
-    std::vector<tinyobj::shape_t> shapes;
-    std::vector<tinyobj::material_t> materials;
+    ObjMesh out;
+    Mesh& mesh = out.mesh;
     std::string warning, error;
+    ObjBuilder builder(file, lines, mesh, warning);
     CheckedMtlReader mtl_reader(path.parent_path());
-    std::istringstream stream(text);
-    const bool parsed = tinyobj::LoadObj(&attrib, &shapes, &materials, &warning, &error, &stream,
-                                         &mtl_reader, /*triangulate=*/false,
-                                         /*default_vcols_fallback=*/false);
+    TextStreamBuffer buffer(text);
+    std::istream stream(&buffer);
+    const bool parsed = tinyobj::LoadObjWithCallback(stream, ObjBuilder::callbacks(), &builder,
+                                                     &mtl_reader, &warning, &error);
     if (!mtl_reader.failure().empty()) throw InputError(file, "", mtl_reader.failure());
+    builder.rethrow_failure();
     if (!parsed) {
         while (!error.empty() && (error.back() == '\n' || error.back() == '\r')) error.pop_back();
         throw InputError(file, "", "cannot parse: " + error);
     }
 
-    ObjMesh out;
     {
         std::istringstream warnings(warning);
-        for (std::string line; std::getline(warnings, line);) {
-            if (line.empty()) continue;
-            if (is_index_warning(line)) throw InputError(file, "", line);
-            out.warnings.push_back(printable(file + ": " + line)); // names come from the file
-        }
+        for (std::string line; std::getline(warnings, line);)
+            if (!line.empty())
+                out.warnings.push_back(printable(file + ": " + line)); // names come from the file
     }
-    for (const tinyobj::material_t& m : materials) {
+    for (const tinyobj::material_t& m : builder.materials()) {
         out.materials.push_back(to_material(m, file));
         // Texture paths in an MTL file are relative to the OBJ's folder (tinyobjloader's
         // search path for the MTL itself).
@@ -275,129 +349,30 @@ ObjMesh load_obj(const std::filesystem::path& path) {
                                             ? std::string()
                                             : (path.parent_path() / m.diffuse_texname).string());
     }
-    const bool has_materials = !out.materials.empty();
-    const std::uint32_t fallback_material = std::uint32_t(out.materials.size());
-    bool uses_fallback = false;
-
-    // Vertices are (position, normal, uv) triples: OBJ indexes them separately, Embree cannot.
-    Mesh& mesh = out.mesh;
-    const bool has_normals = !attrib.normals.empty();
-    const bool has_uvs = !attrib.texcoords.empty();
-    struct Key {
-        int v, n, t;
-        bool operator==(const Key&) const = default;
-    };
-    struct KeyHash {
-        std::size_t operator()(const Key& k) const {
-            return std::hash<std::uint64_t>()((std::uint64_t(std::uint32_t(k.v)) << 32) ^
-                                              (std::uint64_t(std::uint32_t(k.n)) << 16) ^
-                                              std::uint32_t(k.t));
+    if (!out.materials.empty()) {
+        const std::uint32_t fallback_material = std::uint32_t(out.materials.size());
+        bool uses_fallback = false;
+        mesh.materials.reserve(mesh.triangles.size());
+        for (const int id : builder.triangle_materials()) {
+            const bool valid = id >= 0 && std::size_t(id) < out.materials.size();
+            uses_fallback |= !valid;
+            mesh.materials.push_back(valid ? std::uint32_t(id) : fallback_material);
         }
-    };
-    std::unordered_map<Key, std::uint32_t, KeyHash> vertex_of;
-    const auto vertex = [&](const tinyobj::index_t& index) -> std::uint32_t {
-        const bool with_normal = has_normals && index.normal_index >= 0;
-        const bool with_uv = has_uvs && index.texcoord_index >= 0;
-        // Found by fuzz_obj: the line check covers positions only, and tinyobjloader passes on
-        // normal and texture indices beyond what the file defines.
-        if (with_normal && std::size_t(index.normal_index) >= attrib.normals.size() / 3)
-            throw InputError(file, "",
-                             "a face refers to normal " + std::to_string(index.normal_index + 1) +
-                                 " but only " + std::to_string(attrib.normals.size() / 3) +
-                                 " are defined");
-        if (with_uv && std::size_t(index.texcoord_index) >= attrib.texcoords.size() / 2)
-            throw InputError(file, "",
-                             "a face refers to texture coordinate " +
-                                 std::to_string(index.texcoord_index + 1) + " but only " +
-                                 std::to_string(attrib.texcoords.size() / 2) + " are defined");
-        const Key key{index.vertex_index, with_normal ? index.normal_index : -1,
-                      with_uv ? index.texcoord_index : -1};
-        const auto [it, inserted] =
-            vertex_of.try_emplace(key, std::uint32_t(mesh.positions.size()));
-        if (inserted) {
-            const float* p = &attrib.vertices[3 * std::size_t(index.vertex_index)];
-            mesh.positions.emplace_back(p[0], p[1], p[2]);
-            if (with_normal) {
-                const float* n = &attrib.normals[3 * std::size_t(index.normal_index)];
-                mesh.normals.emplace_back(n[0], n[1], n[2]);
-            } else {
-                mesh.normals.emplace_back(0.0f);
-            }
-            if (has_uvs) {
-                const float* t =
-                    with_uv ? &attrib.texcoords[2 * std::size_t(index.texcoord_index)] : nullptr;
-                mesh.uvs.emplace_back(t ? t[0] : 0.0f, t ? t[1] : 0.0f);
-            }
-        }
-        return it->second;
-    };
-
-    std::size_t face = 0, degenerate = 0;
-    int first_degenerate_line = 0;
-    // The strict pass checked every index; this checks again what tinyobjloader returned before
-    // anything is dereferenced, in case the two ever read a line differently.
-    const auto check_corner = [&](const tinyobj::index_t& index) {
-        const auto inside = [](int i, std::size_t size, std::size_t stride) {
-            return i >= 0 && std::size_t(i) < size / stride;
-        };
-        const bool valid =
-            inside(index.vertex_index, attrib.vertices.size(), 3) &&
-            (index.normal_index < 0 || inside(index.normal_index, attrib.normals.size(), 3)) &&
-            (index.texcoord_index < 0 || inside(index.texcoord_index, attrib.texcoords.size(), 2));
-        if (!valid)
-            throw InputError(file,
-                             face < lines.faces.size() ? "line " + std::to_string(lines.faces[face])
-                                                       : "face " + std::to_string(face + 1),
-                             "face refers to a vertex, normal or texture coordinate that does "
-                             "not exist");
-    };
-    for (const tinyobj::shape_t& shape : shapes) {
-        std::size_t offset = 0;
-        for (std::size_t f = 0; f < shape.mesh.num_face_vertices.size(); ++f, ++face) {
-            const std::size_t corners = shape.mesh.num_face_vertices[f];
-            if (offset + corners > shape.mesh.indices.size())
-                throw InputError(file, "", "face " + std::to_string(face + 1) + " is truncated");
-            for (std::size_t c = 0; c < corners; ++c) check_corner(shape.mesh.indices[offset + c]);
-            const int material_id =
-                shape.mesh.material_ids.empty() ? -1 : shape.mesh.material_ids[f];
-            for (std::size_t c = 1; c + 1 < corners; ++c) {
-                const tinyobj::index_t& a = shape.mesh.indices[offset];
-                const tinyobj::index_t& b = shape.mesh.indices[offset + c];
-                const tinyobj::index_t& d = shape.mesh.indices[offset + c + 1];
-                const float* pa = &attrib.vertices[3 * std::size_t(a.vertex_index)];
-                const float* pb = &attrib.vertices[3 * std::size_t(b.vertex_index)];
-                const float* pd = &attrib.vertices[3 * std::size_t(d.vertex_index)];
-                const glm::vec3 area =
-                    glm::cross(glm::vec3(pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]),
-                               glm::vec3(pd[0] - pa[0], pd[1] - pa[1], pd[2] - pa[2]));
-                if (!(glm::dot(area, area) > 0.0f)) {
-                    if (degenerate++ == 0 && face < lines.faces.size())
-                        first_degenerate_line = lines.faces[face];
-                    continue;
-                }
-                mesh.triangles.emplace_back(vertex(a), vertex(b), vertex(d));
-                if (has_materials) {
-                    const bool valid =
-                        material_id >= 0 && std::size_t(material_id) < out.materials.size();
-                    uses_fallback |= !valid;
-                    mesh.materials.push_back(valid ? std::uint32_t(material_id)
-                                                   : fallback_material);
-                }
-            }
-            offset += corners;
+        if (uses_fallback) {
+            out.material_textures.emplace_back();
+            out.materials.push_back(Material{"default", glm::vec3(0.8f), glm::vec3(0.0f), 32.0f});
         }
     }
-    if (degenerate > 0)
+    if (const std::size_t degenerate = builder.degenerate(); degenerate > 0)
         out.warnings.push_back(file + ": dropped " + std::to_string(degenerate) +
                                " degenerate triangle" + (degenerate > 1 ? "s" : "") +
                                " (zero area; the first at line " +
-                               std::to_string(first_degenerate_line) + ")");
+                               std::to_string(builder.first_degenerate_line()) + ")");
     if (mesh.triangles.empty()) throw InputError(file, "", "the file has no usable triangles");
-    if (uses_fallback) out.material_textures.emplace_back();
-    if (uses_fallback)
-        out.materials.push_back(Material{"default", glm::vec3(0.8f), glm::vec3(0.0f), 32.0f});
+    if (!builder.has_texcoords()) std::vector<glm::vec2>().swap(mesh.uvs);
 
     // Smooth normals where the file gave none.
+    const bool has_normals = builder.has_normals();
     bool missing_normals = !has_normals;
     if (has_normals)
         for (const glm::vec3& n : mesh.normals) missing_normals |= glm::dot(n, n) == 0.0f;

@@ -5,8 +5,10 @@
 #include "io/obj_loader.h"
 #include "io/scene_loader.h"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include <catch2/catch.hpp>
 
@@ -178,6 +180,57 @@ TEST_CASE("OBJ polygons, normals and MTL materials", "[scene][obj]") {
     CHECK(s.materials[s.objects[0].mesh.materials[2]].name == "blue");
     CHECK(s.objects[1].mesh.materials.empty());
     CHECK(s.materials[s.objects[1].material].name == "m");
+}
+
+TEST_CASE("OBJ corners: one vertex per distinct index triple, however the file writes it",
+          "[scene][obj]") {
+    kScratch.write("two.mtl", "newmtl red\nKd 0.8 0.1 0.1\nnewmtl blue\nKd 0.1 0.1 0.8\n");
+    const auto path = kScratch.write(
+        "corners.obj",
+        "mtllib two.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 1\nvn 1 0 0\n"
+        "vt 0 0\nvt 1 1\n"
+        "f 1 2 3\n"                // before any usemtl: the default material
+        "usemtl blue  \t\n"        // the name is the first word, as LoadObj reads it
+        "f -4/1/1 -2/2/1 -1/1/1\n" // counting back from the 4th position: 1, 3 and 4
+        "f 1/1/2 3/2/1 4/1/1\n"    // position 1 again with another normal; 3 and 4 shared
+        "usemtl green\n"           // not in the MTL file: a warning, the default material
+        "f 1 2 4\n");              // positions 1 and 2 as in the first face
+    const ObjMesh obj = load_obj(path);
+    const Mesh& mesh = obj.mesh;
+    CHECK(mesh.triangles == std::vector<glm::uvec3>{{0, 1, 2}, {3, 4, 5}, {6, 4, 5}, {0, 1, 7}});
+    REQUIRE(mesh.positions.size() == 8);
+    const std::vector<glm::vec3> positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 0, 0},
+                                              {1, 1, 0}, {0, 1, 0}, {0, 0, 0}, {0, 1, 0}};
+    CHECK(mesh.positions == positions);
+    // The file's normals where a corner names one, the faces' smooth normal elsewhere.
+    REQUIRE(mesh.normals.size() == 8);
+    CHECK(mesh.normals[3] == glm::vec3(0, 0, 1));
+    CHECK(mesh.normals[6] == glm::vec3(1, 0, 0));
+    CHECK(mesh.normals[0] == glm::vec3(0, 0, 1));
+    REQUIRE(mesh.uvs.size() == 8);
+    CHECK(mesh.uvs[4] == glm::vec2(1, 1));
+    CHECK(mesh.uvs[5] == glm::vec2(0, 0));
+    REQUIRE(obj.materials.size() == 3);
+    CHECK(obj.materials[2].name == "default");
+    CHECK(mesh.materials == std::vector<std::uint32_t>{2, 1, 1, 2});
+    REQUIRE(obj.warnings.size() == 1);
+    CHECK_THAT(obj.warnings[0], Contains("corners.obj: material [ 'green' ] not found"));
+
+    // A polygon of more than 255 corners is fanned whole (tinyobjloader's LoadObj counts a
+    // face's corners in a byte: it made 42 triangles of this one).
+    std::ostringstream polygon;
+    for (int i = 0; i < 300; ++i) {
+        const double angle = 2.0 * 3.14159265358979 * i / 300;
+        polygon << "v " << std::cos(angle) << ' ' << std::sin(angle) << " 0\n";
+    }
+    polygon << 'f';
+    for (int i = 1; i <= 300; ++i) polygon << ' ' << i;
+    polygon << '\n';
+    CHECK(load_obj(kScratch.write("polygon.obj", polygon.str())).mesh.triangles.size() == 298);
+
+    // A file without texture coordinates gives a mesh without them.
+    CHECK(load_obj(kScratch.write("plain.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"))
+              .mesh.uvs.empty());
 }
 
 TEST_CASE("textures: JSON and MTL maps load, a missing file names the material and the path",

@@ -1,0 +1,154 @@
+#include "io/obj_checker.h"
+
+#include "io/input_error.h"
+#include "io/input_limits.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+
+namespace inkgrid {
+
+namespace {
+
+/// Splits off the next whitespace-separated token of `rest`.
+std::string_view next_token(std::string_view& rest) {
+    std::size_t begin = 0;
+    while (begin < rest.size() && (rest[begin] == ' ' || rest[begin] == '\t')) ++begin;
+    std::size_t end = begin;
+    while (end < rest.size() && rest[end] != ' ' && rest[end] != '\t') ++end;
+    const std::string_view token = rest.substr(begin, end - begin);
+    rest.remove_prefix(end);
+    return token;
+}
+
+/// The next line of `text` from `start`, ended as tinyobjloader ends lines: "\n", "\r\n" or a
+/// lone "\r" (so that both passes count the same lines).
+std::string_view next_line(std::string_view text, std::size_t& start) {
+    std::size_t stop = start;
+    while (stop < text.size() && text[stop] != '\n' && text[stop] != '\r') ++stop;
+    const std::string_view line = text.substr(start, stop - start);
+    start = stop;
+    if (start < text.size())
+        start += text[start] == '\r' && start + 1 < text.size() && text[start + 1] == '\n' ? 2 : 1;
+    return line;
+}
+
+/// Counts of the attributes defined so far, which face indices refer to.
+struct AttributeCounts {
+    long positions = 0, texcoords = 0, normals = 0;
+};
+
+class ObjChecker {
+  public:
+    ObjChecker(std::string file) : file_(std::move(file)) {}
+
+    ObjLines check(std::string_view text) {
+        ObjLines lines;
+        std::size_t start = 0;
+        for (line_ = 1; start < text.size(); ++line_) {
+            std::string_view rest = next_line(text, start);
+            const std::string_view keyword = next_token(rest);
+            if (keyword == "v") {
+                numbers(rest, 3, 3, "a vertex needs three coordinates", "vertex coordinate");
+                ++counts_.positions;
+            } else if (keyword == "vt") {
+                numbers(rest, 1, 2, "a texture coordinate needs at least one number",
+                        "texture coordinate");
+                ++counts_.texcoords;
+            } else if (keyword == "vn") {
+                numbers(rest, 3, 3, "a normal needs three numbers", "normal coordinate");
+                ++counts_.normals;
+            } else if (keyword == "f") {
+                face(rest);
+                lines.faces.push_back(line_);
+            }
+        }
+        lines.positions = counts_.positions;
+        lines.texcoords = counts_.texcoords;
+        lines.normals = counts_.normals;
+        return lines;
+    }
+
+  private:
+    [[noreturn]] void fail(const std::string& problem) const {
+        throw InputError(file_, "line " + std::to_string(line_), problem);
+    }
+
+    /// Checks the first `checked` numbers of a statement (`required` of them must be there):
+    /// each a plain decimal number, finite, at most limits::kMaxCoordinate in magnitude.
+    void numbers(std::string_view rest, int required, int checked, const char* too_few,
+                 const char* what) const {
+        for (int count = 0; count < checked; ++count) {
+            const std::string_view token = next_token(rest);
+            if (token.empty()) {
+                if (count < required) fail(too_few);
+                return;
+            }
+            const std::string_view digits = token[0] == '+' ? token.substr(1) : token;
+            double x = 0;
+            const auto [end, error] =
+                std::from_chars(digits.data(), digits.data() + digits.size(), x);
+            if (error == std::errc::invalid_argument || end != digits.data() + digits.size())
+                fail(std::string(what) + " " + quote(token) + " is not a number");
+            if (error == std::errc::result_out_of_range || !std::isfinite(x))
+                fail(std::string(what) + " " + quote(token) + " is not finite");
+            if (std::abs(x) > limits::kMaxCoordinate)
+                fail(std::string(what) + " " + quote(token) + " is out of range (|x| > 1e15)");
+        }
+    }
+
+    /// Checks one index of a face corner against the count of what it refers to; OBJ indices
+    /// start at 1 and negative ones count back from the last defined.
+    void index(std::string_view token, std::string_view digits, long count,
+               const char* what) const {
+        long value = 0;
+        const char* first = digits.data() + (!digits.empty() && digits[0] == '+' ? 1 : 0);
+        const auto [end, error] = std::from_chars(first, digits.data() + digits.size(), value);
+        if (digits.empty() || error != std::errc() || end != digits.data() + digits.size())
+            fail("face vertex " + quote(token) + " is not an index");
+        if (value == 0) fail(std::string("face refers to ") + what + " 0 (OBJ indices start at 1)");
+        if (value > count || -value > count)
+            fail(std::string("face refers to ") + what + " " + std::to_string(value) +
+                 " but only " + std::to_string(count) + " are defined before it");
+    }
+
+    void face(std::string_view rest) const {
+        std::size_t corners = 0;
+        for (std::string_view probe = rest; !next_token(probe).empty();) ++corners;
+        // Before anything else looks at the face: counting is linear, triangulating may not be.
+        if (corners > limits::kMaxFaceVertices)
+            fail("a face has " + std::to_string(corners) + " vertices (at most " +
+                 std::to_string(limits::kMaxFaceVertices) + ")");
+        if (corners < 3) fail("a face needs at least three vertices");
+        for (std::string_view token = next_token(rest); !token.empty(); token = next_token(rest)) {
+            // v, v/t, v//n or v/t/n
+            const std::size_t slash1 = token.find('/');
+            const std::size_t slash2 =
+                slash1 == std::string_view::npos ? slash1 : token.find('/', slash1 + 1);
+            if (slash2 != std::string_view::npos && token.find('/', slash2 + 1) != token.npos)
+                fail("face vertex " + quote(token) + " is not an index");
+            index(token, token.substr(0, slash1), counts_.positions, "vertex");
+            if (slash1 == std::string_view::npos) continue;
+            const std::string_view uv = token.substr(slash1 + 1, slash2 - slash1 - 1);
+            if (!uv.empty()) index(token, uv, counts_.texcoords, "texture coordinate");
+            if (slash2 == std::string_view::npos) {
+                if (uv.empty()) fail("face vertex " + quote(token) + " is not an index");
+                continue;
+            }
+            index(token, token.substr(slash2 + 1), counts_.normals, "normal");
+        }
+    }
+
+    std::string file_;
+    int line_ = 0;
+    AttributeCounts counts_;
+};
+
+} // namespace
+
+ObjLines check_obj(const std::string& file, std::string_view text) {
+    return ObjChecker(file).check(text);
+}
+
+} // namespace inkgrid
