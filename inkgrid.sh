@@ -55,7 +55,7 @@ build() {
 }
 
 # malloc asks the kernel for transparent huge pages (glibc 2.35 and later): the 1.3M-triangle
-# OBJ then loads and builds in 1.6 s instead of 2.4, its page faults 13,000 instead of 138,000.
+# OBJ then loads and builds in 1.0 to 1.1 s instead of 1.3 to 1.7 (docs/benchmarks.md).
 # glibc reads this only as a program starts, so it is set here for the programs run below.
 with_huge_pages() {
   export GLIBC_TUNABLES="glibc.malloc.hugetlb=1${GLIBC_TUNABLES:+:$GLIBC_TUNABLES}"
