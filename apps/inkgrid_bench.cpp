@@ -48,6 +48,7 @@ void reset_peak_memory() {
     std::ofstream("/proc/self/clear_refs") << "5";
 }
 
+/// The median, least and greatest of a set of measurements (frame times, speed-ups).
 struct Timing {
     double median = 0, min = 0, max = 0;
 };
@@ -72,7 +73,7 @@ struct Result {
     long long primary = 0, shadow = 0, probe = 0;
     double mrays = 0, raw16_mrays = 0, raw8_mrays = 0, raw1_mrays = 0;
     double unshaded_s = 0; ///< frame time with ray set-up and tracing but no shading
-    double speedup = 0;
+    Timing speedup;        ///< over the rounds, each round's own one-thread / N-thread time
     long long peak_bytes = 0, bytes_per_triangle = 0, load_peak_bytes = 0;
 };
 
@@ -169,7 +170,7 @@ Result run(const Workload& w, int threads, int warmup, int frames) {
         std::vector<double> speedups;
         for (std::size_t i = 0; i < m[kShaded].frame.size(); ++i)
             speedups.push_back(m[kOneThread].frame[i] / m[kShaded].frame[i]);
-        r.speedup = summarise(speedups).median;
+        r.speedup = summarise(speedups);
     }
     // Allocator noise can leave a small scene below the baseline: that reads as 0.
     r.peak_bytes = std::max(0LL, status_bytes("VmHWM") - baseline);
@@ -208,7 +209,7 @@ void print_row(const Result& r) {
                 "%8.1f %6lld %8.1f %11.1f\n",
                 r.name.c_str(), size, r.spp, r.triangles, r.load_s, r.build_s, timing, rays,
                 r.mrays, r.raw16_mrays, r.raw8_mrays, r.raw1_mrays, r.mrays / fastest_raw(r),
-                r.speedup, double(r.peak_bytes) / 1048576.0, r.bytes_per_triangle,
+                r.speedup.median, double(r.peak_bytes) / 1048576.0, r.bytes_per_triangle,
                 double(r.load_peak_bytes) / 1048576.0, r.unshaded_s * 1e3);
     std::fflush(stdout);
 }
@@ -305,7 +306,9 @@ nlohmann::json to_json(const Result& r) {
             {"raw_single_mrays_per_second", r.raw1_mrays},
             {"unshaded_frame_seconds", r.unshaded_s},
             {"ratio_to_fastest_raw", r.mrays / fastest_raw(r)},
-            {"speedup_1_to_2_threads", r.speedup},
+            {"speedup_1_to_2_threads", r.speedup.median},
+            // The rounds' spread: on a shared machine it shows how far to trust the median.
+            {"speedup_1_to_2_threads_rounds", timing(r.speedup)},
             {"peak_resident_bytes", r.peak_bytes},
             {"load_peak_resident_bytes", r.load_peak_bytes},
             {"bytes_per_triangle", r.bytes_per_triangle}};

@@ -66,6 +66,13 @@ TEST_CASE("bench: --json holds every measured workload's figures", "[bench]") {
     const double ratio = row.at("ratio_to_fastest_raw").get<double>();
     CHECK(ratio > 0.0);
     CHECK(ratio < 1.5);
+    // One measured round: its speed-up is the median, the least and the greatest.
+    const double speedup = row.at("speedup_1_to_2_threads").get<double>();
+    CHECK(speedup > 0.0);
+    const nlohmann::json& rounds = row.at("speedup_1_to_2_threads_rounds");
+    CHECK(rounds.at("median").get<double>() == speedup);
+    CHECK(rounds.at("min").get<double>() == speedup);
+    CHECK(rounds.at("max").get<double>() == speedup);
     for (const auto& entry : std::filesystem::directory_iterator(scratch.path()))
         CHECK_THAT(entry.path().filename().string(), !Contains(".tmp"));
 }
