@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <limits>
 #include <system_error>
 
 namespace inkgrid {
@@ -45,12 +46,16 @@ std::string read_input_file(const std::filesystem::path& path, std::uintmax_t ma
     // some (in /proc) say they are empty and are not.
     // The string is sized once from the size just checked (a 50 MB OBJ appended 64 KB at a time
     // was copied and faulted in again at every doubling), then grows only if the file did.
+    // A byte past the limit tells a file too large.
+    const std::uintmax_t limit =
+        max_bytes < std::numeric_limits<std::uintmax_t>::max() ? max_bytes + 1 : max_bytes;
     std::error_code ec;
     const std::uintmax_t expected = std::filesystem::file_size(path, ec);
-    std::string text(ec ? 0 : std::min(expected, max_bytes) + 1, '\0');
+    std::string text(ec ? 0 : std::min(expected + 1, limit), '\0');
     std::size_t size = 0;
     while (true) {
-        if (size == text.size()) text.resize(std::max<std::size_t>(2 * size, 1 << 16));
+        if (size == text.size())
+            text.resize(std::min<std::uintmax_t>(std::max<std::size_t>(2 * size, 1 << 16), limit));
         in.read(text.data() + size, std::streamsize(text.size() - size));
         size += std::size_t(in.gcount());
         if (size > max_bytes)

@@ -3,6 +3,7 @@
 // the triangles it would ignore, and messages that stay one printable line.
 #include "io/image_file.h"
 #include "io/input_error.h"
+#include "io/input_file.h"
 #include "io/obj_loader.h"
 #include "io/printable_text.h"
 #include "io/scene_loader.h"
@@ -150,6 +151,17 @@ TEST_CASE("OBJ: every index, coordinate and face size is checked", "[validation]
     // Lines end at "\n", "\r\n" or a lone "\r", as tinyobjloader counts them.
     CHECK_THAT(obj_error("v 0 0 0\r\nv 1 0 0\rv 0 1 0\nf 1 2 4\n"),
                Contains("line 4: face refers to vertex 4"));
+}
+
+TEST_CASE("input files: read whole, and refused past the limit while reading", "[validation]") {
+    const auto path = kScratch.write("exact.txt", std::string(100000, 'x'));
+    CHECK(read_input_file(path, 100000) == std::string(100000, 'x'));
+    CHECK_THAT(inkgrid::test::input_error_of([&] { read_input_file(path, 99999); }),
+               Contains("exact.txt: too large: 100000 bytes (at most 99999)"));
+    // A file in /proc says it is empty and is not: the limit holds as it is read.
+    CHECK_THAT(read_input_file("/proc/self/status", 1 << 20), Contains("Name:"));
+    CHECK_THAT(inkgrid::test::input_error_of([] { read_input_file("/proc/self/status", 10); }),
+               Contains("/proc/self/status: too large: more than 10 bytes"));
 }
 
 TEST_CASE("OBJ: MTL files are opened only when they are plain files, and checked",
