@@ -73,7 +73,11 @@ struct Result {
     long long primary = 0, shadow = 0, probe = 0;
     double mrays = 0, raw16_mrays = 0, raw8_mrays = 0, raw1_mrays = 0;
     double unshaded_s = 0; ///< frame time with ray set-up and tracing but no shading
-    Timing speedup;        ///< over the rounds, each round's own one-thread / N-thread time
+    double unshaded_1thread_s = 0;
+    Timing speedup; ///< over the rounds, each round's own one-thread / N-thread time
+    /// The same for the unshaded frame: the machine's own speed-up on the same rays and set-up,
+    /// measured in the same rounds, against which the renderer's can be judged.
+    Timing unshaded_speedup;
     long long peak_bytes = 0, bytes_per_triangle = 0, load_peak_bytes = 0;
 };
 
@@ -136,8 +140,9 @@ Result run(const Workload& w, int threads, int warmup, int frames) {
     // thread (with --threads 1, a second measurement of the same); then the limit: the same rays,
     // timed inside Embree's calls only (no ray set-up, no shading), in 16-ray packets, in their
     // 8-ray halves and one at a time. The unshaded frame is the raw configuration that calls
-    // Embree as the renderer does.
-    enum { kShaded, kOneThread, kRaw16, kRaw8, kRaw1, kConfigurations };
+    // Embree as the renderer does; it runs on one thread too, as the speed-up's control, right
+    // after the 16-ray packets (the unshaded frame where the CPU has 16-wide kernels).
+    enum { kShaded, kOneThread, kRaw1, kRaw8, kRaw16, kUnshadedOneThread, kConfigurations };
     std::vector<Measurement> m(kConfigurations);
     for (Measurement& each : m) each.scene = &scene, each.prepared = &embree;
     m[kShaded].options.threads = threads;
@@ -149,6 +154,9 @@ Result run(const Workload& w, int threads, int warmup, int frames) {
     m[kRaw16].options.packet_call = PacketCall::sixteen;
     m[kRaw8].options.packet_call = PacketCall::eight;
     m[kRaw1].options.packet_call = PacketCall::single;
+    const int native = embree.native_packet_call() == PacketCall::eight ? kRaw8 : kRaw16;
+    m[kUnshadedOneThread].options = m[native].options;
+    m[kUnshadedOneThread].options.threads = 1;
     measure_in_turns(m, warmup, frames);
 
     r.render = summarise(m[kShaded].frame);
@@ -162,15 +170,19 @@ Result run(const Workload& w, int threads, int warmup, int frames) {
     r.raw16_mrays = raw_mrays(kRaw16);
     r.raw8_mrays = raw_mrays(kRaw8);
     r.raw1_mrays = raw_mrays(kRaw1);
-    const int native = embree.native_packet_call() == PacketCall::eight ? kRaw8 : kRaw16;
     r.unshaded_s = summarise(m[native].frame).median;
     if (threads > 1) {
         r.render_1thread = summarise(m[kOneThread].frame);
-        // The median of each round's own ratio: the two frames of a round ran back to back.
-        std::vector<double> speedups;
-        for (std::size_t i = 0; i < m[kShaded].frame.size(); ++i)
-            speedups.push_back(m[kOneThread].frame[i] / m[kShaded].frame[i]);
-        r.speedup = summarise(speedups);
+        r.unshaded_1thread_s = summarise(m[kUnshadedOneThread].frame).median;
+        // The median of each round's own ratio: the two frames of a round ran close together.
+        const auto speedup = [&](int one_thread, int many) {
+            std::vector<double> speedups;
+            for (std::size_t i = 0; i < m[many].frame.size(); ++i)
+                speedups.push_back(m[one_thread].frame[i] / m[many].frame[i]);
+            return summarise(speedups);
+        };
+        r.speedup = speedup(kOneThread, kShaded);
+        r.unshaded_speedup = speedup(kUnshadedOneThread, native);
     }
     // Allocator noise can leave a small scene below the baseline: that reads as 0.
     r.peak_bytes = std::max(0LL, status_bytes("VmHWM") - baseline);
@@ -192,10 +204,11 @@ PacketCall fastest_call(const Result& r) {
 }
 
 void print_header() {
-    std::printf("%-18s %9s %4s %9s %7s %7s %22s %20s %8s %8s %8s %8s %6s %6s %8s %6s %8s %11s\n",
-                "workload", "size", "spp", "triangles", "load s", "build s",
-                "render ms med [min-max]", "M rays prim/shad/prb", "Mrays/s", "raw16", "raw8",
-                "raw1", "ratio", "1->2", "peak MB", "B/tri", "load MB", "unshaded ms");
+    std::printf(
+        "%-18s %9s %4s %9s %7s %7s %22s %20s %8s %8s %8s %8s %6s %6s %8s %6s %8s %11s %9s\n",
+        "workload", "size", "spp", "triangles", "load s", "build s", "render ms med [min-max]",
+        "M rays prim/shad/prb", "Mrays/s", "raw16", "raw8", "raw1", "ratio", "1->2", "peak MB",
+        "B/tri", "load MB", "unshaded ms", "unsh 1->2");
 }
 
 void print_row(const Result& r) {
@@ -206,11 +219,12 @@ void print_row(const Result& r) {
     std::snprintf(rays, sizeof rays, "%.2f/%.2f/%.2f", double(r.primary) * 1e-6,
                   double(r.shadow) * 1e-6, double(r.probe) * 1e-6);
     std::printf("%-18s %9s %4d %9lld %7.3f %7.3f %22s %20s %8.1f %8.1f %8.1f %8.1f %6.2f %6.2f "
-                "%8.1f %6lld %8.1f %11.1f\n",
+                "%8.1f %6lld %8.1f %11.1f %9.2f\n",
                 r.name.c_str(), size, r.spp, r.triangles, r.load_s, r.build_s, timing, rays,
                 r.mrays, r.raw16_mrays, r.raw8_mrays, r.raw1_mrays, r.mrays / fastest_raw(r),
                 r.speedup.median, double(r.peak_bytes) / 1048576.0, r.bytes_per_triangle,
-                double(r.load_peak_bytes) / 1048576.0, r.unshaded_s * 1e3);
+                double(r.load_peak_bytes) / 1048576.0, r.unshaded_s * 1e3,
+                r.unshaded_speedup.median);
     std::fflush(stdout);
 }
 
@@ -305,10 +319,15 @@ nlohmann::json to_json(const Result& r) {
             {"raw_packet8_mrays_per_second", r.raw8_mrays},
             {"raw_single_mrays_per_second", r.raw1_mrays},
             {"unshaded_frame_seconds", r.unshaded_s},
+            {"unshaded_frame_seconds_1_thread", r.unshaded_1thread_s},
             {"ratio_to_fastest_raw", r.mrays / fastest_raw(r)},
             {"speedup_1_to_2_threads", r.speedup.median},
             // The rounds' spread: on a shared machine it shows how far to trust the median.
             {"speedup_1_to_2_threads_rounds", timing(r.speedup)},
+            // The control: the unshaded frame's speed-up in the same rounds. A machine that
+            // withholds its second core slows both alike; shading that scales worse than
+            // tracing shows as a gap between the two.
+            {"unshaded_speedup_1_to_2_threads_rounds", timing(r.unshaded_speedup)},
             {"peak_resident_bytes", r.peak_bytes},
             {"load_peak_resident_bytes", r.load_peak_bytes},
             {"bytes_per_triangle", r.bytes_per_triangle}};

@@ -66,13 +66,25 @@ TEST_CASE("bench: --json holds every measured workload's figures", "[bench]") {
     const double ratio = row.at("ratio_to_fastest_raw").get<double>();
     CHECK(ratio > 0.0);
     CHECK(ratio < 1.5);
-    // One measured round: its speed-up is the median, the least and the greatest.
-    const double speedup = row.at("speedup_1_to_2_threads").get<double>();
-    CHECK(speedup > 0.0);
-    const nlohmann::json& rounds = row.at("speedup_1_to_2_threads_rounds");
-    CHECK(rounds.at("median").get<double>() == speedup);
-    CHECK(rounds.at("min").get<double>() == speedup);
-    CHECK(rounds.at("max").get<double>() == speedup);
+    // One measured round: its speed-up is the median, the least and the greatest, and it is the
+    // round's one-thread time over its two-thread time; the same for the unshaded control.
+    const auto check_speedup = [&](const char* key, double one_thread, double two_threads) {
+        INFO(key);
+        const nlohmann::json& rounds = row.at(key);
+        const double speedup = rounds.at("median").get<double>();
+        CHECK(speedup == Approx(one_thread / two_threads).epsilon(1e-12));
+        CHECK(rounds.at("min").get<double>() == speedup);
+        CHECK(rounds.at("max").get<double>() == speedup);
+    };
+    const double shaded_1 = row.at("render_seconds_1_thread").at("median").get<double>();
+    const double shaded_2 = row.at("render_seconds").at("median").get<double>();
+    CHECK(row.at("speedup_1_to_2_threads").get<double>() == Approx(shaded_1 / shaded_2));
+    check_speedup("speedup_1_to_2_threads_rounds", shaded_1, shaded_2);
+    const double unshaded_1 = row.at("unshaded_frame_seconds_1_thread").get<double>();
+    const double unshaded_2 = row.at("unshaded_frame_seconds").get<double>();
+    CHECK(unshaded_1 > 0.0);
+    CHECK(unshaded_2 > 0.0);
+    check_speedup("unshaded_speedup_1_to_2_threads_rounds", unshaded_1, unshaded_2);
     for (const auto& entry : std::filesystem::directory_iterator(scratch.path()))
         CHECK_THAT(entry.path().filename().string(), !Contains(".tmp"));
 }
