@@ -78,6 +78,7 @@ struct Result {
     /// The same for the unshaded frame: the machine's own speed-up on the same rays and set-up,
     /// measured in the same rounds, against which the renderer's can be judged.
     Timing unshaded_speedup;
+    bool has_speedup = false; ///< false with --threads 1, which has nothing to scale to
     long long peak_bytes = 0, bytes_per_triangle = 0, load_peak_bytes = 0;
 };
 
@@ -181,6 +182,7 @@ Result run(const Workload& w, int threads, int warmup, int frames) {
                 speedups.push_back(m[one_thread].frame[i] / m[many].frame[i]);
             return summarise(speedups);
         };
+        r.has_speedup = true;
         r.speedup = speedup(kOneThread, kShaded);
         r.unshaded_speedup = speedup(kUnshadedOneThread, native);
     }
@@ -211,6 +213,14 @@ void print_header() {
         "B/tri", "load MB", "unshaded ms", "unsh 1->2");
 }
 
+/// A speed-up for the table: "-" where none was measured.
+std::string speedup_text(const Result& r, const Timing& speedup) {
+    if (!r.has_speedup) return "-";
+    char text[16];
+    std::snprintf(text, sizeof text, "%.2f", speedup.median);
+    return text;
+}
+
 void print_row(const Result& r) {
     char size[32], timing[48], rays[64];
     std::snprintf(size, sizeof size, "%dx%d", r.width, r.height);
@@ -218,13 +228,13 @@ void print_row(const Result& r) {
                   r.render.min * 1e3, r.render.max * 1e3);
     std::snprintf(rays, sizeof rays, "%.2f/%.2f/%.2f", double(r.primary) * 1e-6,
                   double(r.shadow) * 1e-6, double(r.probe) * 1e-6);
-    std::printf("%-18s %9s %4d %9lld %7.3f %7.3f %22s %20s %8.1f %8.1f %8.1f %8.1f %6.2f %6.2f "
-                "%8.1f %6lld %8.1f %11.1f %9.2f\n",
+    std::printf("%-18s %9s %4d %9lld %7.3f %7.3f %22s %20s %8.1f %8.1f %8.1f %8.1f %6.2f %6s "
+                "%8.1f %6lld %8.1f %11.1f %9s\n",
                 r.name.c_str(), size, r.spp, r.triangles, r.load_s, r.build_s, timing, rays,
                 r.mrays, r.raw16_mrays, r.raw8_mrays, r.raw1_mrays, r.mrays / fastest_raw(r),
-                r.speedup.median, double(r.peak_bytes) / 1048576.0, r.bytes_per_triangle,
-                double(r.load_peak_bytes) / 1048576.0, r.unshaded_s * 1e3,
-                r.unshaded_speedup.median);
+                speedup_text(r, r.speedup).c_str(), double(r.peak_bytes) / 1048576.0,
+                r.bytes_per_triangle, double(r.load_peak_bytes) / 1048576.0, r.unshaded_s * 1e3,
+                speedup_text(r, r.unshaded_speedup).c_str());
     std::fflush(stdout);
 }
 
@@ -302,6 +312,10 @@ nlohmann::json to_json(const Result& r) {
     const auto timing = [](const Timing& t) {
         return nlohmann::json{{"median", t.median}, {"min", t.min}, {"max", t.max}};
     };
+    // With --threads 1 nothing was scaled: null rather than a speed-up of 0.
+    const auto speedup = [&](const Timing& t) {
+        return r.has_speedup ? timing(t) : nlohmann::json(nullptr);
+    };
     return {{"workload", r.name},
             {"width", r.width},
             {"height", r.height},
@@ -310,7 +324,7 @@ nlohmann::json to_json(const Result& r) {
             {"load_seconds", r.load_s},
             {"bvh_build_seconds", r.build_s},
             {"render_seconds", timing(r.render)},
-            {"render_seconds_1_thread", timing(r.render_1thread)},
+            {"render_seconds_1_thread", r.has_speedup ? timing(r.render_1thread) : nullptr},
             {"primary_rays", r.primary},
             {"shadow_rays", r.shadow},
             {"outline_probe_rays", r.probe},
@@ -319,15 +333,17 @@ nlohmann::json to_json(const Result& r) {
             {"raw_packet8_mrays_per_second", r.raw8_mrays},
             {"raw_single_mrays_per_second", r.raw1_mrays},
             {"unshaded_frame_seconds", r.unshaded_s},
-            {"unshaded_frame_seconds_1_thread", r.unshaded_1thread_s},
+            {"unshaded_frame_seconds_1_thread",
+             r.has_speedup ? nlohmann::json(r.unshaded_1thread_s) : nlohmann::json(nullptr)},
             {"ratio_to_fastest_raw", r.mrays / fastest_raw(r)},
-            {"speedup_1_to_2_threads", r.speedup.median},
+            {"speedup_1_to_2_threads",
+             r.has_speedup ? nlohmann::json(r.speedup.median) : nlohmann::json(nullptr)},
             // The rounds' spread: on a shared machine it shows how far to trust the median.
-            {"speedup_1_to_2_threads_rounds", timing(r.speedup)},
+            {"speedup_1_to_2_threads_rounds", speedup(r.speedup)},
             // The control: the unshaded frame's speed-up in the same rounds. A machine that
             // withholds its second core slows both alike; shading that scales worse than
             // tracing shows as a gap between the two.
-            {"unshaded_speedup_1_to_2_threads_rounds", timing(r.unshaded_speedup)},
+            {"unshaded_speedup_1_to_2_threads_rounds", speedup(r.unshaded_speedup)},
             {"peak_resident_bytes", r.peak_bytes},
             {"load_peak_resident_bytes", r.load_peak_bytes},
             {"bytes_per_triangle", r.bytes_per_triangle}};

@@ -88,3 +88,28 @@ TEST_CASE("bench: --json holds every measured workload's figures", "[bench]") {
     for (const auto& entry : std::filesystem::directory_iterator(scratch.path()))
         CHECK_THAT(entry.path().filename().string(), !Contains(".tmp"));
 }
+
+TEST_CASE("bench: with --threads 1 no speed-up is given, neither 0 nor a number", "[bench]") {
+    const auto path = scratch.path() / "one-thread.json";
+    const auto run =
+        bench("--quick --only \"bunny 1spp\" --threads 1 --warmup 0 --frames 1 --json '" +
+                  path.string() + "'",
+              120);
+    REQUIRE(run.status == 0);
+    std::ifstream in(path);
+    const nlohmann::json rows = nlohmann::json::parse(in);
+    REQUIRE(rows.size() == 1);
+    const nlohmann::json& row = rows[0];
+    CHECK(row.at("render_seconds").at("median").get<double>() > 0.0);
+    for (const char* key : {"speedup_1_to_2_threads", "speedup_1_to_2_threads_rounds",
+                            "unshaded_speedup_1_to_2_threads_rounds", "render_seconds_1_thread",
+                            "unshaded_frame_seconds_1_thread"}) {
+        INFO(key);
+        CHECK(row.at(key).is_null());
+    }
+    // The table's row ends with the unshaded time and a "-" for its speed-up.
+    const std::size_t at = run.err.find("bunny 1spp");
+    REQUIRE(at != std::string::npos);
+    const std::string line = run.err.substr(at, run.err.find('\n', at) - at);
+    CHECK_THAT(line, Catch::Matchers::EndsWith(" -"));
+}
