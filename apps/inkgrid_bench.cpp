@@ -312,9 +312,10 @@ nlohmann::json to_json(const Result& r) {
     const auto timing = [](const Timing& t) {
         return nlohmann::json{{"median", t.median}, {"min", t.min}, {"max", t.max}};
     };
-    // With --threads 1 nothing was scaled: null rather than a speed-up of 0.
-    const auto speedup = [&](const Timing& t) {
-        return r.has_speedup ? timing(t) : nlohmann::json(nullptr);
+    // With --threads 1 nothing was scaled: the one-thread figures and speed-ups are null rather
+    // than 0.
+    const auto if_scaled = [&](nlohmann::json value) {
+        return r.has_speedup ? value : nlohmann::json(nullptr);
     };
     return {{"workload", r.name},
             {"width", r.width},
@@ -324,7 +325,7 @@ nlohmann::json to_json(const Result& r) {
             {"load_seconds", r.load_s},
             {"bvh_build_seconds", r.build_s},
             {"render_seconds", timing(r.render)},
-            {"render_seconds_1_thread", r.has_speedup ? timing(r.render_1thread) : nullptr},
+            {"render_seconds_1_thread", if_scaled(timing(r.render_1thread))},
             {"primary_rays", r.primary},
             {"shadow_rays", r.shadow},
             {"outline_probe_rays", r.probe},
@@ -333,17 +334,15 @@ nlohmann::json to_json(const Result& r) {
             {"raw_packet8_mrays_per_second", r.raw8_mrays},
             {"raw_single_mrays_per_second", r.raw1_mrays},
             {"unshaded_frame_seconds", r.unshaded_s},
-            {"unshaded_frame_seconds_1_thread",
-             r.has_speedup ? nlohmann::json(r.unshaded_1thread_s) : nlohmann::json(nullptr)},
+            {"unshaded_frame_seconds_1_thread", if_scaled(r.unshaded_1thread_s)},
             {"ratio_to_fastest_raw", r.mrays / fastest_raw(r)},
-            {"speedup_1_to_2_threads",
-             r.has_speedup ? nlohmann::json(r.speedup.median) : nlohmann::json(nullptr)},
+            {"speedup_1_to_2_threads", if_scaled(r.speedup.median)},
             // The rounds' spread: on a shared machine it shows how far to trust the median.
-            {"speedup_1_to_2_threads_rounds", speedup(r.speedup)},
+            {"speedup_1_to_2_threads_rounds", if_scaled(timing(r.speedup))},
             // The control: the unshaded frame's speed-up in the same rounds. A machine that
             // withholds its second core slows both alike; shading that scales worse than
             // tracing shows as a gap between the two.
-            {"unshaded_speedup_1_to_2_threads_rounds", speedup(r.unshaded_speedup)},
+            {"unshaded_speedup_1_to_2_threads_rounds", if_scaled(timing(r.unshaded_speedup))},
             {"peak_resident_bytes", r.peak_bytes},
             {"load_peak_resident_bytes", r.load_peak_bytes},
             {"bytes_per_triangle", r.bytes_per_triangle}};
