@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <utility>
 
 namespace inkgrid {
 
@@ -34,40 +35,31 @@ std::string_view next_line(std::string_view text, std::size_t& start) {
     return line;
 }
 
-/// Counts of the attributes defined so far, which face indices refer to.
-struct AttributeCounts {
-    long positions = 0, texcoords = 0, normals = 0;
-};
-
 class ObjChecker {
   public:
     ObjChecker(std::string file) : file_(std::move(file)) {}
 
     ObjLines check(std::string_view text) {
-        ObjLines lines;
         std::size_t start = 0;
         for (line_ = 1; start < text.size(); ++line_) {
             std::string_view rest = next_line(text, start);
             const std::string_view keyword = next_token(rest);
             if (keyword == "v") {
                 numbers(rest, 3, 3, "a vertex needs three coordinates", "vertex coordinate");
-                ++counts_.positions;
+                ++lines_.positions;
             } else if (keyword == "vt") {
                 numbers(rest, 1, 2, "a texture coordinate needs at least one number",
                         "texture coordinate");
-                ++counts_.texcoords;
+                ++lines_.texcoords;
             } else if (keyword == "vn") {
                 numbers(rest, 3, 3, "a normal needs three numbers", "normal coordinate");
-                ++counts_.normals;
+                ++lines_.normals;
             } else if (keyword == "f") {
                 face(rest);
-                lines.faces.push_back(line_);
+                lines_.faces.push_back(line_);
             }
         }
-        lines.positions = counts_.positions;
-        lines.texcoords = counts_.texcoords;
-        lines.normals = counts_.normals;
-        return lines;
+        return std::move(lines_);
     }
 
   private:
@@ -128,21 +120,22 @@ class ObjChecker {
                 slash1 == std::string_view::npos ? slash1 : token.find('/', slash1 + 1);
             if (slash2 != std::string_view::npos && token.find('/', slash2 + 1) != token.npos)
                 fail("face vertex " + quote(token) + " is not an index");
-            index(token, token.substr(0, slash1), counts_.positions, "vertex");
+            index(token, token.substr(0, slash1), lines_.positions, "vertex");
             if (slash1 == std::string_view::npos) continue;
             const std::string_view uv = token.substr(slash1 + 1, slash2 - slash1 - 1);
-            if (!uv.empty()) index(token, uv, counts_.texcoords, "texture coordinate");
+            if (!uv.empty()) index(token, uv, lines_.texcoords, "texture coordinate");
             if (slash2 == std::string_view::npos) {
                 if (uv.empty()) fail("face vertex " + quote(token) + " is not an index");
                 continue;
             }
-            index(token, token.substr(slash2 + 1), counts_.normals, "normal");
+            index(token, token.substr(slash2 + 1), lines_.normals, "normal");
         }
     }
 
     std::string file_;
     int line_ = 0;
-    AttributeCounts counts_;
+    /// What the file defined so far: face indices refer to these counts.
+    ObjLines lines_;
 };
 
 } // namespace

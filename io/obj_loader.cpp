@@ -184,7 +184,6 @@ class ObjBuilder {
         if (failure_) std::rethrow_exception(failure_);
     }
 
-    bool has_normals() const { return !normals_.empty(); }
     bool has_texcoords() const { return !texcoords_.empty(); }
     /// The materials of the last `mtllib` (tinyobjloader's list holds every file read so far).
     const std::vector<tinyobj::material_t>& materials() const { return materials_; }
@@ -371,16 +370,12 @@ ObjMesh load_obj(const std::filesystem::path& path) {
     if (mesh.triangles.empty()) throw InputError(file, "", "the file has no usable triangles");
     if (!builder.has_texcoords()) std::vector<glm::vec2>().swap(mesh.uvs);
 
-    // Smooth normals where the file gave none.
-    const bool has_normals = builder.has_normals();
-    bool missing_normals = !has_normals;
-    if (has_normals)
-        for (const glm::vec3& n : mesh.normals) missing_normals |= glm::dot(n, n) == 0.0f;
-    if (missing_normals) {
+    // Smooth normals where the file gave none: vertex() left those corners' normals zero.
+    const auto missing = [](const glm::vec3& n) { return glm::dot(n, n) == 0.0f; };
+    if (std::any_of(mesh.normals.begin(), mesh.normals.end(), missing)) {
         const std::vector<glm::vec3> smooth = smooth_normals(mesh);
         for (std::size_t i = 0; i < mesh.normals.size(); ++i)
-            if (!has_normals || glm::dot(mesh.normals[i], mesh.normals[i]) == 0.0f)
-                mesh.normals[i] = smooth[i];
+            if (missing(mesh.normals[i])) mesh.normals[i] = smooth[i];
     }
     for (glm::vec3& n : mesh.normals) {
         const float length = glm::length(n);
