@@ -207,7 +207,7 @@ PacketCall fastest_call(const Result& r) {
 
 void print_header() {
     std::printf(
-        "%-18s %9s %4s %9s %7s %7s %22s %20s %8s %8s %8s %8s %6s %6s %8s %6s %8s %11s %9s\n",
+        "%-20s %9s %4s %9s %7s %7s %22s %20s %8s %8s %8s %8s %6s %6s %8s %6s %8s %11s %9s\n",
         "workload", "size", "spp", "triangles", "load s", "build s", "render ms med [min-max]",
         "M rays prim/shad/prb", "Mrays/s", "raw16", "raw8", "raw1", "ratio", "1->2", "peak MB",
         "B/tri", "load MB", "unshaded ms", "unsh 1->2");
@@ -228,7 +228,7 @@ void print_row(const Result& r) {
                   r.render.min * 1e3, r.render.max * 1e3);
     std::snprintf(rays, sizeof rays, "%.2f/%.2f/%.2f", double(r.primary) * 1e-6,
                   double(r.shadow) * 1e-6, double(r.probe) * 1e-6);
-    std::printf("%-18s %9s %4d %9lld %7.3f %7.3f %22s %20s %8.1f %8.1f %8.1f %8.1f %6.2f %6s "
+    std::printf("%-20s %9s %4d %9lld %7.3f %7.3f %22s %20s %8.1f %8.1f %8.1f %8.1f %6.2f %6s "
                 "%8.1f %6lld %8.1f %11.1f %9s\n",
                 r.name.c_str(), size, r.spp, r.triangles, r.load_s, r.build_s, timing, rays,
                 r.mrays, r.raw16_mrays, r.raw8_mrays, r.raw1_mrays, r.mrays / fastest_raw(r),
@@ -255,6 +255,13 @@ find_sweeps(const std::vector<Result>& rows) {
     return sweeps;
 }
 
+/// How far apart a sweep's times per megapixel are: the greatest over the least, less one, in
+/// percent.
+double apart_percent(const std::vector<double>& per_mp) {
+    const auto [low, high] = std::minmax_element(per_mp.begin(), per_mp.end());
+    return 100.0 * (*high / *low - 1.0);
+}
+
 /// Each size's time per megapixel, and how far apart the sizes are, as a printed line.
 std::string spread(const std::vector<double>& per_mp) {
     std::string text;
@@ -263,23 +270,28 @@ std::string spread(const std::vector<double>& per_mp) {
         std::snprintf(figure, sizeof figure, "%s%.1f", text.empty() ? "" : ", ", ms);
         text += figure;
     }
-    const auto [low, high] = std::minmax_element(per_mp.begin(), per_mp.end());
     char apart[64];
-    std::snprintf(apart, sizeof apart, " ms per megapixel: %.1f %% apart",
-                  100.0 * (*high / *low - 1.0));
+    std::snprintf(apart, sizeof apart, " ms per megapixel: %.1f %% apart", apart_percent(per_mp));
     return text + apart;
 }
 
-/// A resolution sweep's test of linear growth: the render time per megapixel at each size, and
-/// how far apart they are. The sizes are measured again here, all in turns (one frame of each
-/// size, then the next round), since the rows above were measured one after another, minutes
-/// apart on a shared machine. Beside them, the limit's own time for the same rays (in the way
-/// Embree was fastest for that row): when Embree alone is not linear in the pixel count, no
-/// renderer built on it can be.
-/// `sizes` indexes `workloads` and their `rows`.
-void print_sweep(const std::string& name, const std::vector<std::size_t>& sizes,
-                 const std::vector<const Workload*>& workloads, const std::vector<Result>& rows,
-                 int threads, int warmup, int frames) {
+/// A resolution sweep's test of linear growth, measured again after the rows: the render time
+/// per megapixel at each size and, beside it, the limit's own time for the same rays.
+struct Sweep {
+    std::string scene;
+    std::vector<std::string> workloads; ///< one per size, smallest first
+    std::vector<double> megapixels;
+    std::vector<double> render_ms_per_mp, raw_ms_per_mp;
+};
+
+/// Measures the sweep of the workloads `sizes` (indices into `workloads` and their `rows`). The
+/// sizes are measured all in turns (one frame of each size, then the next round), since the
+/// rows were measured one after another, minutes apart on a shared machine. The raw limit is
+/// taken in the way Embree was fastest for each row: when Embree alone is not linear in the
+/// pixel count, no renderer built on it can be.
+Sweep measure_sweep(const std::string& scene_name, const std::vector<std::size_t>& sizes,
+                    const std::vector<const Workload*>& workloads, const std::vector<Result>& rows,
+                    int threads, int warmup, int frames) {
     std::vector<Scene> scenes;
     scenes.reserve(sizes.size());
     std::vector<std::unique_ptr<PreparedScene>> prepared;
@@ -296,16 +308,33 @@ void print_sweep(const std::string& name, const std::vector<std::size_t>& sizes,
         m.push_back(raw);
     }
     measure_in_turns(m, warmup, frames);
-    std::vector<double> render_per_mp, raw_per_mp;
+    Sweep sweep{scene_name, {}, {}, {}, {}};
     for (std::size_t i = 0; i < sizes.size(); ++i) {
         const double megapixels = double(scenes[i].image.width) * scenes[i].image.height * 1e-6;
-        render_per_mp.push_back(summarise(m[2 * i].frame).median * 1e3 / megapixels);
-        raw_per_mp.push_back(summarise(m[2 * i + 1].trace).median * 1e3 / megapixels);
+        sweep.workloads.push_back(workloads[sizes[i]]->name);
+        sweep.megapixels.push_back(megapixels);
+        sweep.render_ms_per_mp.push_back(summarise(m[2 * i].frame).median * 1e3 / megapixels);
+        sweep.raw_ms_per_mp.push_back(summarise(m[2 * i + 1].trace).median * 1e3 / megapixels);
     }
-    std::printf("sweep %-13s %s (linear: within 10 %%; sizes in turn)\n", name.c_str(),
-                spread(render_per_mp).c_str());
-    std::printf("      %-13s %s inside Embree (the raw limit)\n", "", spread(raw_per_mp).c_str());
+    return sweep;
+}
+
+void print_sweep(const Sweep& sweep) {
+    std::printf("sweep %-13s %s (linear: within 10 %%; sizes in turn)\n", sweep.scene.c_str(),
+                spread(sweep.render_ms_per_mp).c_str());
+    std::printf("      %-13s %s inside Embree (the raw limit)\n", "",
+                spread(sweep.raw_ms_per_mp).c_str());
     std::fflush(stdout);
+}
+
+nlohmann::json to_json(const Sweep& sweep) {
+    return {{"scene", sweep.scene},
+            {"workloads", sweep.workloads},
+            {"megapixels", sweep.megapixels},
+            {"render_ms_per_megapixel", sweep.render_ms_per_mp},
+            {"raw_ms_per_megapixel", sweep.raw_ms_per_mp},
+            {"render_apart_percent", apart_percent(sweep.render_ms_per_mp)},
+            {"raw_apart_percent", apart_percent(sweep.raw_ms_per_mp)}};
 }
 
 nlohmann::json to_json(const Result& r) {
@@ -400,16 +429,25 @@ int main(int argc, char** argv) {
     };
     // The sweep renders the default scene as it is written, whose outlines are 2 pixels wide at
     // 480 lines and widen with the image (3.6 and 7.2 pixels at 1 and 4 MP): the same picture at
-    // every size. The "2px" rows keep them 2 pixels wide instead, thinner in the picture as it
-    // grows, so that the lines' share of the pixels falls as the square root of their number.
-    const auto kitchen_sweep = [](int w, int h, bool two_pixel_lines) {
-        return [w, h, two_pixel_lines] {
+    // every size. Two more sweeps show what its figure is made of. The "2px" rows keep the lines
+    // 2 pixels wide, thinner in the picture as it grows, so that the lines' share of the pixels
+    // falls as the square root of their number. The "plain" rows draw neither textures nor
+    // outlines, the two costs that follow the picture's detail rather than its pixel count.
+    const auto kitchen_sweep = [](int w, int h, void (*change)(Scene&)) {
+        return [w, h, change] {
             Scene s = load_default_scene().scene;
             s.image.width = w, s.image.height = h, s.image.spp = 1;
-            if (two_pixel_lines)
-                for (Style& style : s.styles) style.outline.width_relative = false;
+            change(s);
             return s;
         };
+    };
+    const auto as_written = [](Scene&) {};
+    const auto two_pixel_lines = [](Scene& s) {
+        for (Style& style : s.styles) style.outline.width_relative = false;
+    };
+    const auto plain = [](Scene& s) {
+        for (Material& m : s.materials) m.diffuse_texture = kNoTexture;
+        for (Style& style : s.styles) style.outline.enabled = false;
     };
     const auto mesh_from_obj = [&](int levels, const char* name) {
         const auto path = scratch / name;
@@ -427,13 +465,16 @@ int main(int argc, char** argv) {
         {"mesh 1.3M (obj)", mesh_from_obj(8, "sphere-1m.obj")},
         {"mesh 5.2M (memory)",
          [] { return bench::make_mesh_scene(bench::make_displaced_sphere(9), 1024, 1024, 1); }},
-        {"kitchen 0.25MP", kitchen_sweep(577, 433, false)},
-        {"kitchen 1MP", kitchen_sweep(1155, 866, false)},
-        {"kitchen 4MP", kitchen_sweep(2309, 1732, false)},
-        {"kitchen 2px 0.25MP", kitchen_sweep(577, 433, true)},
-        {"kitchen 2px 1MP", kitchen_sweep(1155, 866, true)},
-        {"kitchen 2px 4MP", kitchen_sweep(2309, 1732, true)},
-        // The same sweep without textures, whose filtering cost changes with the footprint.
+        {"kitchen 0.25MP", kitchen_sweep(577, 433, as_written)},
+        {"kitchen 1MP", kitchen_sweep(1155, 866, as_written)},
+        {"kitchen 4MP", kitchen_sweep(2309, 1732, as_written)},
+        {"kitchen 2px 0.25MP", kitchen_sweep(577, 433, two_pixel_lines)},
+        {"kitchen 2px 1MP", kitchen_sweep(1155, 866, two_pixel_lines)},
+        {"kitchen 2px 4MP", kitchen_sweep(2309, 1732, two_pixel_lines)},
+        {"kitchen plain 0.25MP", kitchen_sweep(577, 433, plain)},
+        {"kitchen plain 1MP", kitchen_sweep(1155, 866, plain)},
+        {"kitchen plain 4MP", kitchen_sweep(2309, 1732, plain)},
+        // A sweep of another scene: no textures or outlines, but Embree itself is not linear.
         {"bunny 0.25MP", bunny_scene(512, 512, 1)},
         {"bunny 1MP", bunny_scene(1024, 1024, 1)},
         {"bunny 4MP", bunny_scene(2048, 2048, 1)},
@@ -507,7 +548,7 @@ int main(int argc, char** argv) {
         "Mrays/s / fastest raw Embree Mrays/s on the same rays\n",
         threads, warmup, frames);
     print_header();
-    nlohmann::json out = nlohmann::json::array();
+    nlohmann::json rows = nlohmann::json::array(), sweeps = nlohmann::json::array();
     std::vector<const Workload*> ran;
     std::vector<Result> results;
     try {
@@ -515,12 +556,21 @@ int main(int argc, char** argv) {
             if (!chosen(w)) continue;
             const Result r = run(w, threads, warmup, frames);
             print_row(r);
-            out.push_back(to_json(r));
+            rows.push_back(to_json(r));
             ran.push_back(&w);
             results.push_back(r);
         }
-        for (const auto& [name, sizes] : find_sweeps(results))
-            if (sizes.size() >= 2) print_sweep(name, sizes, ran, results, threads, warmup, frames);
+        for (const auto& [name, sizes] : find_sweeps(results)) {
+            if (sizes.size() < 2) continue;
+            const Sweep sweep = measure_sweep(name, sizes, ran, results, threads, warmup, frames);
+            print_sweep(sweep);
+            sweeps.push_back(to_json(sweep));
+        }
+        const nlohmann::json out = {{"threads", threads},
+                                    {"warmup_rounds", warmup},
+                                    {"measured_rounds", frames},
+                                    {"workloads", rows},
+                                    {"sweeps", sweeps}};
         if (!json_path.empty()) write_text_file(json_path, out.dump(2) + "\n");
     } catch (const std::exception& e) {
         std::fprintf(stderr, "inkgrid-bench: %s\n", e.what());

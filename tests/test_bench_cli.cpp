@@ -1,8 +1,12 @@
 // inkgrid-bench as a user runs it: its refusals come before any measuring, and its JSON is
 // written whole or not at all.
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
@@ -54,7 +58,12 @@ TEST_CASE("bench: --json holds every measured workload's figures", "[bench]") {
     REQUIRE(run.status == 0);
     CHECK_THAT(run.err, Contains("kitchen 1spp"));
     std::ifstream in(path);
-    const nlohmann::json rows = nlohmann::json::parse(in);
+    const nlohmann::json doc = nlohmann::json::parse(in);
+    CHECK(doc.at("threads") == 2);
+    CHECK(doc.at("warmup_rounds") == 0);
+    CHECK(doc.at("measured_rounds") == 1);
+    CHECK(doc.at("sweeps").empty());
+    const nlohmann::json& rows = doc.at("workloads");
     REQUIRE(rows.is_array());
     REQUIRE(rows.size() == 1);
     const nlohmann::json& row = rows[0];
@@ -97,7 +106,7 @@ TEST_CASE("bench: with --threads 1 no speed-up is given, neither 0 nor a number"
               120);
     REQUIRE(run.status == 0);
     std::ifstream in(path);
-    const nlohmann::json rows = nlohmann::json::parse(in);
+    const nlohmann::json rows = nlohmann::json::parse(in).at("workloads");
     REQUIRE(rows.size() == 1);
     const nlohmann::json& row = rows[0];
     CHECK(row.at("render_seconds").at("median").get<double>() > 0.0);
@@ -112,4 +121,44 @@ TEST_CASE("bench: with --threads 1 no speed-up is given, neither 0 nor a number"
     REQUIRE(at != std::string::npos);
     const std::string line = run.err.substr(at, run.err.find('\n', at) - at);
     CHECK_THAT(line, Catch::Matchers::EndsWith(" -"));
+}
+
+TEST_CASE("bench: a resolution sweep is printed and in the JSON, its spread from its figures",
+          "[bench]") {
+    const auto path = scratch.path() / "sweep.json";
+    const auto run = bench("--only \"bunny 0.25MP\" \"bunny 1MP\" --warmup 0 --frames 1 --json '" +
+                               path.string() + "'",
+                           120);
+    REQUIRE(run.status == 0);
+    std::ifstream in(path);
+    const nlohmann::json doc = nlohmann::json::parse(in);
+    const nlohmann::json& rows = doc.at("workloads");
+    REQUIRE(rows.size() == 2);
+    REQUIRE(doc.at("sweeps").size() == 1);
+    const nlohmann::json& sweep = doc.at("sweeps")[0];
+    CHECK(sweep.at("scene") == "bunny");
+    CHECK(sweep.at("workloads") == nlohmann::json({"bunny 0.25MP", "bunny 1MP"}));
+    for (std::size_t i = 0; i < 2; ++i) {
+        const double pixels =
+            rows[i].at("width").get<double>() * rows[i].at("height").get<double>();
+        CHECK(sweep.at("megapixels")[i].get<double>() == Approx(pixels * 1e-6));
+    }
+    // How far apart: the greatest time per megapixel over the least, less one, in percent.
+    const auto check_spread = [&](const char* times, const char* apart) {
+        INFO(times);
+        const auto per_mp = sweep.at(times).get<std::vector<double>>();
+        REQUIRE(per_mp.size() == 2);
+        CHECK(per_mp[0] > 0.0);
+        CHECK(per_mp[1] > 0.0);
+        const double high = std::max(per_mp[0], per_mp[1]), low = std::min(per_mp[0], per_mp[1]);
+        CHECK(sweep.at(apart).get<double>() == Approx(100.0 * (high / low - 1.0)));
+        return per_mp;
+    };
+    const auto render = check_spread("render_ms_per_megapixel", "render_apart_percent");
+    check_spread("raw_ms_per_megapixel", "raw_apart_percent");
+    // The table's sweep line prints the same figures.
+    std::ostringstream line;
+    line << std::fixed << std::setprecision(1) << "sweep bunny         " << render[0] << ", "
+         << render[1] << " ms per megapixel";
+    CHECK_THAT(run.err, Contains(line.str()));
 }
