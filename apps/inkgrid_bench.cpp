@@ -337,6 +337,56 @@ nlohmann::json to_json(const Sweep& sweep) {
             {"raw_apart_percent", apart_percent(sweep.raw_ms_per_mp)}};
 }
 
+/// The method rows (named "method ..."), measured again after the rows, all in turns: each
+/// was measured a minute or more after the one before it, and on a shared machine only frames
+/// taken in turn compare. The first is the reference the others are judged against.
+struct MethodComparison {
+    std::vector<std::string> workloads;
+    std::vector<double> render_seconds; ///< median frame time, the renderer on the main threads
+};
+
+MethodComparison measure_methods(const std::vector<const Workload*>& workloads, int threads,
+                                 int warmup, int frames) {
+    MethodComparison comparison;
+    std::vector<Scene> scenes;
+    std::vector<std::unique_ptr<PreparedScene>> prepared;
+    for (const Workload* w : workloads)
+        if (w->name.starts_with("method ")) comparison.workloads.push_back(w->name);
+    scenes.reserve(comparison.workloads.size());
+    std::vector<Measurement> m;
+    for (const Workload* w : workloads) {
+        if (!w->name.starts_with("method ")) continue;
+        scenes.push_back(w->load());
+        prepared.push_back(std::make_unique<PreparedScene>(scenes.back(), threads));
+        Measurement shaded{&scenes.back(), prepared.back().get(), {}, {}, {}, {}};
+        shaded.options.threads = threads;
+        m.push_back(shaded);
+    }
+    measure_in_turns(m, warmup, frames);
+    for (const Measurement& each : m)
+        comparison.render_seconds.push_back(summarise(each.frame).median);
+    return comparison;
+}
+
+void print_methods(const MethodComparison& c) {
+    std::printf("%-20s %9s %13s\n", "methods in turn", "render ms",
+                ("vs. " + c.workloads.front().substr(7)).c_str());
+    for (std::size_t i = 0; i < c.workloads.size(); ++i)
+        std::printf("%-20s %9.1f %13.2f\n", c.workloads[i].c_str(), c.render_seconds[i] * 1e3,
+                    c.render_seconds[i] / c.render_seconds.front());
+    std::fflush(stdout);
+}
+
+nlohmann::json to_json(const MethodComparison& c) {
+    std::vector<double> relative;
+    for (const double seconds : c.render_seconds)
+        relative.push_back(seconds / c.render_seconds.front());
+    return {{"reference", c.workloads.front()},
+            {"workloads", c.workloads},
+            {"render_seconds", c.render_seconds},
+            {"vs_reference", relative}};
+}
+
 nlohmann::json to_json(const Result& r) {
     const auto timing = [](const Timing& t) {
         return nlohmann::json{{"median", t.median}, {"min", t.min}, {"max", t.max}};
@@ -566,11 +616,16 @@ int main(int argc, char** argv) {
             print_sweep(sweep);
             sweeps.push_back(to_json(sweep));
         }
-        const nlohmann::json out = {{"threads", threads},
-                                    {"warmup_rounds", warmup},
-                                    {"measured_rounds", frames},
-                                    {"workloads", rows},
-                                    {"sweeps", sweeps}};
+        nlohmann::json methods = nullptr;
+        const auto is_method = [](const Workload* w) { return w->name.starts_with("method "); };
+        if (std::count_if(ran.begin(), ran.end(), is_method) >= 2) {
+            const MethodComparison comparison = measure_methods(ran, threads, warmup, frames);
+            print_methods(comparison);
+            methods = to_json(comparison);
+        }
+        const nlohmann::json out = {{"threads", threads},        {"warmup_rounds", warmup},
+                                    {"measured_rounds", frames}, {"workloads", rows},
+                                    {"sweeps", sweeps},          {"methods_in_turn", methods}};
         if (!json_path.empty()) write_text_file(json_path, out.dump(2) + "\n");
     } catch (const std::exception& e) {
         std::fprintf(stderr, "inkgrid-bench: %s\n", e.what());

@@ -63,6 +63,7 @@ TEST_CASE("bench: --json holds every measured workload's figures", "[bench]") {
     CHECK(doc.at("warmup_rounds") == 0);
     CHECK(doc.at("measured_rounds") == 1);
     CHECK(doc.at("sweeps").empty());
+    CHECK(doc.at("methods_in_turn").is_null());
     const nlohmann::json& rows = doc.at("workloads");
     REQUIRE(rows.is_array());
     REQUIRE(rows.size() == 1);
@@ -160,5 +161,31 @@ TEST_CASE("bench: a resolution sweep is printed and in the JSON, its spread from
     std::ostringstream line;
     line << std::fixed << std::setprecision(1) << "sweep bunny         " << render[0] << ", "
          << render[1] << " ms per megapixel";
+    CHECK_THAT(run.err, Contains(line.str()));
+}
+
+TEST_CASE("bench: method rows are compared again in turn, each against the first", "[bench]") {
+    const auto path = scratch.path() / "methods.json";
+    const auto run = bench("--only \"method coverage\" \"method no outline\" --warmup 0 --frames 1 "
+                           "--json '" +
+                               path.string() + "'",
+                           120);
+    REQUIRE(run.status == 0);
+    std::ifstream in(path);
+    const nlohmann::json methods = nlohmann::json::parse(in).at("methods_in_turn");
+    CHECK(methods.at("reference") == "method coverage");
+    CHECK(methods.at("workloads") == nlohmann::json({"method coverage", "method no outline"}));
+    const auto seconds = methods.at("render_seconds").get<std::vector<double>>();
+    const auto relative = methods.at("vs_reference").get<std::vector<double>>();
+    REQUIRE(seconds.size() == 2);
+    REQUIRE(relative.size() == 2);
+    CHECK(seconds[0] > 0.0);
+    CHECK(seconds[1] > 0.0);
+    CHECK(relative[0] == 1.0);
+    CHECK(relative[1] == Approx(seconds[1] / seconds[0]));
+    // The table prints the same figures, a line per method.
+    std::ostringstream line;
+    line << std::fixed << std::setprecision(1) << "method no outline    " << std::setw(9)
+         << seconds[1] * 1e3 << " " << std::setprecision(2) << std::setw(13) << relative[1];
     CHECK_THAT(run.err, Contains(line.str()));
 }

@@ -71,13 +71,20 @@ def main():
         return
     default = next((r for r in methods if r["workload"] == "method coverage"), methods[0])
     base = default["render_seconds"]["median"]
+    # The same methods measured again in turn at the end, where the run has them.
+    in_turn = run.get("methods_in_turn") or {"workloads": [], "render_seconds": [],
+                                             "vs_reference": []}
+    again = dict(zip(in_turn["workloads"], zip(in_turn["render_seconds"], in_turn["vs_reference"])))
     print()
-    print("| method | render ms (median) | vs. the default | raw16, Mrays/s | 1->2 | unsh 1->2 |")
-    print("| --- " * 6 + "|")
+    print("| method | render ms (median) | vs. the default | in turn: ms, vs. the first "
+          "| raw16, Mrays/s | 1->2 | unsh 1->2 |")
+    print("| --- " * 7 + "|")
     for r in methods:
         ms = r["render_seconds"]["median"]
+        turn = again.get(r["workload"])
+        turn_text = f"{turn[0] * 1e3:.0f}, {turn[1]:.2f}" if turn else "-"
         print(f"| {r['workload'][len('method '):]} | {ms * 1e3:.0f} | {ms / base:.2f} "
-              f"| {r['raw_packet16_mrays_per_second']:.1f} "
+              f"| {turn_text} | {r['raw_packet16_mrays_per_second']:.1f} "
               f"| {speedup(r, 'speedup_1_to_2_threads_rounds')} "
               f"| {speedup(r, 'unshaded_speedup_1_to_2_threads_rounds')} |")
 
