@@ -337,7 +337,12 @@ nlohmann::json to_json(const Sweep& sweep) {
             {"raw_apart_percent", apart_percent(sweep.raw_ms_per_mp)}};
 }
 
-/// The method rows (named "method ..."), measured again after the rows, all in turns: each
+/// Whether a workload is one of the method rows, the kitchen with one method changed.
+bool is_method(const Workload& w) {
+    return w.name.starts_with("method ");
+}
+
+/// The method rows, measured again after the rows, all in turns: each
 /// was measured a minute or more after the one before it, and on a shared machine only frames
 /// taken in turn compare. The first is the reference the others are judged against.
 struct MethodComparison {
@@ -351,11 +356,11 @@ MethodComparison measure_methods(const std::vector<const Workload*>& workloads, 
     std::vector<Scene> scenes;
     std::vector<std::unique_ptr<PreparedScene>> prepared;
     for (const Workload* w : workloads)
-        if (w->name.starts_with("method ")) comparison.workloads.push_back(w->name);
+        if (is_method(*w)) comparison.workloads.push_back(w->name);
     scenes.reserve(comparison.workloads.size());
     std::vector<Measurement> m;
     for (const Workload* w : workloads) {
-        if (!w->name.starts_with("method ")) continue;
+        if (!is_method(*w)) continue;
         scenes.push_back(w->load());
         prepared.push_back(std::make_unique<PreparedScene>(scenes.back(), threads));
         Measurement shaded{&scenes.back(), prepared.back().get(), {}, {}, {}, {}};
@@ -617,8 +622,8 @@ int main(int argc, char** argv) {
             sweeps.push_back(to_json(sweep));
         }
         nlohmann::json methods = nullptr;
-        const auto is_method = [](const Workload* w) { return w->name.starts_with("method "); };
-        if (std::count_if(ran.begin(), ran.end(), is_method) >= 2) {
+        if (std::count_if(ran.begin(), ran.end(),
+                          [](const Workload* w) { return is_method(*w); }) >= 2) {
             const MethodComparison comparison = measure_methods(ran, threads, warmup, frames);
             print_methods(comparison);
             methods = to_json(comparison);
