@@ -14,8 +14,10 @@
 #include <cstdio>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -275,6 +277,27 @@ std::string spread(const std::vector<double>& per_mp) {
     return text + apart;
 }
 
+/// Workloads loaded and prepared again, to be measured in turns after the rows, and a
+/// Measurement of the renderer on `threads` for each, in their order.
+struct Reloaded {
+    std::vector<Scene> scenes;
+    std::vector<std::unique_ptr<PreparedScene>> prepared;
+    std::vector<Measurement> shaded;
+};
+
+Reloaded reload(const std::vector<const Workload*>& workloads, int threads) {
+    Reloaded r;
+    r.scenes.reserve(workloads.size()); // the measurements point into it
+    for (const Workload* w : workloads) {
+        r.scenes.push_back(w->load());
+        r.prepared.push_back(std::make_unique<PreparedScene>(r.scenes.back(), threads));
+        Measurement shaded{&r.scenes.back(), r.prepared.back().get(), {}, {}, {}, {}};
+        shaded.options.threads = threads;
+        r.shaded.push_back(shaded);
+    }
+    return r;
+}
+
 /// A resolution sweep's test of linear growth, measured again after the rows: the render time
 /// per megapixel at each size and, beside it, the limit's own time for the same rays.
 struct Sweep {
@@ -292,26 +315,23 @@ struct Sweep {
 Sweep measure_sweep(const std::string& scene_name, const std::vector<std::size_t>& sizes,
                     const std::vector<const Workload*>& workloads, const std::vector<Result>& rows,
                     int threads, int warmup, int frames) {
-    std::vector<Scene> scenes;
-    scenes.reserve(sizes.size());
-    std::vector<std::unique_ptr<PreparedScene>> prepared;
+    std::vector<const Workload*> chosen;
+    for (const std::size_t size : sizes) chosen.push_back(workloads[size]);
+    const Reloaded loaded = reload(chosen, threads);
+    const std::vector<Scene>& scenes = loaded.scenes;
     std::vector<Measurement> m;
-    for (const std::size_t size : sizes) {
-        scenes.push_back(workloads[size]->load());
-        prepared.push_back(std::make_unique<PreparedScene>(scenes.back(), threads));
-        Measurement shaded{&scenes.back(), prepared.back().get(), {}, {}, {}, {}};
-        shaded.options.threads = threads;
-        Measurement raw = shaded;
+    for (std::size_t i = 0; i < sizes.size(); ++i) {
+        Measurement raw = loaded.shaded[i];
         raw.options.shade = false;
-        raw.options.packet_call = fastest_call(rows[size]);
-        m.push_back(shaded);
+        raw.options.packet_call = fastest_call(rows[sizes[i]]);
+        m.push_back(loaded.shaded[i]);
         m.push_back(raw);
     }
     measure_in_turns(m, warmup, frames);
     Sweep sweep{scene_name, {}, {}, {}, {}};
     for (std::size_t i = 0; i < sizes.size(); ++i) {
         const double megapixels = double(scenes[i].image.width) * scenes[i].image.height * 1e-6;
-        sweep.workloads.push_back(workloads[sizes[i]]->name);
+        sweep.workloads.push_back(chosen[i]->name);
         sweep.megapixels.push_back(megapixels);
         sweep.render_ms_per_mp.push_back(summarise(m[2 * i].frame).median * 1e3 / megapixels);
         sweep.raw_ms_per_mp.push_back(summarise(m[2 * i + 1].trace).median * 1e3 / megapixels);
@@ -337,59 +357,53 @@ nlohmann::json to_json(const Sweep& sweep) {
             {"raw_apart_percent", apart_percent(sweep.raw_ms_per_mp)}};
 }
 
-/// Whether a workload is one of the method rows, the kitchen with one method changed.
+/// The method rows are named this and the method: the kitchen with one method changed.
+constexpr std::string_view kMethodPrefix = "method ";
+
 bool is_method(const Workload& w) {
-    return w.name.starts_with("method ");
+    return w.name.starts_with(kMethodPrefix);
 }
 
-/// The method rows, measured again after the rows, all in turns: each
-/// was measured a minute or more after the one before it, and on a shared machine only frames
-/// taken in turn compare. The first is the reference the others are judged against.
+/// The method rows, measured again after the rows, all in turns: each was measured a minute or
+/// more after the one before it, and on a shared machine only frames taken in turn compare. The
+/// first is the reference the others are judged against.
 struct MethodComparison {
     std::vector<std::string> workloads;
     std::vector<double> render_seconds; ///< median frame time, the renderer on the main threads
+    std::vector<double> vs_reference;   ///< render_seconds over the first's
 };
 
 MethodComparison measure_methods(const std::vector<const Workload*>& workloads, int threads,
                                  int warmup, int frames) {
+    std::vector<const Workload*> methods;
+    std::copy_if(workloads.begin(), workloads.end(), std::back_inserter(methods),
+                 [](const Workload* w) { return is_method(*w); });
+    Reloaded loaded = reload(methods, threads);
+    measure_in_turns(loaded.shaded, warmup, frames);
     MethodComparison comparison;
-    std::vector<Scene> scenes;
-    std::vector<std::unique_ptr<PreparedScene>> prepared;
-    for (const Workload* w : workloads)
-        if (is_method(*w)) comparison.workloads.push_back(w->name);
-    scenes.reserve(comparison.workloads.size());
-    std::vector<Measurement> m;
-    for (const Workload* w : workloads) {
-        if (!is_method(*w)) continue;
-        scenes.push_back(w->load());
-        prepared.push_back(std::make_unique<PreparedScene>(scenes.back(), threads));
-        Measurement shaded{&scenes.back(), prepared.back().get(), {}, {}, {}, {}};
-        shaded.options.threads = threads;
-        m.push_back(shaded);
+    for (std::size_t i = 0; i < methods.size(); ++i) {
+        comparison.workloads.push_back(methods[i]->name);
+        comparison.render_seconds.push_back(summarise(loaded.shaded[i].frame).median);
+        comparison.vs_reference.push_back(comparison.render_seconds[i] /
+                                          comparison.render_seconds.front());
     }
-    measure_in_turns(m, warmup, frames);
-    for (const Measurement& each : m)
-        comparison.render_seconds.push_back(summarise(each.frame).median);
     return comparison;
 }
 
 void print_methods(const MethodComparison& c) {
-    std::printf("%-20s %9s %13s\n", "methods in turn", "render ms",
-                ("vs. " + c.workloads.front().substr(7)).c_str());
+    const std::string reference = c.workloads.front().substr(kMethodPrefix.size());
+    std::printf("%-20s %9s %13s\n", "methods in turn", "render ms", ("vs. " + reference).c_str());
     for (std::size_t i = 0; i < c.workloads.size(); ++i)
         std::printf("%-20s %9.1f %13.2f\n", c.workloads[i].c_str(), c.render_seconds[i] * 1e3,
-                    c.render_seconds[i] / c.render_seconds.front());
+                    c.vs_reference[i]);
     std::fflush(stdout);
 }
 
 nlohmann::json to_json(const MethodComparison& c) {
-    std::vector<double> relative;
-    for (const double seconds : c.render_seconds)
-        relative.push_back(seconds / c.render_seconds.front());
     return {{"reference", c.workloads.front()},
             {"workloads", c.workloads},
             {"render_seconds", c.render_seconds},
-            {"vs_reference", relative}};
+            {"vs_reference", c.vs_reference}};
 }
 
 nlohmann::json to_json(const Result& r) {

@@ -29,9 +29,6 @@ def main():
         value = row[key]
         return "-" if value is None else f"{value['median']:.2f}"
 
-    def fastest_raw(row):
-        return max(row[f"raw_{kind}_mrays_per_second"] for kind in ("packet16", "packet8", "single"))
-
     print("| workload | size | spp | triangles | load s | build s | render ms med [min-max] "
           "| M rays prim/shad/prb | Mrays/s | raw16 | raw8 | raw1 | ratio | 1->2 | unsh 1->2 "
           "| peak MB | B/tri | unshaded ms |")
