@@ -924,7 +924,8 @@ RenderResult render(const Scene& scene, const PreparedScene& prepared,
     tbb::enumerable_thread_specific<std::unique_ptr<Scratch>> scratches([&] {
         auto scratch = std::make_unique<Scratch>(scene.lights.size(), frame.eye());
         scratch->rings = frame.outline_rings();
-        scratch->texture_state = textures.make_thread_state();
+        scratch->texture_state =
+            textures.make_thread_state(tbb::this_task_arena::current_thread_index());
         return scratch;
     });
     const int threads = options.threads > 0 ? options.threads : tbb::task_arena::automatic;

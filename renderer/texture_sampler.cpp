@@ -7,6 +7,7 @@
 #include <bit>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include <OpenImageIO/imagebuf.h>
@@ -139,10 +140,20 @@ class SummedAreaTable {
 
 } // namespace
 
+std::string texture_name_for_slot(const std::string& path, int slot) {
+    const std::size_t file = path.rfind('/') + 1; // 0 when the path has no directory
+    std::string dots;
+    for (int i = 0; i < slot; ++i) dots += "./";
+    return path.substr(0, file) + dots + path.substr(file);
+}
+
 class TextureSampler::ThreadState {
   public:
     OIIO::TextureSystem* system = nullptr;
     OIIO::TextureSystem::Perthread* oiio = nullptr;
+    int slot = 0;
+    /// This worker's handle of each texture, found on its first lookup (nullptr until then).
+    std::vector<OIIO::TextureSystem::TextureHandle*> handles;
     ~ThreadState() {
         if (system && oiio) system->destroy_thread_info(oiio);
     }
@@ -152,12 +163,33 @@ struct TextureSampler::Impl {
     OIIO::TextureSystem* system = nullptr;
     struct Entry {
         TextureFilter filter;
+        std::string path;
         OIIO::TextureSystem::TextureHandle* handle = nullptr;
         bool srgb = false;
         std::unique_ptr<SummedAreaTable> sat;
         std::unique_ptr<MipPyramid> pyramid;
     };
     std::vector<Entry> entries;
+
+    /// The handle `state`'s worker slot looks texture `index` up through: its own record of the
+    /// file, opened under the slot's name for it.
+    /// Tricky: OpenImageIO 2.4 stores into a texture's file record at every lookup (its "recently
+    /// used" flag), so workers on different cores that share a record pass its cache line back
+    /// and forth at every lookup: a loop of lookups on 2 cores ran no faster than on one. Under
+    /// different names the workers have records of their own, within the one cache and its
+    /// memory limit. Should the file not open under the other name, the slot shares slot 0's.
+    OIIO::TextureSystem::TextureHandle* handle_for(ThreadState& state, int index) const {
+        const Entry& entry = entries[std::size_t(index)];
+        if (state.slot == 0) return entry.handle;
+        const OIIO::ustring name(texture_name_for_slot(entry.path, state.slot));
+        OIIO::TextureSystem::TextureHandle* handle = system->get_texture_handle(name, state.oiio);
+        OIIO::ImageSpec spec;
+        if (!handle || !system->get_imagespec(name, 0, spec)) {
+            (void)system->geterror(); // the error is not the user's: slot 0's name opened
+            return entry.handle;
+        }
+        return handle;
+    }
 };
 
 TextureSampler::TextureSampler(const Scene& scene) : impl_(std::make_unique<Impl>()) {
@@ -165,7 +197,7 @@ TextureSampler::TextureSampler(const Scene& scene) : impl_(std::make_unique<Impl
     // same before checking the files; a scene built in code comes here directly).
     OIIO::attribute("try_all_readers", 0);
     for (const Texture& texture : scene.textures) {
-        Impl::Entry entry{texture.filter, nullptr, false, nullptr, nullptr};
+        Impl::Entry entry{texture.filter, texture.path, nullptr, false, nullptr, nullptr};
         if (texture.filter == TextureFilter::sat) {
             entry.sat = std::make_unique<SummedAreaTable>(read_linear(texture.path));
         } else if (texture.filter == TextureFilter::mipmap) {
@@ -181,6 +213,9 @@ TextureSampler::TextureSampler(const Scene& scene) : impl_(std::make_unique<Impl
                 // (and its reference count), which kept the textured kitchen below 1.85x on 2
                 // threads.
                 impl_->system->attribute("autotile", 64);
+                // Files with the same contents (maketx writes a hash into .tx files) would share
+                // one record again, and with it the contention handle_for() avoids.
+                impl_->system->attribute("deduplicate", 0);
             }
             const OIIO::ustring name(texture.path);
             entry.handle = impl_->system->get_texture_handle(name);
@@ -198,11 +233,15 @@ TextureSampler::~TextureSampler() {
     if (impl_->system) OIIO::TextureSystem::destroy(impl_->system);
 }
 
-TextureSampler::ThreadStatePtr TextureSampler::make_thread_state() const {
-    auto* state = new ThreadState;
+TextureSampler::ThreadStatePtr TextureSampler::make_thread_state(int slot) const {
+    ThreadStatePtr state{new ThreadState, [](ThreadState* s) { delete s; }};
     state->system = impl_->system;
-    if (impl_->system) state->oiio = impl_->system->create_thread_info();
-    return {state, [](ThreadState* s) { delete s; }};
+    state->slot = std::max(0, slot);
+    if (impl_->system) {
+        state->oiio = impl_->system->create_thread_info();
+        state->handles.assign(impl_->entries.size(), nullptr);
+    }
+    return state;
 }
 
 glm::vec3 TextureSampler::lookup(ThreadState& state, int index, glm::vec2 uv, glm::vec2 duvdx,
@@ -227,9 +266,11 @@ glm::vec3 TextureSampler::lookup(ThreadState& state, int index, glm::vec2 uv, gl
     // Bilinear within each MIP level: OIIO's default "smart bicubic" took 40% of the kitchen's
     // frame when magnifying, for a difference hatching hides.
     options.interpmode = OIIO::TextureOpt::InterpBilinear;
+    OIIO::TextureSystem::TextureHandle*& handle = state.handles[std::size_t(index)];
+    if (!handle) handle = impl_->handle_for(state, index);
     float rgb[3] = {0, 0, 0};
-    impl_->system->texture(entry.handle, state.oiio, options, s, t, duvdx.x, -duvdx.y, duvdy.x,
-                           -duvdy.y, 3, rgb);
+    impl_->system->texture(handle, state.oiio, options, s, t, duvdx.x, -duvdx.y, duvdy.x, -duvdy.y,
+                           3, rgb);
     glm::vec3 c(rgb[0], rgb[1], rgb[2]);
     // Tricky: the TextureSystem filters the stored (sRGB) values; decoding after filtering is
     // close but not exact. Linear .tx files from maketx are filtered exactly.

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
 
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
@@ -23,6 +24,10 @@ struct TextureLanes {
     float dudx[kTextureLanes], dvdx[kTextureLanes], dudy[kTextureLanes], dvdy[kTextureLanes];
 };
 
+/// The name worker slot `slot` opens OpenImageIO's textures under: `path` with `slot` times "./"
+/// before its file name, the same file under a name of the slot's own (slot 0: `path` itself).
+std::string texture_name_for_slot(const std::string& path, int slot);
+
 class TextureSampler {
   public:
     /// Opens every texture of the scene. Throws std::runtime_error naming the file if one
@@ -32,10 +37,13 @@ class TextureSampler {
     TextureSampler(const TextureSampler&) = delete;
     TextureSampler& operator=(const TextureSampler&) = delete;
 
-    /// Per-thread state for lookups; one per worker, created by that worker.
+    /// Per-thread state for lookups; one per worker, created by that worker. `slot` numbers the
+    /// workers that run at the same time from 0 (TBB's thread index in its arena): workers in
+    /// different slots read OpenImageIO's textures through records of their own, which keeps
+    /// them from slowing each other down. Any slot gives the same results.
     class ThreadState;
     using ThreadStatePtr = std::unique_ptr<ThreadState, void (*)(ThreadState*)>;
-    ThreadStatePtr make_thread_state() const;
+    ThreadStatePtr make_thread_state(int slot = 0) const;
 
     /// Linear RGB of texture `index` averaged over the footprint centred on `uv` and spanned by
     /// the differentials `duvdx`, `duvdy` (texture coordinates: (0,0) bottom left, repeating).

@@ -50,6 +50,20 @@ TEST_CASE("the image is the same for 1 and 2 threads", "[render]") {
     CHECK(one.stats.shadow_rays == two.stats.shadow_rays);
 }
 
+TEST_CASE("the image is the same for 1 and 2 threads with OpenImageIO's texture filter",
+          "[render][texture]") {
+    // The two workers read the textures through file records of their own (TextureSampler).
+    Scene scene = small_kitchen(150, 101, 2);
+    REQUIRE_FALSE(scene.textures.empty());
+    for (Texture& texture : scene.textures) texture.filter = TextureFilter::oiio;
+    const RenderResult one = render_with(scene, {}, 1);
+    const RenderResult two = render_with(scene, {}, 2);
+    CHECK(identical(one.beauty, two.beauty));
+    // And the filter is in use: the image is not the default filter's.
+    for (Texture& texture : scene.textures) texture.filter = TextureFilter::mipmap;
+    CHECK_FALSE(identical(render_with(scene, {}, 2).beauty, two.beauty));
+}
+
 TEST_CASE("the image is the same for every tile size; larger tiles trace fewer outline probes",
           "[render]") {
     Scene scene = load_default_scene().scene; // outlined, so tiles trace their own screens
