@@ -373,11 +373,8 @@ struct MethodComparison {
     std::vector<double> vs_reference;   ///< render_seconds over the first's
 };
 
-MethodComparison measure_methods(const std::vector<const Workload*>& workloads, int threads,
+MethodComparison measure_methods(const std::vector<const Workload*>& methods, int threads,
                                  int warmup, int frames) {
-    std::vector<const Workload*> methods;
-    std::copy_if(workloads.begin(), workloads.end(), std::back_inserter(methods),
-                 [](const Workload* w) { return is_method(*w); });
     Reloaded loaded = reload(methods, threads);
     measure_in_turns(loaded.shaded, warmup, frames);
     MethodComparison comparison;
@@ -635,10 +632,13 @@ int main(int argc, char** argv) {
             print_sweep(sweep);
             sweeps.push_back(to_json(sweep));
         }
+        std::vector<const Workload*> method_rows;
+        std::copy_if(ran.begin(), ran.end(), std::back_inserter(method_rows),
+                     [](const Workload* w) { return is_method(*w); });
         nlohmann::json methods = nullptr;
-        if (std::count_if(ran.begin(), ran.end(),
-                          [](const Workload* w) { return is_method(*w); }) >= 2) {
-            const MethodComparison comparison = measure_methods(ran, threads, warmup, frames);
+        if (method_rows.size() >= 2) {
+            const MethodComparison comparison =
+                measure_methods(method_rows, threads, warmup, frames);
             print_methods(comparison);
             methods = to_json(comparison);
         }

@@ -183,8 +183,7 @@ struct TextureSampler::Impl {
         if (state.slot == 0) return entry.handle;
         const OIIO::ustring name(texture_name_for_slot(entry.path, state.slot));
         OIIO::TextureSystem::TextureHandle* handle = system->get_texture_handle(name, state.oiio);
-        OIIO::ImageSpec spec;
-        if (!handle || !system->get_imagespec(name, 0, spec)) {
+        if (!handle || !system->imagespec(handle, state.oiio)) { // opens the file once
             (void)system->geterror(); // the error is not the user's: slot 0's name opened
             return entry.handle;
         }
