@@ -319,21 +319,6 @@ void EmbreeScene::intersect_each(const LaneMask& active, RayHitPacket& rays) con
     }
 }
 
-SingleHit EmbreeScene::intersect_one(glm::vec3 origin, glm::vec3 dir) const {
-    RTCIntersectContext context = make_context(false);
-    RTCRayHit hit;
-    hit.ray.org_x = origin.x, hit.ray.org_y = origin.y, hit.ray.org_z = origin.z;
-    hit.ray.dir_x = dir.x, hit.ray.dir_y = dir.y, hit.ray.dir_z = dir.z;
-    hit.ray.tnear = 0.0f, hit.ray.time = 0.0f;
-    hit.ray.tfar = std::numeric_limits<float>::infinity();
-    hit.ray.mask = 0xffffffffu, hit.ray.id = 0, hit.ray.flags = 0;
-    hit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    hit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(impl_->scene, &context, &hit);
-    return {hit.hit.geomID, hit.hit.primID, hit.ray.tfar,
-            glm::vec3(hit.hit.Ng_x, hit.hit.Ng_y, hit.hit.Ng_z)};
-}
-
 void EmbreeScene::occluded_each(const LaneMask& active, RayPacket& rays) const {
     RTCIntersectContext context = make_context(false);
     for (int i = 0; i < kPacketSize; ++i) {

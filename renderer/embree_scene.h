@@ -8,19 +8,9 @@
 #include <cstddef>
 #include <memory>
 
-#include <glm/vec3.hpp>
-
 namespace inkgrid {
 
 class MemoryBudget;
-
-/// What one ray hit: object geom_id (kNoHit: nothing), its primitive, the distance along the
-/// ray and the geometric normal as Embree gives it (not unit length).
-struct SingleHit {
-    std::uint32_t geom_id = kNoHit, prim_id = 0;
-    float t = 0.0f;
-    glm::vec3 ng{0.0f};
-};
 
 /// Above this many triangles the BVH is built in medium quality with compact leaves: spatial
 /// splits cost more build time and memory than they save in tracing, and compact leaves halve
@@ -56,9 +46,6 @@ class EmbreeScene {
 
     /// The same, one ray at a time (rtcIntersect1 / rtcOccluded1), for comparison.
     void intersect_each(const LaneMask& active, RayHitPacket& rays) const;
-    /// The closest hit of the single ray from `origin` along `dir` over [0, infinity), traced
-    /// as incoherent: for rays that come one at a time, without a packet around them.
-    SingleHit intersect_one(glm::vec3 origin, glm::vec3 dir) const;
     void occluded_each(const LaneMask& active, RayPacket& rays) const;
 
   private:

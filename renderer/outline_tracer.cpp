@@ -1,6 +1,5 @@
 #include "renderer/outline_tracer.h"
 
-#include "renderer/embree_scene.h"
 #include "renderer/sampling.h"
 #include "renderer/surface_hit.h"
 
@@ -225,35 +224,20 @@ void OutlineTracer::store_hits(int ring, int k, std::uint32_t lanes, ProbeRings&
 
 void OutlineTracer::surface(const RayHitPacket& rays, int lane, ProbeSurface& s) const {
     const RayPacket& r = rays.ray;
-    surface(glm::vec3(r.dir_x[lane], r.dir_y[lane], r.dir_z[lane]),
-            {rays.geom_id[lane], rays.prim_id[lane], r.tfar[lane],
-             glm::vec3(rays.ng_x[lane], rays.ng_y[lane], rays.ng_z[lane])},
-            s);
-}
-
-void OutlineTracer::surface(glm::vec3 dir, const SingleHit& hit, ProbeSurface& s) const {
-    s.dir = dir;
-    s.object = hit.geom_id;
+    s.dir = glm::vec3(r.dir_x[lane], r.dir_y[lane], r.dir_z[lane]);
+    s.object = rays.geom_id[lane];
     if (s.object == kNoHit) {
         s.material = 0, s.curved = false, s.position = s.ng = glm::vec3(0.0f), s.t = 0.0f;
         return;
     }
-    s.t = hit.t;
+    s.t = r.tfar[lane];
     s.position = camera_.origin() + s.t * s.dir;
     const Object& object = scene_.objects[s.object];
-    s.material = material_index(object, hit.prim_id);
+    s.material = material_index(object, rays.prim_id[lane]);
     s.curved = object.kind == ShapeKind::sphere;
-    s.ng = s.curved ? glm::normalize(s.position - object.sphere.center) : glm::normalize(hit.ng);
+    s.ng = s.curved ? glm::normalize(s.position - object.sphere.center)
+                    : glm::normalize(glm::vec3(rays.ng_x[lane], rays.ng_y[lane], rays.ng_z[lane]));
     if (glm::dot(s.ng, s.dir) > 0.0f) s.ng = -s.ng;
-}
-
-ProbeSurface OutlineTracer::trace_one(glm::vec2 at, ProbeRings& rings,
-                                      const EmbreeScene& embree) const {
-    const glm::vec3 dir = camera_.direction(at.x, at.y);
-    ++rings.rays;
-    ProbeSurface found;
-    surface(dir, embree.intersect_one(camera_.origin(), dir), found);
-    return found;
 }
 
 std::uint32_t OutlineTracer::off_plain(const ProbeRings& rings, const OutlineLanes& lanes,
@@ -281,113 +265,188 @@ bool OutlineTracer::needs_rings(const ProbeRings& rings, int lane,
            kNoHit;
 }
 
-OutlineSample OutlineTracer::sample(ProbeRings& rings, int lane, const ProbeSurface& centre,
-                                    glm::vec2 offset, const EmbreeScene& embree) const {
-    const glm::vec3 eye = camera_.origin();
-    if (!(rings.ringed >> lane & 1u)) return {}; // see needs_rings()
-    const std::size_t first = std::size_t(lane * count_);
-    LineOwner owner;
-    std::uint64_t differing = 0;
-    for (int i = 0; i < count_; ++i) {
-        const LineOwner found = line_owner(centre, rings.hits[first + std::size_t(i)], rules_, eye,
-                                           settings_.depth_threshold);
-        if (found.object == kNoHit) continue;
-        differing |= std::uint64_t(1) << i;
-        // Where lines of several objects meet, the nearest object's line wins.
-        if (owner.object == kNoHit || found.depth < owner.depth) owner = found;
-    }
-    if (differing == 0) return {};
-    const OutlineRule& rule = rules_[owner.object];
-    const float width = rule.width_at(owner.depth);
+namespace {
 
-    const glm::vec2 centre_point = rings.pixel_centre[std::size_t(lane)];
-    const auto differs_at_point = [&](glm::vec2 at) {
-        const ProbeSurface probe = trace_one(centre_point + at, rings, embree);
-        return line_owner(centre, probe, rules_, eye, settings_.depth_threshold).object != kNoHit;
-    };
+/// The point of a ring of `radius` at `angle`, from the ring's centre.
+glm::vec2 on_ring(float radius, float angle) {
+    return radius * glm::vec2(std::cos(angle), std::sin(angle));
+}
+
+} // namespace
+
+std::uint32_t OutlineTracer::start_edges(ProbeRings& rings, std::uint32_t lanes,
+                                         const ProbeSurface* centres, glm::vec2 offset) const {
+    const glm::vec3 eye = camera_.origin();
+    std::uint32_t searching = 0;
+    for (; lanes; lanes &= lanes - 1) {
+        const int lane = std::countr_zero(lanes);
+        rings.lines[std::size_t(lane)] = {};
+        if (!(rings.ringed >> lane & 1u)) continue; // see needs_rings()
+        const std::size_t first = std::size_t(lane * count_);
+        LineOwner owner;
+        std::uint64_t differing = 0;
+        for (int i = 0; i < count_; ++i) {
+            const LineOwner found = line_owner(centres[lane], rings.hits[first + std::size_t(i)],
+                                               rules_, eye, settings_.depth_threshold);
+            if (found.object == kNoHit) continue;
+            differing |= std::uint64_t(1) << i;
+            // Where lines of several objects meet, the nearest object's line wins.
+            if (owner.object == kNoHit || found.depth < owner.depth) owner = found;
+        }
+        if (differing == 0) continue;
+        searching |= 1u << lane;
+        EdgeSearch& e = rings.edges[std::size_t(lane)];
+        const OutlineRule& rule = rules_[owner.object];
+        e.differing = differing, e.width = rule.width_at(owner.depth), e.color = rule.color;
+        e.step = 0, e.asked = 0;
+
+        // A straight edge crosses the outer ring twice. Bisecting the two arcs where the probes
+        // change side places both crossings exactly; the chord between them is the edge.
+        const int probes = settings_.probes;
+        const int outer = (settings_.rings - 1) * probes;
+        const auto differs_at = [&](int k) { return (differing >> (outer + k) & 1u) != 0; };
+        int transitions = 0, starts[2] = {0, 0};
+        e.differing_side = glm::vec2(0.0f);
+        for (int k = 0; k < probes; ++k) {
+            if (differs_at(k)) e.differing_side += rings.offsets[first + std::size_t(outer + k)];
+            if (differs_at(k) != differs_at((k + 1) % probes)) {
+                if (transitions < 2) starts[transitions] = k;
+                ++transitions;
+            }
+        }
+        if (transitions != 2) {
+            start_corner(rings, lane, offset);
+            continue;
+        }
+        e.stage = EdgeSearch::Stage::arcs;
+        const float step_angle = 6.28318530718f / float(probes);
+        for (int a = 0; a < 2; ++a) {
+            const float angle = rings.angles[first + std::size_t(outer + starts[a])];
+            const bool first_differs = differs_at(starts[a]);
+            e.same[a] = first_differs ? angle + step_angle : angle;
+            e.other[a] = first_differs ? angle : angle + step_angle;
+            e.same_point[a] = on_ring(radius_, e.same[a]);
+            e.other_point[a] = on_ring(radius_, e.other[a]);
+        }
+    }
+    return searching;
+}
+
+void OutlineTracer::start_corner(ProbeRings& rings, int lane, glm::vec2 offset) const {
     // Corners, slivers and junctions are no straight edge. Bisecting the segment from the sample
     // to its nearest differing probe finds a point of the boundary, whose distance bounds the
     // sample's distance to it.
-    const auto corner_coverage = [&] {
-        glm::vec2 across(0.0f);
-        float nearest = std::numeric_limits<float>::infinity();
-        for (int i = 0; i < count_; ++i) {
-            const glm::vec2 q = rings.offsets[first + std::size_t(i)];
-            const float d = glm::length(q - offset);
-            if ((differing >> i & 1u) && d < nearest) nearest = d, across = q;
-        }
-        glm::vec2 near = offset;
-        for (int step = 0; step < settings_.refine; ++step) {
-            const glm::vec2 middle = 0.5f * (near + across);
-            (differs_at_point(middle) ? across : near) = middle;
-        }
-        return OutlineSample{
-            line_coverage(glm::length(0.5f * (near + across) - offset), width, footprint_),
-            rule.color};
-    };
+    EdgeSearch& e = rings.edges[std::size_t(lane)];
+    const std::size_t first = std::size_t(lane * count_);
+    float nearest = std::numeric_limits<float>::infinity();
+    for (int i = 0; i < count_; ++i) {
+        const glm::vec2 q = rings.offsets[first + std::size_t(i)];
+        const float d = glm::length(q - offset);
+        if ((e.differing >> i & 1u) && d < nearest) nearest = d, e.across = q;
+    }
+    e.near = offset;
+    e.stage = EdgeSearch::Stage::corner, e.step = 0;
+}
 
-    // A straight edge crosses the outer ring twice. Bisecting the two arcs where the probes
-    // change side places both crossings exactly; the chord between them is the edge.
-    const int probes = settings_.probes;
-    const std::size_t outer = first + std::size_t((settings_.rings - 1) * probes);
-    const auto differs_at = [&](int k) {
-        return (differing >> (outer - first + std::size_t(k)) & 1u) != 0;
+std::uint32_t OutlineTracer::plan_round(ProbeRings& rings, std::uint32_t searching,
+                                        glm::vec2 offset) const {
+    rings.asks = 0;
+    const auto ask = [&](int lane, EdgeSearch& e, glm::vec2 at, float angle) {
+        e.at[e.asked] = at, e.angle[e.asked] = angle;
+        rings.ask_lane[std::size_t(rings.asks)] = std::uint8_t(lane);
+        rings.ask_index[std::size_t(rings.asks)] = std::uint8_t(e.asked);
+        ++e.asked, ++rings.asks;
     };
-    int transitions = 0, starts[2] = {0, 0};
-    glm::vec2 differing_side(0.0f); // mean of the differing probes of the outer ring
-    for (int k = 0; k < probes; ++k) {
-        if (differs_at(k)) differing_side += rings.offsets[outer + std::size_t(k)];
-        if (differs_at(k) != differs_at((k + 1) % probes)) {
-            if (transitions < 2) starts[transitions] = k;
-            ++transitions;
-        }
-    }
-    if (transitions != 2) return corner_coverage();
-    const float radius = radius_;
-    const float step_angle = 6.28318530718f / float(probes);
-    // Each arc runs from an angle on the sample's side (same) to one across the edge (other).
-    float same[2], other[2];
-    for (int j = 0; j < 2; ++j) {
-        const float a = rings.angles[outer + std::size_t(starts[j])];
-        const bool first_differs = differs_at(starts[j]);
-        same[j] = first_differs ? a + step_angle : a;
-        other[j] = first_differs ? a : a + step_angle;
-    }
-    const auto on_ring = [&](float angle) {
-        return radius * glm::vec2(std::cos(angle), std::sin(angle));
-    };
-    // The arcs' ends as points too, each computed once: the loop below reads each four times.
-    glm::vec2 same_point[2], other_point[2];
-    for (int j = 0; j < 2; ++j)
-        same_point[j] = on_ring(same[j]), other_point[j] = on_ring(other[j]);
-    for (int step = 0; step < settings_.refine; ++step) {
-        // Stop once the crossings are pinned down as far as the coverage can tell.
-        float lowest = 1.0f, highest = 0.0f;
-        for (glm::vec2 p0 : {same_point[0], other_point[0]})
-            for (glm::vec2 p1 : {same_point[1], other_point[1]}) {
-                const float c = line_coverage(distance_to_line(offset, p0, p1), width, footprint_);
-                lowest = std::min(lowest, c), highest = std::max(highest, c);
+    std::uint32_t still = 0;
+    for (; searching; searching &= searching - 1) {
+        const int lane = std::countr_zero(searching);
+        EdgeSearch& e = rings.edges[std::size_t(lane)];
+        // The last round's answers.
+        if (e.asked) {
+            if (e.stage == EdgeSearch::Stage::arcs) {
+                for (int a = 0; a < 2; ++a)
+                    if (e.differs[a])
+                        e.other[a] = e.angle[a], e.other_point[a] = e.at[a];
+                    else
+                        e.same[a] = e.angle[a], e.same_point[a] = e.at[a];
+            } else {
+                (e.differs[0] ? e.across : e.near) = e.at[0];
             }
-        if (highest - lowest < 0.02f) break;
-        for (int j = 0; j < 2; ++j) {
-            const float middle = 0.5f * (same[j] + other[j]);
-            const glm::vec2 point = on_ring(middle);
-            if (differs_at_point(point))
-                other[j] = middle, other_point[j] = point;
-            else
-                same[j] = middle, same_point[j] = point;
+            ++e.step, e.asked = 0;
         }
+        if (e.stage == EdgeSearch::Stage::arcs) {
+            // Stop once the crossings are pinned down as far as the coverage can tell.
+            float lowest = 1.0f, highest = 0.0f;
+            for (glm::vec2 p0 : {e.same_point[0], e.other_point[0]})
+                for (glm::vec2 p1 : {e.same_point[1], e.other_point[1]}) {
+                    const float c =
+                        line_coverage(distance_to_line(offset, p0, p1), e.width, footprint_);
+                    lowest = std::min(lowest, c), highest = std::max(highest, c);
+                }
+            if (e.step < settings_.refine && highest - lowest >= 0.02f) {
+                for (int a = 0; a < 2; ++a) {
+                    const float middle = 0.5f * (e.same[a] + e.other[a]);
+                    ask(lane, e, on_ring(radius_, middle), middle);
+                }
+                still |= 1u << lane;
+                continue;
+            }
+            const glm::vec2 p0 = on_ring(radius_, 0.5f * (e.same[0] + e.other[0]));
+            const glm::vec2 p1 = on_ring(radius_, 0.5f * (e.same[1] + e.other[1]));
+            // A straight edge leaves the sample on the other side of the chord from the
+            // differing probes; the sample of a wedge narrower than the ring sits on their side.
+            const auto side = [&](glm::vec2 q) {
+                const glm::vec2 d = p1 - p0, r = q - p0;
+                return d.x * r.y - d.y * r.x;
+            };
+            if (side(offset) * side(e.differing_side) <= 0.0f) {
+                rings.lines[std::size_t(lane)] = {
+                    line_coverage(distance_to_line(offset, p0, p1), e.width, footprint_), e.color};
+                e.stage = EdgeSearch::Stage::done;
+                continue;
+            }
+            start_corner(rings, lane, offset);
+        }
+        if (e.step < settings_.refine) {
+            ask(lane, e, 0.5f * (e.near + e.across), 0.0f);
+            still |= 1u << lane;
+            continue;
+        }
+        rings.lines[std::size_t(lane)] = {
+            line_coverage(glm::length(0.5f * (e.near + e.across) - offset), e.width, footprint_),
+            e.color};
+        e.stage = EdgeSearch::Stage::done;
     }
-    const glm::vec2 p0 = on_ring(0.5f * (same[0] + other[0]));
-    const glm::vec2 p1 = on_ring(0.5f * (same[1] + other[1]));
-    // A straight edge leaves the sample on the other side of the chord from the differing
-    // probes; the sample of a wedge narrower than the ring sits on their side.
-    const auto side = [&](glm::vec2 q) {
-        const glm::vec2 d = p1 - p0, r = q - p0;
-        return d.x * r.y - d.y * r.x;
-    };
-    if (side(offset) * side(differing_side) > 0.0f) return corner_coverage();
-    return {line_coverage(distance_to_line(offset, p0, p1), width, footprint_), rule.color};
+    return still;
+}
+
+LaneMask OutlineTracer::fill_edge_packet(int first, ProbeRings& rings) const {
+    const glm::vec3 eye = camera_.origin();
+    LaneMask mask{};
+    for (int slot = 0; slot < kPacketSize && first + slot < rings.asks; ++slot) {
+        const auto ask = std::size_t(first + slot);
+        const int lane = rings.ask_lane[ask];
+        const glm::vec2 at = rings.pixel_centre[std::size_t(lane)] +
+                             rings.edges[std::size_t(lane)].at[rings.ask_index[ask]];
+        aim(rings.packet, slot, eye, camera_.direction(at.x, at.y));
+        mask.lane[slot] = -1;
+    }
+    return mask;
+}
+
+void OutlineTracer::store_edge_hits(int first, const ProbeSurface* centres,
+                                    ProbeRings& rings) const {
+    const glm::vec3 eye = camera_.origin();
+    for (int slot = 0; slot < kPacketSize && first + slot < rings.asks; ++slot) {
+        const auto ask = std::size_t(first + slot);
+        const int lane = rings.ask_lane[ask];
+        ProbeSurface probe;
+        surface(rings.packet, slot, probe);
+        ++rings.rays;
+        rings.edges[std::size_t(lane)].differs[rings.ask_index[ask]] =
+            line_owner(centres[lane], probe, rules_, eye, settings_.depth_threshold).object !=
+            kNoHit;
+    }
 }
 
 } // namespace inkgrid

@@ -19,8 +19,39 @@
 
 namespace inkgrid {
 
-class EmbreeScene;
-struct SingleHit;
+/// A sample's outline: how much of it is ink, and the ink's colour.
+struct OutlineSample {
+    float coverage = 0.0f;
+    glm::vec3 color{0.0f};
+};
+
+/// One lane's search for the edge of the line near its sample, by bisection between probes
+/// that agree with the sample and probes that do not. Each round asks for one or two rays.
+struct EdgeSearch {
+    enum class Stage : std::uint8_t {
+        done,   ///< the lane's outline is in ProbeRings::lines
+        arcs,   ///< placing where a straight edge crosses the outer ring, on two arcs at once
+        corner, ///< no straight edge: bisecting towards the nearest differing probe
+    };
+    Stage stage = Stage::done;
+    int step = 0;                ///< bisection steps taken in this stage
+    std::uint64_t differing = 0; ///< bit i: probe i sees a line from the sample
+    float width = 0.0f;          ///< the line's, pixels
+    glm::vec3 color{0.0f};
+    // Stage::arcs: each arc runs from an angle on the sample's side (same) to one across the
+    // edge (other); the points are on the ring at those angles.
+    float same[2]{}, other[2]{};
+    glm::vec2 same_point[2]{}, other_point[2]{};
+    glm::vec2 differing_side{0.0f}; ///< mean of the outer ring's differing probes
+    // Stage::corner: from the sample's side (near) to across the boundary.
+    glm::vec2 near{0.0f}, across{0.0f};
+    // This round's rays: the points asked about (from the pixel centre), for arcs their
+    // angles, and whether the ray found a line there.
+    int asked = 0;
+    glm::vec2 at[2]{};
+    float angle[2]{};
+    bool differs[2]{};
+};
 
 /// One worker's probes for the block it is rendering; reused across blocks.
 struct ProbeRings {
@@ -54,12 +85,13 @@ struct ProbeRings {
     ProbeSurface plain;       ///< ... and this is its first point there
     /// Otherwise, for each lane whose own reach is plain: a screen point (index) of it.
     std::array<std::int32_t, kPacketSize> plain_point{};
-};
 
-/// A sample's outline: how much of it is ink, and the ink's colour.
-struct OutlineSample {
-    float coverage = 0.0f;
-    glm::vec3 color{0.0f};
+    // The sample being inked, lane by lane (OutlineTracer::sample_packet()).
+    std::array<EdgeSearch, kPacketSize> edges{};
+    std::array<OutlineSample, kPacketSize> lines{}; ///< each lane's outline, once found
+    /// This round's bisection rays, in the order they fill packets: (lane, which of its two).
+    std::array<std::uint8_t, 2 * kPacketSize> ask_lane{}, ask_index{};
+    int asks = 0;
 };
 
 class OutlineTracer {
@@ -133,12 +165,24 @@ class OutlineTracer {
     /// between it and the surface the screen found around the lane's pixel.
     bool needs_rings(const ProbeRings& rings, int lane, const ProbeSurface& centre) const;
 
-    /// The outline of one sample of a lane's pixel (none for a lane without rings): `centre`
-    /// is what the sample hit, `offset` its position relative to the pixel centre, in pixels.
-    /// Near a line's border the edge found by the ring is refined by bisection with single rays
-    /// traced through `embree`.
-    OutlineSample sample(ProbeRings& rings, int lane, const ProbeSurface& centre, glm::vec2 offset,
-                         const EmbreeScene& embree) const;
+    /// The outline of one sample of each pixel of `lanes` (bit i: lane i), into rings.lines
+    /// (none for a lane without rings): `centres[i]` is what lane i's sample hit, `offset` the
+    /// sample's position relative to its pixel centre, in pixels. Near a line's border the edge
+    /// found by the ring is refined by bisection. The lanes bisect in step, so that each round's
+    /// rays, close together around the block, are traced as packets rather than one by one.
+    template <class Trace>
+    void sample_packet(ProbeRings& rings, std::uint32_t lanes, const ProbeSurface* centres,
+                       glm::vec2 offset, Trace&& trace) const {
+        std::uint32_t searching = start_edges(rings, lanes, centres, offset);
+        while (searching) {
+            searching = plan_round(rings, searching, offset);
+            for (int first = 0; first < rings.asks; first += kPacketSize) {
+                const LaneMask mask = fill_edge_packet(first, rings);
+                trace(rings.packet, mask);
+                store_edge_hits(first, centres, rings);
+            }
+        }
+    }
 
     /// The screen lattice's spacing, pixels: every edge within reach of a block's rings passes
     /// between two neighbouring points around it.
@@ -163,8 +207,6 @@ class OutlineTracer {
     /// whole and copying it in stalls on the copy's wide loads of the narrow stores (1 to 1.5 %
     /// of the kitchen's frame in the bench).
     void surface(const RayHitPacket& rays, int lane, ProbeSurface& s) const;
-    /// The same for a single ray along `dir`.
-    void surface(glm::vec3 dir, const SingleHit& hit, ProbeSurface& s) const;
     /// Each lane of `lanes`: its pixel centre, and the turn and first probe of its ring `ring`.
     void start_ring(int ring, std::uint32_t lanes, ProbeRings& rings) const;
     /// Aims the lanes of `lanes` at their probe k of the ring start_ring() started.
@@ -175,8 +217,20 @@ class OutlineTracer {
     /// Whether the screen shows no line between lattice neighbours within `range`.
     bool screen_is_plain(const ScreenRange& range, const ProbeRings& rings) const;
     void store_hits(int ring, int k, std::uint32_t lanes, ProbeRings& rings) const;
-    /// Traces one ray through image point `at`.
-    ProbeSurface trace_one(glm::vec2 at, ProbeRings& rings, const EmbreeScene& embree) const;
+    /// Sets each lane of `lanes` to its outline where the rings decide it, and starts the edge
+    /// search of the others; returns those.
+    std::uint32_t start_edges(ProbeRings& rings, std::uint32_t lanes, const ProbeSurface* centres,
+                              glm::vec2 offset) const;
+    /// Takes in the last round's rays of each lane of `searching` and asks for its next ones
+    /// (rings.asks of them); returns the lanes still searching, which asked for at least one.
+    std::uint32_t plan_round(ProbeRings& rings, std::uint32_t searching, glm::vec2 offset) const;
+    /// Starts a lane's bisection towards its nearest differing probe.
+    void start_corner(ProbeRings& rings, int lane, glm::vec2 offset) const;
+    /// Aims the packet at the round's rays `first` to `first + 15`; returns the lanes that hold
+    /// one.
+    LaneMask fill_edge_packet(int first, ProbeRings& rings) const;
+    /// Whether each of those rays found a line from its sample.
+    void store_edge_hits(int first, const ProbeSurface* centres, ProbeRings& rings) const;
 
     const Scene& scene_;
     const PinholeCamera& camera_;

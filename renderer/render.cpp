@@ -186,8 +186,9 @@ struct Scratch {
     /// The centre of the samples' stratum, from their pixel's centre: outline coverage is that of
     /// the stratum's box, so that the boxes of a pixel tile it.
     glm::vec2 centre{0.0f};
-    ProbeRings rings;       ///< the block's outline probes
-    LaneFloats beauty[3]{}; ///< the block's sum over its samples so far
+    ProbeRings rings;                               ///< the block's outline probes
+    std::array<ProbeSurface, kPacketSize> surfaces; ///< each lane's hit, as outlines compare it
+    LaneFloats beauty[3]{};                         ///< the block's sum over its samples so far
 };
 
 class FrameRenderer {
@@ -323,13 +324,19 @@ class FrameRenderer {
             for (int c = 0; c < 3; ++c) fill_lanes(shaded.beauty[c], scene_.background[c]);
             if (any_hit) shade(scratch);
             const bool outlined = outlines_.active() && rings_needed(scratch, inside_lanes);
+            if (outlined) {
+                for (std::uint32_t l = inside_lanes & scratch.rings.ringed; l; l &= l - 1)
+                    scratch.surfaces[std::size_t(std::countr_zero(l))] =
+                        probe_surface(scratch, std::countr_zero(l));
+                outlines_.sample_packet(scratch.rings, inside_lanes, scratch.surfaces.data(),
+                                        scratch.centre, probe_tracer(scratch));
+            }
             if (outlined || !aovs_.empty())
                 for (int lane = 0; lane < kPacketSize; ++lane) {
                     if (!active.lane[lane]) continue;
                     OutlineSample line;
                     if (outlined) {
-                        line = outlines_.sample(scratch.rings, lane, probe_surface(scratch, lane),
-                                                scratch.centre, embree_);
+                        line = scratch.rings.lines[std::size_t(lane)];
                         for (int c = 0; c < 3; ++c) {
                             float& b = shaded.beauty[c][lane];
                             b += line.coverage * (line.color[c] - b);
