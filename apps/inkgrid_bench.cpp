@@ -165,8 +165,8 @@ Result run(const Workload& w, int threads, int warmup, int frames) {
     r.render = summarise(m[kShaded].frame);
     const RenderStats& stats = m[kShaded].stats;
     r.primary = stats.primary_rays, r.shadow = stats.shadow_rays, r.probe = stats.probe_rays;
-    // Outline probes are rays too. The unshaded frames trace the probe rings but not the few
-    // bisection rays that refine edges, so the raw figures err on the fast side.
+    // Outline probes are rays too; the unshaded frames trace every one of them, as the shaded
+    // frame does (a test holds the counts equal).
     const double rays = rays_per_frame(r);
     r.mrays = rays / r.render.median * 1e-6;
     const auto raw_mrays = [&](int raw) { return rays / summarise(m[raw].trace).median * 1e-6; };

@@ -318,11 +318,8 @@ class FrameRenderer {
                 for (std::size_t l = 0; l < scene_.lights.size(); ++l) trace_shadows(scratch, l);
             }
 
-            // 3. Shade all lanes, ink the outlines over the hatching, and accumulate.
-            if (!options_.shade) continue;
-            ShadingLanes& shaded = scratch.shading;
-            for (int c = 0; c < 3; ++c) fill_lanes(shaded.beauty[c], scene_.background[c]);
-            if (any_hit) shade(scratch);
+            // 3. The samples' outlines, with the rays that place their edges. The unshaded frame
+            //    finds them too, so that it traces every ray a shaded frame traces.
             const bool outlined = outlines_.active() && rings_needed(scratch, inside_lanes);
             if (outlined) {
                 for (std::uint32_t l = inside_lanes & scratch.rings.ringed; l; l &= l - 1)
@@ -331,6 +328,12 @@ class FrameRenderer {
                 outlines_.sample_packet(scratch.rings, inside_lanes, scratch.surfaces.data(),
                                         scratch.centre, probe_tracer(scratch));
             }
+
+            // 4. Shade all lanes, ink the outlines over the hatching, and accumulate.
+            if (!options_.shade) continue;
+            ShadingLanes& shaded = scratch.shading;
+            for (int c = 0; c < 3; ++c) fill_lanes(shaded.beauty[c], scene_.background[c]);
+            if (any_hit) shade(scratch);
             if (outlined || !aovs_.empty())
                 for (int lane = 0; lane < kPacketSize; ++lane) {
                     if (!active.lane[lane]) continue;

@@ -270,15 +270,24 @@ TEST_CASE("pixels that see only the background are exactly its colour, in every 
 
 TEST_CASE("an unshaded frame traces the same rays as the shaded one and leaves the image black",
           "[render]") {
-    const Scene scene = small_kitchen(70, 45, 2); // partial tiles and blocks
+    // The bench's raw limit replays the unshaded frame's rays, outline probes included: the
+    // rings traced late, for a sample that sees what the screen passed over, and the rays that
+    // place a line's edge.
+    Scene scene = small_kitchen(70, 45, 2); // partial tiles and blocks
+    const bool outlines = GENERATE(false, true);
+    INFO("outlines " << outlines);
+    for (Style& style : scene.styles) style.outline.enabled = outlines;
     const PreparedScene prepared(scene, 2);
     RenderOptions options;
     options.threads = 2;
+    options.tile_size = 16; // the probes traced depend on the tiles
     const RenderResult shaded = render(scene, prepared, options);
     options.shade = false;
     const RenderResult unshaded = render(scene, prepared, options);
     CHECK(unshaded.stats.primary_rays == shaded.stats.primary_rays);
     CHECK(unshaded.stats.shadow_rays == shaded.stats.shadow_rays);
+    CHECK(unshaded.stats.probe_rays == shaded.stats.probe_rays);
+    CHECK((shaded.stats.probe_rays > 0) == outlines);
     CHECK(unshaded.stats.trace_seconds > 0.0);
     CHECK(unshaded.stats.trace_seconds <= unshaded.stats.render_seconds);
     CHECK(max_abs_difference(unshaded.beauty, Image(70, 45, 3)) == 0.0f);
