@@ -38,20 +38,6 @@ OutlineRule make_outline_rule(const Outline& outline, int image_height, int refe
     return rule;
 }
 
-float distance_to_line(glm::vec2 p, glm::vec2 a, glm::vec2 b) {
-    const glm::vec2 along = b - a;
-    const float length = glm::length(along);
-    if (!(length > 1e-9f)) return glm::length(p - a);
-    const glm::vec2 q = p - a;
-    return std::abs(q.x * along.y - q.y * along.x) / length;
-}
-
-float line_coverage(float distance, float width, float footprint) {
-    const float d = std::abs(distance), half = 0.5f * footprint;
-    const float overlap = std::min(d + half, 0.5f * width) - std::max(d - half, -0.5f * width);
-    return std::clamp(overlap / footprint, 0.0f, 1.0f);
-}
-
 float probe_radius(float max_width, float footprint) {
     return 0.5f * (max_width + footprint);
 }

@@ -149,12 +149,22 @@ inline bool shares_surface(const ProbeSurface& plain, const OutlineLanes& lanes,
 }
 
 /// Distance from `p` to the line through `a` and `b` (to `a` when they coincide).
-float distance_to_line(glm::vec2 p, glm::vec2 a, glm::vec2 b);
+inline float distance_to_line(glm::vec2 p, glm::vec2 a, glm::vec2 b) {
+    const glm::vec2 along = b - a;
+    const float length = glm::length(along);
+    if (!(length > 1e-9f)) return glm::length(p - a);
+    const glm::vec2 q = p - a;
+    return std::abs(q.x * along.y - q.y * along.x) / length;
+}
 
 /// Fraction of a sample's footprint (a box `footprint` pixels wide, across the line) that a line
 /// of `width` pixels covers when its centre line lies `distance` pixels away. Summed across a
 /// line, it gives the line's width exactly.
-float line_coverage(float distance, float width, float footprint);
+inline float line_coverage(float distance, float width, float footprint) {
+    const float d = std::abs(distance), half = 0.5f * footprint;
+    const float overlap = std::min(d + half, 0.5f * width) - std::max(d - half, -0.5f * width);
+    return std::clamp(overlap / footprint, 0.0f, 1.0f);
+}
 
 /// The ring radius, in pixels, that finds every line up to `max_width` for samples of the given
 /// footprint: half the width plus half the footprint, so that a ring with no differing probe

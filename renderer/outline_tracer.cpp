@@ -44,7 +44,6 @@ ProbeRings OutlineTracer::make_rings() const {
     reset_lanes(rings.packet);
     rings.hits.resize(std::size_t(count_ * kPacketSize));
     rings.offsets.resize(std::size_t(count_ * kPacketSize));
-    rings.angles.resize(std::size_t(count_ * kPacketSize));
     return rings;
 }
 
@@ -66,7 +65,6 @@ void OutlineTracer::start_ring(int ring, std::uint32_t lanes, ProbeRings& rings)
 }
 
 void OutlineTracer::fill_packet(int ring, int k, std::uint32_t lanes, ProbeRings& rings) const {
-    constexpr float kTwoPi = 6.28318530718f;
     const float radius = radius_ * float(ring + 1) / float(settings_.rings);
     const glm::vec3 eye = camera_.origin();
     const glm::vec2 step = probe_steps_[std::size_t(k)];
@@ -78,7 +76,6 @@ void OutlineTracer::fill_packet(int ring, int k, std::uint32_t lanes, ProbeRings
         const glm::vec2 offset = radius * glm::vec2(first.x * step.x - first.y * step.y,
                                                     first.y * step.x + first.x * step.y);
         const std::size_t probe = std::size_t(lane * count_ + ring * settings_.probes + k);
-        rings.angles[probe] = kTwoPi * (float(k) + rings.turn[i]) / float(settings_.probes);
         rings.offsets[probe] = offset;
         const glm::vec2 at = rings.pixel_centre[i] + offset;
         aim(rings.packet, lane, eye, camera_.direction(at.x, at.y));
@@ -267,9 +264,10 @@ bool OutlineTracer::needs_rings(const ProbeRings& rings, int lane,
 
 namespace {
 
-/// The point of a ring of `radius` at `angle`, from the ring's centre.
-glm::vec2 on_ring(float radius, float angle) {
-    return radius * glm::vec2(std::cos(angle), std::sin(angle));
+/// The point halfway along the shorter arc between points `a` and `b` of a ring of `radius`
+/// around the origin (the arcs here span a probe's step, never half the ring).
+glm::vec2 arc_middle(glm::vec2 a, glm::vec2 b, float radius) {
+    return radius * glm::normalize(a + b);
 }
 
 } // namespace
@@ -319,14 +317,13 @@ std::uint32_t OutlineTracer::start_edges(ProbeRings& rings, std::uint32_t lanes,
             continue;
         }
         e.stage = EdgeSearch::Stage::arcs;
-        const float step_angle = 6.28318530718f / float(probes);
         for (int a = 0; a < 2; ++a) {
-            const float angle = rings.angles[first + std::size_t(outer + starts[a])];
-            const bool first_differs = differs_at(starts[a]);
-            e.same[a] = first_differs ? angle + step_angle : angle;
-            e.other[a] = first_differs ? angle : angle + step_angle;
-            e.same_point[a] = on_ring(radius_, e.same[a]);
-            e.other_point[a] = on_ring(radius_, e.other[a]);
+            const int k = starts[a];
+            const glm::vec2 here = rings.offsets[first + std::size_t(outer + k)];
+            const glm::vec2 next = rings.offsets[first + std::size_t(outer + (k + 1) % probes)];
+            const bool here_differs = differs_at(k);
+            e.same[a] = here_differs ? next : here;
+            e.other[a] = here_differs ? here : next;
         }
     }
     return searching;
@@ -351,8 +348,8 @@ void OutlineTracer::start_corner(ProbeRings& rings, int lane, glm::vec2 offset) 
 std::uint32_t OutlineTracer::plan_round(ProbeRings& rings, std::uint32_t searching,
                                         glm::vec2 offset) const {
     rings.asks = 0;
-    const auto ask = [&](int lane, EdgeSearch& e, glm::vec2 at, float angle) {
-        e.at[e.asked] = at, e.angle[e.asked] = angle;
+    const auto ask = [&](int lane, EdgeSearch& e, glm::vec2 at) {
+        e.at[e.asked] = at;
         rings.ask_lane[std::size_t(rings.asks)] = std::uint8_t(lane);
         rings.ask_index[std::size_t(rings.asks)] = std::uint8_t(e.asked);
         ++e.asked, ++rings.asks;
@@ -364,11 +361,7 @@ std::uint32_t OutlineTracer::plan_round(ProbeRings& rings, std::uint32_t searchi
         // The last round's answers.
         if (e.asked) {
             if (e.stage == EdgeSearch::Stage::arcs) {
-                for (int a = 0; a < 2; ++a)
-                    if (e.differs[a])
-                        e.other[a] = e.angle[a], e.other_point[a] = e.at[a];
-                    else
-                        e.same[a] = e.angle[a], e.same_point[a] = e.at[a];
+                for (int a = 0; a < 2; ++a) (e.differs[a] ? e.other[a] : e.same[a]) = e.at[a];
             } else {
                 (e.differs[0] ? e.across : e.near) = e.at[0];
             }
@@ -377,22 +370,20 @@ std::uint32_t OutlineTracer::plan_round(ProbeRings& rings, std::uint32_t searchi
         if (e.stage == EdgeSearch::Stage::arcs) {
             // Stop once the crossings are pinned down as far as the coverage can tell.
             float lowest = 1.0f, highest = 0.0f;
-            for (glm::vec2 p0 : {e.same_point[0], e.other_point[0]})
-                for (glm::vec2 p1 : {e.same_point[1], e.other_point[1]}) {
+            for (glm::vec2 p0 : {e.same[0], e.other[0]})
+                for (glm::vec2 p1 : {e.same[1], e.other[1]}) {
                     const float c =
                         line_coverage(distance_to_line(offset, p0, p1), e.width, footprint_);
                     lowest = std::min(lowest, c), highest = std::max(highest, c);
                 }
             if (e.step < settings_.refine && highest - lowest >= 0.02f) {
-                for (int a = 0; a < 2; ++a) {
-                    const float middle = 0.5f * (e.same[a] + e.other[a]);
-                    ask(lane, e, on_ring(radius_, middle), middle);
-                }
+                for (int a = 0; a < 2; ++a)
+                    ask(lane, e, arc_middle(e.same[a], e.other[a], radius_));
                 still |= 1u << lane;
                 continue;
             }
-            const glm::vec2 p0 = on_ring(radius_, 0.5f * (e.same[0] + e.other[0]));
-            const glm::vec2 p1 = on_ring(radius_, 0.5f * (e.same[1] + e.other[1]));
+            const glm::vec2 p0 = arc_middle(e.same[0], e.other[0], radius_);
+            const glm::vec2 p1 = arc_middle(e.same[1], e.other[1], radius_);
             // A straight edge leaves the sample on the other side of the chord from the
             // differing probes; the sample of a wedge narrower than the ring sits on their side.
             const auto side = [&](glm::vec2 q) {
@@ -408,7 +399,7 @@ std::uint32_t OutlineTracer::plan_round(ProbeRings& rings, std::uint32_t searchi
             start_corner(rings, lane, offset);
         }
         if (e.step < settings_.refine) {
-            ask(lane, e, 0.5f * (e.near + e.across), 0.0f);
+            ask(lane, e, 0.5f * (e.near + e.across));
             still |= 1u << lane;
             continue;
         }

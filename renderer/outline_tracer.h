@@ -38,18 +38,16 @@ struct EdgeSearch {
     std::uint64_t differing = 0; ///< bit i: probe i sees a line from the sample
     float width = 0.0f;          ///< the line's, pixels
     glm::vec3 color{0.0f};
-    // Stage::arcs: each arc runs from an angle on the sample's side (same) to one across the
-    // edge (other); the points are on the ring at those angles.
-    float same[2]{}, other[2]{};
-    glm::vec2 same_point[2]{}, other_point[2]{};
+    // Stage::arcs: each arc of the outer ring runs from a point on the sample's side (same) to
+    // one across the edge (other).
+    glm::vec2 same[2]{}, other[2]{};
     glm::vec2 differing_side{0.0f}; ///< mean of the outer ring's differing probes
     // Stage::corner: from the sample's side (near) to across the boundary.
     glm::vec2 near{0.0f}, across{0.0f};
-    // This round's rays: the points asked about (from the pixel centre), for arcs their
-    // angles, and whether the ray found a line there.
+    // This round's rays: the points asked about (from the pixel centre), and whether the ray
+    // found a line there.
     int asked = 0;
     glm::vec2 at[2]{};
-    float angle[2]{};
     bool differs[2]{};
 };
 
@@ -58,7 +56,6 @@ struct ProbeRings {
     RayHitPacket packet{};
     std::vector<ProbeSurface> hits; ///< [ring][probe][lane]
     std::vector<glm::vec2> offsets; ///< the same probes' offsets from their pixel centre
-    std::vector<float> angles;      ///< ... and their angles, radians
     std::array<glm::vec2, kPacketSize> pixel_centre{}; ///< each lane's, in pixel coordinates
     /// Each lane's ring being traced: how far it is turned (in probes), and its first probe's
     /// direction (cos, sin).
