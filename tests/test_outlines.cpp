@@ -568,3 +568,38 @@ TEST_CASE("a sample the packet test lets through is one line_owner finds no line
     CHECK(accepted > compared / 4);
     CHECK(accepted < compared);
 }
+
+TEST_CASE("a slanted line's ink integrates to its width with every ring layout and refinement",
+          "[outline][render]") {
+    // The wall's left edge, seen straight on with the camera rolled by 20 degrees: a straight
+    // silhouette 3 pixels wide, crossing the rows at 20 degrees, so each row holds 3 / cos(20)
+    // pixels of ink. Few probes make wide arcs to bisect, several rings make inner rings, and
+    // no refinement leaves the edge where the probes first placed it.
+    struct Layout {
+        int probes, rings, refine;
+    };
+    const Layout layout = GENERATE(Layout{8, 1, 6}, Layout{3, 1, 8}, Layout{12, 2, 6},
+                                   Layout{5, 3, 4}, Layout{8, 1, 0});
+    INFO("probes " << layout.probes << ", rings " << layout.rings << ", refine " << layout.refine);
+    Scene scene = scene_from_json(R"({
+      "camera": { "position": [0, 0, 5], "look_at": [0, 0, 0], "up": [0.34202, 0.93969, 0],
+                  "fov": 40 },
+      "image": { "width": 128, "height": 128, "spp": 4 },
+      "outline": { "width": 3, "units": "pixels" },
+      "objects": [ { "type": "plane", "point": [2, 0, 0], "normal": [0, 0, 1],
+                     "size": [4, 10] } ]
+    })");
+    scene.outline.probes = layout.probes;
+    scene.outline.rings = layout.rings;
+    scene.outline.refine = layout.refine;
+    const Image outline = *render_with(scene, {Aov::outline}).aov(Aov::outline);
+    double total = 0;
+    int rows = 0;
+    for (int y = 32; y < 96; ++y, ++rows)
+        for (int x = 0; x < outline.width; ++x) total += outline.at(x, y)[0];
+    const float per_row = float(total / rows);
+    INFO("ink per row " << per_row);
+    // Measured: within 2.6 % (the fewest probes) of the exact 3.19; a broken edge search is off
+    // by far more.
+    CHECK(per_row == Approx(3.0f / std::cos(glm::radians(20.0f))).epsilon(0.04));
+}
