@@ -2,9 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
-#include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
 
 namespace inkgrid {

@@ -9,7 +9,6 @@
 #include <limits>
 
 #include <glm/geometric.hpp>
-#include <glm/trigonometric.hpp>
 
 namespace inkgrid {
 
@@ -393,7 +392,6 @@ std::uint32_t OutlineTracer::plan_round(ProbeRings& rings, std::uint32_t searchi
             if (side(offset) * side(e.differing_side) <= 0.0f) {
                 rings.lines[std::size_t(lane)] = {
                     line_coverage(distance_to_line(offset, p0, p1), e.width, footprint_), e.color};
-                e.stage = EdgeSearch::Stage::done;
                 continue;
             }
             start_corner(rings, lane, offset);
@@ -406,7 +404,6 @@ std::uint32_t OutlineTracer::plan_round(ProbeRings& rings, std::uint32_t searchi
         rings.lines[std::size_t(lane)] = {
             line_coverage(glm::length(0.5f * (e.near + e.across) - offset), e.width, footprint_),
             e.color};
-        e.stage = EdgeSearch::Stage::done;
     }
     return still;
 }

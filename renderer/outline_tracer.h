@@ -26,14 +26,14 @@ struct OutlineSample {
 };
 
 /// One lane's search for the edge of the line near its sample, by bisection between probes
-/// that agree with the sample and probes that do not. Each round asks for one or two rays.
+/// that agree with the sample and probes that do not. Each round asks for one or two rays; once
+/// the search is over, the lane's outline is in ProbeRings::lines.
 struct EdgeSearch {
     enum class Stage : std::uint8_t {
-        done,   ///< the lane's outline is in ProbeRings::lines
         arcs,   ///< placing where a straight edge crosses the outer ring, on two arcs at once
         corner, ///< no straight edge: bisecting towards the nearest differing probe
     };
-    Stage stage = Stage::done;
+    Stage stage = Stage::arcs;
     int step = 0;                ///< bisection steps taken in this stage
     std::uint64_t differing = 0; ///< bit i: probe i sees a line from the sample
     float width = 0.0f;          ///< the line's, pixels
