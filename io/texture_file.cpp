@@ -156,7 +156,7 @@ std::optional<TextureProblem> texture_file_problem(const std::filesystem::path& 
     const double pixels = double(spec.width) * double(spec.height);
     double bytes = pixels * spec.nchannels * sizeof(float);
     if (filter == TextureFilter::sat) bytes += (double(spec.width) + 1) * (spec.height + 1) * 24;
-    if (filter == TextureFilter::mipmap) bytes += pixels * 12 * 4 / 3; // RGB floats, all levels
+    if (filter == TextureFilter::mipmap) bytes += pixels * 8 * 4 / 3; // RGB halves, all levels
     const double megabyte = double(1 << 20);
     const double left = double(budget.megabytes) * megabyte - budget.used_bytes;
     if (bytes > left) {

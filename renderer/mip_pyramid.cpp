@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <stdexcept>
 
@@ -38,21 +37,27 @@ double shrink_span(int n, int m, int k, Add&& add) {
 MipPyramid::MipPyramid(int width, int height, std::vector<glm::vec3> texels) {
     if (width <= 0 || height <= 0 || texels.size() != std::size_t(width) * std::size_t(height))
         throw std::invalid_argument("MipPyramid: texel count does not match the size");
-    levels_.push_back({width, height, std::move(texels)});
-    while (levels_.back().width > 1 || levels_.back().height > 1) {
-        const Level& above = levels_.back();
-        const int w = std::max(1, above.width / 2), h = std::max(1, above.height / 2);
-        Level next{w, h, std::vector<glm::vec3>(std::size_t(w) * h)};
+    const auto store = [this](int w, int h, const std::vector<glm::vec3>& level) {
+        std::vector<HalfTexel> halves(level.size());
+        std::transform(level.begin(), level.end(), halves.begin(), to_half_texel);
+        levels_.push_back({w, h, std::move(halves)});
+    };
+    store(width, height, texels);
+    std::vector<glm::vec3> above = std::move(texels); // the last level stored, in float
+    int above_w = width, above_h = height;
+    while (above_w > 1 || above_h > 1) {
+        const int w = std::max(1, above_w / 2), h = std::max(1, above_h / 2);
+        std::vector<glm::vec3> next(std::size_t(w) * h);
         // Rows first, then columns: the box filter is separable. Both passes go row by row, so
         // that the columns' pass reads whole rows rather than walking down each column, which
         // misses the cache at every texel of a large level (a 4096x4096 texture's levels took
         // 0.68 s that way).
-        std::vector<glm::vec3> rows(std::size_t(w) * above.height);
-        for (int y = 0; y < above.height; ++y) {
-            const glm::vec3* row = above.texels.data() + std::size_t(y) * above.width;
+        std::vector<glm::vec3> rows(std::size_t(w) * above_h);
+        for (int y = 0; y < above_h; ++y) {
+            const glm::vec3* row = above.data() + std::size_t(y) * above_w;
             for (int x = 0; x < w; ++x) {
                 glm::dvec3 sum(0.0);
-                const double length = shrink_span(above.width, w, x, [&](int i, double overlap) {
+                const double length = shrink_span(above_w, w, x, [&](int i, double overlap) {
                     sum += overlap * glm::dvec3(row[i]);
                 });
                 rows[std::size_t(y) * w + x] = glm::vec3(sum / length);
@@ -61,22 +66,21 @@ MipPyramid::MipPyramid(int width, int height, std::vector<glm::vec3> texels) {
         std::vector<glm::dvec3> sums(static_cast<std::size_t>(w));
         for (int y = 0; y < h; ++y) {
             std::fill(sums.begin(), sums.end(), glm::dvec3(0.0));
-            const double length = shrink_span(above.height, h, y, [&](int j, double overlap) {
+            const double length = shrink_span(above_h, h, y, [&](int j, double overlap) {
                 const glm::vec3* row = rows.data() + std::size_t(j) * w;
                 for (int x = 0; x < w; ++x) sums[std::size_t(x)] += overlap * glm::dvec3(row[x]);
             });
             for (int x = 0; x < w; ++x)
-                next.texels[std::size_t(y) * w + x] = glm::vec3(sums[std::size_t(x)] / length);
+                next[std::size_t(y) * w + x] = glm::vec3(sums[std::size_t(x)] / length);
         }
-        levels_.push_back(std::move(next));
+        store(w, h, next);
+        above = std::move(next), above_w = w, above_h = h;
     }
-    // The spare texel load_texel() reads past a level's last one.
-    for (Level& level : levels_) level.texels.push_back(glm::vec3(0.0f));
 }
 
 glm::vec3 MipPyramid::texel(int level, int x, int y) const {
     const Level& l = levels_[std::size_t(level)];
-    return l.texels[std::size_t(wrap(y, l.height)) * l.width + wrap(x, l.width)];
+    return to_vec3(l.texels[std::size_t(wrap(y, l.height)) * l.width + wrap(x, l.width)]);
 }
 
 namespace {
@@ -96,18 +100,6 @@ inline Taps taps(float s, int n) {
     int first = std::min(int(floor_x), n - 1);
     first = first < 0 ? n - 1 : first;
     return {first, first + 1 == n ? 0 : first + 1, x - floor_x};
-}
-
-/// Four floats in one SSE register (a GCC and Clang vector extension): a texel's three channels
-/// and one of the next texel's, which is ignored.
-using Float4 = float __attribute__((vector_size(16)));
-
-/// The texel at `p` and the first channel of the one after it (every level has one spare texel
-/// at its end for this), in one load where three scalar ones would be.
-inline Float4 load_texel(const glm::vec3* p) {
-    Float4 v;
-    std::memcpy(&v, p, sizeof v);
-    return v;
 }
 
 /// Where a bilinear lookup reads one level: its four texels' indices (the second row below the
@@ -139,10 +131,9 @@ struct CornerLanes {
 };
 
 /// Bilinear between lane i's four corner texels of a level.
-inline Float4 bilinear(const glm::vec3* texels, const CornerLanes& at, int i) {
-    const Float4 a = load_texel(texels + at.top_left[i]), b = load_texel(texels + at.top_right[i]);
-    const Float4 c = load_texel(texels + at.bottom_left[i]);
-    const Float4 d = load_texel(texels + at.bottom_right[i]);
+inline Float4 bilinear(const HalfTexel* texels, const CornerLanes& at, int i) {
+    const Float4 a = widen(texels[at.top_left[i]]), b = widen(texels[at.top_right[i]]);
+    const Float4 c = widen(texels[at.bottom_left[i]]), d = widen(texels[at.bottom_right[i]]);
     const float wx = at.weight_x[i];
     const Float4 top = a + wx * (b - a), bottom = c + wx * (d - c);
     return top + at.weight_y[i] * (bottom - top);
@@ -217,11 +208,11 @@ void MipPyramid::lookup_lanes(const MipFootprints& in, std::uint32_t lanes,
         }
 
     // 3. Then the texels, lane by lane: each lane sums its own probes.
-    const glm::vec3 mean = levels_.back().texels.front(); // one texel: the whole texture's mean
+    const glm::vec3 mean = to_vec3(levels_.back().texels.front()); // one texel: the whole mean
     for (std::uint32_t m = lanes; m; m &= m - 1) {
         const int i = std::countr_zero(m);
-        const glm::vec3* texels = levels_[std::size_t(level[i])].texels.data();
-        const glm::vec3* next = levels_[std::size_t(std::min(level[i] + 1, last))].texels.data();
+        const HalfTexel* texels = levels_[std::size_t(level[i])].texels.data();
+        const HalfTexel* next = levels_[std::size_t(std::min(level[i] + 1, last))].texels.data();
         Float4 sum = {};
         if (blend[i] > 0.0f) {
             for (int k = 0; k < probes[i]; ++k) {

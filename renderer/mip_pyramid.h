@@ -1,6 +1,6 @@
-// A texture's MIP levels held in memory as linear RGB, looked up with anisotropic trilinear
-// filtering: the default texture filter. Pure math on a texel array; reading the file is the
-// caller's.
+// A texture's MIP levels held in memory as linear RGB (in half floats: half_texel.h), looked up
+// with anisotropic trilinear filtering: the default texture filter. Pure math on a texel array;
+// reading the file is the caller's.
 #pragma once
 
 #include <cstddef>
@@ -9,6 +9,8 @@
 
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
+
+#include "renderer/half_texel.h"
 
 namespace inkgrid {
 
@@ -29,7 +31,9 @@ class MipPyramid {
   public:
     /// Level 0 is `texels` (width x height, rows top to bottom, linear RGB). Each next level
     /// halves both sides (rounding down, to 1 at least); a texel of it is the exact mean of the
-    /// area it covers in the level above, wrapping around the edges as the texture repeats.
+    /// area it covers in the level above, wrapping around the edges as the texture repeats. Each
+    /// level is computed in float from the float one above, and only then rounded to halves, so
+    /// that the rounding does not add up from level to level.
     MipPyramid(int width, int height, std::vector<glm::vec3> texels);
 
     /// The colour averaged over a footprint centred on (s, t) and spanned by the derivatives
@@ -48,12 +52,13 @@ class MipPyramid {
     int levels() const { return int(levels_.size()); }
     int width(int level) const { return levels_[std::size_t(level)].width; }
     int height(int level) const { return levels_[std::size_t(level)].height; }
+    /// A texel as stored, wrapping x and y: to_half_texel() of its exact value.
     glm::vec3 texel(int level, int x, int y) const;
 
   private:
     struct Level {
         int width = 0, height = 0;
-        std::vector<glm::vec3> texels;
+        std::vector<HalfTexel> texels;
     };
 
     std::vector<Level> levels_;

@@ -72,8 +72,6 @@ LinearImage read_linear(const std::string& path) {
     std::vector<float> values(std::size_t(spec.width) * spec.height * spec.nchannels);
     file.get_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, values.data());
     LinearImage image{spec.width, spec.height, {}};
-    // One more than the texels: a MipPyramid appends a spare one, without moving the rest.
-    image.texels.reserve(std::size_t(spec.width) * spec.height + 1);
     image.texels.resize(std::size_t(spec.width) * spec.height);
     SrgbDecoder decode;
     for (std::size_t i = 0; i < image.texels.size(); ++i) {

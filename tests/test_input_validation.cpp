@@ -206,12 +206,12 @@ TEST_CASE("textures: format list, budget from the header, missing ones magenta o
     CHECK_THAT(texture_extension_list(), Contains(".png") && Contains(".exr"));
     CHECK(budget.used_bytes == 0);
     CHECK_FALSE(texture_file_problem(kScratch.path() / "tiny.png", TextureFilter::mipmap, budget));
-    // The file's floats, and the MIP levels' RGB floats (4/3 of the image).
-    CHECK(budget.used_bytes == 4 * 2 * 3 * 4 + 4 * 2 * 12 * 4 / 3);
+    // The file's floats, and the MIP levels' texels, 8 bytes each (4/3 of the image).
+    CHECK(budget.used_bytes == 4 * 2 * 3 * 4 + 4 * 2 * 8 * 4.0 / 3.0);
 
-    // The budget is for the scene's textures together: 2 MB holds one 256 x 256 RGB texture in
-    // floats (768 KB) with its MIP levels (1 MB) but not two.
-    Image quarter(256, 256, 3);
+    // The budget is for the scene's textures together: 2 MB holds one 288 x 288 RGB texture in
+    // floats (972 KB) with its MIP levels (864 KB) but not two.
+    Image quarter(288, 288, 3);
     write_image(kScratch.path() / "a.png", quarter, ImageKind::color);
     write_image(kScratch.path() / "b.png", quarter, ImageKind::color);
     LoadOptions two_mb;
@@ -221,7 +221,7 @@ TEST_CASE("textures: format list, budget from the header, missing ones magenta o
             "objects": []})";
     CHECK_THAT(error_of(two, two_mb),
                Contains("/materials/b/diffuse_texture: material \"b\": texture") &&
-                   Contains("b.png: 256 x 256 x 3 channels needs 2 MB, more than the 0 MB left of "
+                   Contains("b.png: 288 x 288 x 3 channels needs 2 MB, more than the 0 MB left of "
                             "the texture budget of 2 MB after the textures before it"));
     // The same file twice is one texture, charged once.
     CHECK(error_of(R"({"materials": {"a": {"diffuse_texture": "a.png"},

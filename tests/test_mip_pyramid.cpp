@@ -2,7 +2,9 @@
 // footprint's long axis, periodic wrapping.
 #include "renderer/mip_pyramid.h"
 
+#include <bit>
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 #include <catch2/catch.hpp>
@@ -52,7 +54,8 @@ TEST_CASE("MIP levels halve down to one texel and keep the image's mean, odd siz
             CHECK(p.width(level) == expected_w);
             CHECK(p.height(level) == expected_h);
             const glm::dvec3 m = mean(p, level);
-            for (int c = 0; c < 3; ++c) CHECK(m[c] == Approx(top[c]).margin(1e-5));
+            // Each level's texels are rounded to halves apart, by at most 2^-11 of a value.
+            for (int c = 0; c < 3; ++c) CHECK(m[c] == Approx(top[c]).margin(4e-4));
             expected_w = std::max(1, expected_w / 2), expected_h = std::max(1, expected_h / 2);
         }
         CHECK(p.width(p.levels() - 1) == 1);
@@ -62,11 +65,12 @@ TEST_CASE("MIP levels halve down to one texel and keep the image's mean, odd siz
 
 TEST_CASE("a level that halves both sides is its rows' means, then their columns' means",
           "[texture]") {
-    // The exact arithmetic, rounded to float after each pass, which the passes row by row must
-    // reproduce bit for bit.
+    // The exact arithmetic on the texels given, rounded to float after each pass, which the
+    // passes row by row must reproduce bit for bit before the level is rounded to halves.
     const auto halve = [](glm::vec3 a, glm::vec3 b) {
         return glm::vec3((glm::dvec3(a) + glm::dvec3(b)) / 2.0);
     };
+    const auto stored = [](glm::vec3 c) { return to_vec3(to_half_texel(c)); };
     for (const auto& [w, h] : {std::pair{10, 6}, std::pair{64, 32}, std::pair{2, 8}}) {
         const std::vector<glm::vec3> texels = noise(w, h);
         const MipPyramid p(w, h, texels);
@@ -78,7 +82,7 @@ TEST_CASE("a level that halves both sides is its rows' means, then their columns
             for (int x = 0; x < w / 2; ++x) {
                 const glm::vec3 top = halve(at(2 * x, 2 * y), at(2 * x + 1, 2 * y));
                 const glm::vec3 bottom = halve(at(2 * x, 2 * y + 1), at(2 * x + 1, 2 * y + 1));
-                differ += p.texel(1, x, y) != halve(top, bottom);
+                differ += p.texel(1, x, y) != stored(halve(top, bottom));
             }
         INFO(w << "x" << h);
         CHECK(differ == 0);
@@ -86,8 +90,8 @@ TEST_CASE("a level that halves both sides is its rows' means, then their columns
 }
 
 TEST_CASE("a constant texture looks up as that constant at any footprint", "[texture]") {
-    const glm::vec3 colour(0.3f, 0.55f, 0.8f);
-    const MipPyramid p(16, 8, std::vector<glm::vec3>(16 * 8, colour));
+    const MipPyramid p(16, 8, std::vector<glm::vec3>(16 * 8, glm::vec3(0.3f, 0.55f, 0.8f)));
+    const glm::vec3 colour = p.texel(0, 0, 0); // as a half holds it
     for (const glm::vec2 dx : {glm::vec2(0.0f), glm::vec2(0.01f, 0.0f), glm::vec2(3.0f, 1.0f)})
         for (const glm::vec2 dy : {glm::vec2(0.0f), glm::vec2(0.0f, 0.002f), glm::vec2(-0.7f)}) {
             const glm::vec3 c = p.lookup({0.37f, -4.2f}, dx, dy);
@@ -103,7 +107,8 @@ TEST_CASE("a point footprint at a texel centre returns that texel; lookups repea
         for (int x = 0; x < w; ++x) {
             const glm::vec2 st((x + 0.5f) / w, (y + 0.5f) / h);
             const glm::vec3 c = p.lookup(st, glm::vec2(0.0f), glm::vec2(0.0f));
-            CHECK(glm::length(c - texels[std::size_t(y) * w + x]) < 1e-6f);
+            CHECK(glm::length(c - p.texel(0, x, y)) < 1e-6f);
+            CHECK(glm::length(c - texels[std::size_t(y) * w + x]) < 1e-3f);
         }
     // Bilinear across the wrap-around seam, and one period away.
     const glm::vec2 seam(0.01f, 0.99f), d(0.02f, 0.0f);
@@ -186,4 +191,56 @@ TEST_CASE("a packet's lookups give each lane what it gets alone, and leave other
         }
     }
     CHECK(compared > 1500);
+}
+
+TEST_CASE("texels are stored as halves: nearest, ties to even, clamped to the half's range",
+          "[texture]") {
+    const auto stored = [](float v) { return to_vec3(to_half_texel(glm::vec3(v))).x; };
+    // Exactly representable values come back exactly, subnormal halves too.
+    for (float v : {0.0f, 1.0f, -2.5f, 0.75f, 0x1p-24f, 0x1p-14f, 65504.0f}) CHECK(stored(v) == v);
+    // 1 + 2^-11 lies halfway between 1 and the next half, 1 + 2^-10: the tie goes to the even, 1.
+    CHECK(stored(1.0f + 0x1p-11f) == 1.0f);
+    CHECK(stored(1.0f + 0x1.8p-11f) == 1.0f + 0x1p-10f);
+    // Relative error at most 2^-11 on normal values.
+    std::uint32_t state = 7;
+    for (int i = 0; i < 10000; ++i) {
+        state = state * 1664525u + 1013904223u;
+        const float v = std::ldexp(1.0f + float(state >> 9) * 0x1p-23f, int(state % 29) - 14);
+        CHECK(std::abs(stored(v) - v) <= v * 0x1p-11f);
+    }
+    // Beyond the range: the largest finite half, not an infinity; infinities and NaN stay.
+    CHECK(stored(1e6f) == 65504.0f);
+    CHECK(stored(-3e38f) == -65504.0f);
+    CHECK(stored(INFINITY) == INFINITY);
+    CHECK(std::isnan(stored(std::nanf(""))));
+    // The fourth half is zero.
+    CHECK(widen(to_half_texel(glm::vec3(1.0f, 2.0f, 3.0f)))[3] == 0.0f);
+}
+
+TEST_CASE("widening a half is exact for all 65536 of them, with and without F16C", "[texture]") {
+    int wrong = 0, wrong_sse2 = 0;
+    for (std::uint32_t bits = 0; bits < 65536; ++bits) {
+        HalfTexel t{};
+        for (std::uint16_t& b : t.bits) b = std::uint16_t(bits);
+        t.bits[3] = 0;
+        _Float16 h;
+        std::memcpy(&h, &t.bits[0], sizeof h);
+        const float expected = float(h); // the compiler's own conversion
+        const auto same = [&](Float4 v) {
+            for (int c = 0; c < 3; ++c) {
+                const bool match = std::isnan(expected)
+                                       ? std::isnan(v[c])
+                                       : std::bit_cast<std::uint32_t>(v[c]) ==
+                                             std::bit_cast<std::uint32_t>(expected);
+                if (!match) return false;
+            }
+            return v[3] == 0.0f;
+        };
+        wrong += !same(widen(t));
+#if defined(__x86_64__)
+        wrong_sse2 += !same(widen_sse2(t));
+#endif
+    }
+    CHECK(wrong == 0);
+    CHECK(wrong_sse2 == 0);
 }
