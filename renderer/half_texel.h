@@ -7,9 +7,10 @@
 #pragma once
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
+#include <limits>
 
 #if defined(__x86_64__)
 #include <emmintrin.h>
@@ -33,15 +34,47 @@ struct alignas(8) HalfTexel {
 /// The largest finite half.
 inline constexpr float kLargestHalf = 65504.0f;
 
+/// The half nearest to `f`, ties to even, as bits; NaN gives a quiet NaN.
+/// Tricky: in integer arithmetic on the float's bits (after F. Giesen's float_to_half_fast3_rtne),
+/// not the compiler's _Float16, which Clang 14 (Debian 12's) does not offer on x86.
+inline std::uint16_t half_bits(float f) {
+    std::uint32_t x = std::bit_cast<std::uint32_t>(f);
+    const std::uint32_t sign = (x >> 16) & 0x8000u;
+    x &= 0x7fffffffu;
+    if (x >= (127u + 16u) << 23) // 2^16 or more, infinity or NaN: all exponent bits set
+        return std::uint16_t(sign | (x > 0x7f800000u ? 0x7e00u : 0x7c00u));
+    if (x < 113u << 23) {
+        // Below 2^-14, a subnormal half or zero: adding 2^-1 puts the ten bits a half keeps at
+        // the bottom of the float's mantissa, rounded to nearest even by the float addition.
+        constexpr std::uint32_t kMagic = ((127u - 15u) + (23u - 10u) + 1u) << 23;
+        const float aligned = std::bit_cast<float>(x) + std::bit_cast<float>(kMagic);
+        return std::uint16_t(sign | (std::bit_cast<std::uint32_t>(aligned) - kMagic));
+    }
+    // A normal half: move the exponent's bias, and round the 13 bits dropped to nearest even
+    // (a carry into the exponent is the right result, up to infinity).
+    const std::uint32_t odd = (x >> 13) & 1u;
+    x += ((15u - 127u) << 23) + 0xfffu + odd;
+    return std::uint16_t(sign | (x >> 13));
+}
+
+/// The value of half bits `h`, exactly, from its fields: the reference the vector conversions
+/// are tested against, and widen() where neither is available.
+inline float half_value(std::uint16_t h) {
+    const int exponent = (h >> 10) & 0x1f, mantissa = h & 0x3ff;
+    const float sign = h & 0x8000u ? -1.0f : 1.0f;
+    if (exponent == 31) return mantissa ? std::numeric_limits<float>::quiet_NaN() : sign * INFINITY;
+    if (exponent == 0) return sign * std::ldexp(float(mantissa), -24);
+    return sign * std::ldexp(float(1024 + mantissa), exponent - 25);
+}
+
 /// Each channel rounded to the nearest half, ties to even. Finite values beyond the half's range
-/// become ±kLargestHalf rather than infinite; infinities and NaN stay what they are.
+/// become ±kLargestHalf rather than infinite; infinities and NaN stay infinite and NaN.
 inline HalfTexel to_half_texel(glm::vec3 c) {
     HalfTexel t{};
     for (int i = 0; i < 3; ++i) {
         float v = c[i];
         if (std::isfinite(v)) v = std::clamp(v, -kLargestHalf, kLargestHalf);
-        const _Float16 h = static_cast<_Float16>(v); // a compiler conversion, correctly rounded
-        std::memcpy(&t.bits[i], &h, sizeof h);
+        t.bits[i] = half_bits(v);
     }
     return t;
 }
@@ -72,13 +105,7 @@ inline Float4 widen(const HalfTexel& t) {
 #elif defined(__x86_64__)
     return widen_sse2(t);
 #else
-    Float4 v{};
-    for (int i = 0; i < 3; ++i) {
-        _Float16 h;
-        std::memcpy(&h, &t.bits[i], sizeof h);
-        v[i] = float(h);
-    }
-    return v;
+    return Float4{half_value(t.bits[0]), half_value(t.bits[1]), half_value(t.bits[2]), 0.0f};
 #endif
 }
 

@@ -4,7 +4,6 @@
 
 #include <bit>
 #include <cmath>
-#include <cstring>
 #include <vector>
 
 #include <catch2/catch.hpp>
@@ -217,30 +216,45 @@ TEST_CASE("texels are stored as halves: nearest, ties to even, clamped to the ha
     CHECK(widen(to_half_texel(glm::vec3(1.0f, 2.0f, 3.0f)))[3] == 0.0f);
 }
 
-TEST_CASE("widening a half is exact for all 65536 of them, with and without F16C", "[texture]") {
-    int wrong = 0, wrong_sse2 = 0;
-    for (std::uint32_t bits = 0; bits < 65536; ++bits) {
-        HalfTexel t{};
-        for (std::uint16_t& b : t.bits) b = std::uint16_t(bits);
-        t.bits[3] = 0;
-        _Float16 h;
-        std::memcpy(&h, &t.bits[0], sizeof h);
-        const float expected = float(h); // the compiler's own conversion
-        const auto same = [&](Float4 v) {
-            for (int c = 0; c < 3; ++c) {
-                const bool match = std::isnan(expected)
-                                       ? std::isnan(v[c])
-                                       : std::bit_cast<std::uint32_t>(v[c]) ==
-                                             std::bit_cast<std::uint32_t>(expected);
-                if (!match) return false;
-            }
-            return v[3] == 0.0f;
+TEST_CASE("widening a half is exact for all 65536 of them, with and without F16C; rounding to a "
+          "half is nearest, ties to even",
+          "[texture]") {
+    const auto bits_of = [](float f) { return std::bit_cast<std::uint32_t>(f); };
+    const auto same = [&](float a, float b) {
+        return std::isnan(a) ? std::isnan(b) : bits_of(a) == bits_of(b);
+    };
+    int wrong = 0, wrong_sse2 = 0, wrong_round_trip = 0, wrong_ties = 0;
+    for (std::uint32_t h = 0; h < 65536; ++h) {
+        const auto half = std::uint16_t(h);
+        const float expected = half_value(half); // from the bit fields, with ldexp
+        const HalfTexel t{{half, half, half, 0}};
+        const auto all_same = [&](Float4 v) {
+            return same(expected, v[0]) && same(expected, v[1]) && same(expected, v[2]) &&
+                   v[3] == 0.0f;
         };
-        wrong += !same(widen(t));
+        wrong += !all_same(widen(t));
 #if defined(__x86_64__)
-        wrong_sse2 += !same(widen_sse2(t));
+        wrong_sse2 += !all_same(widen_sse2(t));
 #endif
+        if (std::isnan(expected)) {
+            wrong_round_trip += !std::isnan(half_value(half_bits(expected)));
+            continue;
+        }
+        wrong_round_trip += half_bits(expected) != half;
+        // Halfway to the next half away from zero (below the largest finite one): the tie goes
+        // to the one whose last bit is 0.
+        if ((h & 0x7fffu) < 0x7bffu) {
+            const float next = half_value(std::uint16_t(h + 1));
+            const float middle = float((double(expected) + double(next)) / 2.0);
+            const std::uint16_t even = (h & 1u) ? std::uint16_t(h + 1) : half;
+            wrong_ties += half_bits(middle) != even;
+        }
     }
     CHECK(wrong == 0);
     CHECK(wrong_sse2 == 0);
+    CHECK(wrong_round_trip == 0);
+    CHECK(wrong_ties == 0);
+    // Just beyond the largest finite half rounds up to infinity; to_half_texel() clamps first.
+    CHECK(half_bits(65520.0f) == 0x7c00u);
+    CHECK(half_bits(65519.0f) == 0x7bffu);
 }
