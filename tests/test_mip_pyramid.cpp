@@ -216,8 +216,8 @@ TEST_CASE("texels are stored as halves: nearest, ties to even, clamped to the ha
     CHECK(widen(to_half_texel(glm::vec3(1.0f, 2.0f, 3.0f)))[3] == 0.0f);
 }
 
-TEST_CASE("widening a half is exact for all 65536 of them, with and without F16C; rounding to a "
-          "half is nearest, ties to even",
+TEST_CASE("widening a half is exact for all 65536 of them, with and without F16C, and rounding "
+          "to a half is nearest, ties to even",
           "[texture]") {
     const auto bits_of = [](float f) { return std::bit_cast<std::uint32_t>(f); };
     const auto same = [&](float a, float b) {
