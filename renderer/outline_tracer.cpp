@@ -154,16 +154,21 @@ std::uint32_t OutlineTracer::near_lanes(ProbeRings& rings) const {
 
 LaneMask OutlineTracer::fill_screen_packet(int first, ProbeRings& rings) const {
     const glm::vec3 eye = camera_.origin();
-    const int points = rings.screen_width * rings.screen_height;
+    const int width = rings.screen_width, points = width * rings.screen_height;
     LaneMask mask{};
+    // Lane 0's lattice point, then each next lane's one step on, wrapping at the row's end, with
+    // no division per lane; lanes past the last point repeat it, masked off. The directions are
+    // then one loop over all lanes, which vectorises.
+    float x[kPacketSize], y[kPacketSize];
+    int i = first % width, j = first / width;
     for (int lane = 0; lane < kPacketSize; ++lane) {
-        const int point = std::min(first + lane, points - 1);
         mask.lane[lane] = first + lane < points ? -1 : 0;
-        const int i = rings.screen_i0 + point % rings.screen_width;
-        const int j = rings.screen_j0 + point / rings.screen_width;
-        const glm::vec3 d = camera_.direction(float(i) * kScreenSpacing, float(j) * kScreenSpacing);
-        aim(rings.packet, lane, eye, d);
+        x[lane] = float(rings.screen_i0 + i) * kScreenSpacing;
+        y[lane] = float(rings.screen_j0 + j) * kScreenSpacing;
+        if (first + lane + 1 < points && ++i == width) i = 0, ++j;
     }
+    for (int lane = 0; lane < kPacketSize; ++lane)
+        aim(rings.packet, lane, eye, camera_.direction(x[lane], y[lane]));
     return mask;
 }
 
