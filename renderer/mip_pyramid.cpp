@@ -44,8 +44,8 @@ MipPyramid::MipPyramid(int width, int height, std::vector<glm::vec3> texels) {
     };
     store(width, height, texels);
     std::vector<glm::vec3> above = std::move(texels); // the last level stored, in float
-    int above_w = width, above_h = height;
-    while (above_w > 1 || above_h > 1) {
+    while (levels_.back().width > 1 || levels_.back().height > 1) {
+        const int above_w = levels_.back().width, above_h = levels_.back().height;
         const int w = std::max(1, above_w / 2), h = std::max(1, above_h / 2);
         std::vector<glm::vec3> next(std::size_t(w) * h);
         // Rows first, then columns: the box filter is separable. Both passes go row by row, so
@@ -74,7 +74,7 @@ MipPyramid::MipPyramid(int width, int height, std::vector<glm::vec3> texels) {
                 next[std::size_t(y) * w + x] = glm::vec3(sums[std::size_t(x)] / length);
         }
         store(w, h, next);
-        above = std::move(next), above_w = w, above_h = h;
+        above = std::move(next);
     }
 }
 
