@@ -2,6 +2,7 @@
 
 #include "io/input_file.h"
 #include "io/input_limits.h"
+#include "renderer/mip_pyramid.h"
 
 #include <algorithm>
 #include <array>
@@ -156,7 +157,7 @@ std::optional<TextureProblem> texture_file_problem(const std::filesystem::path& 
     const double pixels = double(spec.width) * double(spec.height);
     double bytes = pixels * spec.nchannels * sizeof(float);
     if (filter == TextureFilter::sat) bytes += (double(spec.width) + 1) * (spec.height + 1) * 24;
-    if (filter == TextureFilter::mipmap) bytes += pixels * 8 * 4 / 3; // RGB halves, all levels
+    if (filter == TextureFilter::mipmap) bytes += MipPyramid::stored_bytes(spec.width, spec.height);
     const double megabyte = double(1 << 20);
     const double left = double(budget.megabytes) * megabyte - budget.used_bytes;
     if (bytes > left) {

@@ -12,6 +12,25 @@ namespace inkgrid {
 
 namespace {
 
+/// Where texel (x, y) of a level `width` texels wide is stored (MipPyramid::Level): the sum of
+/// a part from its column and one from its row, so that a bilinear lookup's four corners come
+/// from two columns and two rows, as in plain rows.
+/// Tricky: unsigned, so that the divisions are shifts (x and y are never negative).
+constexpr unsigned kTile = 8;
+static_assert(kTile * sizeof(HalfTexel) == 64);
+inline int tiled_column(int x) {
+    return int(unsigned(x) / kTile * kTile * kTile + unsigned(x) % kTile);
+}
+inline int tiled_row(int y, int width) {
+    const unsigned tiles_across = (unsigned(width) + kTile - 1) / kTile;
+    return int(unsigned(y) / kTile * tiles_across * kTile * kTile + unsigned(y) % kTile * kTile);
+}
+/// Texels of a level, padding included.
+inline std::size_t tiled_size(int width, int height) {
+    return std::size_t((width + kTile - 1) / kTile) * std::size_t((height + kTile - 1) / kTile) *
+           kTile * kTile;
+}
+
 /// Wraps a texel index into [0, n).
 int wrap(int i, int n) {
     const int r = i % n;
@@ -38,9 +57,13 @@ MipPyramid::MipPyramid(int width, int height, std::vector<glm::vec3> texels) {
     if (width <= 0 || height <= 0 || texels.size() != std::size_t(width) * std::size_t(height))
         throw std::invalid_argument("MipPyramid: texel count does not match the size");
     const auto store = [this](int w, int h, const std::vector<glm::vec3>& level) {
-        std::vector<HalfTexel> halves(level.size());
-        std::transform(level.begin(), level.end(), halves.begin(), to_half_texel);
-        levels_.push_back({w, h, std::move(halves)});
+        std::vector<HalfTexel> tiled(tiled_size(w, h));
+        for (int y = 0; y < h; ++y) {
+            const glm::vec3* row = level.data() + std::size_t(y) * w;
+            HalfTexel* to = tiled.data() + tiled_row(y, w);
+            for (int x = 0; x < w; ++x) to[tiled_column(x)] = to_half_texel(row[x]);
+        }
+        levels_.push_back({w, h, std::move(tiled)});
     };
     store(width, height, texels);
     std::vector<glm::vec3> above = std::move(texels); // the last level stored, in float
@@ -80,7 +103,18 @@ MipPyramid::MipPyramid(int width, int height, std::vector<glm::vec3> texels) {
 
 glm::vec3 MipPyramid::texel(int level, int x, int y) const {
     const Level& l = levels_[std::size_t(level)];
-    return to_vec3(l.texels[std::size_t(wrap(y, l.height)) * l.width + wrap(x, l.width)]);
+    return to_vec3(l.texels[std::size_t(tiled_row(wrap(y, l.height), l.width)) +
+                            std::size_t(tiled_column(wrap(x, l.width)))]);
+}
+
+double MipPyramid::stored_bytes(int width, int height) {
+    double texels = 0.0;
+    for (int w = std::max(1, width), h = std::max(1, height);;
+         w = std::max(1, w / 2), h = std::max(1, h / 2)) {
+        texels += double(tiled_size(w, h));
+        if (w == 1 && h == 1) break;
+    }
+    return texels * double(sizeof(HalfTexel));
 }
 
 namespace {
@@ -113,8 +147,9 @@ struct Corners {
 /// wrapping at the edges.
 inline Corners corners(float s, float t, int width, int height) {
     const Taps x = taps(s, width), y = taps(t, height);
-    const int row0 = y.first * width, row1 = y.second * width;
-    return {row0 + x.first, row0 + x.second, row1 + x.first, row1 + x.second, x.weight, y.weight};
+    const int row0 = tiled_row(y.first, width), row1 = tiled_row(y.second, width);
+    const int column0 = tiled_column(x.first), column1 = tiled_column(x.second);
+    return {row0 + column0, row0 + column1, row1 + column0, row1 + column1, x.weight, y.weight};
 }
 
 /// The corners of one probe of each lane at one level, in structure-of-arrays form: computed for

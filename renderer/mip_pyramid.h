@@ -49,6 +49,10 @@ class MipPyramid {
     void lookup_lanes(const MipFootprints& in, std::uint32_t lanes,
                       float (&rgb)[3][kMipLanes]) const;
 
+    /// The bytes a pyramid of a width x height texture keeps its texels in, all levels and
+    /// their tiles' padding: for a memory budget, before the texture is read.
+    static double stored_bytes(int width, int height);
+
     int levels() const { return int(levels_.size()); }
     int width(int level) const { return levels_[std::size_t(level)].width; }
     int height(int level) const { return levels_[std::size_t(level)].height; }
@@ -56,6 +60,11 @@ class MipPyramid {
     glm::vec3 texel(int level, int x, int y) const;
 
   private:
+    /// A level's texels, in tiles of 8 x 8 texels, the tiles by rows and each tile's
+    /// texels by rows, so that a tile's row is one 64-byte cache line. A bilinear lookup reads
+    /// two neighbouring rows, which here are 64 bytes apart rather than a whole level's row: in
+    /// plain rows a 512-texel level's rows are 4 KB apart and all fall in the same sets of the
+    /// L1 cache. Edge tiles are padded; the padding is never read.
     struct Level {
         int width = 0, height = 0;
         std::vector<HalfTexel> texels;

@@ -206,11 +206,12 @@ TEST_CASE("textures: format list, budget from the header, missing ones magenta o
     CHECK_THAT(texture_extension_list(), Contains(".png") && Contains(".exr"));
     CHECK(budget.used_bytes == 0);
     CHECK_FALSE(texture_file_problem(kScratch.path() / "tiny.png", TextureFilter::mipmap, budget));
-    // The file's floats, and the MIP levels' texels, 8 bytes each (4/3 of the image).
-    CHECK(budget.used_bytes == 4 * 2 * 3 * 4 + 4 * 2 * 8 * 4.0 / 3.0);
+    // The file's floats, and the MIP levels' texels, 8 bytes each, in 8 x 8 tiles: the 4x2,
+    // 2x1 and 1x1 levels take one each.
+    CHECK(budget.used_bytes == 4 * 2 * 3 * 4 + 3 * 64 * 8);
 
     // The budget is for the scene's textures together: 2 MB holds one 288 x 288 RGB texture in
-    // floats (972 KB) with its MIP levels (864 KB) but not two.
+    // floats (972 KB) with its MIP levels (871 KB) but not two.
     Image quarter(288, 288, 3);
     write_image(kScratch.path() / "a.png", quarter, ImageKind::color);
     write_image(kScratch.path() / "b.png", quarter, ImageKind::color);

@@ -99,21 +99,40 @@ TEST_CASE("a constant texture looks up as that constant at any footprint", "[tex
 }
 
 TEST_CASE("a point footprint at a texel centre returns that texel; lookups repeat", "[texture]") {
-    const int w = 8, h = 4;
-    const std::vector<glm::vec3> texels = noise(w, h);
-    const MipPyramid p(w, h, texels);
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            const glm::vec2 st((x + 0.5f) / w, (y + 0.5f) / h);
-            const glm::vec3 c = p.lookup(st, glm::vec2(0.0f), glm::vec2(0.0f));
-            CHECK(glm::length(c - p.texel(0, x, y)) < 1e-6f);
-            CHECK(glm::length(c - texels[std::size_t(y) * w + x]) < 1e-3f);
-        }
-    // Bilinear across the wrap-around seam, and one period away.
-    const glm::vec2 seam(0.01f, 0.99f), d(0.02f, 0.0f);
-    const glm::vec3 here = p.lookup(seam, d, glm::vec2(0.0f, 0.03f));
-    const glm::vec3 there = p.lookup(seam + glm::vec2(3.0f, -2.0f), d, glm::vec2(0.0f, 0.03f));
-    CHECK(glm::length(here - there) < 1e-4f);
+    // Levels are stored in tiles of 8 x 8 texels: sizes within one tile, and across several
+    // with part-filled tiles at the right and bottom.
+    for (const auto& [w, h] : {std::pair{8, 4}, std::pair{13, 11}, std::pair{20, 17}}) {
+        INFO(w << "x" << h);
+        const std::vector<glm::vec3> texels = noise(w, h);
+        const MipPyramid p(w, h, texels);
+        int wrong = 0;
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                const glm::vec2 st((x + 0.5f) / w, (y + 0.5f) / h);
+                const glm::vec3 c = p.lookup(st, glm::vec2(0.0f), glm::vec2(0.0f));
+                wrong += glm::length(c - p.texel(0, x, y)) >= 1e-6f;
+                wrong += glm::length(c - texels[std::size_t(y) * w + x]) >= 1e-3f;
+            }
+        CHECK(wrong == 0);
+        // Bilinear across the wrap-around seam, and one period away.
+        const glm::vec2 seam(0.01f, 0.99f), d(0.02f, 0.0f);
+        const glm::vec3 here = p.lookup(seam, d, glm::vec2(0.0f, 0.03f));
+        const glm::vec3 there = p.lookup(seam + glm::vec2(3.0f, -2.0f), d, glm::vec2(0.0f, 0.03f));
+        CHECK(glm::length(here - there) < 1e-4f);
+    }
+}
+
+TEST_CASE("a pyramid's memory is its levels in whole 8 x 8 tiles of 8-byte texels", "[texture]") {
+    // 4x2, 2x1, 1x1: a tile each.
+    CHECK(MipPyramid::stored_bytes(4, 2) == 3 * 64 * 8);
+    // 16x16 (4 tiles), 8x8, 4x4, 2x2, 1x1.
+    CHECK(MipPyramid::stored_bytes(16, 16) == (4 + 1 + 1 + 1 + 1) * 64 * 8);
+    // 17x9 is 3 x 2 tiles, then 8x4, 4x2, 2x1, 1x1.
+    CHECK(MipPyramid::stored_bytes(17, 9) == (6 + 1 + 1 + 1 + 1) * 64 * 8);
+    // A large texture's padding is a small part: 4/3 of its texels, near enough.
+    const double texels = 200000.0 * 200000.0;
+    CHECK(MipPyramid::stored_bytes(200000, 200000) / (texels * 8 * 4 / 3) ==
+          Approx(1.0).margin(1e-4));
 }
 
 TEST_CASE("a long footprint blurs across stripes and stays sharp along them", "[texture]") {
