@@ -12,12 +12,14 @@ namespace inkgrid {
 
 namespace {
 
-/// Where texel (x, y) of a level `width` texels wide is stored (MipPyramid::Level): the sum of
-/// a part from its column and one from its row, so that a bilinear lookup's four corners come
-/// from two columns and two rows, as in plain rows.
-/// Tricky: unsigned, so that the divisions are shifts (x and y are never negative).
+/// The side of a level's tiles (MipPyramid::Level), in texels: a tile's row is a cache line.
+/// Tricky: unsigned, so that the divisions below are shifts (x and y are never negative).
 constexpr unsigned kTile = 8;
 static_assert(kTile * sizeof(HalfTexel) == 64);
+
+/// Where texel (x, y) of a level `width` texels wide is stored: the sum of a part from its
+/// column and one from its row, so that a bilinear lookup's four corners come from two columns
+/// and two rows, as in plain rows.
 inline int tiled_column(int x) {
     return int(unsigned(x) / kTile * kTile * kTile + unsigned(x) % kTile);
 }
@@ -29,6 +31,11 @@ inline int tiled_row(int y, int width) {
 inline std::size_t tiled_size(int width, int height) {
     return std::size_t((width + kTile - 1) / kTile) * std::size_t((height + kTile - 1) / kTile) *
            kTile * kTile;
+}
+
+/// A side of the level below one whose side is n: halved, rounding down, to one at least.
+inline int next_side(int n) {
+    return std::max(1, n / 2);
 }
 
 /// Wraps a texel index into [0, n).
@@ -69,7 +76,7 @@ MipPyramid::MipPyramid(int width, int height, std::vector<glm::vec3> texels) {
     std::vector<glm::vec3> above = std::move(texels); // the last level stored, in float
     while (levels_.back().width > 1 || levels_.back().height > 1) {
         const int above_w = levels_.back().width, above_h = levels_.back().height;
-        const int w = std::max(1, above_w / 2), h = std::max(1, above_h / 2);
+        const int w = next_side(above_w), h = next_side(above_h);
         std::vector<glm::vec3> next(std::size_t(w) * h);
         // Rows first, then columns: the box filter is separable. Both passes go row by row, so
         // that the columns' pass reads whole rows rather than walking down each column, which
@@ -109,8 +116,7 @@ glm::vec3 MipPyramid::texel(int level, int x, int y) const {
 
 double MipPyramid::stored_bytes(int width, int height) {
     double texels = 0.0;
-    for (int w = std::max(1, width), h = std::max(1, height);;
-         w = std::max(1, w / 2), h = std::max(1, h / 2)) {
+    for (int w = std::max(1, width), h = std::max(1, height);; w = next_side(w), h = next_side(h)) {
         texels += double(tiled_size(w, h));
         if (w == 1 && h == 1) break;
     }
