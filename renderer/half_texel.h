@@ -7,7 +7,6 @@
 #pragma once
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -19,6 +18,7 @@
 #include <immintrin.h>
 #endif
 
+#include <Imath/half.h>
 #include <glm/vec3.hpp>
 
 namespace inkgrid {
@@ -34,27 +34,10 @@ struct alignas(8) HalfTexel {
 /// The largest finite half.
 inline constexpr float kLargestHalf = 65504.0f;
 
-/// The half nearest to `f`, ties to even, as bits; NaN gives a quiet NaN.
-/// Tricky: in integer arithmetic on the float's bits (after F. Giesen's float_to_half_fast3_rtne),
-/// not the compiler's _Float16, which Clang 14 (Debian 12's) does not offer on x86.
+/// The half nearest to `f`, ties to even, as bits; NaN gives a NaN. Imath's conversion (the one
+/// OpenEXR uses): one instruction with F16C, integer arithmetic on the float's bits without it.
 inline std::uint16_t half_bits(float f) {
-    std::uint32_t x = std::bit_cast<std::uint32_t>(f);
-    const std::uint32_t sign = (x >> 16) & 0x8000u;
-    x &= 0x7fffffffu;
-    if (x >= (127u + 16u) << 23) // 2^16 or more, infinity or NaN: all exponent bits set
-        return std::uint16_t(sign | (x > 0x7f800000u ? 0x7e00u : 0x7c00u));
-    if (x < 113u << 23) {
-        // Below 2^-14, a subnormal half or zero: adding 2^-1 puts the ten bits a half keeps at
-        // the bottom of the float's mantissa, rounded to nearest even by the float addition.
-        constexpr std::uint32_t kMagic = ((127u - 15u) + (23u - 10u) + 1u) << 23;
-        const float aligned = std::bit_cast<float>(x) + std::bit_cast<float>(kMagic);
-        return std::uint16_t(sign | (std::bit_cast<std::uint32_t>(aligned) - kMagic));
-    }
-    // A normal half: move the exponent's bias, and round the 13 bits dropped to nearest even
-    // (a carry into the exponent is the right result, up to infinity).
-    const std::uint32_t odd = (x >> 13) & 1u;
-    x += ((15u - 127u) << 23) + 0xfffu + odd;
-    return std::uint16_t(sign | (x >> 13));
+    return imath_float_to_half(f);
 }
 
 /// The value of half bits `h`, exactly, from its fields: the reference the vector conversions

@@ -75,7 +75,8 @@ TEST_CASE("a level that halves both sides is its rows' means, then their columns
         const MipPyramid p(w, h, texels);
         REQUIRE(p.width(1) == w / 2);
         REQUIRE(p.height(1) == h / 2);
-        const auto at = [&](int x, int y) { return texels[std::size_t(y) * w + x]; };
+        // Tricky: the width copied, since Clang 14 cannot capture a structured binding.
+        const auto at = [&, width = w](int x, int y) { return texels[std::size_t(y) * width + x]; };
         int differ = 0;
         for (int y = 0; y < h / 2; ++y)
             for (int x = 0; x < w / 2; ++x) {
