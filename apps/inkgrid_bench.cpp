@@ -101,7 +101,11 @@ struct Measurement {
     const Scene* scene = nullptr;
     const PreparedScene* prepared = nullptr;
     RenderOptions options;
-    std::vector<double> frame, trace; ///< whole frame; inside Embree's calls only
+    /// Frames of this configuration in each round, back to back; the round records their mean.
+    /// A resolution sweep gives its small sizes more, so that each size is measured over about
+    /// the same stretch of every round, and a slow spell of the machine weighs on all alike.
+    int repeat = 1;
+    std::vector<double> frame, trace; ///< per round: whole frame; inside Embree's calls only
     RenderStats stats;                ///< of the last frame
 };
 
@@ -112,11 +116,14 @@ struct Measurement {
 void measure_in_turns(std::vector<Measurement>& configurations, int warmup, int frames) {
     for (int round = 0; round < warmup + frames; ++round)
         for (Measurement& m : configurations) {
-            const RenderStats stats = render(*m.scene, *m.prepared, m.options).stats;
+            double frame = 0, trace = 0;
+            for (int i = 0; i < m.repeat; ++i) {
+                m.stats = render(*m.scene, *m.prepared, m.options).stats;
+                frame += m.stats.render_seconds, trace += m.stats.trace_seconds;
+            }
             if (round < warmup) continue;
-            m.frame.push_back(stats.render_seconds);
-            m.trace.push_back(stats.trace_seconds);
-            m.stats = stats;
+            m.frame.push_back(frame / m.repeat);
+            m.trace.push_back(trace / m.repeat);
         }
 }
 
@@ -291,7 +298,8 @@ Reloaded reload(const std::vector<const Workload*>& workloads, int threads) {
     for (const Workload* w : workloads) {
         r.scenes.push_back(w->load());
         r.prepared.push_back(std::make_unique<PreparedScene>(r.scenes.back(), threads));
-        Measurement shaded{&r.scenes.back(), r.prepared.back().get(), {}, {}, {}, {}};
+        Measurement shaded;
+        shaded.scene = &r.scenes.back(), shaded.prepared = r.prepared.back().get();
         shaded.options.threads = threads;
         r.shaded.push_back(shaded);
     }
@@ -304,12 +312,16 @@ struct Sweep {
     std::string scene;
     std::vector<std::string> workloads; ///< one per size, smallest first
     std::vector<double> megapixels;
+    std::vector<int> frames_per_round; ///< Measurement::repeat of each size
     std::vector<double> render_ms_per_mp, raw_ms_per_mp;
 };
 
 /// Measures the sweep of the workloads `sizes` (indices into `workloads` and their `rows`). The
-/// sizes are measured all in turns (one frame of each size, then the next round), since the
-/// rows were measured one after another, minutes apart on a shared machine. The raw limit is
+/// sizes are measured all in turns (each size, then the next round), since the rows were
+/// measured one after another, minutes apart on a shared machine. Each size renders as many
+/// frames a round as fit in the largest size's pixels (16 at 0.25 MP, 4 at 1 MP, 1 at 4 MP), so
+/// that every size takes about the same share of a round: with a frame each, a slow spell of a
+/// tenth of a second can cover a whole small frame but a sliver of a large one. The raw limit is
 /// taken in the way Embree was fastest for each row: when Embree alone is not linear in the
 /// pixel count, no renderer built on it can be.
 Sweep measure_sweep(const std::string& scene_name, const std::vector<std::size_t>& sizes,
@@ -319,20 +331,29 @@ Sweep measure_sweep(const std::string& scene_name, const std::vector<std::size_t
     for (const std::size_t size : sizes) chosen.push_back(workloads[size]);
     const Reloaded loaded = reload(chosen, threads);
     const std::vector<Scene>& scenes = loaded.scenes;
+    const auto pixels = [&](std::size_t i) {
+        return double(scenes[i].image.width) * double(scenes[i].image.height);
+    };
+    double most_pixels = 0;
+    for (std::size_t i = 0; i < sizes.size(); ++i) most_pixels = std::max(most_pixels, pixels(i));
     std::vector<Measurement> m;
     for (std::size_t i = 0; i < sizes.size(); ++i) {
-        Measurement raw = loaded.shaded[i];
+        const int repeat = std::max(1, int(std::lround(most_pixels / pixels(i))));
+        Measurement shaded = loaded.shaded[i];
+        shaded.repeat = repeat;
+        Measurement raw = shaded;
         raw.options.shade = false;
         raw.options.packet_call = fastest_call(rows[sizes[i]]);
-        m.push_back(loaded.shaded[i]);
+        m.push_back(shaded);
         m.push_back(raw);
     }
     measure_in_turns(m, warmup, frames);
-    Sweep sweep{scene_name, {}, {}, {}, {}};
+    Sweep sweep{scene_name, {}, {}, {}, {}, {}};
     for (std::size_t i = 0; i < sizes.size(); ++i) {
-        const double megapixels = double(scenes[i].image.width) * scenes[i].image.height * 1e-6;
+        const double megapixels = pixels(i) * 1e-6;
         sweep.workloads.push_back(chosen[i]->name);
         sweep.megapixels.push_back(megapixels);
+        sweep.frames_per_round.push_back(m[2 * i].repeat);
         sweep.render_ms_per_mp.push_back(summarise(m[2 * i].frame).median * 1e3 / megapixels);
         sweep.raw_ms_per_mp.push_back(summarise(m[2 * i + 1].trace).median * 1e3 / megapixels);
     }
@@ -340,8 +361,11 @@ Sweep measure_sweep(const std::string& scene_name, const std::vector<std::size_t
 }
 
 void print_sweep(const Sweep& sweep) {
-    std::printf("sweep %-13s %s (linear: within 10 %%; sizes in turn)\n", sweep.scene.c_str(),
-                spread(sweep.render_ms_per_mp).c_str());
+    std::string frames;
+    for (const int f : sweep.frames_per_round)
+        frames += (frames.empty() ? "" : "/") + std::to_string(f);
+    std::printf("sweep %-13s %s (linear: within 10 %%; sizes in turn, %s frames a round)\n",
+                sweep.scene.c_str(), spread(sweep.render_ms_per_mp).c_str(), frames.c_str());
     std::printf("      %-13s %s inside Embree (the raw limit)\n", "",
                 spread(sweep.raw_ms_per_mp).c_str());
     std::fflush(stdout);
@@ -351,6 +375,7 @@ nlohmann::json to_json(const Sweep& sweep) {
     return {{"scene", sweep.scene},
             {"workloads", sweep.workloads},
             {"megapixels", sweep.megapixels},
+            {"frames_per_round", sweep.frames_per_round},
             {"render_ms_per_megapixel", sweep.render_ms_per_mp},
             {"raw_ms_per_megapixel", sweep.raw_ms_per_mp},
             {"render_apart_percent", apart_percent(sweep.render_ms_per_mp)},

@@ -144,6 +144,9 @@ TEST_CASE("bench: a resolution sweep is printed and in the JSON, its spread from
             rows[i].at("width").get<double>() * rows[i].at("height").get<double>();
         CHECK(sweep.at("megapixels")[i].get<double>() == Approx(pixels * 1e-6));
     }
+    // Each size is measured over about the same time of a round: 512^2 has a quarter of
+    // 1024^2's pixels, so four frames a round against one.
+    CHECK(sweep.at("frames_per_round") == nlohmann::json({4, 1}));
     // How far apart: the greatest time per megapixel over the least, less one, in percent.
     const auto check_spread = [&](const char* times, const char* apart) {
         INFO(times);
@@ -162,6 +165,7 @@ TEST_CASE("bench: a resolution sweep is printed and in the JSON, its spread from
     line << std::fixed << std::setprecision(1) << "sweep bunny         " << render[0] << ", "
          << render[1] << " ms per megapixel";
     CHECK_THAT(run.err, Contains(line.str()));
+    CHECK_THAT(run.err, Contains("sizes in turn, 4/1 frames a round"));
 }
 
 TEST_CASE("bench: method rows are compared again in turn, each against the first", "[bench]") {
