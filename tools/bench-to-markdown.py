@@ -57,9 +57,11 @@ def main():
         def line(times, apart):
             figures = ", ".join(f"{ms:.1f}" for ms in s[times])
             return f"{figures} ms per megapixel: {s[apart]:.1f} % apart"
+        # Runs before frames_per_round was written measured one frame of each size a round.
+        frames = "/".join(str(f) for f in s.get("frames_per_round", [1] * len(s["workloads"])))
         print(f"    sweep {s['scene']:<13} "
               f"{line('render_ms_per_megapixel', 'render_apart_percent')} "
-              "(linear: within 10 %; sizes in turn)")
+              f"(linear: within 10 %; sizes in turn, {frames} frames a round)")
         print(f"          {'':<13} {line('raw_ms_per_megapixel', 'raw_apart_percent')} "
               "inside Embree (the raw limit)")
 
