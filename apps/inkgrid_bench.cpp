@@ -484,7 +484,8 @@ int main(int argc, char** argv) {
                    "Warm-up rounds (one unrecorded frame of each configuration)")
         ->check(CLI::Range(0, 100));
     app.add_option("--frames", frames,
-                   "Measured rounds, one frame of each configuration in turn (median, min, max)")
+                   "Measured rounds, each configuration in turn (a frame each; in a resolution "
+                   "sweep, more for the smaller sizes); the table gives median, min, max")
         ->check(CLI::Range(1, 1000));
     app.add_option("--only", only,
                    "Run only workloads whose name contains this text (repeatable: any of them)");
