@@ -338,10 +338,9 @@ Sweep measure_sweep(const std::string& scene_name, const std::vector<std::size_t
     for (std::size_t i = 0; i < sizes.size(); ++i) most_pixels = std::max(most_pixels, pixels(i));
     std::vector<Measurement> m;
     for (std::size_t i = 0; i < sizes.size(); ++i) {
-        const int repeat = std::max(1, int(std::lround(most_pixels / pixels(i))));
         Measurement shaded = loaded.shaded[i];
-        shaded.repeat = repeat;
-        Measurement raw = shaded;
+        shaded.repeat = std::max(1, int(std::lround(most_pixels / pixels(i))));
+        Measurement raw = shaded; // the same frames a round
         raw.options.shade = false;
         raw.options.packet_call = fastest_call(rows[sizes[i]]);
         m.push_back(shaded);
@@ -481,7 +480,7 @@ int main(int argc, char** argv) {
     app.add_option("--threads", threads, "Threads for the main figures (default 2)")
         ->check(CLI::Range(1, 1024));
     app.add_option("--warmup", warmup,
-                   "Warm-up rounds (one unrecorded frame of each configuration)")
+                   "Warm-up rounds, unrecorded, rendered as the measured rounds are")
         ->check(CLI::Range(0, 100));
     app.add_option("--frames", frames,
                    "Measured rounds, each configuration in turn (a frame each; in a resolution "
