@@ -46,6 +46,13 @@ static_assert(kTextureLanes == kPacketSize);
 
 constexpr int kLargestTile = 256; ///< pixels, for RenderOptions::tile_size
 
+/// Lifted shadow rays (FrameRenderer::retrace_lifted()) go in a packet from this many, else one
+/// at a time.
+constexpr int kLiftedPacket = 6;
+
+/// What Embree sets a blocked shadow ray's tfar to is its negative.
+constexpr float kInfinity = std::numeric_limits<float>::infinity();
+
 /// The side of the frame's square tiles: RenderOptions::tile_size, or else the largest of 64, 32
 /// and 16 pixels that leaves every thread 16 tiles or more to balance. A tile shares its outline
 /// screen among its blocks and traces it again only for the margin it shares with its neighbours,
@@ -106,6 +113,7 @@ struct alignas(64) LaneHits {
     LaneFloats position[3]; ///< the recomputed surface point
     LaneFloats normal[3];   ///< unit shading normal, facing the viewer
     LaneFloats ng[3];       ///< unit geometric normal, facing the viewer
+    LaneFloats lift_scale;  ///< 1 / the object's terminator_offset; 0 for none
 };
 
 /// What prepare_hit() gathers for each lane from its object, for the arithmetic that
@@ -136,6 +144,7 @@ struct GeometryView {
     const glm::vec3* normals = nullptr; ///< null: flat shading
     const glm::vec2* uvs = nullptr;     ///< null: no texture coordinates
     bool sphere = false;
+    float lift_scale = 0.0f; ///< 1 / Object::terminator_offset; 0 when off or flat shaded
 };
 
 /// One light as seen from each lane.
@@ -189,6 +198,10 @@ struct Scratch {
     ProbeRings rings;                               ///< the block's outline probes
     std::array<ProbeSurface, kPacketSize> surfaces; ///< each lane's hit, as outlines compare it
     LaneFloats beauty[3]{};                         ///< the block's sum over its samples so far
+    LaneFloats lift_amount{};                  ///< this light's shadow rays: how far to lift them
+    std::array<glm::vec3, kPacketSize> lift{}; ///< retrace_lifted()'s lifts, of this sample
+    std::uint32_t liftable = 0; ///< bit i set: lane i hit a mesh with a terminator_offset
+    std::uint32_t lifted = 0;   ///< bit i set: lift[i] holds lane i's
 };
 
 class FrameRenderer {
@@ -216,7 +229,10 @@ class FrameRenderer {
             geometry_.push_back({&objects_[i], &scene.materials[object.material],
                                  data_or_null(mesh.materials), data_or_null(mesh.triangles),
                                  data_or_null(mesh.positions), data_or_null(mesh.normals),
-                                 data_or_null(mesh.uvs), object.kind == ShapeKind::sphere});
+                                 data_or_null(mesh.uvs), object.kind == ShapeKind::sphere,
+                                 mesh.normals.empty() || !(object.terminator_offset > 0.0f)
+                                     ? 0.0f
+                                     : 1.0f / object.terminator_offset});
         }
         const int w = scene.image.width, h = scene.image.height;
         frame_memory_ = MemoryReservation(options.memory, frame_bytes(scene, options.aovs),
@@ -301,7 +317,7 @@ class FrameRenderer {
 
             // 2. Surface points of the hits, and shadow rays towards every light.
             scratch.textured = scratch.textured_spheres = 0;
-            scratch.hit_lanes = 0;
+            scratch.hit_lanes = scratch.liftable = scratch.lifted = 0;
             for (int lane = 0; lane < kPacketSize; ++lane) {
                 const bool hit = active.lane[lane] && scratch.rays.geom_id[lane] != kNoHit;
                 scratch.lanes.valid.lane[lane] = hit ? -1 : 0;
@@ -458,6 +474,8 @@ class FrameRenderer {
         };
         const GeometryView& geometry = geometry_[rays.geom_id[lane]];
         hit.object = geometry.shading;
+        out.lift_scale[lane] = geometry.lift_scale;
+        scratch.liftable |= std::uint32_t(geometry.lift_scale > 0.0f) << lane;
         const std::uint32_t prim = rays.prim_id[lane];
         hit.material = geometry.face_materials ? &scene_.materials[geometry.face_materials[prim]]
                                                : geometry.material;
@@ -575,8 +593,7 @@ class FrameRenderer {
     /// unlit ones masked, so that the loop vectorises.
     template <bool kPoint>
     static void shadow_rays(const LaneHits& h, glm::vec3 light, RayPacket& shadow, LightLanes& out,
-                            LaneMask& active) {
-        constexpr float kInfinity = std::numeric_limits<float>::infinity();
+                            LaneMask& active, LaneFloats& lift) {
         for (int i = 0; i < kPacketSize; ++i) {
             float tx = light.x, ty = light.y, tz = light.z, tfar = kInfinity;
             if constexpr (kPoint) {
@@ -588,14 +605,24 @@ class FrameRenderer {
                 tfar = distance * (1.0f - 1e-4f);
             }
             out.to_light[0][i] = tx, out.to_light[1][i] = ty, out.to_light[2][i] = tz;
-            // A light below the geometric surface cannot reach the visible side.
             const float facing = h.ng[0][i] * tx + h.ng[1][i] * ty + h.ng[2][i] * tz;
             const float cosine = h.normal[0][i] * tx + h.normal[1][i] * ty + h.normal[2][i] * tz;
+            // A light below a flat facet cannot reach its visible side; where a smooth mesh's
+            // ray may start again on the curved surface (retrace_lifted()), the ray decides.
+            const float k = h.lift_scale[i];
             // Tricky: & rather than &&, and the offsets computed before they are selected: GCC
             // vectorises neither a short-circuit nor a select with a computation in one arm.
-            const bool lit = (h.valid.lane[i] != 0) & (facing > 0.0f) & (cosine > 0.0f);
+            const bool lit =
+                (h.valid.lane[i] != 0) & ((facing > 0.0f) | (k > 0.0f)) & (cosine > 0.0f);
             out.cosine[i] = lit ? cosine : 0.0f;
             active.lane[i] = lit ? -1 : 0;
+            // How far towards the curved surface: fully where Ng.L + N.L is at most the
+            // cut-off 1 / k, not at all where Ng.L reaches it and the sum twice it, as Cycles
+            // blends it (shadow_ray_offset()), so that contact shadows away from the terminator
+            // stay.
+            const float amount = std::clamp(
+                cosine * k < 1.0f ? 2.0f - (facing + cosine) * k : 1.0f - facing * k, 0.0f, 1.0f);
+            lift[i] = lit & (k > 0.0f) ? amount : 0.0f;
             const float ox = offset_coordinate(h.position[0][i], h.ng[0][i]);
             const float oy = offset_coordinate(h.position[1][i], h.ng[1][i]);
             const float oz = offset_coordinate(h.position[2][i], h.ng[2][i]);
@@ -614,18 +641,93 @@ class FrameRenderer {
         LaneMask active{};
         // The light's kind is a template argument, so that the lane loop has no branch left.
         if (light.type == LightType::point)
-            shadow_rays<true>(scratch.lanes, light.position, shadow, out, active);
+            shadow_rays<true>(scratch.lanes, light.position, shadow, out, active,
+                              scratch.lift_amount);
         else
-            shadow_rays<false>(scratch.lanes, -glm::normalize(light.direction), shadow, out,
-                               active);
+            shadow_rays<false>(scratch.lanes, -glm::normalize(light.direction), shadow, out, active,
+                               scratch.lift_amount);
         std::int64_t count = 0;
         for (int i = 0; i < kPacketSize; ++i) count += active.lane[i] != 0;
         scratch.shadow_rays += count;
         if (count == 0) return;
+        LaneFloats segment;
+        if (scratch.liftable) std::memcpy(segment, shadow.tfar, sizeof segment);
         traced(scratch, [&] { embree_.occluded(active, shadow, true, options_.packet_call); });
+        std::uint32_t blocked = 0;
         for (int i = 0; i < kPacketSize; ++i)
-            if (active.lane[i] && shadow.tfar[i] == -std::numeric_limits<float>::infinity())
-                out.cosine[i] = 0.0f;
+            blocked |= std::uint32_t(active.lane[i] && shadow.tfar[i] == -kInfinity) << i;
+        if (scratch.liftable) {
+            std::uint32_t again = 0;
+            for (std::uint32_t b = blocked & scratch.liftable; b; b &= b - 1)
+                again |= std::uint32_t(scratch.lift_amount[std::countr_zero(b)] > 0.0f)
+                         << std::countr_zero(b);
+            if (again) blocked &= ~retrace_lifted(scratch, again, segment);
+        }
+        for (; blocked; blocked &= blocked - 1) out.cosine[std::countr_zero(blocked)] = 0.0f;
+    }
+
+    /// Traces again, from the curved surface that a smooth mesh's vertex normals describe, the
+    /// shadow rays `lanes` that its flat facets blocked near its terminator (shadow_rays()
+    /// found how far to lift each), and returns those that now reach the light. Only for these
+    /// lanes: the lift needs the triangle's vertices and normals again, which would cost every
+    /// lane of every packet, and most lifted rays would reach the light from the facet too.
+    /// `segment`: each ray's length before Embree marked it blocked.
+    /// Tricky: not inlined. Inlined, it made render_block() so large that GCC turned
+    /// prepare_hit() into a call per lane, which cost the bunny's frame 8 %.
+    [[gnu::noinline]] std::uint32_t retrace_lifted(Scratch& scratch, std::uint32_t lanes,
+                                                   const LaneFloats& segment) const {
+        const LaneHits& h = scratch.lanes;
+        RayPacket& shadow = scratch.shadow;
+        LaneMask active{};
+        for (std::uint32_t l = lanes; l; l &= l - 1) {
+            const int i = std::countr_zero(l);
+            if (!(scratch.lifted >> i & 1u)) {
+                scratch.lift[i] = lift_of(scratch, i);
+                scratch.lifted |= 1u << i;
+            }
+            // Where the surface is flat or concave the ray would be the same.
+            if (scratch.lift[i] == glm::vec3(0.0f)) continue;
+            const glm::vec3 p(h.position[0][i], h.position[1][i], h.position[2][i]);
+            const glm::vec3 origin = offset_point(p + scratch.lift_amount[i] * scratch.lift[i],
+                                                  {h.ng[0][i], h.ng[1][i], h.ng[2][i]});
+            shadow.org_x[i] = origin.x, shadow.org_y[i] = origin.y, shadow.org_z[i] = origin.z;
+            active.lane[i] = -1;
+        }
+        std::int64_t count = 0;
+        for (int i = 0; i < kPacketSize; ++i) {
+            count += active.lane[i] != 0;
+            // The other lanes get an empty segment, as shadow_rays() gives its unlit ones.
+            shadow.tfar[i] = active.lane[i] ? segment[i] : 0.0f;
+        }
+        if (count == 0) return 0;
+        scratch.shadow_rays += count;
+        // Embree traverses a packet's lanes together, however few are active: a few rays go
+        // one at a time.
+        const PacketCall call = count >= kLiftedPacket ? options_.packet_call : PacketCall::single;
+        traced(scratch, [&] { embree_.occluded(active, shadow, true, call); });
+        std::uint32_t reached = 0;
+        for (int i = 0; i < kPacketSize; ++i)
+            reached |= std::uint32_t(active.lane[i] && shadow.tfar[i] != -kInfinity) << i;
+        return reached;
+    }
+
+    /// terminator_lift() of lane i's hit, a smooth mesh's triangle; 0 where its vertex normals
+    /// are broken (NaN), which prepare_hits() shades flat.
+    glm::vec3 lift_of(const Scratch& scratch, int i) const {
+        const RayHitPacket& rays = scratch.rays;
+        const GeometryView& geometry = geometry_[rays.geom_id[i]];
+        const glm::uvec3 tri = geometry.triangles[rays.prim_id[i]];
+        const glm::vec3* p = geometry.positions;
+        const glm::vec3* n = geometry.normals;
+        // The side prepare_hits() turned the interpolated normal to: the viewer's.
+        const VertexLanes& g = scratch.vertices;
+        const LaneHits& h = scratch.lanes;
+        float along = 0.0f;
+        for (int c = 0; c < 3; ++c) along += g.n[c][i] * h.normal[c][i];
+        const glm::vec3 lift =
+            terminator_lift(p[tri.y] - p[tri.x], p[tri.z] - p[tri.x], n[tri.x], n[tri.y], n[tri.z],
+                            rays.u[i], rays.v[i], along < 0.0f ? -1.0f : 1.0f);
+        return std::isfinite(lift.x + lift.y + lift.z) ? lift : glm::vec3(0.0f);
     }
 
     /// Lane i's texture footprint: centred, like the hatch's, on the sample's stratum rather than

@@ -135,6 +135,11 @@ struct Object {
     std::uint32_t style = 0;    ///< index into Scene::styles
     glm::mat3 rotation{1.0f};   ///< rigid part of the object's transform, for anchored grids
     glm::vec3 translation{0.0f};
+    /// How near its terminator a smooth mesh's shadow rays may start on the curved surface that
+    /// its vertex normals describe rather than on its flat facets (terminator_lift()): fully
+    /// where N.L + Ng.L is at most this, not at all where Ng.L reaches it and N.L + Ng.L twice
+    /// it. 0: always on the facets, as for planes, boxes and spheres.
+    float terminator_offset = 0.0f;
 };
 
 struct Scene {

@@ -5,6 +5,7 @@
 #include "hatch/hatch.h"
 #include "renderer/scene.h"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstddef>
@@ -79,6 +80,30 @@ inline float offset_coordinate(float p, float n) {
 inline glm::vec3 offset_point(glm::vec3 p, glm::vec3 ng) {
     return {offset_coordinate(p.x, ng.x), offset_coordinate(p.y, ng.y),
             offset_coordinate(p.z, ng.z)};
+}
+
+/// How far to move the point at barycentrics (u, v) of a smooth mesh's triangle (edges `e1`, `e2`
+/// from its first vertex; unit vertex normals `n0`, `n1`, `n2`) out to the curved surface that
+/// the vertex normals describe, for the shadow rays that start there: Hanika, "Hacking the
+/// Shadow Terminator" (Ray Tracing Gems II, ch. 4, 2021). Without it a coarse mesh shades its
+/// facets as a smooth surface but shadows them as flat ones, and where the light grazes the
+/// surface, facets that the shading says are lit lie in their neighbours' shadow: the jagged
+/// "shadow terminator". Each vertex's tangent plane lifts the point by how far it lies below
+/// that plane, and the lifts are blended by the barycentrics. The lift is 0 at the vertices, on
+/// flat parts and where the surface is concave (the planes are then above the facet); on a
+/// sphere it puts the point above the sphere, by less than the facet lay below it (the tangent
+/// planes lie outside). `side` (+1 or -1) turns the normals to the side the shadow rays leave
+/// by.
+inline glm::vec3 terminator_lift(glm::vec3 e1, glm::vec3 e2, glm::vec3 n0, glm::vec3 n1,
+                                 glm::vec3 n2, float u, float v, float side) {
+    const auto dot = [](glm::vec3 a, glm::vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; };
+    const glm::vec3 q = u * e1 + v * e2; // the point, from the first vertex
+    const float w = 1.0f - u - v;
+    // How far the point lies below each vertex's tangent plane, on the shadow rays' side.
+    const float below0 = std::max(0.0f, -side * dot(q, n0));
+    const float below1 = std::max(0.0f, side * dot(e1 - q, n1));
+    const float below2 = std::max(0.0f, side * dot(e2 - q, n2));
+    return side * (w * below0 * n0 + u * below1 * n1 + v * below2 * n2);
 }
 
 /// Longitude-latitude coordinates of a unit direction in an object's frame: u around the y

@@ -182,6 +182,37 @@ TEST_CASE("OBJ polygons, normals and MTL materials", "[scene][obj]") {
     CHECK(s.materials[s.objects[1].material].name == "m");
 }
 
+TEST_CASE("terminator_offset: meshes only, 0.3 unless given, from 0 to 1", "[scene][obj]") {
+    const std::string dir = kScratch.path().string();
+    kScratch.write("tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    const Scene s = parse_scene(R"({"objects": [{"type": "mesh", "file": "tri.obj"},
+        {"type": "mesh", "file": "tri.obj", "terminator_offset": 0},
+        {"type": "mesh", "file": "tri.obj", "terminator_offset": 1}, {"type": "plane"},
+        {"type": "box"}, {"type": "sphere"}]})",
+                                "t.json", dir)
+                        .scene;
+    CHECK(s.objects[0].terminator_offset == 0.3f);
+    CHECK(s.objects[1].terminator_offset == 0.0f);
+    CHECK(s.objects[2].terminator_offset == 1.0f);
+    for (int i : {3, 4, 5}) CHECK(s.objects[std::size_t(i)].terminator_offset == 0.0f);
+
+    const auto error = [&](const std::string& object) {
+        return inkgrid::test::input_error_of(
+            [&] { parse_scene(R"({"objects": [)" + object + "]}", "t.json", dir); });
+    };
+    CHECK_THAT(error(R"({"type": "mesh", "file": "tri.obj", "terminator_offset": 1.5})"),
+               Contains("t.json: /objects/0/terminator_offset: expected a number from 0 to 1"));
+    CHECK_THAT(error(R"({"type": "mesh", "file": "tri.obj", "terminator_offset": -0.1})"),
+               Contains("/objects/0/terminator_offset"));
+    CHECK_THAT(error(R"({"type": "mesh", "file": "tri.obj", "terminator_offset": "on"})"),
+               Contains("/objects/0/terminator_offset: expected a number"));
+    // Planes and boxes are flat, spheres exact: the key would do nothing there.
+    CHECK_THAT(error(R"({"type": "plane", "terminator_offset": 0.3})"),
+               Contains("/objects/0/terminator_offset: unknown key"));
+    CHECK_THAT(error(R"({"type": "sphere", "terminator_offset": 0.3})"),
+               Contains("/objects/0/terminator_offset: unknown key"));
+}
+
 TEST_CASE("OBJ corners: one vertex per distinct index triple, however the file writes it",
           "[scene][obj]") {
     kScratch.write("two.mtl", "newmtl red\nKd 0.8 0.1 0.1\nnewmtl blue\nKd 0.1 0.1 0.8\n");
