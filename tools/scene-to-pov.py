@@ -24,7 +24,10 @@ light keep their coordinates unchanged.
 Known difference: POV-Ray turns the interpolated (smooth) normal to face the viewer, inkgrid
 turns it to the side of the geometric normal. Where a smooth normal faces away from the camera
 on a silhouette (the tops of the bunny's ears), POV-Ray shades a thin dark rim that inkgrid does
-not; the rest matches to 8-bit rounding. No scene setting changes this.
+not. No scene setting changes this. Near the shadow terminator, inkgrid traces blocked shadow
+rays again from the mesh's smooth surface (an object's "terminator_offset", on by default) and
+POV-Ray does not: its shadows there follow the triangles in steps. With "terminator_offset": 0
+on the mesh the rest matches to 8-bit rounding.
 """
 
 import json
@@ -325,7 +328,8 @@ def convert(scene_path, out_path):
             material = read_material(obj["material"], f"{where}/material")
         common = {"type", "name", "material", "style"}  # style: hatching, not rendered by POV
         if kind == "mesh":
-            only_keys(obj, common | {"file"}, where)
+            # terminator_offset: POV-Ray has no such lift; its shadows are the triangles' own.
+            only_keys(obj, common | {"file", "terminator_offset"}, where)
             if not isinstance(obj.get("file"), str):
                 fail(f"{where}/file", "expected the OBJ file name")
             geometry = load_obj(os.path.join(base, obj["file"]))
