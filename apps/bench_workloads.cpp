@@ -79,6 +79,7 @@ Scene scene_around(Mesh mesh, glm::vec3 lo, glm::vec3 hi, int width, int height,
     Object object;
     object.name = "mesh";
     object.mesh = std::move(mesh);
+    object.terminator_offset = kMeshTerminatorOffset; // as a scene file's mesh gets it
     Object floor;
     floor.name = "floor";
     floor.mesh = floor_quad(2.0f * size, lo.y);

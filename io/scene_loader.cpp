@@ -26,10 +26,6 @@ namespace {
 /// this colour, so the hole shows.
 constexpr glm::vec3 kMissingTextureColor{1.0f, 0.0f, 1.0f};
 
-/// A mesh's terminator_offset unless its object says. Cycles' default, 0.1, leaves jagged facets
-/// on meshes as coarse as the bunny's 3,676 triangles; 0.3 smooths them (docs/scene-format.md).
-constexpr double kDefaultTerminatorOffset = 0.3;
-
 /// An object's placement: scale, then rotation (degrees about x, then y, then z), then
 /// translation. Only the rigid part (rotation, translation) moves an anchored grid.
 struct Transform {
@@ -352,7 +348,7 @@ class SceneReader {
             check_path_text(relative, f.pointer_to("file"));
             const std::filesystem::path path = base_dir_ / relative;
             object.terminator_offset =
-                float(f.number("terminator_offset", kDefaultTerminatorOffset, 0.0, 1.0));
+                float(f.number("terminator_offset", kMeshTerminatorOffset, 0.0, 1.0));
             ObjMesh obj = load_obj(path);
             for (std::string& w : obj.warnings) warnings_.push_back(std::move(w));
             object.mesh = std::move(obj.mesh);

@@ -142,6 +142,11 @@ struct Object {
     float terminator_offset = 0.0f;
 };
 
+/// The terminator_offset of a mesh whose scene does not give one. Cycles' default, 0.1, leaves
+/// jagged facets on meshes as coarse as the bunny's 3,676 triangles; 0.3 smooths them
+/// (docs/scene-format.md, `mesh`).
+inline constexpr float kMeshTerminatorOffset = 0.3f;
+
 struct Scene {
     Camera camera;
     ImageSettings image;
