@@ -656,11 +656,14 @@ class FrameRenderer {
         std::uint32_t blocked = 0;
         for (int i = 0; i < kPacketSize; ++i)
             blocked |= std::uint32_t(active.lane[i] && shadow.tfar[i] == -kInfinity) << i;
+        // Near a smooth mesh's terminator, a ray that its own triangles block may reach the
+        // light from its smooth surface.
         if (scratch.liftable) {
             std::uint32_t again = 0;
-            for (std::uint32_t b = blocked & scratch.liftable; b; b &= b - 1)
-                again |= std::uint32_t(scratch.lift_amount[std::countr_zero(b)] > 0.0f)
-                         << std::countr_zero(b);
+            for (std::uint32_t b = blocked; b; b &= b - 1) {
+                const int i = std::countr_zero(b);
+                again |= std::uint32_t(scratch.lift_amount[i] > 0.0f) << i;
+            }
             if (again) blocked &= ~retrace_lifted(scratch, again, segment);
         }
         for (; blocked; blocked &= blocked - 1) out.cosine[std::countr_zero(blocked)] = 0.0f;
