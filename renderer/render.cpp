@@ -622,7 +622,7 @@ class FrameRenderer {
             // stay.
             const float amount = std::clamp(
                 cosine * k < 1.0f ? 2.0f - (facing + cosine) * k : 1.0f - facing * k, 0.0f, 1.0f);
-            lift[i] = lit & (k > 0.0f) ? amount : 0.0f;
+            lift[i] = (lit & (k > 0.0f)) ? amount : 0.0f;
             const float ox = offset_coordinate(h.position[0][i], h.ng[0][i]);
             const float oy = offset_coordinate(h.position[1][i], h.ng[1][i]);
             const float oz = offset_coordinate(h.position[2][i], h.ng[2][i]);
