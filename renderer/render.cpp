@@ -676,7 +676,8 @@ class FrameRenderer {
     /// lane of every packet, and most lifted rays would reach the light from the facet too.
     /// `segment`: each ray's length before Embree marked it blocked.
     /// Tricky: not inlined. Inlined, it made render_block() so large that GCC turned
-    /// prepare_hit() into a call per lane, which cost the bunny's frame 8 %.
+    /// prepare_hit() into a call per lane, which cost the bunny's frame about 6 % (+8 % against
+    /// +1.6 %, docs/benchmarks-history.md).
     [[gnu::noinline]] std::uint32_t retrace_lifted(Scratch& scratch, std::uint32_t lanes,
                                                    const LaneFloats& segment) const {
         const LaneHits& h = scratch.lanes;
