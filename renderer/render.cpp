@@ -200,8 +200,7 @@ struct Scratch {
     LaneFloats beauty[3]{};                         ///< the block's sum over its samples so far
     LaneFloats lift_amount{};                  ///< this light's shadow rays: how far to lift them
     std::array<glm::vec3, kPacketSize> lift{}; ///< retrace_lifted()'s lifts, of this sample
-    std::uint32_t liftable = 0; ///< bit i set: lane i hit a mesh with a terminator_offset
-    std::uint32_t lifted = 0;   ///< bit i set: lift[i] holds lane i's
+    std::uint32_t lifted = 0;                  ///< bit i set: lift[i] holds lane i's
 };
 
 class FrameRenderer {
@@ -317,7 +316,7 @@ class FrameRenderer {
 
             // 2. Surface points of the hits, and shadow rays towards every light.
             scratch.textured = scratch.textured_spheres = 0;
-            scratch.hit_lanes = scratch.liftable = scratch.lifted = 0;
+            scratch.hit_lanes = scratch.lifted = 0;
             for (int lane = 0; lane < kPacketSize; ++lane) {
                 const bool hit = active.lane[lane] && scratch.rays.geom_id[lane] != kNoHit;
                 scratch.lanes.valid.lane[lane] = hit ? -1 : 0;
@@ -475,7 +474,6 @@ class FrameRenderer {
         const GeometryView& geometry = geometry_[rays.geom_id[lane]];
         hit.object = geometry.shading;
         out.lift_scale[lane] = geometry.lift_scale;
-        scratch.liftable |= std::uint32_t(geometry.lift_scale > 0.0f) << lane;
         const std::uint32_t prim = rays.prim_id[lane];
         hit.material = geometry.face_materials ? &scene_.materials[geometry.face_materials[prim]]
                                                : geometry.material;
@@ -651,21 +649,19 @@ class FrameRenderer {
         scratch.shadow_rays += count;
         if (count == 0) return;
         LaneFloats segment;
-        if (scratch.liftable) std::memcpy(segment, shadow.tfar, sizeof segment);
+        std::memcpy(segment, shadow.tfar, sizeof segment);
         traced(scratch, [&] { embree_.occluded(active, shadow, true, options_.packet_call); });
         std::uint32_t blocked = 0;
         for (int i = 0; i < kPacketSize; ++i)
             blocked |= std::uint32_t(active.lane[i] && shadow.tfar[i] == -kInfinity) << i;
         // Near a smooth mesh's terminator, a ray that its own triangles block may reach the
-        // light from its smooth surface.
-        if (scratch.liftable) {
-            std::uint32_t again = 0;
-            for (std::uint32_t b = blocked; b; b &= b - 1) {
-                const int i = std::countr_zero(b);
-                again |= std::uint32_t(scratch.lift_amount[i] > 0.0f) << i;
-            }
-            if (again) blocked &= ~retrace_lifted(scratch, again, segment);
+        // light from its smooth surface (shadow_rays() gave the others no lift).
+        std::uint32_t again = 0;
+        for (std::uint32_t b = blocked; b; b &= b - 1) {
+            const int i = std::countr_zero(b);
+            again |= std::uint32_t(scratch.lift_amount[i] > 0.0f) << i;
         }
+        if (again) blocked &= ~retrace_lifted(scratch, again, segment);
         for (; blocked; blocked &= blocked - 1) out.cosine[std::countr_zero(blocked)] = 0.0f;
     }
 

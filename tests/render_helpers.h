@@ -17,6 +17,14 @@ Scene small_kitchen(int width = 128, int height = 96, int spp = 4);
 /// Renders with the given AOVs and thread count.
 RenderResult render_with(const Scene& scene, std::vector<Aov> aovs, int threads = 2);
 
+/// Whether two images have the same shape and the same pixels, bit for bit.
+bool identical(const Image& a, const Image& b);
+
+/// A unit latitude-longitude sphere at the origin, its vertex normals the exact ones: convex,
+/// since its quads are planar; its facets turn by 360 / segments degrees around it. Vertices
+/// from the bottom pole up, ring by ring.
+Mesh latitude_longitude_sphere(int rings, int segments);
+
 /// Largest absolute difference between two images of the same shape (infinity if the shapes
 /// differ or a difference is NaN).
 float max_abs_difference(const Image& a, const Image& b);

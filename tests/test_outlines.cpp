@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <vector>
@@ -94,11 +93,6 @@ float sum(const Image& image) {
     double total = 0;
     for (float v : image.pixels) total += v;
     return float(total);
-}
-
-bool identical(const Image& a, const Image& b) {
-    return a.width == b.width && a.height == b.height && a.channels == b.channels &&
-           std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(float)) == 0;
 }
 
 /// A unit cube on a plain floor, a wall far behind, seen from above one corner.

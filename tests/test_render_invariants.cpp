@@ -16,10 +16,6 @@ void set_pattern(Scene& scene, const char* pattern) {
     for (Style& style : scene.styles) style.hatch.pattern = *hatch::parse_pattern(pattern);
 }
 
-bool identical(const Image& a, const Image& b) {
-    return a.width == b.width && a.height == b.height && a.channels == b.channels &&
-           std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(float)) == 0;
-}
 } // namespace
 
 TEST_CASE("pattern 11111111 reproduces the Phong image pixel for pixel", "[invariant][render]") {

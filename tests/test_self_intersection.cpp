@@ -3,6 +3,8 @@
 // tests its ray offsets: thousands of random rays per configuration, through the real Embree
 // scene, on shapes scaled from 1e-3 to 1e3 and moved up to 1e4 from the origin, where a fixed
 // epsilon is either too small (far from the origin) or swallows the geometry (small shapes).
+#include "render_helpers.h"
+
 #include "renderer/embree_scene.h"
 #include "renderer/packet.h"
 #include "renderer/scene.h"
@@ -56,32 +58,11 @@ Object make_object(Shape shape, float scale, glm::vec3 center, std::mt19937& rng
         mesh.triangles.push_back({0, 1, 2});
         return object;
     }
-    // A latitude-longitude sphere: its quads are planar, so the polyhedron is convex.
-    constexpr int kRings = 12, kSegments = 24;
-    constexpr float kPi = 3.14159265358979f;
-    mesh.positions.push_back(center + scale * (rotation * glm::vec3(0, -1, 0)));
-    for (int i = 1; i < kRings; ++i) {
-        const float theta = kPi * float(i) / kRings - kPi / 2;
-        for (int j = 0; j < kSegments; ++j) {
-            const float phi = 2 * kPi * float(j) / kSegments;
-            const glm::vec3 v(std::cos(theta) * std::cos(phi), std::sin(theta),
-                              std::cos(theta) * std::sin(phi));
-            mesh.positions.push_back(center + scale * (rotation * v));
-        }
-    }
-    mesh.positions.push_back(center + scale * (rotation * glm::vec3(0, 1, 0)));
-    const auto ring = [](int i, int j) {
-        return 1u + unsigned((i - 1) * kSegments + j % kSegments);
-    };
-    const unsigned top = unsigned(mesh.positions.size() - 1);
-    for (int j = 0; j < kSegments; ++j) {
-        mesh.triangles.push_back({0u, ring(1, j + 1), ring(1, j)});
-        mesh.triangles.push_back({top, ring(kRings - 1, j), ring(kRings - 1, j + 1)});
-        for (int i = 1; i + 1 < kRings; ++i) {
-            mesh.triangles.push_back({ring(i, j), ring(i, j + 1), ring(i + 1, j + 1)});
-            mesh.triangles.push_back({ring(i, j), ring(i + 1, j + 1), ring(i + 1, j)});
-        }
-    }
+    // A latitude-longitude sphere: its quads are planar, so the polyhedron is convex. Flat
+    // shaded: the shadow rays here must start on its facets.
+    mesh = test::latitude_longitude_sphere(12, 24);
+    mesh.normals.clear();
+    for (glm::vec3& p : mesh.positions) p = center + scale * (rotation * p);
     return object;
 }
 

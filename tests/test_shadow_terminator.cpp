@@ -16,40 +16,6 @@ using namespace inkgrid::test;
 
 namespace {
 
-constexpr float kPi = 3.14159265358979f;
-
-/// A unit latitude-longitude sphere at `center` with its exact normals at the vertices: convex,
-/// since its quads are planar, and coarse, so that its facets turn by up to 360 / segments
-/// degrees.
-Mesh smooth_sphere(glm::vec3 center, int rings, int segments) {
-    Mesh mesh;
-    const auto vertex = [&](glm::vec3 n) {
-        mesh.positions.push_back(center + n);
-        mesh.normals.push_back(n);
-        return unsigned(mesh.positions.size() - 1);
-    };
-    const unsigned bottom = vertex({0, -1, 0});
-    for (int i = 1; i < rings; ++i) {
-        const float theta = kPi * float(i) / float(rings) - kPi / 2;
-        for (int j = 0; j < segments; ++j) {
-            const float phi = 2 * kPi * float(j) / float(segments);
-            vertex({std::cos(theta) * std::cos(phi), std::sin(theta),
-                    std::cos(theta) * std::sin(phi)});
-        }
-    }
-    const unsigned top = vertex({0, 1, 0});
-    const auto at = [&](int i, int j) { return 1u + unsigned((i - 1) * segments + j % segments); };
-    for (int j = 0; j < segments; ++j) {
-        mesh.triangles.push_back({bottom, at(1, j + 1), at(1, j)});
-        mesh.triangles.push_back({top, at(rings - 1, j), at(rings - 1, j + 1)});
-        for (int i = 1; i + 1 < rings; ++i) {
-            mesh.triangles.push_back({at(i, j), at(i, j + 1), at(i + 1, j + 1)});
-            mesh.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i + 1, j)});
-        }
-    }
-    return mesh;
-}
-
 /// A coarse smooth sphere on a floor, lit from the side by one white directional light, with no
 /// ambient light: a lit point's energy is N.L, a shadowed one's 0.
 Scene terminator_scene(float terminator_offset) {
@@ -63,7 +29,8 @@ Scene terminator_scene(float terminator_offset) {
       "objects": [ { "type": "plane", "point": [0, 0, 0], "size": [8, 8], "material": "white" } ]
     })");
     Object sphere;
-    sphere.mesh = smooth_sphere({0, 1, 0}, 8, 12);
+    sphere.mesh = latitude_longitude_sphere(8, 12);
+    for (glm::vec3& p : sphere.mesh.positions) p.y += 1.0f;
     sphere.material = scene.objects[0].material;
     sphere.style = scene.objects[0].style;
     sphere.terminator_offset = terminator_offset;
@@ -92,11 +59,6 @@ TerminatorCount count_dark(const RenderResult& r, glm::vec3 to_light) {
             count.dark += energy.at(x, y)[0] < 0.5f * cosine;
         }
     return count;
-}
-
-bool identical(const Image& a, const Image& b) {
-    return a.width == b.width && a.height == b.height && a.channels == b.channels &&
-           std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(float)) == 0;
 }
 
 const glm::vec3 kToLight = -glm::normalize(glm::vec3(-1, -0.35f, -0.25f));
