@@ -2,10 +2,14 @@
 
 #include "io/input_error.h"
 #include "io/output_file.h"
+#include "io/srgb8.h"
 #include "io/texture_file.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
@@ -53,7 +57,17 @@ void write_image(const std::filesystem::path& path, const Image& image, ImageKin
     const OIIO::ImageSpec spec(image.width, image.height, image.channels, OIIO::TypeDesc::FLOAT);
     OIIO::ImageBuf linear(spec, const_cast<float*>(image.pixels.data()));
     OIIO::ImageBuf encoded;
-    if (format.integer && kind == ImageKind::color) {
+    std::vector<std::uint8_t> codes; // the pixels of `encoded` when it holds 8-bit sRGB
+    if (format.integer && kind == ImageKind::color && format.color_type == OIIO::TypeDesc::UINT8) {
+        // Encoded here rather than by colorconvert(), which approximates pow() for every channel
+        // (a code in 2,000 comes out one too low or high) and leaves floats that the writer then
+        // rounds in another pass: exact, in a tenth of the time (srgb8.h).
+        codes.resize(image.pixels.size());
+        srgb8_encoder().encode(image.pixels, codes);
+        OIIO::ImageSpec spec8(image.width, image.height, image.channels, OIIO::TypeDesc::UINT8);
+        spec8.attribute("oiio:ColorSpace", "sRGB");
+        encoded.reset(spec8, codes.data());
+    } else if (format.integer && kind == ImageKind::color) {
         OIIO::ImageBufAlgo::colorconvert(encoded, linear, "linear", "sRGB");
     } else if (format.integer && kind == ImageKind::normal) {
         encoded = OIIO::ImageBufAlgo::mad(linear, 0.5f, 0.5f);
@@ -66,6 +80,12 @@ void write_image(const std::filesystem::path& path, const Image& image, ImageKin
     }
     if (encoded.has_error())
         throw InputError(path.string(), "", "cannot encode: " + encoded.geterror());
+
+    // PNG rows unfiltered: on hatched images that is smaller than libpng's adaptive choice of row
+    // filter, and faster on every image (docs/benchmarks.md, "Writing the image").
+    constexpr int kPngFilterNone = 0x08; // libpng's PNG_FILTER_NONE
+    if (std::string_view(format.name) == "png")
+        encoded.specmod().attribute("png:filter", kPngFilterNone);
 
     const std::filesystem::path temporary = temporary_beside(path);
     const OIIO::TypeDesc type = kind == ImageKind::color ? format.color_type : format.data_type;

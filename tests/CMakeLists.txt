@@ -17,7 +17,7 @@ add_executable(test_render test_render_invariants.cpp test_phong.cpp test_scene_
                            test_regression.cpp test_outlines.cpp test_outline_settings.cpp
                            test_self_intersection.cpp test_resource_limits.cpp test_mip_pyramid.cpp
                            test_unit_pow.cpp test_output_file.cpp test_sampling.cpp test_image_buffer.cpp
-                           test_texture_sampler.cpp test_shadow_terminator.cpp
+                           test_texture_sampler.cpp test_shadow_terminator.cpp test_srgb8.cpp
                            render_helpers.cpp image_compare.cpp)
 target_link_libraries(test_render PRIVATE inkgrid::io inkgrid::renderer OpenImageIO::OpenImageIO
                                           test_main inkgrid_warnings)

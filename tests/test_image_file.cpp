@@ -1,16 +1,25 @@
 // Image files: encodings per format, atomic replacement, errors.
 #include "io/image_file.h"
 #include "io/input_error.h"
+#include "io/srgb8.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <OpenImageIO/imagebuf.h>
 
 #include <catch2/catch.hpp>
 
 #include "input_error_of.h"
 
 using namespace inkgrid;
+namespace OIIO = OIIO_NAMESPACE;
 using Catch::Matchers::Contains;
 
 namespace {
@@ -41,16 +50,41 @@ TEST_CASE("PNG is sRGB-encoded 8-bit and reads back to the linear values", "[ima
     REQUIRE(back.width == 8);
     REQUIRE(back.channels == 3);
     for (int x = 0; x < 8; ++x) CHECK(back.at(x, 0)[0] == Approx(float(x) / 7.0f).margin(0.01));
-    // The file holds sRGB codes: linear 0.5 is stored near 188, not 128.
-    Image half(1, 1, 3);
-    half.pixels = {0.5f, 0.5f, 0.5f};
-    write_image(path, half, ImageKind::color);
     Image data(1, 1, 1);
     data.pixels = {0.5f};
     const auto data_path = scratch("data.png");
     write_image(data_path, data, ImageKind::data);
     // Data images are stored as they are: 0.5 comes back as 128/255.
     CHECK(read_image(data_path).pixels[0] == Approx(128.0f / 255.0f).margin(0.003));
+}
+
+TEST_CASE("PNG holds the exact sRGB codes of the linear values", "[image]") {
+    // Each code's first float and the float before it, and values out of range.
+    std::vector<float> values = {0.5f, -1.0f, std::numeric_limits<float>::quiet_NaN(), 1.0f, 7.0f};
+    for (int code = 1; code <= 255; ++code) {
+        values.push_back(srgb8_encoder().threshold(code));
+        values.push_back(std::nextafter(srgb8_encoder().threshold(code), 0.0f));
+    }
+    values.resize((values.size() + 2) / 3 * 3, 0.25f);
+    Image image(int(values.size() / 3), 1, 3);
+    std::copy(values.begin(), values.end(), image.pixels.begin());
+    const auto path = scratch("codes.png");
+    write_image(path, image, ImageKind::color);
+    OIIO::ImageBuf file(path.string());
+    std::vector<std::uint8_t> stored(values.size());
+    REQUIRE(file.get_pixels(OIIO::ROI::All(), OIIO::TypeDesc::UINT8, stored.data()));
+    CHECK(int(stored[0]) == 188); // linear mid-grey is stored as sRGB 188, not 128
+    CHECK(int(stored[1]) == 0);
+    CHECK(int(stored[2]) == 0);
+    CHECK(int(stored[3]) == 255);
+    CHECK(int(stored[4]) == 255);
+    int wrong = 0;
+    for (int code = 1; code <= 255; ++code) {
+        wrong += int(stored[std::size_t(3 + 2 * code)]) != code;
+        wrong += int(stored[std::size_t(4 + 2 * code)]) != code - 1;
+    }
+    CHECK(wrong == 0);
+    CHECK(file.spec().get_string_attribute("oiio:ColorSpace") == "sRGB");
 }
 
 TEST_CASE("EXR keeps linear floats beyond 1", "[image]") {
@@ -69,6 +103,15 @@ TEST_CASE("TIFF and JPEG are written too", "[image]") {
         write_image(path, ramp(), ImageKind::color);
         CHECK(read_image(path).at(7, 1)[1] == Approx(1.0f).margin(0.02));
     }
+    // JPEG's 8 bits are sRGB codes too: flat linear mid-grey is stored as 188.
+    Image grey(16, 16, 3);
+    std::fill(grey.pixels.begin(), grey.pixels.end(), 0.5f);
+    const auto path = scratch("grey.jpg");
+    write_image(path, grey, ImageKind::color);
+    OIIO::ImageBuf file(path.string());
+    std::vector<std::uint8_t> stored(grey.pixels.size());
+    REQUIRE(file.get_pixels(OIIO::ROI::All(), OIIO::TypeDesc::UINT8, stored.data()));
+    for (std::uint8_t code : stored) CHECK(std::abs(int(code) - 188) <= 1);
 }
 
 TEST_CASE("writes replace the file whole and leave no temporary behind", "[image]") {
