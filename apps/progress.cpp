@@ -1,5 +1,6 @@
 #include "apps/progress.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 
@@ -18,7 +19,11 @@ ProgressPrinter::~ProgressPrinter() {
 
 void ProgressPrinter::stop() {
     if (!thread_.joinable()) return;
-    stop_ = true;
+    {
+        const std::lock_guard lock(mutex_);
+        stop_ = true;
+    }
+    wake_.notify_one();
     thread_.join();
     if (terminal_) std::fprintf(stderr, "\r\033[K");
 }
@@ -27,8 +32,12 @@ void ProgressPrinter::run() {
     using clock = std::chrono::steady_clock;
     const auto start = clock::now();
     int next_plain_quarter = 1; // plain output: a line at 25, 50, 75 %
-    while (!stop_) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    for (;;) {
+        {
+            std::unique_lock lock(mutex_);
+            if (wake_.wait_for(lock, std::chrono::milliseconds(100), [this] { return stop_; }))
+                return;
+        }
         const std::int64_t total = progress_.tiles_total.load();
         const std::int64_t done = progress_.tiles_done.load();
         if (total <= 0) continue;
@@ -38,12 +47,12 @@ void ProgressPrinter::run() {
         if (terminal_) {
             std::fprintf(stderr, "\rrendering %3d%%  elapsed %.1f s  ETA %.1f s\033[K",
                          int(100 * fraction), elapsed, eta);
-        } else if (next_plain_quarter < 4 && fraction >= 0.25 * next_plain_quarter &&
-                   elapsed > 1.0) {
-            std::fprintf(stderr, "rendering %d%%, elapsed %.1f s, ETA %.1f s\n",
-                         25 * next_plain_quarter, elapsed, eta);
-            while (next_plain_quarter < 4 && fraction >= 0.25 * next_plain_quarter)
-                ++next_plain_quarter;
+        } else if (const int quarter = std::min(3, int(4.0 * fraction));
+                   quarter >= next_plain_quarter && elapsed > 1.0) {
+            // The last quarter passed, once: a render past half at its first second says 50 %.
+            std::fprintf(stderr, "rendering %d%%, elapsed %.1f s, ETA %.1f s\n", 25 * quarter,
+                         elapsed, eta);
+            next_plain_quarter = quarter + 1;
         }
         std::fflush(stderr);
     }

@@ -4,7 +4,8 @@
 
 #include "renderer/render.h"
 
-#include <atomic>
+#include <condition_variable>
+#include <mutex>
 #include <thread>
 
 namespace inkgrid {
@@ -14,14 +15,17 @@ class ProgressPrinter {
     /// Starts printing unless `quiet`.
     ProgressPrinter(const RenderProgress& progress, bool quiet);
     ~ProgressPrinter();
-    /// Stops printing and clears the updating line.
+    /// Stops printing and clears the updating line, at once: the printing thread waits on a
+    /// condition, not in a sleep that would hold up the end of every render by up to a tick.
     void stop();
 
   private:
     void run();
 
     const RenderProgress& progress_;
-    std::atomic<bool> stop_{false};
+    std::mutex mutex_;
+    std::condition_variable wake_;
+    bool stop_ = false; ///< guarded by mutex_
     std::thread thread_;
     bool terminal_ = false;
 };

@@ -75,6 +75,32 @@ TEST_CASE("render the built-in scene with AOVs and a summary line", "[cli]") {
                Matches("96x72, 1 spp, 2 threads: [0-9.]+ s, [0-9.]+ M rays, [0-9.]+ Mrays/s\n"));
 }
 
+TEST_CASE("progress on a pipe: a line per quarter passed after the first second, then the "
+          "summary",
+          "[cli]") {
+    const auto out = scratch("progress.png");
+    // Well over a second at 2 threads (64 spp took 1.1 s on the machine of docs/benchmarks.md).
+    const Run slow = run("render -o " + out.string() + " --spp 128 --threads 2");
+    INFO(slow.err);
+    CHECK(slow.status == 0);
+    const std::string line = "rendering (25|50|75)%, elapsed [0-9.]+ s, ETA [0-9.]+ s\n";
+    CHECK_THAT(slow.err, Matches("(" + line + "){1,3}640x480, 128 spp, 2 threads: .*\n"));
+    // Each quarter at most once, in order.
+    std::size_t at = 0;
+    int last = 0;
+    while ((at = slow.err.find("rendering ", at)) != std::string::npos) {
+        const int percent = std::stoi(slow.err.substr(at + 10));
+        CHECK(percent > last);
+        last = percent;
+        ++at;
+    }
+    // A render shorter than a second prints the summary alone, quiet or not.
+    const Run fast = run("render -o " + out.string() + " --width 96 --spp 1");
+    INFO(fast.err);
+    CHECK(fast.status == 0);
+    CHECK(line_count(fast.err) == 1);
+}
+
 TEST_CASE("render a scene file with a pattern override", "[cli]") {
     const auto out = scratch("example.png");
     const Run r = run((kSource / "assets/scenes/example.json").string() + " -o " + out.string() +
