@@ -79,12 +79,17 @@ TEST_CASE("progress on a pipe: a line per quarter passed after the first second,
           "summary",
           "[cli]") {
     const auto out = scratch("progress.png");
-    // Well over a second at 2 threads (64 spp took 1.1 s on the machine of docs/benchmarks.md).
+    // About 2 s at 2 threads on the machine of docs/benchmarks.md.
     const Run slow = run("render -o " + out.string() + " --spp 128 --threads 2");
     INFO(slow.err);
     CHECK(slow.status == 0);
     const std::string line = "rendering (25|50|75)%, elapsed [0-9.]+ s, ETA [0-9.]+ s\n";
-    CHECK_THAT(slow.err, Matches("(" + line + "){1,3}640x480, 128 spp, 2 threads: .*\n"));
+    CHECK_THAT(slow.err, Matches("(" + line + "){0,3}640x480, 128 spp, 2 threads: .*\n"));
+    // A render that lasts well past its first second has passed a quarter by then (a machine
+    // fast enough to finish sooner prints the summary alone, which the pattern allows).
+    const std::size_t took = slow.err.find("2 threads: ");
+    REQUIRE(took != std::string::npos);
+    if (std::stod(slow.err.substr(took + 11)) > 1.5) CHECK_THAT(slow.err, Contains("rendering "));
     // Each quarter at most once, in order.
     std::size_t at = 0;
     int last = 0;
