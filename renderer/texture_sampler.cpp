@@ -6,12 +6,13 @@
 #include <array>
 #include <bit>
 #include <cmath>
+#include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/imageio.h>
 #include <OpenImageIO/texture.h>
 
 namespace inkgrid {
@@ -23,29 +24,6 @@ namespace {
 float srgb_to_linear(float c) {
     return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
 }
-
-/// srgb_to_linear() with each value it has seen cached under its nearest 8-bit code. An 8-bit
-/// file, the usual texture, holds at most 256 values a channel; decoding each once instead of
-/// calling pow() for every texel channel saves about 20 ms of the default scene's start (its two
-/// 512x512 textures). The cache compares the exact value, so every input still gets exactly
-/// srgb_to_linear() of it.
-class SrgbDecoder {
-  public:
-    SrgbDecoder() { value_.fill(-1.0f); } // no value seen: never equal to one in [0, 1]
-
-    float operator()(float c) {
-        if (!(c >= 0.0f && c <= 1.0f)) return srgb_to_linear(c);
-        const int code = int(c * 255.0f + 0.5f);
-        if (value_[code] != c) {
-            value_[code] = c;
-            linear_[code] = srgb_to_linear(c);
-        }
-        return linear_[code];
-    }
-
-  private:
-    std::array<float, 256> value_, linear_{};
-};
 
 /// Integer files hold sRGB unless they say otherwise; float files hold linear values.
 bool is_srgb(const OIIO::ImageSpec& spec) {
@@ -63,24 +41,59 @@ struct LinearImage {
     std::vector<glm::vec3> texels;
 };
 
+/// The linear value of each 8-bit code: OpenImageIO's conversion of the code to a float, then
+/// srgb_to_linear() of it when the file holds sRGB.
+std::array<float, 256> code_values(bool srgb) {
+    std::array<std::uint8_t, 256> codes;
+    for (int c = 0; c < 256; ++c) codes[std::size_t(c)] = std::uint8_t(c);
+    std::array<float, 256> values;
+    OIIO::convert_types(OIIO::TypeDesc::UINT8, codes.data(), OIIO::TypeDesc::FLOAT, values.data(),
+                        256);
+    if (srgb)
+        for (float& v : values) v = srgb_to_linear(v);
+    return values;
+}
+
+/// Texel i of `pixels` (`channels` a pixel) as RGB, each channel through `value`; grey files fill
+/// all three.
+template <class T, class Value>
+glm::vec3 texel_rgb(const T* pixels, int channels, std::size_t i, Value&& value) {
+    const T* t = pixels + i * std::size_t(channels);
+    return {value(t[0]), value(t[channels > 1 ? 1 : 0]), value(t[channels > 2 ? 2 : 0])};
+}
+
 LinearImage read_linear(const std::string& path) {
-    OIIO::ImageBuf file(path);
-    if (!file.read(0, 0, true, OIIO::TypeDesc::FLOAT))
-        throw std::runtime_error(path + ": cannot read texture: " + file.geterror());
-    const OIIO::ImageSpec& spec = file.spec();
-    const bool srgb = is_srgb(file.nativespec());
-    std::vector<float> values(std::size_t(spec.width) * spec.height * spec.nchannels);
-    file.get_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, values.data());
+    const auto input = OIIO::ImageInput::open(path);
+    if (!input) throw std::runtime_error(path + ": cannot read texture: " + OIIO::geterror());
+    const OIIO::ImageSpec spec = input->spec();
+    const bool srgb = is_srgb(spec);
+    const int channels = spec.nchannels;
     LinearImage image{spec.width, spec.height, {}};
     image.texels.resize(std::size_t(spec.width) * spec.height);
-    SrgbDecoder decode;
-    for (std::size_t i = 0; i < image.texels.size(); ++i) {
-        const float* t = &values[i * spec.nchannels];
-        glm::vec3 c(t[0], spec.nchannels > 1 ? t[1] : t[0], spec.nchannels > 2 ? t[2] : t[0]);
-        // Decoded before any filtering, so that every filter averages light, not sRGB codes.
-        if (srgb) c = glm::vec3(decode(c.r), decode(c.g), decode(c.b));
-        image.texels[i] = c;
+    const auto read = [&](OIIO::TypeDesc type, void* data) {
+        if (!input->read_image(0, 0, 0, channels, type, data))
+            throw std::runtime_error(path + ": cannot read texture: " + input->geterror());
+    };
+    // Tricky: the pixels are read as new[] of a plain type, which leaves them unset until read,
+    // rather than into a vector, which would zero them first.
+    const std::size_t values = image.texels.size() * std::size_t(channels);
+    if (spec.format == OIIO::TypeDesc::UINT8) {
+        // The usual texture: its bytes straight from the file, each decoded once per code, in
+        // place of a float copy of the file, a second one, and srgb_to_linear() per channel.
+        const std::unique_ptr<std::uint8_t[]> pixels(new std::uint8_t[values]);
+        read(OIIO::TypeDesc::UINT8, pixels.get());
+        const std::array<float, 256> linear = code_values(srgb);
+        for (std::size_t i = 0; i < image.texels.size(); ++i)
+            image.texels[i] = texel_rgb(pixels.get(), channels, i,
+                                        [&](std::uint8_t code) { return linear[code]; });
+        return image;
     }
+    const std::unique_ptr<float[]> pixels(new float[values]);
+    read(OIIO::TypeDesc::FLOAT, pixels.get());
+    // Decoded before any filtering, so that every filter averages light, not sRGB codes.
+    for (std::size_t i = 0; i < image.texels.size(); ++i)
+        image.texels[i] = texel_rgb(pixels.get(), channels, i,
+                                    [&](float v) { return srgb ? srgb_to_linear(v) : v; });
     return image;
 }
 

@@ -4,9 +4,13 @@
 
 #include "scratch_dir.h"
 
+#include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
+#include <OpenImageIO/imageio.h>
 #include <OpenImageIO/texture.h>
 #include <catch2/catch.hpp>
 
@@ -90,5 +94,65 @@ TEST_CASE("every worker slot looks a texture up exactly alike, with every filter
             }
             // The lookups read the wallpaper, not a missing texture's constant colour.
             CHECK(differing > 20);
+        }
+}
+
+namespace {
+
+/// A 4x4 texture file of one pixel value repeated, written as `type` exactly (no conversion).
+template <class T>
+void write_flat(const std::filesystem::path& path, OIIO::TypeDesc type, std::vector<T> pixel) {
+    const int channels = int(pixel.size());
+    std::vector<T> pixels;
+    for (int i = 0; i < 16; ++i) pixels.insert(pixels.end(), pixel.begin(), pixel.end());
+    const auto out = OIIO::ImageOutput::create(path.string());
+    REQUIRE(out);
+    REQUIRE(out->open(path.string(), OIIO::ImageSpec(4, 4, channels, type)));
+    REQUIRE(out->write_image(type, pixels.data()));
+    REQUIRE(out->close());
+}
+
+/// The sRGB curve's linear value of an integer code, in double precision.
+double srgb_code_to_linear(double code, double largest) {
+    const double c = code / largest;
+    return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+}
+
+} // namespace
+
+TEST_CASE("texels decode to the sRGB curve's linear values for every kind of file", "[texture]") {
+    const test::ScratchDir dir("inkgrid-texture-decode");
+    struct Case {
+        std::string name;
+        glm::dvec3 expected;
+    };
+    const double r = srgb_code_to_linear(200, 255), g = srgb_code_to_linear(100, 255),
+                 b = srgb_code_to_linear(50, 255), grey = srgb_code_to_linear(150, 255);
+    write_flat<std::uint8_t>(dir.path() / "rgb.png", OIIO::TypeDesc::UINT8, {200, 100, 50});
+    write_flat<std::uint8_t>(dir.path() / "grey.png", OIIO::TypeDesc::UINT8, {150});
+    write_flat<std::uint8_t>(dir.path() / "rgba.png", OIIO::TypeDesc::UINT8, {200, 100, 50, 255});
+    write_flat<std::uint16_t>(dir.path() / "deep.tif", OIIO::TypeDesc::UINT16,
+                              {40000, 20000, 10000});
+    write_flat<float>(dir.path() / "linear.exr", OIIO::TypeDesc::FLOAT, {0.25f, 0.5f, 2.0f});
+    const std::vector<Case> cases = {
+        {"rgb.png", {r, g, b}},
+        {"grey.png", {grey, grey, grey}},
+        {"rgba.png", {r, g, b}},
+        {"deep.tif",
+         {srgb_code_to_linear(40000, 65535), srgb_code_to_linear(20000, 65535),
+          srgb_code_to_linear(10000, 65535)}},
+        {"linear.exr", {0.25, 0.5, 2.0}}, // float files hold linear values
+    };
+    for (const Case& c : cases)
+        for (TextureFilter filter : {TextureFilter::mipmap, TextureFilter::sat}) {
+            INFO(c.name << ", filter " << int(filter));
+            Scene scene;
+            scene.textures = {{(dir.path() / c.name).string(), filter}};
+            const TextureSampler sampler(scene);
+            const auto slot = sampler.make_thread_state(0);
+            const glm::vec3 got =
+                sampler.lookup(*slot, 0, {0.3f, 0.6f}, {0.01f, 0.0f}, {0.0f, 0.01f});
+            // MIP levels keep half floats: 11 significant bits.
+            for (int k = 0; k < 3; ++k) CHECK(got[k] == Approx(c.expected[k]).epsilon(1e-3));
         }
 }
