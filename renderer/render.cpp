@@ -50,7 +50,7 @@ constexpr int kLargestTile = 256; ///< pixels, for RenderOptions::tile_size
 /// at a time.
 constexpr int kLiftedPacket = 6;
 
-/// What Embree sets a blocked shadow ray's tfar to is its negative.
+/// An unbounded ray's tfar; Embree sets a blocked shadow ray's tfar to its negative.
 constexpr float kInfinity = std::numeric_limits<float>::infinity();
 
 /// The side of the frame's square tiles: RenderOptions::tile_size, or else the largest of 64, 32

@@ -38,6 +38,15 @@ Image ramp() {
     return image;
 }
 
+/// The 8-bit values an image file holds, as stored (no colour conversion).
+std::vector<std::uint8_t> stored_codes(const std::filesystem::path& path) {
+    OIIO::ImageBuf file(path.string());
+    std::vector<std::uint8_t> codes(std::size_t(file.spec().image_pixels()) *
+                                    std::size_t(file.spec().nchannels));
+    REQUIRE(file.get_pixels(OIIO::ROI::All(), OIIO::TypeDesc::UINT8, codes.data()));
+    return codes;
+}
+
 std::string error_of(auto&& f) {
     return inkgrid::test::input_error_of(f);
 }
@@ -70,9 +79,8 @@ TEST_CASE("PNG holds the exact sRGB codes of the linear values", "[image]") {
     std::copy(values.begin(), values.end(), image.pixels.begin());
     const auto path = scratch("codes.png");
     write_image(path, image, ImageKind::color);
-    OIIO::ImageBuf file(path.string());
-    std::vector<std::uint8_t> stored(values.size());
-    REQUIRE(file.get_pixels(OIIO::ROI::All(), OIIO::TypeDesc::UINT8, stored.data()));
+    const std::vector<std::uint8_t> stored = stored_codes(path);
+    REQUIRE(stored.size() == values.size());
     CHECK(int(stored[0]) == 188); // linear mid-grey is stored as sRGB 188, not 128
     CHECK(int(stored[1]) == 0);
     CHECK(int(stored[2]) == 0);
@@ -84,7 +92,7 @@ TEST_CASE("PNG holds the exact sRGB codes of the linear values", "[image]") {
         wrong += int(stored[std::size_t(4 + 2 * code)]) != code - 1;
     }
     CHECK(wrong == 0);
-    CHECK(file.spec().get_string_attribute("oiio:ColorSpace") == "sRGB");
+    CHECK(OIIO::ImageBuf(path.string()).spec().get_string_attribute("oiio:ColorSpace") == "sRGB");
 }
 
 TEST_CASE("EXR keeps linear floats beyond 1", "[image]") {
@@ -108,9 +116,8 @@ TEST_CASE("TIFF and JPEG are written too", "[image]") {
     std::fill(grey.pixels.begin(), grey.pixels.end(), 0.5f);
     const auto path = scratch("grey.jpg");
     write_image(path, grey, ImageKind::color);
-    OIIO::ImageBuf file(path.string());
-    std::vector<std::uint8_t> stored(grey.pixels.size());
-    REQUIRE(file.get_pixels(OIIO::ROI::All(), OIIO::TypeDesc::UINT8, stored.data()));
+    const std::vector<std::uint8_t> stored = stored_codes(path);
+    REQUIRE(stored.size() == grey.pixels.size());
     for (std::uint8_t code : stored) CHECK(std::abs(int(code) - 188) <= 1);
 }
 
