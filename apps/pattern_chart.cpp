@@ -2,6 +2,7 @@
 
 #include "io/scene_loader.h"
 #include "renderer/cancelled.h"
+#include "renderer/srgb_curve.h"
 
 #include <algorithm>
 #include <cmath>
@@ -39,10 +40,6 @@ CellLayout layout_for(int cell) {
     l.gutter = std::max(1, cell / 48);
     l.font_size = std::max(8, int(std::lround(l.label_height * 0.72)));
     return l;
-}
-
-float srgb_to_linear(float c) {
-    return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
 }
 
 /// The first of `preferred` and the fallback font that OpenImageIO can draw with. Lowers

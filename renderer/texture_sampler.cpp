@@ -1,6 +1,7 @@
 #include "renderer/texture_sampler.h"
 
 #include "renderer/mip_pyramid.h"
+#include "renderer/srgb_curve.h"
 
 #include <algorithm>
 #include <array>
@@ -20,10 +21,6 @@ namespace inkgrid {
 namespace OIIO = OIIO_NAMESPACE;
 
 namespace {
-
-float srgb_to_linear(float c) {
-    return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
-}
 
 /// Integer files hold sRGB unless they say otherwise; float files hold linear values.
 bool is_srgb(const OIIO::ImageSpec& spec) {
