@@ -44,6 +44,15 @@ inline float triangle_point(float v0, float e1, float e2, float u, float v) {
     return v0 + u * e1 + v * e2;
 }
 
+/// Coordinate of a vertex attribute (a normal's, texture coordinates') at barycentrics (u, v) of
+/// a triangle whose vertices hold `a0`, `a1`, `a2`. Written as a0 + u (a1 - a0) + v (a2 - a0)
+/// rather than as the weighted sum w a0 + u a1 + v a2: a compiler that fuses multiply-adds can
+/// then fuse it one way only, so that a lane computed alone and a packet's lanes computed in one
+/// vector loop get the same bits.
+inline float triangle_attribute(float a0, float a1, float a2, float u, float v) {
+    return triangle_point(a0, a1 - a0, a2 - a0, u, v);
+}
+
 /// The hit point recomputed on the object's surface: the traced point o + t d carries an error
 /// of the size of |o| + t along the ray, the recomputed one only that of its own coordinates,
 /// which is the error offset_point() is sized for. `prim` is the triangle of a mesh and
