@@ -465,8 +465,9 @@ class FrameRenderer {
     /// prepare_hits() masks them.
     /// Tricky: a core retires one store a cycle, and this runs once per lane, so it stores only
     /// what the lane loops need: the point and the normal are interpolated here rather than
-    /// their vertices copied out, and texture coordinates only for textured materials.
-    void prepare_hit(Scratch& scratch, int lane) const {
+    /// their vertices copied out, and texture coordinates only for textured materials. Always
+    /// inlined: as a call per lane it cost the frames of large meshes about 5 %.
+    [[gnu::always_inline]] void prepare_hit(Scratch& scratch, int lane) const {
         RayHitPacket& rays = scratch.rays;
         Hit& hit = scratch.hits[lane];
         VertexLanes& g = scratch.vertices;
