@@ -547,7 +547,9 @@ class FrameRenderer {
     /// prepare_hit() for a packet whose hits are all on one triangle (one_triangle()): the
     /// triangle, its vertices and its material are read once rather than once a lane, and the
     /// lanes interpolated in loops that vectorise. The arithmetic is prepare_hit()'s, so that
-    /// the results are the same to the bit; lanes that hit nothing keep what they held.
+    /// the results are the same to the bit. Lanes that hit nothing keep their point, normal and
+    /// texture coordinates; their material, lift scale and triangle edges are set with the
+    /// others', which is harmless, since nothing reads those for a lane that hit nothing.
     void prepare_triangle_hits(Scratch& scratch) const {
         const RayHitPacket& rays = scratch.rays;
         const LaneMask& valid = scratch.lanes.valid;
