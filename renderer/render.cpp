@@ -187,6 +187,7 @@ struct Scratch {
     std::vector<LightLanes> light; ///< per light
     ShadingLanes shading{};
     std::int64_t primary_rays = 0;
+    std::int64_t shared_triangle_packets = 0;
     std::int64_t shadow_rays = 0;
     TextureSampler::ThreadStatePtr texture_state{nullptr, nullptr};
     TextureLanes uv{};                 ///< the textured lanes' footprints in texture coordinates
@@ -326,11 +327,13 @@ class FrameRenderer {
             // the image) has nothing to light or hatch: its lanes are the background colour.
             const bool any_hit = scratch.hit_lanes != 0;
             if (any_hit) {
-                if (one_triangle(scratch))
+                if (options_.shared_triangles && one_triangle(scratch)) {
                     prepare_triangle_hits(scratch);
-                else
+                    ++scratch.shared_triangle_packets;
+                } else {
                     for (int lane = 0; lane < kPacketSize; ++lane)
                         if (scratch.hit_lanes >> lane & 1u) prepare_hit(scratch, lane);
+                }
                 prepare_hits(scratch.vertices, scratch.rays, scratch.lanes);
                 if (options_.shade) gather_materials(scratch);
                 for (std::size_t l = 0; l < scene_.lights.size(); ++l) trace_shadows(scratch, l);
@@ -1163,6 +1166,7 @@ RenderResult render(const Scene& scene, const PreparedScene& prepared,
     std::uint64_t traced = 0;
     for (const auto& scratch : scratches) {
         result.stats.primary_rays += scratch->primary_rays;
+        result.stats.shared_triangle_packets += scratch->shared_triangle_packets;
         result.stats.shadow_rays += scratch->shadow_rays;
         result.stats.probe_rays += scratch->rings.rays;
         traced += scratch->trace_ticks;

@@ -43,6 +43,10 @@ struct RenderOptions {
     /// line on the screen of rays a tile first traces (slower; tests check the image is the
     /// same).
     bool outline_screen = true;
+    /// false: every lane that hit something reads its own triangle, vertices and material,
+    /// instead of a packet reading them once when all its hits lie on one triangle (slower;
+    /// tests check the images are the same to the bit).
+    bool shared_triangles = true;
 };
 
 struct RenderStats {
@@ -51,6 +55,9 @@ struct RenderStats {
     std::int64_t primary_rays = 0;
     std::int64_t shadow_rays = 0;
     std::int64_t probe_rays = 0; ///< outline probes: primary rays that are not shaded
+    /// Packets of primary rays whose hits all lay on one triangle of a mesh, and which read it
+    /// once (RenderOptions::shared_triangles).
+    std::int64_t shared_triangle_packets = 0;
     /// With RenderOptions::shade false: the time spent inside Embree's trace calls, summed over
     /// threads and divided by their number (the frame time of tracing alone). Otherwise 0.
     double trace_seconds = 0;

@@ -4,6 +4,7 @@
 #include "hatch/pattern.h"
 
 #include <cstring>
+#include <filesystem>
 #include <stdexcept>
 
 #include <catch2/catch.hpp>
@@ -108,6 +109,33 @@ TEST_CASE("the image is the same whether Embree gets 16-ray packets or their 8-r
         CHECK(max_abs_difference(*sixteen.aov(aov), *eight.aov(aov)) == 0.0f);
     CHECK(sixteen.stats.primary_rays == eight.stats.primary_rays);
     CHECK(sixteen.stats.probe_rays == eight.stats.probe_rays);
+}
+
+TEST_CASE("the image is the same to the bit whether a packet on one triangle reads it once or "
+          "every lane reads its own",
+          "[render]") {
+    // Textured quads and spheres (the kitchen), smooth meshes on a floor (the bunny, Suzanne),
+    // and all of them with materials from MTL files (the showcase); at 2 spp the samples are
+    // jittered, so the lanes' barycentrics are anything.
+    const std::filesystem::path scenes =
+        std::filesystem::path(INKGRID_SOURCE_DIR) / "assets/scenes";
+    for (const char* name : {"kitchen.json", "bunny.json", "suzanne.json", "showcase.json"}) {
+        INFO(name);
+        Scene scene = load_scene(scenes / name).scene;
+        scene.image.width = 160, scene.image.height = 120, scene.image.spp = 2;
+        const PreparedScene prepared(scene, 2);
+        RenderOptions options;
+        options.aovs = {Aov::energy, Aov::normal, Aov::depth};
+        const RenderResult shared = render(scene, prepared, options);
+        options.shared_triangles = false;
+        const RenderResult each = render(scene, prepared, options);
+        CHECK(identical(shared.beauty, each.beauty));
+        for (Aov aov : options.aovs) CHECK(identical(*shared.aov(aov), *each.aov(aov)));
+        // The kitchen's packets nearly all see one wall or the floor alone.
+        const std::int64_t packets = (160 / 4) * (120 / 4) * 2;
+        CHECK(shared.stats.shared_triangle_packets > packets / (name[0] == 'k' ? 2 : 10));
+        CHECK(each.stats.shared_triangle_packets == 0);
+    }
 }
 
 TEST_CASE("nesting on a render: dimming the light never takes a pixel off the grid",
