@@ -8,10 +8,6 @@
 
 namespace inkgrid {
 
-double linear_to_srgb(double linear) {
-    return linear <= 0.0031308 ? 12.92 * linear : 1.055 * std::pow(linear, 1.0 / 2.4) - 0.055;
-}
-
 namespace {
 
 /// The code that linear_to_srgb() in double precision rounds `v` (in [0, 1]) to.

@@ -1,15 +1,13 @@
 // Linear values to 8-bit sRGB codes, exactly, with two table lookups a value instead of a pow().
 #pragma once
 
+#include "renderer/srgb_curve.h"
+
 #include <array>
 #include <cstdint>
 #include <span>
 
 namespace inkgrid {
-
-/// The sRGB encoding curve (IEC 61966-2-1) in double precision: the reference that Srgb8Encoder
-/// rounds.
-double linear_to_srgb(double linear);
 
 /// The 8-bit sRGB code of a linear value: floor(255 linear_to_srgb(v) + 0.5) with v clamped to
 /// [0, 1] (NaN gives 0), the rounding OpenImageIO applies when it stores a float as 8 bits.

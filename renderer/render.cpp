@@ -145,6 +145,11 @@ struct GeometryView {
     const glm::vec2* uvs = nullptr;     ///< null: no texture coordinates
     bool sphere = false;
     float lift_scale = 0.0f; ///< 1 / Object::terminator_offset; 0 when off or flat shaded
+
+    /// The material of triangle `prim`, `materials` being the scene's.
+    const Material* material_of(std::uint32_t prim, const Material* materials) const {
+        return face_materials ? &materials[face_materials[prim]] : material;
+    }
 };
 
 /// One light as seen from each lane.
@@ -482,8 +487,7 @@ class FrameRenderer {
         hit.object = geometry.shading;
         out.lift_scale[lane] = geometry.lift_scale;
         const std::uint32_t prim = rays.prim_id[lane];
-        hit.material = geometry.face_materials ? &scene_.materials[geometry.face_materials[prim]]
-                                               : geometry.material;
+        hit.material = geometry.material_of(prim, scene_.materials.data());
         scratch.material_id[lane] = std::uint32_t(hit.material - scene_.materials.data());
         const bool textured = hit.material->diffuse_texture != kNoTexture;
         scratch.textured |= std::uint32_t(textured) << lane;
@@ -556,11 +560,10 @@ class FrameRenderer {
     void prepare_triangle_hits(Scratch& scratch) const {
         const RayHitPacket& rays = scratch.rays;
         const LaneMask& valid = scratch.lanes.valid;
-        const std::uint32_t prim = rays.prim_id[std::countr_zero(scratch.hit_lanes)];
-        const GeometryView& geometry = geometry_[rays.geom_id[std::countr_zero(scratch.hit_lanes)]];
-        const Material* material = geometry.face_materials
-                                       ? &scene_.materials[geometry.face_materials[prim]]
-                                       : geometry.material;
+        const int first = std::countr_zero(scratch.hit_lanes);
+        const std::uint32_t prim = rays.prim_id[first];
+        const GeometryView& geometry = geometry_[rays.geom_id[first]];
+        const Material* material = geometry.material_of(prim, scene_.materials.data());
         const auto material_id = std::uint32_t(material - scene_.materials.data());
         for (std::uint32_t l = scratch.hit_lanes; l; l &= l - 1) {
             Hit& hit = scratch.hits[std::size_t(std::countr_zero(l))];
