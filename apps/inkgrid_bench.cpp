@@ -15,6 +15,7 @@
 #include <fstream>
 #include <functional>
 #include <iterator>
+#include <map>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -113,12 +114,19 @@ struct Measurement {
 /// `frames` recorded. Taking turns frame by frame means that a machine whose speed drifts
 /// (other tenants, clock changes) slows every configuration alike, so the ratios between them
 /// (the headline ratio, the thread speed-up) hold even when the times themselves move.
+/// Each frame draws into the images of the frame before it of the same scene, as a program that
+/// renders frame after frame would: otherwise the allocator's state, which the workloads before
+/// leave behind, decides whether a frame's 12 to 48 MB must be mapped and cleared afresh, and the
+/// same workload measured twice in one run read up to a fifth apart.
 void measure_in_turns(std::vector<Measurement>& configurations, int warmup, int frames) {
+    std::map<const Scene*, RenderResult> last_frame;
     for (int round = 0; round < warmup + frames; ++round)
         for (Measurement& m : configurations) {
             double frame = 0, trace = 0;
             for (int i = 0; i < m.repeat; ++i) {
-                m.stats = render(*m.scene, *m.prepared, m.options).stats;
+                RenderResult& last = last_frame[m.scene];
+                last = render(*m.scene, *m.prepared, m.options, std::move(last));
+                m.stats = last.stats;
                 frame += m.stats.render_seconds, trace += m.stats.trace_seconds;
             }
             if (round < warmup) continue;

@@ -128,12 +128,14 @@ Image render_pattern_chart(const PatternChartOptions& options) {
     OIIO::ImageBuf coverage(OIIO::ImageSpec(width, height, 1, OIIO::TypeDesc::FLOAT));
     OIIO::ImageBufAlgo::zero(coverage);
 
+    RenderResult rendered; // each cell draws into the images of the cell before
     for (int row = 0; row < kCells; ++row)
         for (int column = 0; column < kCells; ++column) {
             const hatch::Pattern pattern = pattern_chart_pattern(row, column);
             for (Style& style : scene.styles) style.hatch.pattern = pattern;
             if (options.cancel && options.cancel->load()) throw RenderCancelled();
-            const Image cell = render(scene, prepared, render_options).beauty;
+            rendered = render(scene, prepared, render_options, std::move(rendered));
+            const Image& cell = rendered.beauty;
 
             const int x0 = l.gutter + column * l.pitch_x(), y0 = l.gutter + row * l.pitch_y();
             for (int y = 0; y < l.render_height; ++y)

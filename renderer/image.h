@@ -88,6 +88,30 @@ struct Image {
         return image;
     }
 
+    /// Whether this image is w x h with c channels.
+    bool has_shape(int w, int h, int c) const {
+        return width == w && height == h && channels == c &&
+               pixels.size() == std::size_t(w) * h * c;
+    }
+
+    /// `reused` itself when it has this shape, its pixels left as they are (for the same callers
+    /// as uninitialised()); otherwise `reused` is freed and a new uninitialised image made. A
+    /// loop that renders frame after frame then draws into the memory of the frame before,
+    /// instead of having the system map and clear fresh memory each time.
+    static Image reuse_or_uninitialised(Image&& reused, int w, int h, int c) {
+        Image image = std::move(reused);
+        reused = Image();
+        if (image.has_shape(w, h, c)) {
+#if defined(INKGRID_POISON_UNINITIALISED)
+            std::fill(image.pixels.begin(), image.pixels.end(),
+                      std::numeric_limits<float>::quiet_NaN());
+#endif
+            return image;
+        }
+        image = Image(); // freed first, so that the two are never held at once
+        return uninitialised(w, h, c);
+    }
+
     float* at(int x, int y) {
         return pixels.data() + (std::size_t(y) * width + x) * channels;
     }

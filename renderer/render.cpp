@@ -211,8 +211,9 @@ struct Scratch {
 
 class FrameRenderer {
   public:
+    /// `reuse`: an earlier frame's result, whose images this frame draws into where they fit.
     FrameRenderer(const Scene& scene, const EmbreeScene& embree, const TextureSampler& textures,
-                  const RenderOptions& options)
+                  const RenderOptions& options, RenderResult&& reuse)
         : scene_(scene), embree_(embree), textures_(textures), options_(options),
           camera_(scene.camera, scene.image.width, scene.image.height),
           tile_(tile_side(scene.image, options)), strata_(stratum_grid(scene.image.spp)),
@@ -244,10 +245,19 @@ class FrameRenderer {
                                           "the " + std::to_string(w) + "x" + std::to_string(h) +
                                               " image buffers");
         // Every pixel is written by its tile (render_tile(), which zeroes what it sums, or
-        // zero_tile() when cancelled).
-        beauty_ = Image::uninitialised(w, h, 3);
-        for (Aov aov : options.aovs)
-            aovs_.emplace_back(aov, Image::uninitialised(w, h, aov_info(aov).channels));
+        // zero_tile() when cancelled). The earlier frame's images that fit are drawn into; the
+        // others are freed before this frame's own are made.
+        std::vector<Image> reused(options.aovs.size());
+        for (std::size_t i = 0; i < options.aovs.size(); ++i)
+            for (auto& [aov, image] : reuse.aovs)
+                if (aov == options.aovs[i] && image.has_shape(w, h, aov_info(aov).channels))
+                    reused[i] = std::move(image);
+        reuse.aovs.clear();
+        beauty_ = Image::reuse_or_uninitialised(std::move(reuse.beauty), w, h, 3);
+        for (std::size_t i = 0; i < options.aovs.size(); ++i)
+            aovs_.emplace_back(options.aovs[i],
+                               Image::reuse_or_uninitialised(std::move(reused[i]), w, h,
+                                                             aov_info(options.aovs[i]).channels));
     }
 
     /// How the outline tracer traces a packet of probes: as the primary rays are, timed alike.
@@ -1116,14 +1126,14 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
     return result;
 }
 
-RenderResult render(const Scene& scene, const PreparedScene& prepared,
-                    const RenderOptions& options) {
+RenderResult render(const Scene& scene, const PreparedScene& prepared, const RenderOptions& options,
+                    RenderResult reuse) {
     using clock = std::chrono::steady_clock;
     const auto seconds = [](clock::duration d) { return std::chrono::duration<double>(d).count(); };
     const auto built = clock::now();
 
     const TextureSampler& textures = prepared.textures();
-    FrameRenderer frame(scene, prepared.embree(), textures, options);
+    FrameRenderer frame(scene, prepared.embree(), textures, options, std::move(reuse));
     const int tiles_x = frame.tiles_x();
     const int tile_count = tiles_x * frame.tiles_y();
     if (options.progress) {

@@ -3,6 +3,8 @@
 
 #include "hatch/pattern.h"
 
+#include <algorithm>
+#include <atomic>
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
@@ -135,6 +137,71 @@ TEST_CASE("the image is the same to the bit whether a packet on one triangle rea
         const std::int64_t packets = (160 / 4) * (120 / 4) * 2;
         CHECK(shared.stats.shared_triangle_packets > packets / (name[0] == 'k' ? 2 : 10));
         CHECK(each.stats.shared_triangle_packets == 0);
+    }
+}
+
+TEST_CASE("a frame drawn into an earlier frame's images is the same as one drawn into new ones",
+          "[render]") {
+    // The default kitchen with its outlines, at partial tiles and blocks, with AOVs that sum
+    // their samples (energy, depth) and one that does not (normal).
+    Scene scene = load_default_scene().scene;
+    scene.image.width = 130, scene.image.height = 97, scene.image.spp = 2;
+    const PreparedScene prepared(scene, 2);
+    RenderOptions options;
+    options.aovs = {Aov::energy, Aov::normal, Aov::depth};
+    const RenderResult fresh = render(scene, prepared, options);
+
+    // What an earlier frame left in the images must not show through: they are filled with a
+    // colour no pixel of the kitchen has.
+    const auto stale = [&](const RenderOptions& with) {
+        RenderResult earlier = render(scene, prepared, with);
+        std::fill(earlier.beauty.pixels.begin(), earlier.beauty.pixels.end(), 7.0f);
+        for (auto& [aov, image] : earlier.aovs)
+            std::fill(image.pixels.begin(), image.pixels.end(), 7.0f);
+        return earlier;
+    };
+
+    SECTION("the same images: drawn into, not allocated again") {
+        RenderResult earlier = stale(options);
+        const float* beauty = earlier.beauty.pixels.data();
+        const float* depth = earlier.aov(Aov::depth)->pixels.data();
+        const RenderResult again = render(scene, prepared, options, std::move(earlier));
+        CHECK(again.beauty.pixels.data() == beauty);
+        CHECK(again.aov(Aov::depth)->pixels.data() == depth);
+        CHECK(identical(again.beauty, fresh.beauty));
+        for (Aov aov : options.aovs) CHECK(identical(*again.aov(aov), *fresh.aov(aov)));
+    }
+    SECTION("other AOVs, in another order, and some missing") {
+        RenderOptions other = options;
+        other.aovs = {Aov::depth, Aov::phong};
+        const RenderResult again = render(scene, prepared, options, stale(other));
+        REQUIRE(again.aovs.size() == 3);
+        CHECK(identical(again.beauty, fresh.beauty));
+        for (Aov aov : options.aovs) CHECK(identical(*again.aov(aov), *fresh.aov(aov)));
+        CHECK(again.aov(Aov::phong) == nullptr);
+    }
+    SECTION("images of another size are not drawn into") {
+        Scene larger = scene;
+        larger.image.width = 131;
+        RenderResult earlier = render(larger, prepared, options);
+        const RenderResult again = render(scene, prepared, options, std::move(earlier));
+        CHECK(identical(again.beauty, fresh.beauty));
+        for (Aov aov : options.aovs) CHECK(identical(*again.aov(aov), *fresh.aov(aov)));
+    }
+    SECTION("an unshaded frame leaves them black") {
+        RenderOptions unshaded = options;
+        unshaded.shade = false;
+        const RenderResult again = render(scene, prepared, unshaded, stale(options));
+        CHECK(max_abs_difference(again.beauty, Image(130, 97, 3)) == 0.0f);
+    }
+    SECTION("a frame cancelled before its first block leaves them black") {
+        std::atomic<bool> cancel{true};
+        RenderOptions cancelled = options;
+        cancelled.cancel = &cancel;
+        const RenderResult again = render(scene, prepared, cancelled, stale(options));
+        CHECK_FALSE(again.complete);
+        CHECK(max_abs_difference(again.beauty, Image(130, 97, 3)) == 0.0f);
+        CHECK(max_abs_difference(*again.aov(Aov::depth), Image(130, 97, 1)) == 0.0f);
     }
 }
 
