@@ -116,10 +116,11 @@ class PreparedScene {
 
 /// Renders a frame of `scene` with its prepared state (build_seconds in the result is 0).
 /// `reuse`: the result of an earlier frame, handed back so that this frame draws into its images
-/// where their size fits (their pixels do not matter; the others are freed). A loop that renders
-/// frame after frame then keeps its image memory instead of having the system map and clear it
-/// afresh for every frame, which at a megapixel costs more than shading on some machines
-/// (docs/benchmarks.md). The result is the same either way.
+/// where their shape fits (their pixels do not matter; the others are freed). A loop that
+/// renders frame after frame then keeps its image memory instead of having the system map and
+/// clear it afresh for every frame: on the project's virtual machine that cost the bunny at
+/// 1024x1024 up to a quarter of its frame, more than its shading (docs/benchmarks.md). The
+/// result is the same either way.
 RenderResult render(const Scene& scene, const PreparedScene& prepared,
                     const RenderOptions& options = {}, RenderResult reuse = {});
 
