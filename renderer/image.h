@@ -81,10 +81,7 @@ struct Image {
         Image image;
         image.width = w, image.height = h, image.channels = c;
         image.pixels.resize(std::size_t(w) * h * c);
-#if defined(INKGRID_POISON_UNINITIALISED)
-        std::fill(image.pixels.begin(), image.pixels.end(),
-                  std::numeric_limits<float>::quiet_NaN());
-#endif
+        image.poison_unwritten();
         return image;
     }
 
@@ -102,14 +99,19 @@ struct Image {
         Image image = std::move(reused);
         reused = Image();
         if (image.has_shape(w, h, c)) {
-#if defined(INKGRID_POISON_UNINITIALISED)
-            std::fill(image.pixels.begin(), image.pixels.end(),
-                      std::numeric_limits<float>::quiet_NaN());
-#endif
+            image.poison_unwritten();
             return image;
         }
         image = Image(); // freed first, so that the two are never held at once
         return uninitialised(w, h, c);
+    }
+
+    /// In sanitizer builds (INKGRID_POISON_UNINITIALISED), every pixel NaN, so that a test
+    /// reading a pixel nothing wrote fails; otherwise nothing.
+    void poison_unwritten() {
+#if defined(INKGRID_POISON_UNINITIALISED)
+        std::fill(pixels.begin(), pixels.end(), std::numeric_limits<float>::quiet_NaN());
+#endif
     }
 
     float* at(int x, int y) {

@@ -160,6 +160,10 @@ TEST_CASE("a frame drawn into an earlier frame's images is the same as one drawn
             std::fill(image.pixels.begin(), image.pixels.end(), 7.0f);
         return earlier;
     };
+    const auto same_as_fresh = [&](const RenderResult& again) {
+        CHECK(identical(again.beauty, fresh.beauty));
+        for (Aov aov : options.aovs) CHECK(identical(*again.aov(aov), *fresh.aov(aov)));
+    };
 
     SECTION("the same images: drawn into, not allocated again") {
         RenderResult earlier = stale(options);
@@ -168,16 +172,14 @@ TEST_CASE("a frame drawn into an earlier frame's images is the same as one drawn
         const RenderResult again = render(scene, prepared, options, std::move(earlier));
         CHECK(again.beauty.pixels.data() == beauty);
         CHECK(again.aov(Aov::depth)->pixels.data() == depth);
-        CHECK(identical(again.beauty, fresh.beauty));
-        for (Aov aov : options.aovs) CHECK(identical(*again.aov(aov), *fresh.aov(aov)));
+        same_as_fresh(again);
     }
     SECTION("other AOVs, in another order, and some missing") {
         RenderOptions other = options;
         other.aovs = {Aov::depth, Aov::phong};
         const RenderResult again = render(scene, prepared, options, stale(other));
         REQUIRE(again.aovs.size() == 3);
-        CHECK(identical(again.beauty, fresh.beauty));
-        for (Aov aov : options.aovs) CHECK(identical(*again.aov(aov), *fresh.aov(aov)));
+        same_as_fresh(again);
         CHECK(again.aov(Aov::phong) == nullptr);
     }
     SECTION("images of another size are not drawn into") {
@@ -185,8 +187,7 @@ TEST_CASE("a frame drawn into an earlier frame's images is the same as one drawn
         larger.image.width = 131;
         RenderResult earlier = render(larger, prepared, options);
         const RenderResult again = render(scene, prepared, options, std::move(earlier));
-        CHECK(identical(again.beauty, fresh.beauty));
-        for (Aov aov : options.aovs) CHECK(identical(*again.aov(aov), *fresh.aov(aov)));
+        same_as_fresh(again);
     }
     SECTION("an unshaded frame leaves them black") {
         RenderOptions unshaded = options;
