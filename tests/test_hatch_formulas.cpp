@@ -3,6 +3,7 @@
 #include "hatch/hatch.h"
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include <catch2/catch.hpp>
@@ -151,6 +152,24 @@ TEST_CASE("grid frames: rotation, scale, offset and attaching to an object", "[f
     CHECK(m.grid.y == Approx(0.25f));
 }
 
+namespace {
+
+constexpr float kFloatEpsilon = 0x1p-23f;
+
+/// The thinnest half-width ink() gives a slab set with this width factor: the stepped tone's,
+/// or the smooth tone's planes that fade out with the octave's fraction. Infinite where the set
+/// draws no lines (its blend is then 0 in both paths).
+float thinnest_half_width(const HatchParams& params, float energy, float width_factor) {
+    const float x = params.k * energy;
+    const float width = params.tone == Tone::stepped
+                            ? adapted_width(params.width, params.k, energy)
+                            : params.width * std::exp2(-x) * (1.0f - (x - std::floor(x)));
+    const float half_width = width * width_factor;
+    return half_width > 0.0f ? half_width : std::numeric_limits<float>::infinity();
+}
+
+} // namespace
+
 TEST_CASE("ink_lanes gives what ink gives one sample at a time, in every mode", "[formula]") {
     std::mt19937 rng(7);
     std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
@@ -164,7 +183,10 @@ TEST_CASE("ink_lanes gives what ink gives one sample at a time, in every mode", 
     int compared = 0;
     for (const auto antialias : {Antialias::coverage, Antialias::paper, Antialias::none})
         for (const auto tone : {Tone::stepped, Tone::smooth})
-            for (const std::uint8_t table : {0xfe, 0x17, 0x81, 0x0f, 0x33, 0x55, 0x00, 0xff}) {
+            // Every slab set used (0xfe, 0x17, 0x81), two of them (0x3f, 0x5f, 0x77, 0x3c,
+            // 0x5a, 0x66), one (0x0f, 0x33, 0x55, 0xf0), none (0x00, 0xff).
+            for (const std::uint8_t table : {0xfe, 0x17, 0x81, 0x3f, 0x5f, 0x77, 0x3c, 0x5a, 0x66,
+                                             0x0f, 0x33, 0x55, 0xf0, 0x00, 0xff}) {
                 HatchParams params;
                 params.pattern = Pattern{table};
                 params.antialias = antialias;
@@ -199,11 +221,21 @@ TEST_CASE("ink_lanes gives what ink gives one sample at a time, in every mode", 
                         // path and not the other (AVX2 builds), the box filter divides the
                         // difference of two running sums by a footprint of at least a
                         // thousandth of a gap, which turns a few units in their last place into
-                        // a few 1e-4 (measured: 3e-4). A swapped slab set is off by far more.
-                        CHECK(batch[i] == Approx(one).margin(1e-3));
+                        // a few 1e-4 (measured: 3e-4). Hall's blend falls from 1 to 0 across a
+                        // slab's half-width, so it turns the same rounding of a grid coordinate
+                        // into that over the half-width, which a thin line makes large: allowed
+                        // for set by set (other random lanes than these found 1.3e-3 in this
+                        // mode). A swapped slab set is off by far more.
+                        float margin = 1e-3f;
+                        if (antialias == Antialias::paper)
+                            for (int a = 0; a < 3; ++a)
+                                margin +=
+                                    8.0f * kFloatEpsilon * (std::abs(s.grid[a]) + 1.0f) /
+                                    thinnest_half_width(params, lanes.energy[i], s.width_factor[a]);
+                        CHECK(batch[i] == Approx(one).margin(margin));
                         ++compared;
                     }
                 }
             }
-    CHECK(compared == 3 * 2 * 8 * 8 * kLanes);
+    CHECK(compared == 3 * 2 * 15 * 8 * kLanes);
 }
