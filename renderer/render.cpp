@@ -595,15 +595,23 @@ class FrameRenderer {
         const glm::vec3 n0 = normals ? normals[tri.x] : glm::vec3(0.0f);
         const glm::vec3 n1 = normals ? normals[tri.y] : glm::vec3(0.0f);
         const glm::vec3 n2 = normals ? normals[tri.z] : glm::vec3(0.0f);
-        for (int c = 0; c < 3; ++c)
+        // Tricky: the coordinates are taken out of the vectors before the lane loop, and & is
+        // used rather than &&: GCC vectorises neither a loop that indexes a glm vector (its
+        // index operator is a switch) nor a short-circuit (it left this loop scalar until
+        // 2026-12-15).
+        const bool smooth = normals != nullptr;
+        for (int c = 0; c < 3; ++c) {
+            const float v0c = v0[c], e1c = e1[c], e2c = e2[c];
+            const float n0c = n0[c], n1c = n1[c], n2c = n2[c];
             for (int i = 0; i < kPacketSize; ++i) {
                 const float u = rays.u[i], v = rays.v[i];
                 const bool hit = valid.lane[i] != 0;
-                const float p = triangle_point(v0[c], e1[c], e2[c], u, v);
-                const float n = triangle_attribute(n0[c], n1[c], n2[c], u, v);
+                const float p = triangle_point(v0c, e1c, e2c, u, v);
+                const float n = triangle_attribute(n0c, n1c, n2c, u, v);
                 out.position[c][i] = hit ? p : out.position[c][i];
-                g.n[c][i] = hit && normals ? n : g.n[c][i];
+                g.n[c][i] = hit & smooth ? n : g.n[c][i];
             }
+        }
         if (!textured) return;
         glm::vec2 uv0(0.0f), uv1(0.0f), uv2(0.0f), duv1(0.0f), duv2(0.0f);
         const glm::vec2 scale = material->uv_scale;
