@@ -609,7 +609,7 @@ class FrameRenderer {
                 const float p = triangle_point(v0c, e1c, e2c, u, v);
                 const float n = triangle_attribute(n0c, n1c, n2c, u, v);
                 out.position[c][i] = hit ? p : out.position[c][i];
-                g.n[c][i] = hit & smooth ? n : g.n[c][i];
+                g.n[c][i] = (hit & smooth) ? n : g.n[c][i];
             }
         }
         if (!textured) return;
