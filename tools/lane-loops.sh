@@ -21,9 +21,10 @@ sources=("$@")
 scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
 for source in "${sources[@]}"; do
+  [ -f "$source" ] || { echo "lane-loops.sh: $source: no such file (paths are from the repository's top)" >&2; exit 1; }
   library=$(dirname "$source")
   object="$library/CMakeFiles/inkgrid_$library.dir/$(basename "$source").o"
-  command=$(ninja -C "$build_dir" -t commands "$object" | tail -n 1)
+  command=$(ninja -C "$build_dir" -t commands "$object" 2>/dev/null | tail -n 1) || command=""
   [ -n "$command" ] || { echo "lane-loops.sh: $source is not built in $build_dir" >&2; exit 1; }
   report="$scratch/$(basename "$source").txt"
   (cd "$build_dir" && eval "${command/-o $object/-o $scratch/object.o} -fopt-info-vec-all=$report")
