@@ -154,8 +154,6 @@ TEST_CASE("grid frames: rotation, scale, offset and attaching to an object", "[f
 
 namespace {
 
-constexpr float kFloatEpsilon = 0x1p-23f;
-
 /// The thinnest half-width ink() gives a slab set with this width factor: the stepped tone's,
 /// or the smooth tone's planes that fade out with the octave's fraction. Infinite where the set
 /// draws no lines (its blend is then 0 in both paths).
@@ -230,7 +228,8 @@ TEST_CASE("ink_lanes gives what ink gives one sample at a time, in every mode", 
                         if (antialias == Antialias::paper)
                             for (int a = 0; a < 3; ++a)
                                 margin +=
-                                    8.0f * kFloatEpsilon * (std::abs(s.grid[a]) + 1.0f) /
+                                    8.0f * std::numeric_limits<float>::epsilon() *
+                                    (std::abs(s.grid[a]) + 1.0f) /
                                     thinnest_half_width(params, lanes.energy[i], s.width_factor[a]);
                         CHECK(batch[i] == Approx(one).margin(margin));
                         ++compared;

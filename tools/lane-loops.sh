@@ -29,10 +29,11 @@ for source in "${sources[@]}"; do
   report="$scratch/$(basename "$source").txt"
   (cd "$build_dir" && eval "${command/-o $object/-o $scratch/object.o} -fopt-info-vec-all=$report")
   # A lane loop: for (int i = 0; i < kPacketSize / kLanes / kMipLanes / N; ...). Print those on
-  # lines with no "loop vectorized" note, with the first reason GCC gives there.
+  # lines with no "loop vectorized" note, with the first reason GCC gives there. Only the notes on
+  # SOURCE itself count: those on the headers it inlines carry their own line numbers.
   awk -v source="$source" '
     FNR == NR {
-      if (match($0, /:[0-9]+:[0-9]+: /)) {
+      if (index($0, source ":") && match($0, /:[0-9]+:[0-9]+: /)) {
         line = substr($0, RSTART + 1) + 0
         if ($0 ~ /optimized: loop vectorized/) vectorised[line] = 1
         else if ($0 ~ /missed: not vectorized/ && !(line in reason)) {
