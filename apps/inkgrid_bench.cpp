@@ -157,10 +157,19 @@ Result run(const Workload& w, int threads, int warmup, int frames) {
     // The renderer as users run it, and right after it, for the speed-up, the same on one
     // thread (with --threads 1, a second measurement of the same); then the limit: the same rays,
     // timed inside Embree's calls only (no ray set-up, no shading), in 16-ray packets, in their
-    // 8-ray halves and one at a time. The unshaded frame is the raw configuration that calls
-    // Embree as the renderer does; it runs on one thread too, as the speed-up's control, right
-    // after the 16-ray packets (the unshaded frame where the CPU has 16-wide kernels).
-    enum { kShaded, kOneThread, kRaw1, kRaw8, kRaw16, kUnshadedOneThread, kConfigurations };
+    // 8-ray halves and one at a time. The unshaded frame calls Embree as the renderer does,
+    // untimed inside (the counter's reads around every call would add about a tenth to it), on
+    // both thread counts: the speed-up's control.
+    enum {
+        kShaded,
+        kOneThread,
+        kRaw1,
+        kRaw8,
+        kRaw16,
+        kUnshaded,
+        kUnshadedOneThread,
+        kConfigurations
+    };
     std::vector<Measurement> m(kConfigurations);
     for (Measurement& each : m) each.scene = &scene, each.prepared = &embree;
     m[kShaded].options.threads = threads;
@@ -173,7 +182,9 @@ Result run(const Workload& w, int threads, int warmup, int frames) {
     m[kRaw8].options.packet_call = PacketCall::eight;
     m[kRaw1].options.packet_call = PacketCall::single;
     const int native = embree.native_packet_call() == PacketCall::eight ? kRaw8 : kRaw16;
-    m[kUnshadedOneThread].options = m[native].options;
+    m[kUnshaded].options = m[native].options;
+    m[kUnshaded].options.time_trace = false;
+    m[kUnshadedOneThread].options = m[kUnshaded].options;
     m[kUnshadedOneThread].options.threads = 1;
     measure_in_turns(m, warmup, frames);
 
@@ -188,7 +199,7 @@ Result run(const Workload& w, int threads, int warmup, int frames) {
     r.raw16_mrays = raw_mrays(kRaw16);
     r.raw8_mrays = raw_mrays(kRaw8);
     r.raw1_mrays = raw_mrays(kRaw1);
-    r.unshaded_s = summarise(m[native].frame).median;
+    r.unshaded_s = summarise(m[kUnshaded].frame).median;
     if (threads > 1) {
         r.render_1thread = summarise(m[kOneThread].frame);
         r.unshaded_1thread_s = summarise(m[kUnshadedOneThread].frame).median;
@@ -201,7 +212,7 @@ Result run(const Workload& w, int threads, int warmup, int frames) {
         };
         r.has_speedup = true;
         r.speedup = speedup(kOneThread, kShaded);
-        r.unshaded_speedup = speedup(kUnshadedOneThread, native);
+        r.unshaded_speedup = speedup(kUnshadedOneThread, kUnshaded);
     }
     // Allocator noise can leave a small scene below the baseline: that reads as 0.
     r.peak_bytes = std::max(0LL, status_bytes("VmHWM") - baseline);

@@ -452,10 +452,11 @@ class FrameRenderer {
         scratch.centre = stratum_centre(strata, s);
     }
 
-    /// Runs an Embree call; when not shading, its time counts towards the raw trace time.
+    /// Runs an Embree call; when not shading, its time counts towards the raw trace time
+    /// (unless RenderOptions::time_trace is off).
     template <class Trace>
     void traced(Scratch& scratch, Trace&& trace) const {
-        if (options_.shade) return trace();
+        if (options_.shade || !options_.time_trace) return trace();
         const std::uint64_t start = trace_ticks();
         trace();
         scratch.trace_ticks += trace_ticks() - start;
@@ -1192,7 +1193,7 @@ RenderResult render(const Scene& scene, const PreparedScene& prepared, const Ren
         result.stats.probe_rays += scratch->rings.rays;
         traced += scratch->trace_ticks;
     }
-    if (!options.shade && ticks_total > 0) {
+    if (!options.shade && options.time_trace && ticks_total > 0) {
         // Ticks convert to seconds through the frame's own wall time; dividing by the threads
         // that shared the work gives the frame time tracing alone would take.
         const int used = std::max(1, std::min(arena.max_concurrency(), int(scratches.size())));

@@ -29,6 +29,10 @@ struct RenderOptions {
     PacketCall packet_call = PacketCall::native;
     bool shade = true; ///< false: trace exactly the same rays, but shade nothing (the limit
                        ///< the benchmark measures); the images stay black
+    /// With shade false: time every Embree call (RenderStats::trace_seconds). The time-stamp
+    /// counter's reads around each call cost about a tenth of an unshaded frame, so a frame
+    /// that is only timed as a whole leaves them out.
+    bool time_trace = true;
     /// Set (by a signal handler, say) to stop: the BVH build throws RenderCancelled, a frame
     /// stops within one 4x4 block per thread and returns with RenderResult::complete false.
     const std::atomic<bool>* cancel = nullptr;
@@ -58,8 +62,9 @@ struct RenderStats {
     /// Packets of primary rays whose hits all lay on one triangle of a mesh, and which read it
     /// once (RenderOptions::shared_triangles).
     std::int64_t shared_triangle_packets = 0;
-    /// With RenderOptions::shade false: the time spent inside Embree's trace calls, summed over
-    /// threads and divided by their number (the frame time of tracing alone). Otherwise 0.
+    /// With RenderOptions::shade false and time_trace true: the time spent inside Embree's trace
+    /// calls, summed over threads and divided by their number (the frame time of tracing
+    /// alone). Otherwise 0.
     double trace_seconds = 0;
     /// Triangles Embree ignores (zero area in world space, or worse): see EmbreeScene.
     std::size_t dropped_triangles = 0;

@@ -384,4 +384,13 @@ TEST_CASE("an unshaded frame traces the same rays as the shaded one and leaves t
     CHECK(unshaded.stats.trace_seconds <= unshaded.stats.render_seconds);
     CHECK(max_abs_difference(unshaded.beauty, Image(70, 45, 3)) == 0.0f);
     CHECK(max_abs_difference(shaded.beauty, Image(70, 45, 3)) > 0.0f);
+
+    // Untimed inside, as the bench's unshaded frame runs: the same rays, no trace time.
+    options.time_trace = false;
+    const RenderResult untimed = render(scene, prepared, options);
+    CHECK(untimed.stats.primary_rays == shaded.stats.primary_rays);
+    CHECK(untimed.stats.shadow_rays == shaded.stats.shadow_rays);
+    CHECK(untimed.stats.probe_rays == shaded.stats.probe_rays);
+    CHECK(untimed.stats.trace_seconds == 0.0);
+    CHECK(max_abs_difference(untimed.beauty, Image(70, 45, 3)) == 0.0f);
 }
