@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <iterator>
@@ -493,8 +494,9 @@ int main(int argc, char** argv) {
     bool quick = false;
     std::string json_path;
     int threads = 2, warmup = 1, frames = 5;
-    std::vector<std::string> only;
-    app.add_flag("--quick", quick, "A subset that runs in under 30 seconds");
+    std::vector<std::string> only, scene_files;
+    CLI::Option* quick_flag =
+        app.add_flag("--quick", quick, "A subset that runs in under 30 seconds");
     app.add_option("--json", json_path, "Also write the results as JSON to this file");
     app.add_option("--threads", threads, "Threads for the main figures (default 2)")
         ->check(CLI::Range(1, 1024));
@@ -507,7 +509,18 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1, 1000));
     app.add_option("--only", only,
                    "Run only workloads whose name contains this text (repeatable: any of them)");
-    CLI11_PARSE(app, argc, argv);
+    app.add_option("--scene", scene_files,
+                   "Measure these scene files, each as 'inkgrid render' draws it, instead of the "
+                   "built-in workloads (repeatable)")
+        ->excludes(quick_flag);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        if (e.get_exit_code() == 0) return app.exit(e);
+        std::fprintf(stderr, "inkgrid-bench: %s\n", e.what());
+        std::fprintf(stderr, "Run 'inkgrid-bench --help' for usage.\n");
+        return 2;
+    }
     if (quick) warmup = std::min(warmup, 1), frames = std::min(frames, 2);
     try {
         // Before minutes of measuring, not after.
@@ -636,6 +649,22 @@ int main(int argc, char** argv) {
         workloads = {{"kitchen 1spp", kitchen(640, 480, 1)},
                      {"bunny 1spp", bunny_scene(512, 512, 1)},
                      {"mesh 82k (obj)", mesh_from_obj(6, "sphere-82k.obj")}};
+    // A user's own scenes, each a row named by its file's name; no sweeps or method rows among
+    // them. A scene that does not load is refused before anything is measured.
+    if (!scene_files.empty()) {
+        workloads.clear();
+        for (const std::string& file : scene_files) {
+            try {
+                (void)load_scene(file);
+            } catch (const InputError& e) {
+                std::fprintf(stderr, "inkgrid-bench: %s\n", e.what());
+                return 2;
+            }
+            workloads.push_back({std::filesystem::path(file).filename().string(),
+                                 [file] { return load_scene(file).scene; }});
+        }
+    }
+    const bool built_in = scene_files.empty();
 
     const auto chosen = [&](const Workload& w) {
         const auto named = [&](const std::string& text) {
@@ -671,14 +700,14 @@ int main(int argc, char** argv) {
             results.push_back(r);
         }
         for (const auto& [name, sizes] : find_sweeps(results)) {
-            if (sizes.size() < 2) continue;
+            if (sizes.size() < 2 || !built_in) continue;
             const Sweep sweep = measure_sweep(name, sizes, ran, results, threads, warmup, frames);
             print_sweep(sweep);
             sweeps.push_back(to_json(sweep));
         }
         std::vector<const Workload*> method_rows;
         std::copy_if(ran.begin(), ran.end(), std::back_inserter(method_rows),
-                     [](const Workload* w) { return is_method(*w); });
+                     [&](const Workload* w) { return built_in && is_method(*w); });
         nlohmann::json methods = nullptr;
         if (method_rows.size() >= 2) {
             const MethodComparison comparison =

@@ -99,6 +99,57 @@ TEST_CASE("bench: --json holds every measured workload's figures", "[bench]") {
         CHECK_THAT(entry.path().filename().string(), !Contains(".tmp"));
 }
 
+TEST_CASE("bench: --scene measures the user's scene files as written, and nothing else",
+          "[bench]") {
+    const std::filesystem::path source = INKGRID_SOURCE_DIR;
+    const auto path = scratch.path() / "scenes.json";
+    const auto suzanne = source / "assets/scenes/suzanne.json";
+    const auto run = bench("--scene '" + suzanne.string() + "' --warmup 0 --frames 1 --json '" +
+                               path.string() + "'",
+                           120);
+    REQUIRE(run.status == 0);
+    CHECK_THAT(run.err, Contains("suzanne.json"));
+    CHECK_THAT(run.err, !Contains("kitchen 1spp"));
+    std::ifstream in(path);
+    const nlohmann::json doc = nlohmann::json::parse(in);
+    CHECK(doc.at("sweeps").empty());
+    CHECK(doc.at("methods_in_turn").is_null());
+    const nlohmann::json& rows = doc.at("workloads");
+    REQUIRE(rows.size() == 1);
+    const nlohmann::json& row = rows[0];
+    CHECK(row.at("workload") == "suzanne.json");
+    // The size and samples the file gives: 640x480 at 4 spp.
+    CHECK(row.at("width") == 640);
+    CHECK(row.at("height") == 480);
+    CHECK(row.at("spp") == 4);
+    CHECK(row.at("primary_rays") == 640 * 480 * 4);
+    const double ratio = row.at("ratio_to_fastest_raw").get<double>();
+    CHECK(ratio > 0.0);
+    CHECK(ratio < 1.5);
+}
+
+TEST_CASE("bench: a --scene that does not load is refused before measuring", "[bench][error]") {
+    const auto missing = scratch.path() / "no-such-scene.json";
+    const auto gone = bench("--scene '" + missing.string() + "'", 20);
+    CHECK(gone.status == 2);
+    CHECK_THAT(gone.err, Contains(missing.string() + ": no such file"));
+    CHECK_THAT(gone.err, !Contains("workload"));
+    const auto broken = scratch.path() / "broken.json";
+    std::ofstream(broken) << "{\"camera\": 3";
+    const auto bad = bench("--scene '" + broken.string() + "'", 20);
+    CHECK(bad.status == 2);
+    CHECK_THAT(bad.err, Contains(broken.string() + ": line "));
+    CHECK_THAT(bad.err, Contains("malformed JSON"));
+    CHECK_THAT(bad.err, !Contains("workload"));
+    // The built-in subset and a user's scenes do not mix; nor does a bad option pass.
+    const auto both = bench("--quick --scene '" + broken.string() + "'", 20);
+    CHECK(both.status == 2);
+    CHECK_THAT(both.err, Contains("--quick excludes --scene"));
+    const auto frames = bench("--frames 0", 20);
+    CHECK(frames.status == 2);
+    CHECK_THAT(frames.err, Contains("--frames"));
+}
+
 TEST_CASE("bench: with --threads 1 no speed-up is given, neither 0 nor a number", "[bench]") {
     const auto path = scratch.path() / "one-thread.json";
     const auto run =
