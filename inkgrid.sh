@@ -2,8 +2,9 @@
 # inkgrid.sh: the quick start. On Debian 12 it installs the packages inkgrid needs (apt-get, with
 # sudo when not root), configures CMake in Release, builds incrementally, then runs.
 #
-#   ./inkgrid.sh render [ARGS...]   render (no ARGS: the built-in kitchen scene to inkgrid.png);
-#                                   ARGS are those of 'inkgrid render', e.g. a scene and -o FILE
+#   ./inkgrid.sh render [ARGS...]   render (no ARGS: the built-in kitchen scene to inkgrid.png in
+#                                   the current directory); ARGS are those of 'inkgrid render',
+#                                   e.g. a scene and -o FILE, paths taken from the current directory
 #   ./inkgrid.sh test [ARGS...]     run every test through CTest (ARGS go to ctest)
 #   ./inkgrid.sh build              install and build only
 #   ./inkgrid.sh deps               install the packages only
@@ -15,9 +16,12 @@
 # warning in inkgrid's own code fails the build; .ci/run sets it; read when a build directory is
 # first configured).
 set -euo pipefail
-cd "$(dirname "$0")"
-root=$(pwd)
-build_dir=${BUILD_DIR:-build}
+# The script stays in the caller's directory, so that paths given to it (a scene, -o FILE) mean
+# what they mean there; the build directory is found from the script's own place.
+root=$(cd "$(dirname "$0")" && pwd)
+# BUILD_DIR, when relative, is taken inside the repository, as it always was.
+in_root() { case $1 in /*) echo "$1" ;; *) echo "$root/$1" ;; esac; }
+build_dir=$(in_root "${BUILD_DIR:-build}")
 
 packages=(
   g++ cmake ninja-build pkg-config
@@ -84,7 +88,7 @@ case $command in
   test-asan)
     # -O1: reports still point at the right lines, and renders stay fast enough for the suite.
     # Only what the tests need is built (not inkgrid-bench).
-    build_dir=${BUILD_DIR:-build-asan}
+    build_dir=$(in_root "${BUILD_DIR:-build-asan}")
     install_missing
     if [ ! -f "$build_dir/build.ninja" ]; then
       cmake -S "$root" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
