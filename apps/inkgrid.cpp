@@ -1,5 +1,6 @@
 // The inkgrid command line: renders scene files (or the built-in kitchen) in comic-strip style.
 #include "apps/byte_size.h"
+#include "apps/command_line.h"
 #include "apps/interrupt.h"
 #include "apps/pattern_chart.h"
 #include "apps/progress.h"
@@ -26,7 +27,6 @@ namespace {
 
 using namespace inkgrid;
 
-constexpr int kExitBadInput = 2;
 constexpr int kExitFailure = 1;
 constexpr int kExitOutOfMemory = 3;
 
@@ -309,14 +309,10 @@ int main(int argc, char** argv) {
     patterns_cmd->add_flag("-q,--quiet", patterns_args.quiet,
                            "No progress output (the summary line stays)");
 
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-        if (e.get_exit_code() == 0) return app.exit(e);
-        std::fprintf(stderr, "inkgrid: %s\n", e.what());
-        std::fprintf(stderr, "Run 'inkgrid --help' or 'inkgrid SUBCOMMAND --help' for usage.\n");
-        return kExitBadInput;
-    }
+    if (const auto status =
+            parse_command_line(app, argc, argv, "inkgrid",
+                               "Run 'inkgrid --help' or 'inkgrid SUBCOMMAND --help' for usage."))
+        return *status;
 
     const InterruptHandler interrupt;
     try {

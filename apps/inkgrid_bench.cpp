@@ -3,6 +3,7 @@
 // and reports the renderer's throughput as a fraction of the fastest raw figure. See
 // docs/benchmarks.md.
 #include "apps/bench_workloads.h"
+#include "apps/command_line.h"
 #include "io/input_error.h"
 #include "io/obj_loader.h"
 #include "io/output_file.h"
@@ -513,21 +514,16 @@ int main(int argc, char** argv) {
                    "Measure these scene files, each as 'inkgrid render' draws it, instead of the "
                    "built-in workloads (repeatable)")
         ->excludes(quick_flag);
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-        if (e.get_exit_code() == 0) return app.exit(e);
-        std::fprintf(stderr, "inkgrid-bench: %s\n", e.what());
-        std::fprintf(stderr, "Run 'inkgrid-bench --help' for usage.\n");
-        return 2;
-    }
+    if (const auto status = parse_command_line(app, argc, argv, "inkgrid-bench",
+                                               "Run 'inkgrid-bench --help' for usage."))
+        return *status;
     if (quick) warmup = std::min(warmup, 1), frames = std::min(frames, 2);
     try {
         // Before minutes of measuring, not after.
         if (!json_path.empty()) check_writable_file(json_path);
     } catch (const InputError& e) {
         std::fprintf(stderr, "inkgrid-bench: %s\n", e.what());
-        return 2;
+        return kExitBadInput;
     }
 
     const std::filesystem::path scenes = default_scene_dir();
@@ -658,7 +654,7 @@ int main(int argc, char** argv) {
                 (void)load_scene(file);
             } catch (const InputError& e) {
                 std::fprintf(stderr, "inkgrid-bench: %s\n", e.what());
-                return 2;
+                return kExitBadInput;
             }
             workloads.push_back({std::filesystem::path(file).filename().string(),
                                  [file] { return load_scene(file).scene; }});
@@ -678,7 +674,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr,
                      "inkgrid-bench: --only: no workload%s matches; the workloads are: %s\n",
                      quick ? " of --quick" : "", names.c_str());
-        return 2;
+        return kExitBadInput;
     }
 
     std::printf(

@@ -84,6 +84,11 @@ struct SampleValues {
     float ink = 0.0f, energy = 0.0f, depth = 0.0f, outline = 0.0f;
 };
 
+/// Whether a frame times each of its Embree calls, for RenderStats::trace_seconds.
+bool times_trace(const RenderOptions& options) {
+    return !options.shade && options.time_trace;
+}
+
 /// A cheap monotonic tick count for timing Embree calls inside the loop (the TSC on x86).
 std::uint64_t trace_ticks() {
 #if defined(__x86_64__)
@@ -452,11 +457,11 @@ class FrameRenderer {
         scratch.centre = stratum_centre(strata, s);
     }
 
-    /// Runs an Embree call; when not shading, its time counts towards the raw trace time
-    /// (unless RenderOptions::time_trace is off).
+    /// Runs an Embree call; when the frame times them (times_trace()), its time counts towards
+    /// the raw trace time.
     template <class Trace>
     void traced(Scratch& scratch, Trace&& trace) const {
-        if (options_.shade || !options_.time_trace) return trace();
+        if (!times_trace(options_)) return trace();
         const std::uint64_t start = trace_ticks();
         trace();
         scratch.trace_ticks += trace_ticks() - start;
@@ -1193,7 +1198,7 @@ RenderResult render(const Scene& scene, const PreparedScene& prepared, const Ren
         result.stats.probe_rays += scratch->rings.rays;
         traced += scratch->trace_ticks;
     }
-    if (!options.shade && options.time_trace && ticks_total > 0) {
+    if (times_trace(options) && ticks_total > 0) {
         // Ticks convert to seconds through the frame's own wall time; dividing by the threads
         // that shared the work gives the frame time tracing alone would take.
         const int used = std::max(1, std::min(arena.max_concurrency(), int(scratches.size())));
