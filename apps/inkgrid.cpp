@@ -94,6 +94,34 @@ std::vector<AovOutput> parse_aov_args(const std::vector<std::string>& args) {
     return outputs;
 }
 
+/// The directory entry a path names, so that two spellings of it ("out.png", "./out.png",
+/// through a linked folder) compare equal. The last part is not followed: an image is renamed
+/// into place over that entry, so a symbolic link there is replaced, not written through.
+std::filesystem::path file_identity(const std::filesystem::path& path) {
+    const std::filesystem::path absolute = std::filesystem::absolute(path).lexically_normal();
+    std::error_code error;
+    const std::filesystem::path folder =
+        std::filesystem::weakly_canonical(absolute.parent_path(), error);
+    return error ? absolute : folder / absolute.filename();
+}
+
+/// Refuses two images written to one file: the second would silently replace the first.
+void check_outputs_distinct(const std::filesystem::path& output,
+                            const std::vector<AovOutput>& aov_outputs) {
+    std::vector<std::pair<std::filesystem::path, std::string>> seen{
+        {file_identity(output), "the image (-o)"}};
+    for (const AovOutput& a : aov_outputs) {
+        const std::string what = "--aov " + std::string(aov_info(a.aov).name);
+        const std::filesystem::path identity = file_identity(a.path);
+        for (const auto& [other, other_what] : seen)
+            if (other == identity)
+                throw InputError(a.path.string(), "",
+                                 "named for two images, " + other_what + " and " + what +
+                                     ": give each its own file");
+        seen.emplace_back(identity, what);
+    }
+}
+
 /// Applies the command line's overrides to a loaded scene.
 void apply_overrides(Scene& scene, const RenderArgs& args) {
     ImageSettings& image = scene.image;
@@ -161,6 +189,7 @@ int run_render(const RenderArgs& args, const InterruptHandler& interrupt) {
     const std::vector<AovOutput> aov_outputs = parse_aov_args(args.aovs);
     check_output_path(output);
     for (const AovOutput& a : aov_outputs) check_output_path(a.path);
+    check_outputs_distinct(output, aov_outputs);
 
     // The meshes are loaded already; what they take counts against the budget all the same.
     const MemoryReservation meshes(&memory, scene_mesh_bytes(scene), "the scene's meshes");

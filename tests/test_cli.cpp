@@ -191,6 +191,52 @@ TEST_CASE("bad input: exit status 2, one line naming the file and the problem, n
     }
 }
 
+TEST_CASE("two images named for one file are refused before rendering", "[cli][error]") {
+    const auto dir = scratch("clash");
+    std::filesystem::create_directories(dir);
+    const auto linked = scratch("clash-link");
+    std::filesystem::remove(linked);
+    std::filesystem::create_directory_symlink(dir, linked);
+    const auto one = dir / "one.png", other = dir / "other.png";
+    struct Case {
+        std::string args, message;
+    };
+    const std::vector<Case> cases = {
+        {"-o " + one.string() + " --aov ink=" + one.string(),
+         one.string() + ": named for two images, the image (-o) and --aov ink"},
+        {"-o " + other.string() + " --aov ink=" + one.string() + " --aov depth=" +
+             (dir / "." / "one.png").string(),
+         "named for two images, --aov ink and --aov depth"},
+        {"-o " + (linked / "one.png").string() + " --aov normal=" + one.string(),
+         "named for two images, the image (-o) and --aov normal"},
+    };
+    for (const Case& c : cases) {
+        std::filesystem::remove(one);
+        std::filesystem::remove(other);
+        const Run r = run("render --width 32 --spp 1 -q " + c.args);
+        INFO("inkgrid render " << c.args << "\n" << r.err);
+        CHECK(r.status == 2);
+        CHECK_THAT(r.err, Contains("inkgrid: ") && Contains(c.message) &&
+                              Contains("give each its own file"));
+        CHECK(line_count(r.err) == 1);
+        CHECK_FALSE(std::filesystem::exists(one));
+        CHECK_FALSE(std::filesystem::exists(other));
+    }
+    // One AOV into two files is two images, and a link in the last place is replaced, not
+    // written through: neither clashes.
+    std::filesystem::remove(one);
+    std::filesystem::create_symlink(other, dir / "to-other.png");
+    const Run twice = run("render --width 32 --spp 1 -q -o " + (dir / "to-other.png").string() +
+                          " --aov depth=" + one.string() + " --aov depth=" + other.string());
+    INFO(twice.err);
+    CHECK(twice.status == 0);
+    CHECK(std::filesystem::exists(one));
+    CHECK(std::filesystem::exists(other));
+    CHECK(std::filesystem::is_regular_file(std::filesystem::symlink_status(dir / "to-other.png")));
+    std::filesystem::remove_all(dir);
+    std::filesystem::remove(linked);
+}
+
 TEST_CASE("an unwritable output leaves the good file that was there", "[cli][error]") {
     const auto dir = scratch("readonly");
     std::filesystem::create_directories(dir);
