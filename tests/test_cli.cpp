@@ -204,8 +204,8 @@ TEST_CASE("two images named for one file are refused before rendering", "[cli][e
     const std::vector<Case> cases = {
         {"-o " + one.string() + " --aov ink=" + one.string(),
          one.string() + ": named for two images, the image (-o) and --aov ink"},
-        {"-o " + other.string() + " --aov ink=" + one.string() + " --aov depth=" +
-             (dir / "." / "one.png").string(),
+        {"-o " + other.string() + " --aov ink=" + one.string() +
+             " --aov depth=" + (dir / "." / "one.png").string(),
          "named for two images, --aov ink and --aov depth"},
         {"-o " + (linked / "one.png").string() + " --aov normal=" + one.string(),
          "named for two images, the image (-o) and --aov normal"},
