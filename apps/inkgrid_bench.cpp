@@ -518,6 +518,14 @@ int main(int argc, char** argv) {
                                                "Run 'inkgrid-bench --help' for usage."))
         return *status;
     if (quick) warmup = std::min(warmup, 1), frames = std::min(frames, 2);
+    // The figures are labelled with the threads they ran on, not those asked for.
+    if (const int most = frame_thread_count(threads); threads > most) {
+        std::fprintf(stderr,
+                     "inkgrid-bench: warning: --threads %d: this machine runs %d at once, so the "
+                     "figures are for %d\n",
+                     threads, most, most);
+        threads = most;
+    }
     try {
         // Before minutes of measuring, not after.
         if (!json_path.empty()) check_writable_file(json_path);

@@ -23,6 +23,7 @@
 #include <glm/geometric.hpp>
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
+#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
@@ -68,7 +69,7 @@ int tile_side(const ImageSettings& image, const RenderOptions& options) {
                                         " is not a multiple of 4 from 4 to 256");
         return options.tile_size;
     }
-    const int threads = options.threads > 0 ? options.threads : default_thread_count();
+    const int threads = frame_thread_count(options.threads);
     const auto tiles = [&](int side) {
         return std::int64_t((image.width + side - 1) / side) * ((image.height + side - 1) / side);
     };
@@ -1104,7 +1105,14 @@ class FrameRenderer {
 } // namespace
 
 int default_thread_count() {
-    return tbb::this_task_arena::max_concurrency();
+    const auto limit =
+        tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
+    return int(std::min<std::size_t>(std::size_t(tbb::this_task_arena::max_concurrency()), limit));
+}
+
+int frame_thread_count(int requested) {
+    const int most = default_thread_count();
+    return requested > 0 ? std::min(requested, most) : most;
 }
 
 PreparedScene::PreparedScene(const Scene& scene, int threads, MemoryBudget* memory,
@@ -1121,7 +1129,8 @@ PreparedScene::PreparedScene(const Scene& scene, int threads, MemoryBudget* memo
                                    estimate, memory->used(), memory->limit());
     }
     const auto start = std::chrono::steady_clock::now();
-    embree_ = std::make_unique<EmbreeScene>(scene, threads, memory, cancel);
+    embree_ = std::make_unique<EmbreeScene>(scene, threads > 0 ? frame_thread_count(threads) : 0,
+                                            memory, cancel);
     build_seconds_ =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     textures_ = std::make_unique<TextureSampler>(scene);
@@ -1165,7 +1174,8 @@ RenderResult render(const Scene& scene, const PreparedScene& prepared, const Ren
             textures.make_thread_state(tbb::this_task_arena::current_thread_index());
         return scratch;
     });
-    const int threads = options.threads > 0 ? options.threads : tbb::task_arena::automatic;
+    // Tricky: an arena larger than TBB allows runs no faster, and TBB prints a warning.
+    const int threads = frame_thread_count(options.threads);
     tbb::task_arena arena(threads);
     const std::uint64_t ticks_start = trace_ticks();
     std::atomic<bool> incomplete{false};
@@ -1190,6 +1200,7 @@ RenderResult render(const Scene& scene, const PreparedScene& prepared, const Ren
     result.complete = !incomplete;
     result.stats.render_seconds = seconds(clock::now() - built);
     result.stats.dropped_triangles = prepared.embree().dropped_triangles();
+    result.stats.threads = threads;
     std::uint64_t traced = 0;
     for (const auto& scratch : scratches) {
         result.stats.primary_rays += scratch->primary_rays;

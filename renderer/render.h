@@ -68,6 +68,7 @@ struct RenderStats {
     double trace_seconds = 0;
     /// Triangles Embree ignores (zero area in world space, or worse): see EmbreeScene.
     std::size_t dropped_triangles = 0;
+    int threads = 0; ///< the threads the frame ran on: frame_thread_count(RenderOptions::threads)
 };
 
 struct RenderResult {
@@ -81,8 +82,13 @@ struct RenderResult {
     const Image* aov(Aov which) const;
 };
 
-/// The number of threads render() uses when RenderOptions::threads is 0.
+/// The number of threads render() uses when RenderOptions::threads is 0: as many as TBB runs at
+/// once (the cores this process may use, or less under a tbb::global_control limit).
 int default_thread_count();
+
+/// The threads a frame runs on for RenderOptions::threads = `requested`: default_thread_count()
+/// for 0, and never more than it, since TBB would not start them (RenderStats::threads).
+int frame_thread_count(int requested);
 
 /// Renders `scene` at scene.image's resolution and sampling. The result depends only on the
 /// scene (including its seed), never on the thread count or tiling. Throws std::runtime_error

@@ -75,6 +75,20 @@ TEST_CASE("render the built-in scene with AOVs and a summary line", "[cli]") {
                Matches("96x72, 1 spp, 2 threads: [0-9.]+ s, [0-9.]+ M rays, [0-9.]+ Mrays/s\n"));
 }
 
+TEST_CASE("a --threads beyond what runs at once warns, and the summary gives the threads used",
+          "[cli]") {
+    const auto out = scratch("many-threads.png");
+    std::filesystem::remove(out);
+    const Run r = run("render -o " + out.string() + " --width 32 --spp 1 --threads 1000 -q");
+    INFO(r.err);
+    CHECK(r.status == 0);
+    CHECK(std::filesystem::exists(out));
+    CHECK_THAT(r.err, Matches("inkgrid: warning: --threads 1000: this machine runs ([0-9]+) at "
+                              "once, so the render uses \\1\n"
+                              "32x24, 1 spp, \\1 threads?: [0-9.]+ s, [^\n]+\n"));
+    CHECK_THAT(r.err, !Contains("TBB"));
+}
+
 TEST_CASE("progress on a pipe: a line per quarter passed after the first second, then the "
           "summary",
           "[cli]") {

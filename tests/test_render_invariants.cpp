@@ -49,6 +49,26 @@ TEST_CASE("the image is the same for 1 and 2 threads", "[render]") {
     CHECK(one.stats.shadow_rays == two.stats.shadow_rays);
 }
 
+TEST_CASE("a frame runs on no more threads than TBB runs at once, and says how many", "[render]") {
+    const Scene scene = small_kitchen(64, 48, 1);
+    const int most = default_thread_count();
+    REQUIRE(most >= 1);
+    CHECK(frame_thread_count(0) == most);
+    CHECK(frame_thread_count(1) == 1);
+    CHECK(frame_thread_count(most + 3) == most);
+    const RenderResult all = render_with(scene, {}, 0);
+    const RenderResult one = render_with(scene, {}, 1);
+    const RenderResult many = render_with(scene, {}, most + 3);
+    CHECK(all.stats.threads == most);
+    CHECK(one.stats.threads == 1);
+    CHECK(many.stats.threads == most);
+    CHECK(identical(one.beauty, many.beauty));
+    // Embree limits TBB to a BVH's threads while that scene lives: the frame says so too.
+    const PreparedScene single(scene, 1);
+    CHECK(default_thread_count() == 1);
+    CHECK(render(scene, single, RenderOptions{}).stats.threads == 1);
+}
+
 TEST_CASE("the image is the same for 1 and 2 threads with OpenImageIO's texture filter",
           "[render][texture]") {
     // The two workers read the textures through file records of their own (TextureSampler).
