@@ -28,6 +28,7 @@ namespace {
 using namespace inkgrid;
 
 constexpr int kExitFailure = 1;
+constexpr const char* kUsageHint = "Run 'inkgrid --help' or 'inkgrid SUBCOMMAND --help' for usage.";
 constexpr int kExitOutOfMemory = 3;
 
 /// What the user can change when the budget runs out, appended to its message.
@@ -351,9 +352,16 @@ int main(int argc, char** argv) {
     patterns_cmd->add_flag("-q,--quiet", patterns_args.quiet,
                            "No progress output (the summary line stays)");
 
-    if (const auto status =
-            parse_command_line(app, argc, argv, "inkgrid",
-                               "Run 'inkgrid --help' or 'inkgrid SUBCOMMAND --help' for usage."))
+    // CLI11 would say only "A subcommand is required" to 'inkgrid scene.json' or a misspelling.
+    if (argc > 1 && argv[1][0] != '-' && argv[1] != render_cmd->get_name() &&
+        argv[1] != patterns_cmd->get_name()) {
+        const InputError error(argv[1], "",
+                               "not a command: give render or patterns ('inkgrid render " +
+                                   std::string(argv[1]) + "' renders a scene file)");
+        std::fprintf(stderr, "inkgrid: %s\n%s\n", error.what(), kUsageHint);
+        return kExitBadInput;
+    }
+    if (const auto status = parse_command_line(app, argc, argv, "inkgrid", kUsageHint))
         return *status;
 
     const InterruptHandler interrupt;

@@ -180,6 +180,10 @@ TEST_CASE("bad input: exit status 2, one line naming the file and the problem, n
         {"", "render --spp 0", "--spp"},
         {"", "render --width 100000", "--width"},
         {"", "render --bogus", "--bogus"},
+        {"", "rendr", "rendr: not a command: give render or patterns"},
+        {"", "scene.json",
+         "scene.json: not a command: give render or patterns ('inkgrid render "
+         "scene.json' renders a scene file)"},
         {"", "render -o out.webpx", "unsupported image format"},
         {"", "render -o /no/such/folder/out.png", "folder /no/such/folder does not exist"},
     };
