@@ -7,6 +7,7 @@
 #include "io/image_file.h"
 #include "io/input_error.h"
 #include "io/input_limits.h"
+#include "io/printable_text.h"
 #include "io/scene_loader.h"
 #include "io/style_reader.h"
 #include "renderer/cancelled.h"
@@ -246,7 +247,12 @@ int run_render(const RenderArgs& args, const InterruptHandler& interrupt) {
 
     write_image(output, result.beauty, ImageKind::color);
     for (const AovOutput& a : aov_outputs) write_image(a.path, *result.aov(a.aov), kind_of(a.aov));
-    std::fprintf(stderr, "%s\n", summary_line(scene, result.stats).c_str());
+    // Where the image went: from another folder, 'inkgrid.sh render' writes it to that one.
+    const std::size_t n = aov_outputs.size();
+    const std::string also =
+        n == 0 ? "" : " and " + std::to_string(n) + " AOV image" + (n == 1 ? "" : "s");
+    std::fprintf(stderr, "%s; wrote %s%s\n", summary_line(scene, result.stats).c_str(),
+                 printable(output.string()).c_str(), also.c_str());
     return 0;
 }
 
@@ -281,9 +287,9 @@ int run_patterns(const PatternsArgs& args, const InterruptHandler& interrupt) {
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const int threads = frame_thread_count(args.threads);
-    std::fprintf(stderr, "256 patterns in %dx%d cells, %dx%d, %d thread%s: %.2f s\n", args.cell,
-                 int(std::lround(args.cell * 0.75)), chart.width, chart.height, threads,
-                 threads == 1 ? "" : "s", seconds);
+    std::fprintf(stderr, "256 patterns in %dx%d cells, %dx%d, %d thread%s: %.2f s; wrote %s\n",
+                 args.cell, int(std::lround(args.cell * 0.75)), chart.width, chart.height, threads,
+                 threads == 1 ? "" : "s", seconds, printable(output.string()).c_str());
     return 0;
 }
 

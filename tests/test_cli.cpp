@@ -72,7 +72,9 @@ TEST_CASE("render the built-in scene with AOVs and a summary line", "[cli]") {
     CHECK(std::filesystem::exists(depth));
     // --width alone keeps the 4:3 aspect; the summary is the one line printed with --quiet.
     CHECK_THAT(r.err,
-               Matches("96x72, 1 spp, 2 threads: [0-9.]+ s, [0-9.]+ M rays, [0-9.]+ Mrays/s\n"));
+               Matches("96x72, 1 spp, 2 threads: [0-9.]+ s, [0-9.]+ M rays, [0-9.]+ Mrays/s; "
+                       "wrote " +
+                       out.string() + " and 2 AOV images\n"));
 }
 
 TEST_CASE("a --threads beyond what runs at once warns, and the summary gives the threads used",
