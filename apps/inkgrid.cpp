@@ -29,8 +29,10 @@ namespace {
 using namespace inkgrid;
 
 constexpr int kExitFailure = 1;
-constexpr const char* kUsageHint = "Run 'inkgrid --help' or 'inkgrid SUBCOMMAND --help' for usage.";
 constexpr int kExitOutOfMemory = 3;
+
+/// The line after an option error.
+constexpr const char* kUsageHint = "Run 'inkgrid --help' or 'inkgrid SUBCOMMAND --help' for usage.";
 
 /// What the user can change when the budget runs out, appended to its message.
 constexpr const char* kMemoryAdvice =
