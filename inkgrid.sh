@@ -112,6 +112,7 @@ case $command in
     exec "$build_dir/apps/inkgrid-bench" "$@"
     ;;
   *)
+    [ -n "$command" ] && echo "inkgrid.sh: $command: not a command; the commands are:" >&2
     # The header comment above, up to the first line that is not a comment.
     awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0" >&2
     exit 2
