@@ -2,7 +2,10 @@
 
 #include "io/input_error.h"
 #include "io/input_limits.h"
+#include "io/printable_text.h"
 
+#include <algorithm>
+#include <unordered_set>
 #include <vector>
 
 namespace inkgrid {
@@ -21,11 +24,23 @@ std::string line_and_column(std::string_view text, std::size_t offset) {
     return "line " + std::to_string(line) + ", column " + std::to_string(column);
 }
 
+/// Thrown by DepthGuard when an object ended with fewer members than keys were read: one was
+/// given twice. `object` is the object's JSON pointer.
+struct DuplicateKey {
+    std::string object;
+};
+
 /// Follows the parser's events to know the JSON pointer of the value being read, and stops the
-/// parse (by throwing) at the first container too deep.
+/// parse (by throwing) at the first container too deep, or at a key given twice in one object,
+/// where nlohmann-json would keep the last value without a word.
+/// Tricky: counting an object's keys against its members when it ends costs nothing, where a set
+/// of every object's keys made a 38 MB object four times as slow to read. Only with
+/// `name_duplicates`, for the second reading of a file found to have one, are the keys kept, to
+/// name the key and its place.
 class DepthGuard {
   public:
-    explicit DepthGuard(const std::string& file) : file_(file) {}
+    DepthGuard(const std::string& file, bool name_duplicates)
+        : file_(file), name_duplicates_(name_duplicates) {}
 
     bool operator()(int, Json::parse_event_t event, Json& parsed) {
         switch (event) {
@@ -35,12 +50,22 @@ class DepthGuard {
                 throw InputError(file_, pointer(),
                                  "arrays and objects nested deeper than " +
                                      std::to_string(limits::kMaxJsonDepth) + " levels");
-            open_.push_back({event == Json::parse_event_t::array_start, 0, {}});
+            open_.push_back({event == Json::parse_event_t::array_start, 0, {}, {}});
             break;
-        case Json::parse_event_t::key:
-            open_.back().key = parsed.get<std::string>();
+        case Json::parse_event_t::key: {
+            Container& object = open_.back();
+            object.key = parsed.get<std::string>();
+            ++object.count;
+            if (name_duplicates_ && !object.keys.insert(object.key).second)
+                throw InputError(file_, pointer(),
+                                 "key " + quote(object.key) +
+                                     " given twice in one object (the second would replace the "
+                                     "first)");
             break;
+        }
         case Json::parse_event_t::object_end:
+            if (parsed.size() != open_.back().count) throw DuplicateKey{pointer(open_.size() - 1)};
+            [[fallthrough]];
         case Json::parse_event_t::array_end:
             open_.pop_back();
             element_done();
@@ -55,22 +80,27 @@ class DepthGuard {
   private:
     struct Container {
         bool array;
-        std::size_t index; ///< of the element being read, in an array
+        std::size_t count; ///< elements read so far in an array, keys in an object
         std::string key;   ///< of the member being read, in an object
+        std::unordered_set<std::string> keys; ///< with name_duplicates_: the object's keys
     };
 
     void element_done() {
-        if (!open_.empty() && open_.back().array) ++open_.back().index;
+        if (!open_.empty() && open_.back().array) ++open_.back().count;
     }
 
-    std::string pointer() const {
+    /// The pointer of the value being read in the innermost `depth` containers (all by default).
+    std::string pointer(std::size_t depth = std::size_t(-1)) const {
         std::string out;
-        for (const Container& c : open_)
-            out += "/" + (c.array ? std::to_string(c.index) : escape_json_pointer(c.key));
+        for (std::size_t i = 0; i < std::min(depth, open_.size()); ++i) {
+            const Container& c = open_[i];
+            out += "/" + (c.array ? std::to_string(c.count) : escape_json_pointer(c.key));
+        }
         return out.empty() ? "/" : out;
     }
 
     const std::string& file_;
+    bool name_duplicates_;
     std::vector<Container> open_;
 };
 
@@ -78,7 +108,11 @@ class DepthGuard {
 
 Json parse_json_document(std::string_view text, const std::string& file) {
     try {
-        return Json::parse(text.begin(), text.end(), DepthGuard(file));
+        return Json::parse(text.begin(), text.end(), DepthGuard(file, false));
+    } catch (const DuplicateKey& found) {
+        // An error, so seldom: read the file again, keeping the keys, to name the one twice.
+        const Json again = Json::parse(text.begin(), text.end(), DepthGuard(file, true));
+        throw InputError(file, found.object, "a key is given twice in this object");
     } catch (const Json::parse_error& e) {
         // nlohmann's message repeats the position; keep only what went wrong.
         std::string what = e.what();

@@ -81,6 +81,28 @@ TEST_CASE("unknown keys are errors naming the key and its place", "[scene][error
         Contains("/styles/s/grid/rotation: unknown key"));
 }
 
+TEST_CASE("a key given twice in one object is an error naming it and its place", "[scene][error]") {
+    const std::string twice = " given twice in one object (the second would replace the first)";
+    CHECK(error_of(R"({"objects": [], "camera": {"fov": 30}, "camera": {"fov": 60}})") ==
+          "bad.json: /camera: key \"camera\"" + twice);
+    CHECK(error_of(R"({"objects": [{"type": "sphere"},
+                     {"type": "sphere", "radius": 1, "center": [0, 0, 0], "radius": 2}]})") ==
+          "bad.json: /objects/1/radius: key \"radius\"" + twice);
+    CHECK(error_of(R"({"materials": {"red": {"diffuse": [1, 0, 0]}, "red": {}}, "objects": []})") ==
+          "bad.json: /materials/red: key \"red\"" + twice);
+    // Nested deeper, after other objects have ended: the place is still the key's own.
+    CHECK(error_of(R"({"objects": [], "styles": {"a": {"grid": {"scale": 1}},
+                     "b": {"grid": {"scale": 1, "scale": 2}}}})") ==
+          "bad.json: /styles/b/grid/scale: key \"scale\"" + twice);
+    // The same key in different objects, or as a value, is no repeat.
+    const Scene s = parse_scene(R"({"objects": [{"type": "sphere", "radius": 1},
+                                               {"type": "sphere", "radius": 1}],
+                                   "materials": {"radius": {"diffuse": [1, 1, 1]}}})",
+                                "ok.json", kScenes)
+                        .scene;
+    CHECK(s.objects.size() == 2);
+}
+
 TEST_CASE("wrong types and values name the JSON pointer", "[scene][error]") {
     CHECK_THAT(error_of(R"({"objects": {}})"), Contains("/objects: expected an array"));
     CHECK_THAT(error_of(R"({"objects": [], "image": {"width": "640"}})"),
