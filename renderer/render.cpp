@@ -1104,15 +1104,24 @@ class FrameRenderer {
 
 } // namespace
 
-int default_thread_count() {
-    const auto limit =
+namespace {
+
+/// The most threads TBB runs at once: the cores this process may use, unless a
+/// tbb::global_control raises or lowers it.
+int tbb_thread_limit() {
+    const std::size_t limit =
         tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
-    return int(std::min<std::size_t>(std::size_t(tbb::this_task_arena::max_concurrency()), limit));
+    return int(std::min<std::size_t>(limit, std::size_t(std::numeric_limits<int>::max())));
+}
+
+} // namespace
+
+int default_thread_count() {
+    return std::min(tbb::this_task_arena::max_concurrency(), tbb_thread_limit());
 }
 
 int frame_thread_count(int requested) {
-    const int most = default_thread_count();
-    return requested > 0 ? std::min(requested, most) : most;
+    return requested > 0 ? std::min(requested, tbb_thread_limit()) : default_thread_count();
 }
 
 PreparedScene::PreparedScene(const Scene& scene, int threads, MemoryBudget* memory,

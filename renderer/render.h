@@ -82,12 +82,13 @@ struct RenderResult {
     const Image* aov(Aov which) const;
 };
 
-/// The number of threads render() uses when RenderOptions::threads is 0: as many as TBB runs at
-/// once (the cores this process may use, or less under a tbb::global_control limit).
+/// The number of threads render() uses when RenderOptions::threads is 0: the cores this process
+/// may use, or fewer under a tbb::global_control limit.
 int default_thread_count();
 
-/// The threads a frame runs on for RenderOptions::threads = `requested`: default_thread_count()
-/// for 0, and never more than it, since TBB would not start them (RenderStats::threads).
+/// The threads a frame runs on for RenderOptions::threads = `requested` (RenderStats::threads):
+/// default_thread_count() for 0, else `requested` but never more than TBB runs at once, since it
+/// would not start them (the cores, unless a tbb::global_control raises or lowers that).
 int frame_thread_count(int requested);
 
 /// Renders `scene` at scene.image's resolution and sampling. The result depends only on the

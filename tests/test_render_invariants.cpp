@@ -9,6 +9,8 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include <tbb/global_control.h>
+
 #include <catch2/catch.hpp>
 
 using namespace inkgrid;
@@ -64,9 +66,23 @@ TEST_CASE("a frame runs on no more threads than TBB runs at once, and says how m
     CHECK(many.stats.threads == most);
     CHECK(identical(one.beauty, many.beauty));
     // Embree limits TBB to a BVH's threads while that scene lives: the frame says so too.
-    const PreparedScene single(scene, 1);
-    CHECK(default_thread_count() == 1);
-    CHECK(render(scene, single, RenderOptions{}).stats.threads == 1);
+    {
+        const PreparedScene single(scene, 1);
+        CHECK(default_thread_count() == 1);
+        CHECK(render(scene, single, RenderOptions{}).stats.threads == 1);
+    }
+    // A program that raises TBB's limit gets the threads it asks for, and the same image (with
+    // a BVH built on Embree's default threads, which does not lower the limit again).
+    const tbb::global_control raised(tbb::global_control::max_allowed_parallelism,
+                                     std::size_t(most + 3));
+    CHECK(default_thread_count() == most);
+    CHECK(frame_thread_count(most + 3) == most + 3);
+    const PreparedScene prepared(scene);
+    RenderOptions options;
+    options.threads = most + 3;
+    const RenderResult oversubscribed = render(scene, prepared, options);
+    CHECK(oversubscribed.stats.threads == most + 3);
+    CHECK(identical(one.beauty, oversubscribed.beauty));
 }
 
 TEST_CASE("the image is the same for 1 and 2 threads with OpenImageIO's texture filter",
