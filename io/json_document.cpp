@@ -89,7 +89,8 @@ class DepthGuard {
         if (!open_.empty() && open_.back().array) ++open_.back().count;
     }
 
-    /// The pointer of the value being read in the innermost `depth` containers (all by default).
+    /// The pointer of the value being read, through the outermost `depth` containers (all by
+    /// default); through one fewer than are open, the pointer of the innermost one itself.
     std::string pointer(std::size_t depth = std::size_t(-1)) const {
         std::string out;
         for (std::size_t i = 0; i < std::min(depth, open_.size()); ++i) {
