@@ -1,9 +1,11 @@
-// Command-line parsing shared by the programs in apps/: a bad option is one line on stderr and
-// exit status 2, as bad input is.
+// Command-line handling shared by the programs in apps/: a bad option is one line on stderr and
+// exit status 2, as bad input is; a --threads beyond what the machine runs is one warning.
 #pragma once
 
 #include <cstdio>
 #include <optional>
+
+#include "renderer/render.h"
 
 #include <CLI/CLI.hpp>
 
@@ -25,6 +27,17 @@ inline std::optional<int> parse_command_line(CLI::App& app, int argc, char** arg
         return kExitBadInput;
     }
     return std::nullopt;
+}
+
+/// The threads a run uses for --threads `requested` (0: all): frame_thread_count(). When that is
+/// fewer than asked, warns "PROGRAM: warning: --threads N: this machine runs M at once, so
+/// CONSEQUENCE M", `consequence` saying what the fewer threads apply to.
+inline int threads_to_use(const char* program, int requested, const char* consequence) {
+    const int used = frame_thread_count(requested);
+    if (requested > used)
+        std::fprintf(stderr, "%s: warning: --threads %d: this machine runs %d at once, so %s %d\n",
+                     program, requested, used, consequence, used);
+    return used;
 }
 
 } // namespace inkgrid

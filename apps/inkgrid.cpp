@@ -156,16 +156,6 @@ void apply_overrides(Scene& scene, const RenderArgs& args) {
         for (Style& style : scene.styles) style.outline.enabled = false;
 }
 
-/// Warns when --threads asks for more threads than run at once: the render uses those.
-void warn_about_threads(int requested) {
-    const int used = frame_thread_count(requested);
-    if (requested > used)
-        std::fprintf(stderr,
-                     "inkgrid: warning: --threads %d: this machine runs %d at once, so the render "
-                     "uses %d\n",
-                     requested, used, used);
-}
-
 std::string summary_line(const Scene& scene, const RenderStats& stats) {
     const int threads = stats.threads;
     const double rays = double(stats.primary_rays + stats.shadow_rays + stats.probe_rays);
@@ -206,7 +196,7 @@ int run_render(const RenderArgs& args, const InterruptHandler& interrupt) {
     for (const AovOutput& a : aov_outputs) check_output_path(a.path);
     check_outputs_distinct(output, aov_outputs);
 
-    warn_about_threads(args.threads);
+    threads_to_use("inkgrid", args.threads, "the render uses");
 
     // The meshes are loaded already; what they take counts against the budget all the same.
     const MemoryReservation meshes(&memory, scene_mesh_bytes(scene), "the scene's meshes");
@@ -267,7 +257,7 @@ struct PatternsArgs {
 int run_patterns(const PatternsArgs& args, const InterruptHandler& interrupt) {
     const std::filesystem::path output = args.output;
     check_output_path(output);
-    warn_about_threads(args.threads);
+    const int threads = threads_to_use("inkgrid", args.threads, "the render uses");
 
     RenderProgress progress;
     PatternChartOptions options;
@@ -288,7 +278,6 @@ int run_patterns(const PatternsArgs& args, const InterruptHandler& interrupt) {
     write_image(output, chart, ImageKind::color);
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const int threads = frame_thread_count(args.threads);
     std::fprintf(stderr, "256 patterns in %dx%d cells, %dx%d, %d thread%s: %.2f s; wrote %s\n",
                  args.cell, int(std::lround(args.cell * 0.75)), chart.width, chart.height, threads,
                  threads == 1 ? "" : "s", seconds, printable(output.string()).c_str());

@@ -519,13 +519,7 @@ int main(int argc, char** argv) {
         return *status;
     if (quick) warmup = std::min(warmup, 1), frames = std::min(frames, 2);
     // The figures are labelled with the threads they ran on, not those asked for.
-    if (const int most = frame_thread_count(threads); threads > most) {
-        std::fprintf(stderr,
-                     "inkgrid-bench: warning: --threads %d: this machine runs %d at once, so the "
-                     "figures are for %d\n",
-                     threads, most, most);
-        threads = most;
-    }
+    threads = threads_to_use("inkgrid-bench", threads, "the figures are for");
     try {
         // Before minutes of measuring, not after.
         if (!json_path.empty()) check_writable_file(json_path);
