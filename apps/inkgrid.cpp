@@ -7,6 +7,7 @@
 #include "io/image_file.h"
 #include "io/input_error.h"
 #include "io/input_limits.h"
+#include "io/output_file.h"
 #include "io/printable_text.h"
 #include "io/scene_loader.h"
 #include "io/style_reader.h"
@@ -76,6 +77,14 @@ ImageKind kind_of(Aov aov) {
     default:
         return aov_info(aov).is_color ? ImageKind::color : ImageKind::data;
     }
+}
+
+/// The render's images, the beauty and each AOV, to be written together.
+std::vector<ImageToWrite> images_of(const std::filesystem::path& output, const RenderResult& result,
+                                    const std::vector<AovOutput>& aovs) {
+    std::vector<ImageToWrite> images{{output, &result.beauty, ImageKind::color}};
+    for (const AovOutput& a : aovs) images.push_back({a.path, result.aov(a.aov), kind_of(a.aov)});
+    return images;
 }
 
 std::string aov_name_list() {
@@ -227,9 +236,7 @@ int run_render(const RenderArgs& args, const InterruptHandler& interrupt) {
         // Without --partial nothing is written: a file under the output name would pass for a
         // finished render.
         if (args.partial) {
-            write_image(output, result.beauty, ImageKind::color);
-            for (const AovOutput& a : aov_outputs)
-                write_image(a.path, *result.aov(a.aov), kind_of(a.aov));
+            write_images(images_of(output, result, aov_outputs));
             std::fprintf(stderr, "inkgrid: interrupted by %s: the finished tiles are in %s\n",
                          signal_name(interrupt.signal()), output.string().c_str());
             return 128 + interrupt.signal();
@@ -237,8 +244,7 @@ int run_render(const RenderArgs& args, const InterruptHandler& interrupt) {
         throw Interrupted{interrupt.signal()};
     }
 
-    write_image(output, result.beauty, ImageKind::color);
-    for (const AovOutput& a : aov_outputs) write_image(a.path, *result.aov(a.aov), kind_of(a.aov));
+    write_images(images_of(output, result, aov_outputs));
     // Where the image went: from another folder, 'inkgrid.sh render' writes it to that one.
     const std::size_t n = aov_outputs.size();
     const std::string also =
@@ -370,6 +376,9 @@ int main(int argc, char** argv) {
                      signal_name(e.signal),
                      patterns_cmd->parsed() ? "" : " (--partial writes the finished tiles)");
         return 128 + e.signal;
+    } catch (const WriteError& e) {
+        std::fprintf(stderr, "inkgrid: %s\n", e.what());
+        return kExitFailure;
     } catch (const InputError& e) {
         std::fprintf(stderr, "inkgrid: %s\n", e.what());
         return kExitBadInput;

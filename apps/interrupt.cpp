@@ -1,5 +1,7 @@
 #include "apps/interrupt.h"
 
+#include "io/output_file.h"
+
 #include <csignal>
 
 namespace inkgrid {
@@ -13,6 +15,17 @@ std::atomic<int> g_signal{0};
 struct sigaction g_previous_int, g_previous_term;
 
 extern "C" void on_signal(int signal) {
+    if (g_signal.load() != 0) {
+        // The second signal: the user does not want to wait. The process ends by the signal's
+        // default action, as it would uncaught, but leaves no half-written temporary file.
+        remove_pending_temporaries();
+        struct sigaction fallback {};
+        fallback.sa_handler = SIG_DFL;
+        sigemptyset(&fallback.sa_mask);
+        sigaction(signal, &fallback, nullptr);
+        raise(signal); // delivered when this handler returns
+        return;
+    }
     g_signal.store(signal);
     g_interrupted.store(true);
 }
@@ -21,9 +34,8 @@ void install(int signal, struct sigaction* previous) {
     struct sigaction action {};
     action.sa_handler = &on_signal;
     sigemptyset(&action.sa_mask);
-    // SA_RESETHAND: the next signal gets the default action and ends the process at once.
     // SA_RESTART: a read or write interrupted by the signal goes on instead of failing.
-    action.sa_flags = SA_RESETHAND | SA_RESTART;
+    action.sa_flags = SA_RESTART;
     sigaction(signal, &action, previous);
 }
 

@@ -7,8 +7,9 @@
 
 namespace inkgrid {
 
-/// Installs the handlers for its lifetime (one at a time). A second signal is not caught: it
-/// kills the process at once, for a user who does not want to wait.
+/// Installs the handlers for its lifetime (one at a time). A second signal kills the process at
+/// once, for a user who does not want to wait, once it has removed the temporary files of any
+/// output being written (remove_pending_temporaries()).
 class InterruptHandler {
   public:
     InterruptHandler();

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imagebufalgo.h>
 
 namespace inkgrid {
@@ -19,6 +20,9 @@ namespace inkgrid {
 namespace OIIO = OIIO_NAMESPACE;
 
 namespace {
+
+/// The largest finite half float.
+constexpr float kLargestHalf = 65504.0f;
 
 struct Format {
     const char* name; ///< OpenImageIO's format name
@@ -52,7 +56,11 @@ void check_output_path(const std::filesystem::path& path) {
     format_of(path);
 }
 
-void write_image(const std::filesystem::path& path, const Image& image, ImageKind kind) {
+namespace {
+
+/// `image` in the file format `path` names, encoded in memory. Throws InputError.
+std::vector<unsigned char> encode_image(const std::filesystem::path& path, const Image& image,
+                                        ImageKind kind) {
     const Format format = format_of(path);
     const OIIO::ImageSpec spec(image.width, image.height, image.channels, OIIO::TypeDesc::FLOAT);
     OIIO::ImageBuf linear(spec, const_cast<float*>(image.pixels.data()));
@@ -75,6 +83,10 @@ void write_image(const std::filesystem::path& path, const Image& image, ImageKin
         const auto stats = OIIO::ImageBufAlgo::computePixelStats(linear);
         const float largest = stats.max.empty() ? 0.0f : stats.max[0];
         encoded = OIIO::ImageBufAlgo::mul(linear, largest > 0 ? 1.0f / largest : 1.0f);
+    } else if (format.color_type == OIIO::TypeDesc::HALF && kind == ImageKind::color) {
+        // A colour past the largest half float (a light of intensity 1e5 on a white wall) would
+        // be stored as infinity, which poisons every filter and composite downstream.
+        encoded = OIIO::ImageBufAlgo::clamp(linear, -kLargestHalf, kLargestHalf);
     } else {
         encoded.copy(linear);
     }
@@ -87,16 +99,33 @@ void write_image(const std::filesystem::path& path, const Image& image, ImageKin
     if (std::string_view(format.name) == "png")
         encoded.specmod().attribute("png:filter", kPngFilterNone);
 
-    const std::filesystem::path temporary = temporary_beside(path);
+    // Encoded in memory and written by FileBatch, which sees every error of the file system: the
+    // PNG and JPEG writers let a full disk pass, or end the program.
+    std::vector<unsigned char> bytes;
+    OIIO::Filesystem::IOVecOutput memory(bytes);
+    encoded.set_write_ioproxy(&memory);
     const OIIO::TypeDesc type = kind == ImageKind::color ? format.color_type : format.data_type;
-    if (!encoded.write(temporary.string(), type, format.name)) {
+    if (!encoded.write(path.filename().string(), type, format.name)) {
         std::string error = encoded.geterror();
-        std::error_code ec;
-        std::filesystem::remove(temporary, ec);
         if (error.empty()) error = "unknown error";
-        throw InputError(path.string(), "", "cannot write: " + error);
+        throw InputError(path.string(), "", "cannot encode: " + error);
     }
-    move_into_place(temporary, path);
+    return bytes;
+}
+
+} // namespace
+
+void write_images(std::span<const ImageToWrite> images) {
+    FileBatch batch;
+    // One encoded image in memory at a time: each goes to its temporary file before the next.
+    for (const ImageToWrite& out : images)
+        batch.add(out.path, encode_image(out.path, *out.image, out.kind));
+    batch.commit();
+}
+
+void write_image(const std::filesystem::path& path, const Image& image, ImageKind kind) {
+    const ImageToWrite one{path, &image, kind};
+    write_images(std::span(&one, 1));
 }
 
 Image read_image(const std::filesystem::path& path) {

@@ -5,6 +5,7 @@
 #include "renderer/image.h"
 
 #include <filesystem>
+#include <span>
 
 namespace inkgrid {
 
@@ -21,8 +22,19 @@ enum class ImageKind {
 void check_output_path(const std::filesystem::path& path);
 
 /// Writes `image` to `path` (format from the extension) via a temporary file in the same folder
-/// that is renamed into place. Throws InputError.
+/// that is renamed into place. Throws InputError (WriteError when the file system fails).
 void write_image(const std::filesystem::path& path, const Image& image, ImageKind kind);
+
+/// One image for write_images().
+struct ImageToWrite {
+    std::filesystem::path path;
+    const Image* image;
+    ImageKind kind;
+};
+
+/// Writes every image as write_image() does, and all or none: if one cannot be written, every
+/// path keeps what it held (FileBatch).
+void write_images(std::span<const ImageToWrite> images);
 
 /// Reads an image file as linear float (sRGB-decoded for 8/16-bit files). Throws InputError.
 Image read_image(const std::filesystem::path& path);

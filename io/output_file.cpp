@@ -1,16 +1,86 @@
 #include "io/output_file.h"
 
-#include "io/input_error.h"
-
+#include <array>
+#include <atomic>
 #include <cerrno>
+#include <climits>
+#include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <string>
 #include <system_error>
 
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace inkgrid {
+
+namespace {
+
+std::string reason_of(int error) {
+    return std::strerror(error);
+}
+
+// The temporary files not yet committed, for remove_pending_temporaries(), which may run in a
+// signal handler: fixed slots that need no allocation and no lock. A slot's state goes from free
+// to filling (its name being copied in) to ready; the handler removes only the ready ones.
+constexpr int kFree = 0, kFilling = 1, kReady = 2;
+struct PendingSlot {
+    std::atomic<int> state{kFree};
+    char name[PATH_MAX]{};
+};
+static_assert(std::atomic<int>::is_always_lock_free);
+std::array<PendingSlot, 16> g_pending;
+
+/// Records `temporary` as pending; a batch with more files than slots leaves the rest unrecorded,
+/// which only means a kill could leave them behind.
+void note_pending(const std::filesystem::path& temporary) {
+    const std::string& name = temporary.native();
+    if (name.size() >= PATH_MAX) return;
+    for (PendingSlot& slot : g_pending) {
+        int expected = kFree;
+        if (!slot.state.compare_exchange_strong(expected, kFilling)) continue;
+        std::memcpy(slot.name, name.c_str(), name.size() + 1);
+        slot.state.store(kReady);
+        return;
+    }
+}
+
+void forget_pending(const std::filesystem::path& temporary) {
+    for (PendingSlot& slot : g_pending)
+        if (slot.state.load() == kReady && temporary.native() == slot.name) {
+            slot.state.store(kFree);
+            return;
+        }
+}
+
+/// Removes `temporary` and forgets it.
+void remove_temporary(const std::filesystem::path& temporary) noexcept {
+    ::unlink(temporary.c_str());
+    forget_pending(temporary);
+}
+
+/// Writes all of `bytes` to a new file `temporary`; on failure removes it and returns errno.
+int write_whole_file(const std::filesystem::path& temporary, std::span<const unsigned char> bytes) {
+    const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    if (fd < 0) return errno;
+    int error = 0;
+    for (std::size_t done = 0; done < bytes.size() && !error;) {
+        const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+        if (n > 0)
+            done += std::size_t(n);
+        else if (n < 0 && errno != EINTR)
+            error = errno;
+        else if (n == 0)
+            error = EIO;
+    }
+    // Some file systems (network ones, quotas) report a failed write only when it is closed.
+    if (::close(fd) != 0 && !error) error = errno;
+    if (error) ::unlink(temporary.c_str());
+    return error;
+}
+
+} // namespace
 
 void check_writable_file(const std::filesystem::path& path) {
     std::error_code ec;
@@ -18,12 +88,26 @@ void check_writable_file(const std::filesystem::path& path) {
     if (std::filesystem::is_directory(path, ec))
         throw InputError(path.string(), "", "cannot write: it is a folder, not a file name");
     const std::filesystem::path folder = path.parent_path().empty() ? "." : path.parent_path();
-    if (!std::filesystem::is_directory(folder, ec))
+    struct stat folder_stat {};
+    if (::stat(folder.c_str(), &folder_stat) != 0)
         throw InputError(path.string(), "",
-                         "cannot write: folder " + folder.string() + " does not exist");
+                         errno == ENOTDIR
+                             ? "cannot write: a part of " + folder.string() + " is not a folder"
+                             : "cannot write: folder " + folder.string() + " does not exist");
+    if (!S_ISDIR(folder_stat.st_mode))
+        throw InputError(path.string(), "",
+                         "cannot write: " + folder.string() + " is a file, not a folder");
     if (::access(folder.c_str(), W_OK) != 0)
         throw InputError(path.string(), "",
                          "cannot write: folder " + folder.string() + " is not writable");
+    // In a folder with the sticky bit (/tmp, say) only a file's owner may replace it.
+    struct stat file_stat {};
+    const uid_t me = ::geteuid();
+    if ((folder_stat.st_mode & S_ISVTX) && me != 0 && folder_stat.st_uid != me &&
+        ::lstat(path.c_str(), &file_stat) == 0 && file_stat.st_uid != me)
+        throw InputError(path.string(), "",
+                         "cannot write: the file belongs to another user, and folder " +
+                             folder.string() + " lets only a file's owner replace it");
 }
 
 std::filesystem::path temporary_beside(const std::filesystem::path& path) {
@@ -33,29 +117,83 @@ std::filesystem::path temporary_beside(const std::filesystem::path& path) {
     return path.parent_path() / name;
 }
 
-void move_into_place(const std::filesystem::path& temporary, const std::filesystem::path& path) {
-    std::error_code ec;
-    std::filesystem::rename(temporary, path, ec);
-    if (!ec) return;
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    throw InputError(path.string(), "", "cannot write: " + ec.message());
+FileBatch::~FileBatch() {
+    discard();
+}
+
+void FileBatch::discard() noexcept {
+    for (const Entry& entry : entries_) remove_temporary(entry.temporary);
+    entries_.clear();
+}
+
+void FileBatch::add(const std::filesystem::path& path, std::span<const unsigned char> bytes) {
+    const std::filesystem::path temporary = temporary_beside(path);
+    note_pending(temporary);
+    if (const int error = write_whole_file(temporary, bytes)) {
+        forget_pending(temporary);
+        discard();
+        throw WriteError(path, reason_of(error));
+    }
+    entries_.push_back({path, temporary});
+}
+
+void FileBatch::commit() {
+    // Each file is swapped with what was at its path (RENAME_EXCHANGE), so that until all are in
+    // place the files they replace are still there, under the temporary names, to be put back.
+    enum class Done { swapped, created, replaced };
+    std::vector<Done> done;
+    const auto undo = [&] {
+        for (std::size_t i = done.size(); i-- > 0;) {
+            const Entry& e = entries_[i];
+            if (done[i] == Done::swapped)
+                ::renameat2(AT_FDCWD, e.temporary.c_str(), AT_FDCWD, e.path.c_str(),
+                            RENAME_EXCHANGE);
+            else if (done[i] == Done::created)
+                ::unlink(e.path.c_str());
+            // Done::replaced: the file system cannot swap, and the old file is gone.
+        }
+    };
+    for (const Entry& e : entries_) {
+        struct stat there {};
+        const bool exists = ::lstat(e.path.c_str(), &there) == 0;
+        int error = 0;
+        if (exists && S_ISDIR(there.st_mode)) {
+            error = EISDIR;
+        } else if (exists && ::renameat2(AT_FDCWD, e.temporary.c_str(), AT_FDCWD, e.path.c_str(),
+                                         RENAME_EXCHANGE) == 0) {
+            done.push_back(Done::swapped);
+        } else if (exists && errno != EINVAL && errno != ENOSYS && errno != ENOENT) {
+            error = errno;
+        } else if (::rename(e.temporary.c_str(), e.path.c_str()) == 0) {
+            done.push_back(exists ? Done::replaced : Done::created);
+        } else {
+            error = errno;
+        }
+        if (error) {
+            undo();
+            const std::filesystem::path failed = e.path;
+            discard();
+            throw WriteError(failed, reason_of(error));
+        }
+    }
+    // What was replaced is now under the temporary names.
+    for (std::size_t i = 0; i < entries_.size(); ++i)
+        if (done[i] == Done::swapped)
+            remove_temporary(entries_[i].temporary);
+        else
+            forget_pending(entries_[i].temporary);
+    entries_.clear();
 }
 
 void write_text_file(const std::filesystem::path& path, std::string_view text) {
-    const std::filesystem::path temporary = temporary_beside(path);
-    {
-        std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-        if (out) out.write(text.data(), std::streamsize(text.size()));
-        if (out) out.close();
-        if (!out) {
-            const std::string reason = errno != 0 ? std::strerror(errno) : "write failed";
-            std::error_code ignored;
-            std::filesystem::remove(temporary, ignored);
-            throw InputError(path.string(), "", "cannot write: " + reason);
-        }
-    }
-    move_into_place(temporary, path);
+    FileBatch batch;
+    batch.add(path, std::span(reinterpret_cast<const unsigned char*>(text.data()), text.size()));
+    batch.commit();
+}
+
+void remove_pending_temporaries() noexcept {
+    for (PendingSlot& slot : g_pending)
+        if (slot.state.load() == kReady) ::unlink(slot.name);
 }
 
 } // namespace inkgrid

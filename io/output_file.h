@@ -1,27 +1,65 @@
 // Files the programs write: checked before the work that fills them, and written through a
 // temporary file beside them that is renamed into place, so that a failed write never leaves a
-// broken file over a good one.
+// broken file over a good one. Files written together (an image and its AOVs) replace what was
+// there all together or not at all.
 #pragma once
 
+#include "io/input_error.h"
+
 #include <filesystem>
+#include <span>
+#include <string>
 #include <string_view>
+#include <vector>
 
 namespace inkgrid {
 
+/// A file that could not be written once the work was done (a full disk, a lost permission):
+/// not the input's fault, so the CLI exits with status 1 on it rather than 2.
+class WriteError : public InputError {
+  public:
+    WriteError(const std::filesystem::path& path, const std::string& reason)
+        : InputError(path.string(), "", "cannot write: " + reason) {}
+};
+
 /// Throws InputError unless `path` names a file (not a folder) in a folder that exists and is
-/// writable. Call before a long computation whose result goes there.
+/// writable, and that this process may replace. Call before a long computation whose result
+/// goes there.
 void check_writable_file(const std::filesystem::path& path);
 
 /// A name for the temporary file that becomes `path`: hidden, in the same folder (so that the
 /// rename stays on one file system), and distinct per process.
 std::filesystem::path temporary_beside(const std::filesystem::path& path);
 
-/// Renames the finished temporary file `temporary` to `path`; on failure removes it and throws
-/// InputError naming `path`.
-void move_into_place(const std::filesystem::path& temporary, const std::filesystem::path& path);
+/// Files that replace what is at their paths together: add() writes each one's bytes to its
+/// temporary file, commit() moves them all into place. If any write or move fails, what was at
+/// every path is left as it was (a file replaced before the failure is put back), no temporary
+/// file remains, and WriteError names the file that failed.
+class FileBatch {
+  public:
+    FileBatch() = default;
+    FileBatch(const FileBatch&) = delete;
+    FileBatch& operator=(const FileBatch&) = delete;
+    /// Removes the temporary files of a batch that was not committed.
+    ~FileBatch();
 
-/// Writes `text` to `path` atomically (temporary file, then rename). Throws InputError naming
+    void add(const std::filesystem::path& path, std::span<const unsigned char> bytes);
+    void commit();
+
+  private:
+    struct Entry {
+        std::filesystem::path path, temporary;
+    };
+    void discard() noexcept;
+    std::vector<Entry> entries_;
+};
+
+/// Writes `text` to `path` atomically (temporary file, then rename). Throws WriteError naming
 /// `path` on any failure, and leaves what was there before untouched.
 void write_text_file(const std::filesystem::path& path, std::string_view text);
+
+/// Removes the temporary files of every batch not yet committed. Safe in a signal handler: for a
+/// program that is about to be killed, so that it leaves no hidden file behind.
+void remove_pending_temporaries() noexcept;
 
 } // namespace inkgrid

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include <sys/wait.h>
@@ -39,6 +40,11 @@ std::filesystem::path write_file(const std::string& name, const std::string& tex
     const auto path = scratch(name);
     std::ofstream(path) << text;
     return path;
+}
+
+std::string read_file(const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
 std::size_t line_count(const std::string& s) {
@@ -267,6 +273,30 @@ TEST_CASE("an unwritable output leaves the good file that was there", "[cli][err
     const auto bad = write_file("fails.json", R"({"objects": [{"type": "cone"}]})");
     CHECK(run("render " + bad.string() + " -o " + good.string()).status == 2);
     CHECK(std::filesystem::file_size(good) == size);
+}
+
+TEST_CASE("a write that fails after the render keeps every file that was there, exit 1",
+          "[cli][error]") {
+    const auto dir = scratch("full");
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    const auto beauty = dir / "b.jpg", depth = dir / "d.exr";
+    const std::string outputs = " -o " + beauty.string() + " --aov depth=" + depth.string();
+    REQUIRE(run("render --width 32 --spp 1 -q" + outputs).status == 0);
+    const std::string old_beauty = read_file(beauty), old_depth = read_file(depth);
+    // A file size limit stands in for a full disk: at 320x240 the JPEG (about 40 KB) fits under
+    // it and the depth EXR (about 300 KB) does not. (200 blocks: 100 KB in dash, 200 KB in bash.)
+    const Run r = inkgrid::test::run_program("trap '' XFSZ; ulimit -f 200; " INKGRID_EXE,
+                                             "render --width 320 --spp 1 -q" + outputs);
+    INFO(r.err);
+    CHECK(r.status == 1);
+    CHECK_THAT(r.err, Contains("inkgrid: " + depth.string() + ": cannot write: File too large"));
+    CHECK(line_count(r.err) == 1);
+    CHECK(read_file(beauty) == old_beauty);
+    CHECK(read_file(depth) == old_depth);
+    for (const auto& entry : std::filesystem::directory_iterator(dir))
+        CHECK_THAT(entry.path().filename().string(), !Contains(".tmp"));
+    std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("inkgrid patterns writes the 16x16 chart; bad options exit 2", "[cli][patterns]") {

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <span>
 #include <sstream>
 #include <string>
 
@@ -63,4 +64,61 @@ TEST_CASE("output paths are checked before the work", "[output][error]") {
     CHECK_THAT(test::input_error_of([&] { check_writable_file(scratch.path() / "no" / "f.txt"); }),
                Contains("does not exist"));
     CHECK_THAT(test::input_error_of([&] { check_writable_file(""); }), Contains("no file name"));
+    const auto file = scratch.path() / "plain.txt";
+    write_text_file(file, "x");
+    CHECK_THAT(test::input_error_of([&] { check_writable_file(file / "out.png"); }),
+               Contains("cannot write: " + file.string() + " is a file, not a folder"));
+    CHECK_THAT(test::input_error_of([&] { check_writable_file(file / "sub" / "out.png"); }),
+               Contains("cannot write: a part of " + (file / "sub").string() + " is not a folder"));
+}
+
+TEST_CASE("files written together replace what was there all together", "[output]") {
+    const auto a = scratch.path() / "together-a.txt", b = scratch.path() / "together-b.txt";
+    std::filesystem::remove(b);
+    write_text_file(a, "old a");
+    {
+        FileBatch batch;
+        batch.add(a, std::span(reinterpret_cast<const unsigned char*>("new a"), 5));
+        batch.add(b, std::span(reinterpret_cast<const unsigned char*>("new b"), 5));
+        CHECK(read_all(a) == "old a"); // nothing moves before commit()
+        CHECK_FALSE(std::filesystem::exists(b));
+        batch.commit();
+    }
+    CHECK(read_all(a) == "new a");
+    CHECK(read_all(b) == "new b");
+    check_no_temporary();
+}
+
+TEST_CASE("a batch whose last file cannot be moved into place puts the first back",
+          "[output][error]") {
+    const auto a = scratch.path() / "undo-a.txt", b = scratch.path() / "undo-b.txt",
+               c = scratch.path() / "undo-c.txt";
+    std::filesystem::remove_all(b);
+    std::filesystem::remove(c);
+    write_text_file(a, "old a");
+    FileBatch batch;
+    batch.add(a, std::span(reinterpret_cast<const unsigned char*>("new a"), 5));
+    batch.add(c, std::span(reinterpret_cast<const unsigned char*>("new c"), 5));
+    batch.add(b, std::span(reinterpret_cast<const unsigned char*>("new b"), 5));
+    // A folder appears where b goes after the checks: the move fails after a and c are moved.
+    std::filesystem::create_directories(b / "inside");
+    CHECK_THAT(test::input_error_of([&] { batch.commit(); }),
+               Contains(b.string() + ": cannot write: Is a directory"));
+    CHECK(read_all(a) == "old a");
+    CHECK_FALSE(std::filesystem::exists(c));
+    CHECK(std::filesystem::is_directory(b / "inside"));
+    check_no_temporary();
+    std::filesystem::remove_all(b);
+}
+
+TEST_CASE("the temporary files of a batch in progress can be removed from a signal handler",
+          "[output]") {
+    const auto a = scratch.path() / "killed.txt";
+    std::filesystem::remove(a);
+    FileBatch batch;
+    batch.add(a, std::span(reinterpret_cast<const unsigned char*>("half"), 4));
+    CHECK(std::filesystem::exists(temporary_beside(a)));
+    remove_pending_temporaries();
+    check_no_temporary();
+    CHECK_FALSE(std::filesystem::exists(a));
 }
