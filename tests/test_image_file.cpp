@@ -105,6 +105,18 @@ TEST_CASE("EXR keeps linear floats beyond 1", "[image]") {
     CHECK(back.pixels[1] == 1234.5f);
 }
 
+TEST_CASE("EXR colours past the largest half float are stored as it, not as infinity",
+          "[image]") {
+    Image bright(2, 1, 3);
+    bright.pixels = {1e6f, 70000.0f, 2.5f, -1e9f, 0.25f, 65504.0f};
+    const auto path = scratch("bright.exr");
+    write_image(path, bright, ImageKind::color);
+    const Image back = read_image(path);
+    REQUIRE(back.pixels.size() == bright.pixels.size());
+    const std::vector<float> expected = {65504.0f, 65504.0f, 2.5f, -65504.0f, 0.25f, 65504.0f};
+    for (std::size_t i = 0; i < expected.size(); ++i) CHECK(back.pixels[i] == expected[i]);
+}
+
 TEST_CASE("TIFF and JPEG are written too", "[image]") {
     for (const char* name : {"ramp.tif", "ramp.jpg"}) {
         const auto path = scratch(name);
