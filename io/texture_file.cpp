@@ -97,6 +97,11 @@ std::optional<std::string> pixel_problem(OIIO::ImageInput& input, const OIIO::Im
         for (float t : texels)
             if (!std::isfinite(t)) return "texel values must be finite";
     }
+    // libjpeg takes a file cut short for a warning: it fills the missing rows with grey and
+    // reports success, and only OpenImageIO's message tells.
+    const std::string message = input.geterror();
+    if (message.find("Premature end") != std::string::npos)
+        return "cannot decode the pixels: the file is cut short (" + last_line(message) + ")";
     return std::nullopt;
 }
 

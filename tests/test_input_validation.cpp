@@ -210,6 +210,19 @@ TEST_CASE("textures: format list, budget from the header, missing ones magenta o
     // 2x1 and 1x1 levels take one each.
     CHECK(budget.used_bytes == 4 * 2 * 3 * 4 + 3 * 64 * 8);
 
+    // A JPEG cut short: libjpeg would draw its missing rows grey and call it a success.
+    Image noise(64, 64, 3);
+    for (std::size_t i = 0; i < noise.pixels.size(); ++i)
+        noise.pixels[i] = float((i * 2654435761u) % 1000) / 1000.0f;
+    const auto jpeg = kScratch.path() / "cut.jpg";
+    write_image(jpeg, noise, ImageKind::color);
+    CHECK_FALSE(texture_file_problem(jpeg, TextureFilter::mipmap, budget));
+    std::filesystem::resize_file(jpeg, std::filesystem::file_size(jpeg) / 2);
+    const auto cut = texture_file_problem(jpeg, TextureFilter::mipmap, budget);
+    REQUIRE(cut);
+    CHECK_THAT(cut->what, Contains("cannot decode the pixels: the file is cut short") &&
+                              Contains("Premature end of JPEG file"));
+
     // The budget is for the scene's textures together: 2 MB holds one 288 x 288 RGB texture in
     // floats (972 KB) with its MIP levels (871 KB) but not two.
     Image quarter(288, 288, 3);
