@@ -138,10 +138,57 @@ class ObjChecker {
     ObjLines lines_;
 };
 
+/// Whether `token` is a plain finite number, as the OBJ pass reads them.
+bool plain_number(std::string_view token) {
+    const std::string_view digits = !token.empty() && token[0] == '+' ? token.substr(1) : token;
+    double x = 0;
+    const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), x);
+    return error == std::errc() && end == digits.data() + digits.size() && std::isfinite(x);
+}
+
 } // namespace
 
 ObjLines check_obj(const std::string& file, std::string_view text) {
     return ObjChecker(file).check(text);
+}
+
+std::string check_mtl(const std::string& file, std::string_view text) {
+    std::string out;
+    out.reserve(text.size());
+    std::size_t start = 0;
+    for (int line = 1; start < text.size(); ++line) {
+        const std::size_t line_start = start;
+        std::string_view rest = next_line(text, start);
+        const std::string_view whole = text.substr(line_start, start - line_start);
+        const std::string_view keyword = next_token(rest);
+        const bool colour = keyword == "Kd" || keyword == "Ks";
+        if (!colour && keyword != "Ns") {
+            out += whole;
+            continue;
+        }
+        std::string_view values[4];
+        int count = 0;
+        for (std::string_view token = next_token(rest); !token.empty() && count < 4;
+             token = next_token(rest))
+            values[count++] = token;
+        const std::string place = "line " + std::to_string(line);
+        const std::string expected = colour ? "one number or three" : "one number";
+        if (count == 0 || (colour ? count == 2 || count > 3 : count > 1))
+            throw InputError(file, place, std::string(keyword) + " needs " + expected);
+        for (int i = 0; i < count; ++i)
+            if (!plain_number(values[i]))
+                throw InputError(file, place,
+                                 std::string(keyword) + " " + quote(values[i]) +
+                                     " is not a finite number");
+        if (colour && count == 1) {
+            const std::string v(values[0]);
+            out.append(keyword).append(" ").append(v).append(" ").append(v).append(" ").append(v);
+            out += '\n';
+        } else {
+            out += whole;
+        }
+    }
+    return out;
 }
 
 } // namespace inkgrid

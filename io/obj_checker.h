@@ -1,4 +1,4 @@
-// The strict pass over an OBJ file that runs before tinyobjloader reads it. tinyobjloader is
+// The strict passes over an OBJ file and its MTL files that run before tinyobjloader reads them. tinyobjloader is
 // lenient: it reads "1.0x" as 1 and "nan" as a number, turns 1e39 into infinity, and passes on
 // indices before the first vertex or past the last. This pass refuses all of those with their
 // line, and counts what the file defines.
@@ -21,5 +21,12 @@ struct ObjLines {
 /// limits::kMaxFaceVertices corners. Lines end as tinyobjloader ends them ("\n", "\r\n" or a
 /// lone "\r"). Throws InputError naming `file` and the line.
 ObjLines check_obj(const std::string& file, std::string_view text);
+
+/// The strict pass over an MTL file, for the statements inkgrid uses: `Kd` and `Ks` take one
+/// number or three, `Ns` one, each plain and finite (tinyobjloader reads "nan" and "abc" as 0,
+/// and "0.5x" as 0.5). Returns the text for tinyobjloader, with a one-number colour written out
+/// as three: in MTL "Kd 0.5" is grey, where tinyobjloader would read (0.5, 0, 0). Throws
+/// InputError naming `file` and the line.
+std::string check_mtl(const std::string& file, std::string_view text);
 
 } // namespace inkgrid

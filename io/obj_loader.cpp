@@ -10,7 +10,9 @@
 #include <exception>
 #include <fstream>
 #include <istream>
+#include <iterator>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <streambuf>
 #include <string_view>
@@ -27,7 +29,9 @@ namespace {
 /// size (tinyobjloader would open "mtllib /dev/zero" and read it forever).
 class CheckedMtlReader : public tinyobj::MaterialReader {
   public:
-    explicit CheckedMtlReader(std::filesystem::path folder) : folder_(std::move(folder)) {}
+    /// `obj`: the OBJ file, which errors about the MTL files it names begin with.
+    CheckedMtlReader(std::string obj, std::filesystem::path folder)
+        : obj_(std::move(obj)), folder_(std::move(folder)) {}
 
     bool operator()(const std::string& name, std::vector<tinyobj::material_t>* materials,
                     std::map<std::string, int>* names, std::string* warning,
@@ -42,20 +46,38 @@ class CheckedMtlReader : public tinyobj::MaterialReader {
             return false;
         }
         if (problem) {
-            if (failure_.empty()) failure_ = "material file " + path.string() + ": " + *problem;
+            fail(InputError(obj_, "", "material file " + path.string() + ": " + *problem));
             return false;
         }
-        std::ifstream in(path, std::ios::binary);
+        std::ifstream file(path, std::ios::binary);
+        std::string text(std::istreambuf_iterator<char>(file), {});
+        if (file.bad()) {
+            fail(InputError(obj_, "", "material file " + path.string() + ": cannot read it"));
+            return false;
+        }
+        try {
+            text = check_mtl(path.string(), text);
+        } catch (const InputError& e) {
+            fail(e);
+            return false;
+        }
+        std::istringstream in(std::move(text));
         tinyobj::LoadMtl(names, materials, &in, warning, error);
         return true;
     }
 
-    /// Why an MTL file was refused, or empty.
-    const std::string& failure() const { return failure_; }
+    /// Why the first MTL file refused was refused. Kept for load_obj() to throw, since
+    /// tinyobjloader's frames are not for exceptions.
+    const std::optional<InputError>& failure() const { return failure_; }
 
   private:
+    void fail(const InputError& error) {
+        if (!failure_) failure_ = error;
+    }
+
+    std::string obj_;
     std::filesystem::path folder_;
-    std::string failure_;
+    std::optional<InputError> failure_;
 };
 
 /// A material from an MTL file, with its numbers checked (tinyobjloader reads "Ns 1e39" as
@@ -322,12 +344,12 @@ ObjMesh load_obj(const std::filesystem::path& path) {
     Mesh& mesh = out.mesh;
     std::string warning, error;
     ObjBuilder builder(file, lines, mesh, warning);
-    CheckedMtlReader mtl_reader(path.parent_path());
+    CheckedMtlReader mtl_reader(file, path.parent_path());
     TextStreamBuffer buffer(text);
     std::istream stream(&buffer);
     const bool parsed = tinyobj::LoadObjWithCallback(stream, ObjBuilder::callbacks(), &builder,
                                                      &mtl_reader, &warning, &error);
-    if (!mtl_reader.failure().empty()) throw InputError(file, "", mtl_reader.failure());
+    if (mtl_reader.failure()) throw *mtl_reader.failure();
     builder.rethrow_failure();
     if (!parsed) {
         while (!error.empty() && (error.back() == '\n' || error.back() == '\r')) error.pop_back();

@@ -172,6 +172,32 @@ TEST_CASE("OBJ: MTL files are opened only when they are plain files, and checked
     kScratch.write("nan.mtl", "newmtl red\nKd 0.5 -1 0\n");
     CHECK_THAT(obj_error(std::string("mtllib nan.mtl\n") + kTriangle + "usemtl red\nf 1 2 3\n"),
                Contains("material \"red\": Kd must be finite, from 0 to 1e6"));
+    // The numbers inkgrid reads from an MTL file are checked as an OBJ's are: tinyobjloader
+    // would read "nan" and "abc" as 0 and "0.5x" as 0.5.
+    const std::vector<std::pair<std::string, std::string>> bad_lines = {
+        {"Kd nan 0 0", "line 2: Kd \"nan\" is not a finite number"},
+        {"Kd abc 0 0", "line 2: Kd \"abc\" is not a finite number"},
+        {"Kd 0.5x 0 0", "line 2: Kd \"0.5x\" is not a finite number"},
+        {"Ks 0 -inf 0", "line 2: Ks \"-inf\" is not a finite number"},
+        {"Kd 0.5 0.5", "line 2: Kd needs one number or three"},
+        {"Kd", "line 2: Kd needs one number or three"},
+        {"Ns 10 20", "line 2: Ns needs one number"},
+    };
+    for (const auto& [line, message] : bad_lines) {
+        kScratch.write("lines.mtl", "newmtl red\n" + line + "\n");
+        INFO(line);
+        CHECK_THAT(obj_error(std::string("mtllib lines.mtl\n") + kTriangle + "usemtl red\nf 1 2 3\n"),
+                   Contains("lines.mtl: " + message));
+    }
+    // One number is a grey, as the MTL format has it; lines inkgrid does not read are left alone.
+    kScratch.write("grey.mtl", "newmtl grey\r\nKa xyz 1 1 1\r\nKd 0.25\r\nKs 0.5 0.5 0.5\r\nNs 8\r\n");
+    const ObjMesh grey = load_obj(kScratch.write(
+        "grey.obj", std::string("mtllib grey.mtl\n") + kTriangle + "usemtl grey\nf 1 2 3\n"));
+    REQUIRE_FALSE(grey.materials.empty());
+    CHECK(grey.materials[0].diffuse == glm::vec3(0.25f));
+    CHECK(grey.materials[0].specular == glm::vec3(0.5f));
+    CHECK(grey.materials[0].shininess == 8.0f);
+
     // A missing MTL file stays a warning: the mesh is drawn in the default material.
     const auto path =
         kScratch.write("nomtl.obj", std::string("mtllib nowhere.mtl\n") + kTriangle + "f 1 2 3\n");
