@@ -150,9 +150,13 @@ void apply_overrides(Scene& scene, const RenderArgs& args) {
     }
     if (args.spp > 0) image.spp = args.spp;
     if (args.width > 0 || args.height > 0 || args.spp > 0)
-        if (const auto problem = image_settings_problem(image))
+        if (const auto problem = image_settings_problem(image)) {
+            // Only the sample limit is the samples' doing.
+            const bool samples = problem->find("spp") != std::string::npos;
             throw InputError("--width/--height/--spp", "",
-                             *problem + ": lower --spp, --width or --height");
+                             *problem + (samples ? ": lower --spp, --width or --height"
+                                                 : ": lower --width or --height"));
+        }
     if (!args.pattern.empty()) {
         const auto pattern = hatch::parse_pattern(args.pattern);
         if (!pattern)
@@ -297,11 +301,19 @@ int main(int argc, char** argv) {
     app.set_version_flag("--version", std::string("inkgrid ") + INKGRID_VERSION);
     app.require_subcommand(1);
 
+    // An empty word is a script's unset variable, not a request for the default.
+    const auto not_empty = [](std::string advice) {
+        return CLI::Validator(
+            [advice](std::string& value) { return value.empty() ? advice : std::string(); }, "");
+    };
+
     RenderArgs args;
     CLI::App* render_cmd =
         app.add_subcommand("render", "Render a scene file (or the built-in kitchen) to an image");
-    render_cmd->add_option("scene", args.scene,
-                           "Scene JSON file (default: the built-in kitchen scene)");
+    render_cmd
+        ->add_option("scene", args.scene, "Scene JSON file (default: the built-in kitchen scene)")
+        ->check(not_empty("an empty file name: give a scene file, or none for the built-in "
+                          "kitchen"));
     render_cmd->add_option("-o,--output", args.output, "Output image: .png, .jpg, .tif or .exr")
         ->capture_default_str();
     render_cmd->add_option("--spp", args.spp, "Samples per pixel (overrides the scene)")
@@ -316,9 +328,11 @@ int main(int argc, char** argv) {
         ->add_option("--height", args.height,
                      "Image height in pixels (keeps the aspect ratio if alone)")
         ->check(CLI::Range(1, limits::kMaxImageSide));
-    render_cmd->add_option("--pattern", args.pattern,
-                           "Pattern for every object: 8 characters of 0/1 or one of " +
-                               pattern_name_list());
+    render_cmd
+        ->add_option("--pattern", args.pattern,
+                     "Pattern for every object: 8 characters of 0/1 or one of " +
+                         pattern_name_list())
+        ->check(not_empty("an empty value: give 8 characters of 0 and 1 or a pattern's name"));
     render_cmd->add_option("--aov", args.aovs,
                            "Extra image NAME=FILE, NAME one of " + aov_name_list());
     render_cmd
@@ -330,10 +344,13 @@ int main(int argc, char** argv) {
     render_cmd->add_flag("--no-outlines", args.no_outlines,
                          "Draw no ink outlines, whatever the scene says");
     render_cmd->add_flag("-q,--quiet", args.quiet, "No progress output (the summary line stays)");
-    render_cmd->add_option("--max-memory", args.max_memory,
-                           "Memory the render may use, e.g. 2G or 512M (default: 3/4 of the "
-                           "memory, " +
-                               format_bytes(default_memory_limit()) + " here)");
+    render_cmd
+        ->add_option("--max-memory", args.max_memory,
+                     "Memory the render may use, e.g. 2G or 512M (default: 3/4 of the "
+                     "memory, " +
+                         format_bytes(default_memory_limit()) + " here)")
+        ->check(not_empty("an empty value: give a size such as 2G or 512M, or leave the option "
+                          "out"));
     render_cmd->add_flag("--partial", args.partial,
                          "When interrupted (SIGINT, SIGTERM), write the finished tiles to the "
                          "output anyway (unfinished ones black)");

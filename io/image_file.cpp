@@ -6,13 +6,15 @@
 #include "io/texture_file.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdint>
+#include <cstring>
 #include <string>
 #include <string_view>
 #include <vector>
 
-#include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 
 namespace inkgrid {
@@ -58,14 +60,14 @@ void check_output_path(const std::filesystem::path& path) {
 
 namespace {
 
-/// `image` in the file format `path` names, encoded in memory. Throws InputError.
-std::vector<unsigned char> encode_image(const std::filesystem::path& path, const Image& image,
-                                        ImageKind kind) {
+/// `image` as the file format `path` names it, ready for OpenImageIO to write; 8-bit sRGB codes
+/// are kept in `codes`, which must outlive the result. Throws InputError.
+OIIO::ImageBuf encode_image(const std::filesystem::path& path, const Image& image, ImageKind kind,
+                            std::vector<std::uint8_t>& codes) {
     const Format format = format_of(path);
     const OIIO::ImageSpec spec(image.width, image.height, image.channels, OIIO::TypeDesc::FLOAT);
     OIIO::ImageBuf linear(spec, const_cast<float*>(image.pixels.data()));
     OIIO::ImageBuf encoded;
-    std::vector<std::uint8_t> codes; // the pixels of `encoded` when it holds 8-bit sRGB
     if (format.integer && kind == ImageKind::color && format.color_type == OIIO::TypeDesc::UINT8) {
         // Encoded here rather than by colorconvert(), which approximates pow() for every channel
         // (a code in 2,000 comes out one too low or high) and leaves floats that the writer then
@@ -99,18 +101,40 @@ std::vector<unsigned char> encode_image(const std::filesystem::path& path, const
     if (std::string_view(format.name) == "png")
         encoded.specmod().attribute("png:filter", kPngFilterNone);
 
-    // Encoded in memory and written by FileBatch, which sees every error of the file system: the
-    // PNG and JPEG writers let a full disk pass, or end the program.
+    return encoded;
+}
+
+/// Adds `image` to `batch` as the file `path`.
+void add_image(FileBatch& batch, const std::filesystem::path& path, const Image& image,
+               ImageKind kind) {
+    const Format format = format_of(path);
+    std::vector<std::uint8_t> codes; // the pixels of `encoded` when it holds 8-bit sRGB
+    OIIO::ImageBuf encoded = encode_image(path, image, kind, codes);
+    const OIIO::TypeDesc type = kind == ImageKind::color ? format.color_type : format.data_type;
+    const auto error_of = [&] {
+        const std::string error = encoded.geterror();
+        return error.empty() ? std::string("unknown error") : error;
+    };
+    if (std::string_view(format.name) == "tiff") {
+        // libtiff reports every failed write, but cannot write its Exif block to memory (the
+        // file comes out without its image's size): it writes the temporary file itself.
+        batch.add(path, [&](const std::filesystem::path& temporary) {
+            errno = 0;
+            if (encoded.write(temporary.string(), type, format.name)) return std::string();
+            // The system's reason says more than OpenImageIO's "Could not open" with the
+            // temporary file's name.
+            return errno != 0 ? std::string(std::strerror(errno)) : error_of();
+        });
+        return;
+    }
+    // The others are encoded in memory and written by FileBatch, which sees every error of the
+    // file system: the PNG writer lets a full disk pass, and the JPEG writer ends the program.
     std::vector<unsigned char> bytes;
     OIIO::Filesystem::IOVecOutput memory(bytes);
     encoded.set_write_ioproxy(&memory);
-    const OIIO::TypeDesc type = kind == ImageKind::color ? format.color_type : format.data_type;
-    if (!encoded.write(path.filename().string(), type, format.name)) {
-        std::string error = encoded.geterror();
-        if (error.empty()) error = "unknown error";
-        throw InputError(path.string(), "", "cannot encode: " + error);
-    }
-    return bytes;
+    if (!encoded.write(path.filename().string(), type, format.name))
+        throw InputError(path.string(), "", "cannot encode: " + error_of());
+    batch.add(path, bytes);
 }
 
 } // namespace
@@ -118,8 +142,7 @@ std::vector<unsigned char> encode_image(const std::filesystem::path& path, const
 void write_images(std::span<const ImageToWrite> images) {
     FileBatch batch;
     // One encoded image in memory at a time: each goes to its temporary file before the next.
-    for (const ImageToWrite& out : images)
-        batch.add(out.path, encode_image(out.path, *out.image, out.kind));
+    for (const ImageToWrite& out : images) add_image(batch, out.path, *out.image, out.kind);
     batch.commit();
 }
 

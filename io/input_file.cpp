@@ -3,6 +3,8 @@
 #include "io/input_error.h"
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <system_error>
@@ -41,7 +43,7 @@ std::string read_input_file(const std::filesystem::path& path, std::uintmax_t ma
     if (const auto problem = input_file_problem(path, max_bytes))
         throw InputError(file, "", *problem);
     std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(file, "", "cannot open the file");
+    if (!in) throw InputError(file, "", "cannot open: " + std::string(std::strerror(errno)));
     // Read at most one byte past the limit: a file can grow after its size was checked, and
     // some (in /proc) say they are empty and are not.
     // The string is sized once from the size just checked (a 50 MB OBJ appended 64 KB at a time

@@ -5,16 +5,19 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 #include <vector>
 
 namespace inkgrid {
 
 namespace {
+/// `x` as the file would write it: 15 significant digits, so that 2147483648 is not shown as
+/// 2.14748e+09, which looks inside the range it was refused for.
 std::string format_number(double x) {
-    std::ostringstream out;
-    out << x;
-    return out.str();
+    char text[32];
+    std::snprintf(text, sizeof text, "%.15g", x);
+    return text;
 }
 /// Levenshtein distance, for "did you mean" hints on misspelt keys.
 std::size_t edit_distance(std::string_view a, std::string_view b) {

@@ -1,7 +1,7 @@
-// The strict passes over an OBJ file and its MTL files that run before tinyobjloader reads them. tinyobjloader is
-// lenient: it reads "1.0x" as 1 and "nan" as a number, turns 1e39 into infinity, and passes on
-// indices before the first vertex or past the last. This pass refuses all of those with their
-// line, and counts what the file defines.
+// The strict passes over an OBJ file and its MTL files that run before tinyobjloader reads them.
+// tinyobjloader is lenient: it reads "1.0x" as 1 and "nan" as a number, turns 1e39 into infinity,
+// and passes on indices before the first vertex or past the last. This pass refuses all of those
+// with their line, and counts what the file defines.
 #pragma once
 
 #include <string>

@@ -127,12 +127,22 @@ void FileBatch::discard() noexcept {
 }
 
 void FileBatch::add(const std::filesystem::path& path, std::span<const unsigned char> bytes) {
+    add(path, [bytes](const std::filesystem::path& temporary) {
+        const int error = write_whole_file(temporary, bytes);
+        return error ? reason_of(error) : std::string();
+    });
+}
+
+void FileBatch::add(
+    const std::filesystem::path& path,
+    const std::function<std::string(const std::filesystem::path& temporary)>& write) {
     const std::filesystem::path temporary = temporary_beside(path);
     note_pending(temporary);
-    if (const int error = write_whole_file(temporary, bytes)) {
-        forget_pending(temporary);
+    const std::string error = write(temporary);
+    if (!error.empty()) {
+        remove_temporary(temporary);
         discard();
-        throw WriteError(path, reason_of(error));
+        throw WriteError(path, error);
     }
     entries_.push_back({path, temporary});
 }

@@ -7,6 +7,7 @@
 #include "io/input_error.h"
 
 #include <filesystem>
+#include <functional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -44,6 +45,10 @@ class FileBatch {
     ~FileBatch();
 
     void add(const std::filesystem::path& path, std::span<const unsigned char> bytes);
+    /// For a file whose writer must open it itself: `write` writes the temporary file it is
+    /// given and returns why it could not, or an empty string.
+    void add(const std::filesystem::path& path,
+             const std::function<std::string(const std::filesystem::path& temporary)>& write);
     void commit();
 
   private:

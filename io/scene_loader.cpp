@@ -463,7 +463,9 @@ std::optional<std::string> image_settings_problem(const ImageSettings& image) {
         image.height > limits::kMaxImageSide)
         return "width and height must be from 1 to " + std::to_string(limits::kMaxImageSide);
     if (static_cast<long long>(image.width) * image.height > limits::kMaxImagePixels)
-        return "width x height must be at most 8192 x 8192 pixels";
+        return "width x height must be at most 8192 x 8192 pixels (" + std::to_string(image.width) +
+               " x " + std::to_string(image.height) + " is " +
+               std::to_string(static_cast<long long>(image.width) * image.height) + ")";
     if (image.spp < 1 || image.spp > limits::kMaxSpp)
         return "spp must be from 1 to " + std::to_string(limits::kMaxSpp);
     if (double(image.width) * image.height * image.spp > limits::kMaxSamples)

@@ -105,8 +105,7 @@ TEST_CASE("EXR keeps linear floats beyond 1", "[image]") {
     CHECK(back.pixels[1] == 1234.5f);
 }
 
-TEST_CASE("EXR colours past the largest half float are stored as it, not as infinity",
-          "[image]") {
+TEST_CASE("EXR colours past the largest half float are stored as it, not as infinity", "[image]") {
     Image bright(2, 1, 3);
     bright.pixels = {1e6f, 70000.0f, 2.5f, -1e9f, 0.25f, 65504.0f};
     const auto path = scratch("bright.exr");

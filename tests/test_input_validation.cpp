@@ -53,7 +53,7 @@ TEST_CASE("JSON types and ranges are checked before any conversion", "[validatio
     CHECK_THAT(error_of(R"([{"type": "sphere"}])"), Contains("bad.json: /: expected an object"));
     // nlohmann's get<int>() would wrap these silently.
     CHECK_THAT(error_of(R"({"objects": [], "image": {"width": 1e10}})"),
-               Contains("/image/width: expected an integer from 1 to 16384, got 1e+10"));
+               Contains("/image/width: expected an integer from 1 to 16384, got 10000000000"));
     CHECK_THAT(error_of(R"({"objects": [], "image": {"seed": -1}})"),
                Contains("/image/seed: expected an integer from 0 to 2147483647, got -1"));
     CHECK_THAT(error_of(R"({"objects": [], "image": {"seed": 18446744073709551615}})"),
@@ -186,11 +186,13 @@ TEST_CASE("OBJ: MTL files are opened only when they are plain files, and checked
     for (const auto& [line, message] : bad_lines) {
         kScratch.write("lines.mtl", "newmtl red\n" + line + "\n");
         INFO(line);
-        CHECK_THAT(obj_error(std::string("mtllib lines.mtl\n") + kTriangle + "usemtl red\nf 1 2 3\n"),
-                   Contains("lines.mtl: " + message));
+        CHECK_THAT(
+            obj_error(std::string("mtllib lines.mtl\n") + kTriangle + "usemtl red\nf 1 2 3\n"),
+            Contains("lines.mtl: " + message));
     }
     // One number is a grey, as the MTL format has it; lines inkgrid does not read are left alone.
-    kScratch.write("grey.mtl", "newmtl grey\r\nKa xyz 1 1 1\r\nKd 0.25\r\nKs 0.5 0.5 0.5\r\nNs 8\r\n");
+    kScratch.write("grey.mtl",
+                   "newmtl grey\r\nKa xyz 1 1 1\r\nKd 0.25\r\nKs 0.5 0.5 0.5\r\nNs 8\r\n");
     const ObjMesh grey = load_obj(kScratch.write(
         "grey.obj", std::string("mtllib grey.mtl\n") + kTriangle + "usemtl grey\nf 1 2 3\n"));
     REQUIRE_FALSE(grey.materials.empty());
