@@ -39,11 +39,16 @@ constexpr const char* kUsageHint = "Run 'inkgrid --help' or 'inkgrid SUBCOMMAND 
 constexpr const char* kMemoryAdvice =
     "raise --max-memory (default 3/4 of the memory, or of what ulimit -v leaves), or lower "
     "--width/--height, the --aov images or the meshes";
-/// ... and when the system refused although the budget allowed it (--max-memory set too high
-/// for the machine or its ulimit -v).
-constexpr const char* kSystemMemoryAdvice =
-    "lower --width/--height, the --aov images or the meshes, raise ulimit -v, or leave "
-    "--max-memory at its default so that inkgrid refuses before allocating";
+/// ... and when the system refused although the budget allowed it: --max-memory set too high
+/// for the machine or its ulimit -v, or, at the default, what the budget does not count (thread
+/// stacks, libraries) taking more of a tight ulimit -v than it leaves for them.
+std::string system_memory_advice(bool budget_given) {
+    return std::string("lower --width/--height, the --aov images or the meshes, or raise ulimit "
+                       "-v") +
+           (budget_given ? ", or leave --max-memory at its default so that inkgrid refuses "
+                           "before allocating"
+                         : "");
+}
 
 /// The signal that stopped a render: the conventional exit status 128 + signal.
 struct Interrupted {
@@ -401,11 +406,12 @@ int main(int argc, char** argv) {
         return kExitBadInput;
     } catch (const MemoryLimitError& e) {
         std::fprintf(stderr, "inkgrid: out of memory: %s: %s\n", e.what(),
-                     e.by_system() ? kSystemMemoryAdvice : kMemoryAdvice);
+                     e.by_system() ? system_memory_advice(!args.max_memory.empty()).c_str()
+                                   : kMemoryAdvice);
         return kExitOutOfMemory;
     } catch (const std::bad_alloc&) {
         std::fprintf(stderr, "inkgrid: out of memory: the system refused an allocation: %s\n",
-                     kSystemMemoryAdvice);
+                     system_memory_advice(!args.max_memory.empty()).c_str());
         return kExitOutOfMemory;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "inkgrid: error: %s\n", e.what());

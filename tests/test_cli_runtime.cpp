@@ -250,6 +250,11 @@ TEST_CASE("under ulimit -v a render too large fails with the memory message, not
             if (WEXITSTATUS(status) == 127) continue;
             CHECK(WEXITSTATUS(status) == 3);
             CHECK_THAT(log, Contains("inkgrid: out of memory: "));
+            // Only a --max-memory that was given can be left at its default.
+            if (std::string(max_memory).empty())
+                CHECK_THAT(log, !Contains("--max-memory at its default"));
+            else if (log.find("raise ulimit -v") != std::string::npos)
+                CHECK_THAT(log, Contains("or leave --max-memory at its default"));
             memory_messages += WEXITSTATUS(status) == 3;
         }
     }
