@@ -6,6 +6,7 @@
 #include "io/obj_checker.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <exception>
 #include <fstream>
@@ -336,6 +337,15 @@ std::vector<glm::vec3> smooth_normals(const Mesh& mesh) {
 
 ObjMesh load_obj(const std::filesystem::path& path) {
     const std::string file = path.string();
+    // A PLY or STL file would parse as an OBJ of no statements, and be called empty.
+    if (const auto problem = input_file_problem(path, limits::kMaxObjFileBytes))
+        throw InputError(file, "", *problem);
+    std::string extension = path.extension().string();
+    for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
+    if (extension != ".obj")
+        throw InputError(file, "",
+                         "unsupported mesh format \"" + path.extension().string() +
+                             "\" (meshes are Wavefront OBJ files, named .obj)");
     // One read: both passes see the same bytes, and tinyobjloader never opens the path itself.
     const std::string text = read_input_file(path, limits::kMaxObjFileBytes);
     const ObjLines lines = check_obj(file, text);
