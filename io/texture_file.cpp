@@ -94,8 +94,20 @@ std::optional<std::string> pixel_problem(OIIO::ImageInput& input, const OIIO::Im
                 : input.read_scanlines(0, 0, y, end, spec.z, 0, spec.nchannels,
                                        OIIO::TypeDesc::FLOAT, texels.data());
         if (!read) return "cannot decode the pixels: " + last_line(input.geterror());
-        for (float t : texels)
+        for (std::size_t i = 0; i < texels.size(); ++i) {
+            const float t = texels[i];
             if (!std::isfinite(t)) return "texel values must be finite";
+            if (t < 0.0f) {
+                // A colour below black has no meaning to the shading (a float file can hold one).
+                const std::size_t pixel = i / std::size_t(spec.nchannels);
+                char where[96];
+                std::snprintf(where, sizeof where, "%g at pixel (%zu, %zu)", double(t),
+                              pixel % std::size_t(spec.width),
+                              std::size_t(y - spec.y) + pixel / std::size_t(spec.width));
+                return std::string("texel values must not be negative (the first: ") + where +
+                       "); clamp them, for example: oiiotool IN --clamp:min=0 -o OUT";
+            }
+        }
     }
     // libjpeg takes a file cut short for a warning: it fills the missing rows with grey and
     // reports success, and only OpenImageIO's message tells.

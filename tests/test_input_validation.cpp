@@ -294,6 +294,14 @@ TEST_CASE("textures: format list, budget from the header, missing ones magenta o
     const auto nan = texture_file_problem(kScratch.path() / "nan.exr", TextureFilter::sat, fresh);
     REQUIRE(nan);
     CHECK(nan->what == "texel values must be finite");
+    Image below(3, 2, 3);
+    below.pixels[3 * 4 + 1] = -0.25f; // pixel (1, 1), green
+    write_image(kScratch.path() / "below.exr", below, ImageKind::data);
+    const auto negative =
+        texture_file_problem(kScratch.path() / "below.exr", TextureFilter::sat, fresh);
+    REQUIRE(negative);
+    CHECK(negative->what == "texel values must not be negative (the first: -0.25 at pixel (1, 1)); "
+                            "clamp them, for example: oiiotool IN --clamp:min=0 -o OUT");
     write_image(kScratch.path() / "six.exr", Image(2, 2, 6), ImageKind::data);
     const auto six = texture_file_problem(kScratch.path() / "six.exr", TextureFilter::sat, fresh);
     REQUIRE(six);
