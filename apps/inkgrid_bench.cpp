@@ -496,8 +496,9 @@ int main(int argc, char** argv) {
     std::string json_path;
     int threads = 2, warmup = 1, frames = 5;
     std::vector<std::string> only, scene_files;
-    CLI::Option* quick_flag =
-        app.add_flag("--quick", quick, "A subset that runs in under 30 seconds");
+    app.add_flag("--quick", quick,
+                 "Three built-in workloads, 1 warm-up and 2 measured rounds, in under 30 "
+                 "seconds; with --scene, the same few rounds of those scenes");
     app.add_option("--json", json_path, "Also write the results as JSON to this file");
     app.add_option("--threads", threads, "Threads for the main figures (default 2)")
         ->check(CLI::Range(1, 1024));
@@ -512,8 +513,7 @@ int main(int argc, char** argv) {
                    "Run only workloads whose name contains this text (repeatable: any of them)");
     app.add_option("--scene", scene_files,
                    "Measure these scene files, each as 'inkgrid render' draws it, instead of the "
-                   "built-in workloads (repeatable)")
-        ->excludes(quick_flag);
+                   "built-in workloads (repeatable)");
     if (const auto status = parse_command_line(app, argc, argv, "inkgrid-bench",
                                                "Run 'inkgrid-bench --help' for usage."))
         return *status;
@@ -675,7 +675,7 @@ int main(int argc, char** argv) {
         for (const Workload& w : workloads) names += (names.empty() ? "" : ", ") + w.name;
         std::fprintf(stderr,
                      "inkgrid-bench: --only: no workload%s matches; the workloads are: %s\n",
-                     quick ? " of --quick" : "", names.c_str());
+                     quick && built_in ? " of --quick" : "", names.c_str());
         return kExitBadInput;
     }
 

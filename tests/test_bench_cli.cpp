@@ -104,9 +104,9 @@ TEST_CASE("bench: --scene measures the user's scene files as written, and nothin
     const std::filesystem::path source = INKGRID_SOURCE_DIR;
     const auto path = scratch.path() / "scenes.json";
     const auto suzanne = source / "assets/scenes/suzanne.json";
-    const auto run = bench("--scene '" + suzanne.string() + "' --warmup 0 --frames 1 --json '" +
-                               path.string() + "'",
-                           120);
+    // --quick with scenes: the few rounds of --quick, the user's scenes alone.
+    const auto run =
+        bench("--quick --scene '" + suzanne.string() + "' --json '" + path.string() + "'", 120);
     REQUIRE(run.status == 0);
     CHECK_THAT(run.err, Contains("suzanne.json"));
     CHECK_THAT(run.err, !Contains("kitchen 1spp"));
@@ -114,6 +114,8 @@ TEST_CASE("bench: --scene measures the user's scene files as written, and nothin
     const nlohmann::json doc = nlohmann::json::parse(in);
     CHECK(doc.at("sweeps").empty());
     CHECK(doc.at("methods_in_turn").is_null());
+    CHECK(doc.at("warmup_rounds") == 1);
+    CHECK(doc.at("measured_rounds") == 2);
     const nlohmann::json& rows = doc.at("workloads");
     REQUIRE(rows.size() == 1);
     const nlohmann::json& row = rows[0];
@@ -141,10 +143,10 @@ TEST_CASE("bench: a --scene that does not load is refused before measuring", "[b
     CHECK_THAT(bad.err, Contains(broken.string() + ": line "));
     CHECK_THAT(bad.err, Contains("malformed JSON"));
     CHECK_THAT(bad.err, !Contains("workload"));
-    // The built-in subset and a user's scenes do not mix; nor does a bad option pass.
-    const auto both = bench("--quick --scene '" + broken.string() + "'", 20);
-    CHECK(both.status == 2);
-    CHECK_THAT(both.err, Contains("--quick excludes --scene"));
+    // With --quick too; nor does a bad option pass.
+    const auto quick = bench("--quick --scene '" + broken.string() + "'", 20);
+    CHECK(quick.status == 2);
+    CHECK_THAT(quick.err, Contains("malformed JSON"));
     const auto frames = bench("--frames 0", 20);
     CHECK(frames.status == 2);
     CHECK_THAT(frames.err, Contains("--frames"));
