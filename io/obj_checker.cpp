@@ -57,6 +57,8 @@ class ObjChecker {
             } else if (keyword == "f") {
                 face(rest);
                 lines_.faces.push_back(line_);
+            } else if (keyword == "mtllib") {
+                lines_.material_libraries.push_back(library_names(rest));
             }
         }
         return std::move(lines_);
@@ -88,6 +90,27 @@ class ObjChecker {
             if (std::abs(x) > limits::kMaxCoordinate)
                 fail(std::string(what) + " " + quote(token) + " is out of range (|x| > 1e15)");
         }
+    }
+
+    /// The names of an `mtllib` statement: tinyobjloader's split, at each space not escaped by a
+    /// backslash (a tab is part of a name).
+    static std::vector<std::string> library_names(std::string_view rest) {
+        std::vector<std::string> names(1);
+        bool escaped = false;
+        for (char c : rest.substr(rest.empty() ? 0 : 1)) { // the one blank after the keyword
+            if (escaped) {
+                escaped = false;
+            } else if (c == '\\') {
+                escaped = true;
+                continue;
+            } else if (c == ' ') {
+                if (!names.back().empty()) names.emplace_back();
+                continue;
+            }
+            names.back() += c;
+        }
+        if (names.back().empty()) names.pop_back();
+        return names;
     }
 
     /// Checks one index of a face corner against the count of what it refers to; OBJ indices

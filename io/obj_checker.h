@@ -14,6 +14,9 @@ namespace inkgrid {
 struct ObjLines {
     std::vector<int> faces; ///< line of face k, in file order
     long positions = 0, texcoords = 0, normals = 0;
+    /// The file names of each `mtllib` statement, split as tinyobjloader splits them (at spaces;
+    /// "\ " is a space in a name).
+    std::vector<std::vector<std::string>> material_libraries;
 };
 
 /// Checks every `v`, `vt`, `vn` and `f` statement of `text`: numbers plain, finite and within

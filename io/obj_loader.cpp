@@ -14,6 +14,7 @@
 #include <iterator>
 #include <map>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <streambuf>
 #include <string_view>
@@ -30,20 +31,50 @@ namespace {
 /// size (tinyobjloader would open "mtllib /dev/zero" and read it forever).
 class CheckedMtlReader : public tinyobj::MaterialReader {
   public:
-    /// `obj`: the OBJ file, which errors about the MTL files it names begin with.
-    CheckedMtlReader(std::string obj, std::filesystem::path folder)
-        : obj_(std::move(obj)), folder_(std::move(folder)) {}
+    /// `obj`: the OBJ file, which errors about the MTL files it names begin with; `libraries`:
+    /// the names of its `mtllib` statements (ObjLines::material_libraries).
+    CheckedMtlReader(std::string obj, std::filesystem::path folder,
+                     std::vector<std::vector<std::string>> libraries)
+        : obj_(std::move(obj)), folder_(std::move(folder)), libraries_(std::move(libraries)) {}
 
+    /// tinyobjloader calls this with each name of an `mtllib` statement until one loads, and
+    /// reads no more of them; an `mtllib` that names several files means them all, so the first
+    /// call for a statement reads every file it names.
     bool operator()(const std::string& name, std::vector<tinyobj::material_t>* materials,
                     std::map<std::string, int>* names, std::string* warning,
                     std::string* error) override {
+        const auto names_it = [&](const std::vector<std::string>& library) {
+            return std::find(library.begin(), library.end(), name) != library.end();
+        };
+        if (next_ < libraries_.size() && names_it(libraries_[next_])) {
+            bool any = false;
+            for (const std::string& file : libraries_[next_++])
+                any |= read_.count(file) > 0 || load(file, materials, names, warning, error);
+            return any;
+        }
+        if (next_ > 0 && (name.empty() || names_it(libraries_[next_ - 1])))
+            return false; // a later name of the statement just read, which was read with it
+        return load(name, materials, names, warning, error); // not as the strict pass split it
+    }
+
+    /// Why the first MTL file refused was refused. Kept for load_obj() to throw, since
+    /// tinyobjloader's frames are not for exceptions.
+    const std::optional<InputError>& failure() const { return failure_; }
+    /// The missing MTL files. Kept here: tinyobjloader passes on a reader's warnings only for
+    /// a statement none of whose files loads.
+    const std::vector<std::string>& warnings() const { return warnings_; }
+
+  private:
+    /// Reads one MTL file into `materials`; false if it is missing or refused.
+    bool load(const std::string& name, std::vector<tinyobj::material_t>* materials,
+              std::map<std::string, int>* names, std::string* warning, std::string* error) {
         const std::filesystem::path path = folder_ / name;
         const auto problem = input_file_problem(path, limits::kMaxObjFileBytes);
         if (problem && *problem == "no such file") {
             // A missing MTL file is only a warning: the mesh renders in the default material.
-            if (warning)
-                *warning += "Material file [ " + name +
-                            " ] not found in a path : " + folder_.string() + "\n";
+            warnings_.push_back("material file " + path.string() +
+                                ": no such file (its materials are drawn in the default "
+                                "material)");
             return false;
         }
         if (problem) {
@@ -64,20 +95,20 @@ class CheckedMtlReader : public tinyobj::MaterialReader {
         }
         std::istringstream in(std::move(text));
         tinyobj::LoadMtl(names, materials, &in, warning, error);
+        read_.insert(name);
         return true;
     }
 
-    /// Why the first MTL file refused was refused. Kept for load_obj() to throw, since
-    /// tinyobjloader's frames are not for exceptions.
-    const std::optional<InputError>& failure() const { return failure_; }
-
-  private:
     void fail(const InputError& error) {
         if (!failure_) failure_ = error;
     }
 
     std::string obj_;
     std::filesystem::path folder_;
+    std::vector<std::vector<std::string>> libraries_;
+    std::size_t next_ = 0;       ///< the next statement of libraries_ to read
+    std::set<std::string> read_; ///< the files read so far
+    std::vector<std::string> warnings_;
     std::optional<InputError> failure_;
 };
 
@@ -354,7 +385,7 @@ ObjMesh load_obj(const std::filesystem::path& path) {
     Mesh& mesh = out.mesh;
     std::string warning, error;
     ObjBuilder builder(file, lines, mesh, warning);
-    CheckedMtlReader mtl_reader(file, path.parent_path());
+    CheckedMtlReader mtl_reader(file, path.parent_path(), lines.material_libraries);
     TextStreamBuffer buffer(text);
     std::istream stream(&buffer);
     const bool parsed = tinyobj::LoadObjWithCallback(stream, ObjBuilder::callbacks(), &builder,
@@ -366,10 +397,13 @@ ObjMesh load_obj(const std::filesystem::path& path) {
         throw InputError(file, "", "cannot parse: " + error);
     }
 
+    for (const std::string& w : mtl_reader.warnings())
+        out.warnings.push_back(printable(file + ": " + w));
     {
         std::istringstream warnings(warning);
+        // tinyobjloader's own line after a missing MTL file says again what the reader said.
         for (std::string line; std::getline(warnings, line);)
-            if (!line.empty())
+            if (!line.empty() && !line.starts_with("Failed to load material file(s)"))
                 out.warnings.push_back(printable(file + ": " + line)); // names come from the file
     }
     for (const tinyobj::material_t& m : builder.materials()) {

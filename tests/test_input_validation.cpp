@@ -205,7 +205,31 @@ TEST_CASE("OBJ: MTL files are opened only when they are plain files, and checked
         kScratch.write("nomtl.obj", std::string("mtllib nowhere.mtl\n") + kTriangle + "f 1 2 3\n");
     const ObjMesh mesh = load_obj(path);
     REQUIRE_FALSE(mesh.warnings.empty());
-    CHECK_THAT(mesh.warnings[0], Contains("nowhere.mtl ] not found"));
+    REQUIRE(mesh.warnings.size() == 1);
+    CHECK_THAT(mesh.warnings[0],
+               Contains("nomtl.obj: material file ") &&
+                   Contains("nowhere.mtl: no such file (its materials are drawn in the default "
+                            "material)"));
+    // An mtllib of several files reads them all (tinyobjloader stops at the first that loads),
+    // a missing one among them with its warning.
+    kScratch.write("first.mtl", "newmtl a\nKd 1 0 0\n");
+    kScratch.write("second.mtl", "newmtl b\nKd 0 1 0\n");
+    const ObjMesh both = load_obj(
+        kScratch.write("both.obj", std::string("mtllib first.mtl gone.mtl second.mtl\n") +
+                                       kTriangle + "usemtl b\nf 1 2 3\nusemtl a\nf 1 2 3\n"));
+    REQUIRE(both.warnings.size() == 1);
+    CHECK_THAT(both.warnings[0], Contains("gone.mtl: no such file"));
+    REQUIRE(both.mesh.materials.size() == 2);
+    CHECK(both.materials[both.mesh.materials[0]].diffuse == glm::vec3(0, 1, 0));
+    CHECK(both.materials[both.mesh.materials[1]].diffuse == glm::vec3(1, 0, 0));
+    // A name with an escaped space is one name.
+    kScratch.write("with space.mtl", "newmtl s\nKd 0 0 1\n");
+    const ObjMesh spaced =
+        load_obj(kScratch.write("spaced.obj", std::string("mtllib with\\ space.mtl\n") + kTriangle +
+                                                  "usemtl s\nf 1 2 3\n"));
+    CHECK(spaced.warnings.empty());
+    REQUIRE_FALSE(spaced.materials.empty());
+    CHECK(spaced.materials[spaced.mesh.materials[0]].diffuse == glm::vec3(0, 0, 1));
 }
 
 TEST_CASE("textures: format list, budget from the header, missing ones magenta on request",
