@@ -5,7 +5,7 @@
 namespace inkgrid {
 
 namespace {
-constexpr std::array<AovInfo, 8> kAovs{{
+constexpr std::array<AovInfo, 9> kAovs{{
     {Aov::phong, "phong", 3, true, "the lit colour C_shd (Phong with cast shadows)"},
     {Aov::surface, "surface", 3, true,
      "the surface colour C_surf (diffuse colour or style colour)"},
@@ -17,6 +17,9 @@ constexpr std::array<AovInfo, 8> kAovs{{
      "world-space shading normal facing the camera; 0 where nothing is hit"},
     {Aov::object, "object", 3, true, "a colour per object; black where nothing is hit"},
     {Aov::outline, "outline", 1, false, "fraction of the pixel covered by outline ink, 0..1"},
+    {Aov::alpha, "alpha", 1, false,
+     "fraction of the pixel covered by the scene or its outline ink, 0..1: a mask that is 0 "
+     "where only the background shows, for compositing"},
 }};
 } // namespace
 

@@ -7,7 +7,7 @@
 
 namespace inkgrid {
 
-enum class Aov { phong, surface, ink, energy, depth, normal, object, outline };
+enum class Aov { phong, surface, ink, energy, depth, normal, object, outline, alpha };
 
 struct AovInfo {
     Aov aov;

@@ -83,6 +83,7 @@ int tile_side(const ImageSettings& image, const RenderOptions& options) {
 struct SampleValues {
     glm::vec3 phong{0.0f}, surface{0.0f}, normal{0.0f}, id_color{0.0f};
     float ink = 0.0f, energy = 0.0f, depth = 0.0f, outline = 0.0f;
+    float alpha = 0.0f; ///< 1 where the sample hit the scene, else the ink over the background
 };
 
 /// Whether a frame times each of its Embree calls, for RenderStats::trace_seconds.
@@ -390,6 +391,7 @@ class FrameRenderer {
                     if (aovs_.empty()) continue;
                     SampleValues v = sample_values(scratch, lane);
                     v.outline = line.coverage;
+                    v.alpha += (1.0f - v.alpha) * line.coverage;
                     accumulate_aovs(bx + lane % kBlockSize, by + lane / kBlockSize, v);
                 }
             for (int c = 0; c < 3; ++c)
@@ -1051,6 +1053,7 @@ class FrameRenderer {
         const LaneHits& h = scratch.lanes;
         v.normal = glm::vec3(h.normal[0][lane], h.normal[1][lane], h.normal[2][lane]);
         v.id_color = hit.object->id_color;
+        v.alpha = 1.0f;
         return v;
     }
 
@@ -1081,6 +1084,9 @@ class FrameRenderer {
                 break;
             case Aov::outline:
                 p[0] += v.outline;
+                break;
+            case Aov::alpha:
+                p[0] += v.alpha;
                 break;
             }
         }

@@ -255,6 +255,39 @@ TEST_CASE("a finely tessellated sphere has no line but its silhouette", "[outlin
     CHECK(sum(creased) > 2.0f * sum(outline));
 }
 
+TEST_CASE("the alpha AOV covers the scene and the ink outside it, and nothing else",
+          "[outline][render][aov]") {
+    // Without outlines, alpha is the sphere's coverage: its area in pixels, within the sampling
+    // error of 4 spp along its edge.
+    Scene plain = sphere_scene(48);
+    for (Style& style : plain.styles) style.outline.enabled = false;
+    const Image bare = *render_with(plain, {Aov::alpha}).aov(Aov::alpha);
+    const float radius_px = 60.0f / (std::tan(glm::radians(20.0f)) * std::sqrt(15.0f));
+    const float area = 3.14159265f * radius_px * radius_px;
+    INFO("alpha " << sum(bare) << ", disc " << area);
+    CHECK(sum(bare) == Approx(area).epsilon(0.01));
+    CHECK(bare.at(0, 0)[0] == 0.0f);
+    CHECK(bare.at(80, 60)[0] == 1.0f);
+
+    // With them, the ink beyond the silhouette counts too: alpha is at least the outline's
+    // coverage and at least the bare coverage everywhere, and it adds the ink that falls outside,
+    // half the line's, since a silhouette's line is centred on it (measured: 0.495).
+    const RenderResult inked = render_with(sphere_scene(48), {Aov::alpha, Aov::outline});
+    const Image& alpha = *inked.aov(Aov::alpha);
+    const Image& outline = *inked.aov(Aov::outline);
+    int below = 0, above_one = 0;
+    for (int y = 0; y < alpha.height; ++y)
+        for (int x = 0; x < alpha.width; ++x) {
+            const float a = alpha.at(x, y)[0];
+            below += a < outline.at(x, y)[0] - 1e-6f || a < bare.at(x, y)[0] - 1e-6f;
+            above_one += a > 1.0f + 1e-6f;
+        }
+    CHECK(below == 0);
+    CHECK(above_one == 0);
+    CHECK(sum(alpha) - sum(bare) == Approx(0.5f * sum(outline)).epsilon(0.1));
+    CHECK(alpha.at(0, 0)[0] == 0.0f);
+}
+
 TEST_CASE("line width matches the request at two resolutions, relative or in pixels",
           "[outline][render]") {
     // A wall's left edge, seen straight on, in front of the background: a vertical silhouette.
