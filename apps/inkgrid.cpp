@@ -200,8 +200,9 @@ int run_render(const RenderArgs& args, const InterruptHandler& interrupt) {
     LoadOptions load_options;
     load_options.missing_texture =
         args.missing_texture == "magenta" ? MissingTexture::magenta : MissingTexture::error;
-    LoadedScene loaded = args.scene.empty() ? load_default_scene(load_options)
-                                            : load_scene(args.scene, load_options);
+    LoadedScene loaded = args.scene.empty()  ? load_default_scene(load_options)
+                         : args.scene == "-" ? load_scene_from_standard_input(load_options)
+                                             : load_scene(args.scene, load_options);
     if (interrupt.signal()) throw Interrupted{interrupt.signal()};
     for (const std::string& warning : loaded.warnings)
         std::fprintf(stderr, "inkgrid: warning: %s\n", warning.c_str());
@@ -316,7 +317,9 @@ int main(int argc, char** argv) {
     CLI::App* render_cmd =
         app.add_subcommand("render", "Render a scene file (or the built-in kitchen) to an image");
     render_cmd
-        ->add_option("scene", args.scene, "Scene JSON file (default: the built-in kitchen scene)")
+        ->add_option("scene", args.scene,
+                     "Scene JSON file, or - for standard input (default: the built-in kitchen "
+                     "scene)")
         ->check(not_empty("an empty file name: give a scene file, or none for the built-in "
                           "kitchen"));
     render_cmd->add_option("-o,--output", args.output, "Output image: .png, .jpg, .tif or .exr")

@@ -9,6 +9,8 @@
 #include <limits>
 #include <system_error>
 
+#include <unistd.h>
+
 namespace inkgrid {
 
 std::optional<std::string> input_file_problem(const std::filesystem::path& path,
@@ -68,6 +70,24 @@ std::string read_input_file(const std::filesystem::path& path, std::uintmax_t ma
     if (in.bad()) throw InputError(file, "", "cannot read the file");
     text.resize(size);
     return text;
+}
+
+std::string read_standard_input(std::uintmax_t max_bytes) {
+    std::string text;
+    char buffer[1 << 16];
+    for (;;) {
+        const ssize_t n = ::read(STDIN_FILENO, buffer, sizeof buffer);
+        if (n == 0) return text;
+        if (n < 0) {
+            if (errno == EINTR) continue;
+            throw InputError(kStandardInputName, "",
+                             "cannot read: " + std::string(std::strerror(errno)));
+        }
+        text.append(buffer, std::size_t(n));
+        if (text.size() > max_bytes)
+            throw InputError(kStandardInputName, "",
+                             "too large: more than " + std::to_string(max_bytes) + " bytes");
+    }
 }
 
 } // namespace inkgrid

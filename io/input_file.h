@@ -19,4 +19,11 @@ std::optional<std::string> input_file_problem(const std::filesystem::path& path,
 /// something or the read fails.
 std::string read_input_file(const std::filesystem::path& path, std::uintmax_t max_bytes);
 
+/// The name standard input goes by in messages.
+inline constexpr const char* kStandardInputName = "<stdin>";
+
+/// All of standard input, to its end. Throws InputError naming kStandardInputName when it holds
+/// more than `max_bytes` bytes (read no further than one past) or cannot be read.
+std::string read_standard_input(std::uintmax_t max_bytes);
+
 } // namespace inkgrid

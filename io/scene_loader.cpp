@@ -482,6 +482,11 @@ LoadedScene parse_scene(std::string_view text, const std::string& file,
     return SceneReader(file, base_dir, options).read(root);
 }
 
+LoadedScene load_scene_from_standard_input(const LoadOptions& options) {
+    const std::string text = read_standard_input(limits::kMaxSceneFileBytes);
+    return parse_scene(text, kStandardInputName, "", options);
+}
+
 LoadedScene load_scene(const std::filesystem::path& path, const LoadOptions& options) {
     const std::string text = read_input_file(path, limits::kMaxSceneFileBytes);
     return parse_scene(text, path.string(), path.parent_path(), options);

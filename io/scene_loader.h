@@ -34,6 +34,10 @@ struct LoadOptions {
 /// Loads a scene file. Paths inside it are relative to its folder. Throws InputError.
 LoadedScene load_scene(const std::filesystem::path& path, const LoadOptions& options = {});
 
+/// Loads a scene from standard input, named kStandardInputName in messages. Paths inside it are
+/// relative to the current folder. Throws InputError.
+LoadedScene load_scene_from_standard_input(const LoadOptions& options = {});
+
 /// Parses scene JSON text. `file` names it in messages; `base_dir` resolves relative paths.
 LoadedScene parse_scene(std::string_view text, const std::string& file,
                         const std::filesystem::path& base_dir, const LoadOptions& options = {});

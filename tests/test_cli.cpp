@@ -217,6 +217,32 @@ TEST_CASE("bad input: exit status 2, one line naming the file and the problem, n
     }
 }
 
+TEST_CASE("a scene read from standard input renders as from its file", "[cli]") {
+    const auto dir = scratch("stdin");
+    std::filesystem::create_directories(dir);
+    write_file("stdin/tri.obj", "v -1 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    const auto scene = write_file("stdin/scene.json", R"({"objects": [{"type": "sphere"},
+        {"type": "mesh", "file": "tri.obj"}]})");
+    const auto from_file = dir / "from-file.png", piped = dir / "piped.png";
+    REQUIRE(run("render " + scene.string() + " --width 48 --spp 1 -q -o " + from_file.string())
+                .status == 0);
+    // Relative paths in it are relative to the current folder: here the scene's own.
+    const Run r =
+        inkgrid::test::run_program("cd " + dir.string() + " && cat scene.json | " + INKGRID_EXE,
+                                   "render - --width 48 --spp 1 -q -o piped.png");
+    INFO(r.err);
+    CHECK(r.status == 0);
+    CHECK(read_file(piped) == read_file(from_file));
+    const Run bad = inkgrid::test::run_program("echo '{\"objects\": [' | " INKGRID_EXE,
+                                               "render - -q -o " + (dir / "bad.png").string());
+    INFO(bad.err);
+    CHECK(bad.status == 2);
+    CHECK_THAT(bad.err, Contains("inkgrid: <stdin>: line 2, column 1: malformed JSON"));
+    CHECK(line_count(bad.err) == 1);
+    CHECK_FALSE(std::filesystem::exists(dir / "bad.png"));
+    std::filesystem::remove_all(dir);
+}
+
 TEST_CASE("two images named for one file are refused before rendering", "[cli][error]") {
     const auto dir = scratch("clash");
     std::filesystem::create_directories(dir);
