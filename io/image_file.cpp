@@ -1,6 +1,7 @@
 #include "io/image_file.h"
 
 #include "io/input_error.h"
+#include "io/input_file.h"
 #include "io/output_file.h"
 #include "io/srgb8.h"
 #include "io/texture_file.h"
@@ -32,13 +33,6 @@ struct Format {
     bool integer; ///< stores integers: colours are sRGB-encoded, data clamped to 0..1
 };
 
-std::string lower_extension(const std::filesystem::path& path) {
-    std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return char(std::tolower(c)); });
-    return ext;
-}
-
 Format format_of(const std::filesystem::path& path) {
     const std::string ext = lower_extension(path);
     if (ext == ".png") return {"png", OIIO::TypeDesc::UINT8, OIIO::TypeDesc::UINT8, true};
@@ -60,11 +54,10 @@ void check_output_path(const std::filesystem::path& path) {
 
 namespace {
 
-/// `image` as the file format `path` names it, ready for OpenImageIO to write; 8-bit sRGB codes
-/// are kept in `codes`, which must outlive the result. Throws InputError.
-OIIO::ImageBuf encode_image(const std::filesystem::path& path, const Image& image, ImageKind kind,
-                            std::vector<std::uint8_t>& codes) {
-    const Format format = format_of(path);
+/// `image` in `format`, the one `path` names, ready for OpenImageIO to write; 8-bit sRGB codes
+/// are kept in `codes`, which must outlive the result. Throws InputError naming `path`.
+OIIO::ImageBuf encode_image(const std::filesystem::path& path, const Format& format,
+                            const Image& image, ImageKind kind, std::vector<std::uint8_t>& codes) {
     const OIIO::ImageSpec spec(image.width, image.height, image.channels, OIIO::TypeDesc::FLOAT);
     OIIO::ImageBuf linear(spec, const_cast<float*>(image.pixels.data()));
     OIIO::ImageBuf encoded;
@@ -109,7 +102,7 @@ void add_image(FileBatch& batch, const std::filesystem::path& path, const Image&
                ImageKind kind) {
     const Format format = format_of(path);
     std::vector<std::uint8_t> codes; // the pixels of `encoded` when it holds 8-bit sRGB
-    OIIO::ImageBuf encoded = encode_image(path, image, kind, codes);
+    OIIO::ImageBuf encoded = encode_image(path, format, image, kind, codes);
     const OIIO::TypeDesc type = kind == ImageKind::color ? format.color_type : format.data_type;
     const auto error_of = [&] {
         const std::string error = encoded.geterror();

@@ -3,6 +3,7 @@
 #include "io/input_error.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -70,6 +71,13 @@ std::string read_input_file(const std::filesystem::path& path, std::uintmax_t ma
     if (in.bad()) throw InputError(file, "", "cannot read the file");
     text.resize(size);
     return text;
+}
+
+std::string lower_extension(const std::filesystem::path& path) {
+    std::string ext = path.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return char(std::tolower(c)); });
+    return ext;
 }
 
 std::string read_standard_input(std::uintmax_t max_bytes) {

@@ -19,6 +19,10 @@ std::optional<std::string> input_file_problem(const std::filesystem::path& path,
 /// something or the read fails.
 std::string read_input_file(const std::filesystem::path& path, std::uintmax_t max_bytes);
 
+/// The extension of `path` in lower case, with its dot (".png"), or empty: what the readers and
+/// writers choose a format by.
+std::string lower_extension(const std::filesystem::path& path);
+
 /// The name standard input goes by in messages.
 inline constexpr const char* kStandardInputName = "<stdin>";
 

@@ -6,11 +6,25 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
+#include <optional>
 #include <utility>
 
 namespace inkgrid {
 
 namespace {
+
+/// `token` as a plain decimal number (an optional sign, no trailing text), infinity when it is
+/// out of the range of a double, or nothing when it is not a number.
+std::optional<double> plain_number(std::string_view token) {
+    const std::string_view digits = !token.empty() && token[0] == '+' ? token.substr(1) : token;
+    double x = 0;
+    const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), x);
+    if (error == std::errc::invalid_argument || end != digits.data() + digits.size())
+        return std::nullopt;
+    if (error == std::errc::result_out_of_range) return std::numeric_limits<double>::infinity();
+    return x;
+}
 
 /// Splits off the next whitespace-separated token of `rest`.
 std::string_view next_token(std::string_view& rest) {
@@ -79,15 +93,10 @@ class ObjChecker {
                 if (count < required) fail(too_few);
                 return;
             }
-            const std::string_view digits = token[0] == '+' ? token.substr(1) : token;
-            double x = 0;
-            const auto [end, error] =
-                std::from_chars(digits.data(), digits.data() + digits.size(), x);
-            if (error == std::errc::invalid_argument || end != digits.data() + digits.size())
-                fail(std::string(what) + " " + quote(token) + " is not a number");
-            if (error == std::errc::result_out_of_range || !std::isfinite(x))
-                fail(std::string(what) + " " + quote(token) + " is not finite");
-            if (std::abs(x) > limits::kMaxCoordinate)
+            const std::optional<double> x = plain_number(token);
+            if (!x) fail(std::string(what) + " " + quote(token) + " is not a number");
+            if (!std::isfinite(*x)) fail(std::string(what) + " " + quote(token) + " is not finite");
+            if (std::abs(*x) > limits::kMaxCoordinate)
                 fail(std::string(what) + " " + quote(token) + " is out of range (|x| > 1e15)");
         }
     }
@@ -161,14 +170,6 @@ class ObjChecker {
     ObjLines lines_;
 };
 
-/// Whether `token` is a plain finite number, as the OBJ pass reads them.
-bool plain_number(std::string_view token) {
-    const std::string_view digits = !token.empty() && token[0] == '+' ? token.substr(1) : token;
-    double x = 0;
-    const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), x);
-    return error == std::errc() && end == digits.data() + digits.size() && std::isfinite(x);
-}
-
 } // namespace
 
 ObjLines check_obj(const std::string& file, std::string_view text) {
@@ -199,7 +200,7 @@ std::string check_mtl(const std::string& file, std::string_view text) {
         if (count == 0 || (colour ? count == 2 || count > 3 : count > 1))
             throw InputError(file, place, std::string(keyword) + " needs " + expected);
         for (int i = 0; i < count; ++i)
-            if (!plain_number(values[i]))
+            if (const auto x = plain_number(values[i]); !x || !std::isfinite(*x))
                 throw InputError(file, place,
                                  std::string(keyword) + " " + quote(values[i]) +
                                      " is not a finite number");

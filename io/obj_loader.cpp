@@ -6,12 +6,9 @@
 #include "io/obj_checker.h"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <exception>
-#include <fstream>
 #include <istream>
-#include <iterator>
 #include <map>
 #include <optional>
 #include <set>
@@ -81,14 +78,9 @@ class CheckedMtlReader : public tinyobj::MaterialReader {
             fail(InputError(obj_, "", "material file " + path.string() + ": " + *problem));
             return false;
         }
-        std::ifstream file(path, std::ios::binary);
-        std::string text(std::istreambuf_iterator<char>(file), {});
-        if (file.bad()) {
-            fail(InputError(obj_, "", "material file " + path.string() + ": cannot read it"));
-            return false;
-        }
+        std::string text;
         try {
-            text = check_mtl(path.string(), text);
+            text = check_mtl(path.string(), read_input_file(path, limits::kMaxObjFileBytes));
         } catch (const InputError& e) {
             fail(e);
             return false;
@@ -368,15 +360,15 @@ std::vector<glm::vec3> smooth_normals(const Mesh& mesh) {
 
 ObjMesh load_obj(const std::filesystem::path& path) {
     const std::string file = path.string();
-    // A PLY or STL file would parse as an OBJ of no statements, and be called empty.
-    if (const auto problem = input_file_problem(path, limits::kMaxObjFileBytes))
-        throw InputError(file, "", *problem);
-    std::string extension = path.extension().string();
-    for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
-    if (extension != ".obj")
+    // A PLY or STL file would parse as an OBJ of no statements, and be called empty. A file that
+    // is missing or no file at all is named as that first.
+    if (lower_extension(path) != ".obj") {
+        if (const auto problem = input_file_problem(path, limits::kMaxObjFileBytes))
+            throw InputError(file, "", *problem);
         throw InputError(file, "",
                          "unsupported mesh format \"" + path.extension().string() +
                              "\" (meshes are Wavefront OBJ files, named .obj)");
+    }
     // One read: both passes see the same bytes, and tinyobjloader never opens the path itself.
     const std::string text = read_input_file(path, limits::kMaxObjFileBytes);
     const ObjLines lines = check_obj(file, text);
