@@ -14,7 +14,9 @@
 #include "renderer/cancelled.h"
 #include "renderer/memory_budget.h"
 #include "renderer/render.h"
+#include "renderer/transparent.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -66,6 +68,7 @@ struct RenderArgs {
     bool quiet = false;
     std::string max_memory; ///< empty: default_memory_limit()
     bool partial = false;
+    bool transparent = false;
 };
 
 struct AovOutput {
@@ -84,10 +87,13 @@ ImageKind kind_of(Aov aov) {
     }
 }
 
-/// The render's images, the beauty and each AOV, to be written together.
+/// The render's images, the beauty (or `transparent`, its RGBA without the background) and each
+/// AOV, to be written together.
 std::vector<ImageToWrite> images_of(const std::filesystem::path& output, const RenderResult& result,
-                                    const std::vector<AovOutput>& aovs) {
-    std::vector<ImageToWrite> images{{output, &result.beauty, ImageKind::color}};
+                                    const Image* transparent, const std::vector<AovOutput>& aovs) {
+    std::vector<ImageToWrite> images{transparent
+                                         ? ImageToWrite{output, transparent, ImageKind::color_alpha}
+                                         : ImageToWrite{output, &result.beauty, ImageKind::color}};
     for (const AovOutput& a : aovs) images.push_back({a.path, result.aov(a.aov), kind_of(a.aov)});
     return images;
 }
@@ -211,7 +217,7 @@ int run_render(const RenderArgs& args, const InterruptHandler& interrupt) {
 
     const std::filesystem::path output = args.output;
     const std::vector<AovOutput> aov_outputs = parse_aov_args(args.aovs);
-    check_output_path(output);
+    check_output_path(output, args.transparent);
     for (const AovOutput& a : aov_outputs) check_output_path(a.path);
     check_outputs_distinct(output, aov_outputs);
 
@@ -227,6 +233,15 @@ int run_render(const RenderArgs& args, const InterruptHandler& interrupt) {
     options.cancel = &interrupt.flag();
     options.memory = &memory;
     for (const AovOutput& a : aov_outputs) options.aovs.push_back(a.aov);
+    // The transparent image is made from the beauty and the alpha AOV, rendered for it if the
+    // user did not ask for it; it is reserved before rendering, so that it cannot fail after.
+    if (args.transparent && std::ranges::find(options.aovs, Aov::alpha) == options.aovs.end())
+        options.aovs.push_back(Aov::alpha);
+    const std::size_t rgba_bytes =
+        args.transparent
+            ? std::size_t(scene.image.width) * std::size_t(scene.image.height) * 4 * sizeof(float)
+            : 0;
+    MemoryReservation rgba_memory(&memory, rgba_bytes, "the transparent image");
 
     ProgressPrinter printer(progress, args.quiet);
     RenderResult result;
@@ -242,11 +257,16 @@ int run_render(const RenderArgs& args, const InterruptHandler& interrupt) {
                      "after the objects' transforms, or out of range)\n",
                      n, n == 1 ? "" : "s");
 
+    Image transparent;
+    if (args.transparent)
+        transparent = transparent_image(result.beauty, *result.aov(Aov::alpha), scene.background);
+    const Image* rgba = args.transparent ? &transparent : nullptr;
+
     if (!result.complete) {
         // Without --partial nothing is written: a file under the output name would pass for a
         // finished render.
         if (args.partial) {
-            write_images(images_of(output, result, aov_outputs));
+            write_images(images_of(output, result, rgba, aov_outputs));
             std::fprintf(stderr, "inkgrid: interrupted by %s: the finished tiles are in %s\n",
                          signal_name(interrupt.signal()), output.string().c_str());
             return 128 + interrupt.signal();
@@ -254,7 +274,7 @@ int run_render(const RenderArgs& args, const InterruptHandler& interrupt) {
         throw Interrupted{interrupt.signal()};
     }
 
-    write_images(images_of(output, result, aov_outputs));
+    write_images(images_of(output, result, rgba, aov_outputs));
     // Where the image went: from another folder, 'inkgrid.sh render' writes it to that one.
     const std::size_t n = aov_outputs.size();
     const std::string also =
@@ -359,6 +379,9 @@ int main(int argc, char** argv) {
                          format_bytes(default_memory_limit()) + " here)")
         ->check(not_empty("an empty value: give a size such as 2G or 512M, or leave the option "
                           "out"));
+    render_cmd->add_flag("--transparent", args.transparent,
+                         "Write the image with an alpha channel and without the scene's "
+                         "background, for compositing (.png, .tif or .exr)");
     render_cmd->add_flag("--partial", args.partial,
                          "When interrupted (SIGINT, SIGTERM), write the finished tiles to the "
                          "output anyway (unfinished ones black)");

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <string>
@@ -31,28 +32,52 @@ struct Format {
     const char* name; ///< OpenImageIO's format name
     OIIO::TypeDesc color_type, data_type;
     bool integer; ///< stores integers: colours are sRGB-encoded, data clamped to 0..1
+    bool alpha;   ///< can store an alpha channel
 };
 
 Format format_of(const std::filesystem::path& path) {
     const std::string ext = lower_extension(path);
-    if (ext == ".png") return {"png", OIIO::TypeDesc::UINT8, OIIO::TypeDesc::UINT8, true};
+    if (ext == ".png") return {"png", OIIO::TypeDesc::UINT8, OIIO::TypeDesc::UINT8, true, true};
     if (ext == ".jpg" || ext == ".jpeg")
-        return {"jpeg", OIIO::TypeDesc::UINT8, OIIO::TypeDesc::UINT8, true};
+        return {"jpeg", OIIO::TypeDesc::UINT8, OIIO::TypeDesc::UINT8, true, false};
     if (ext == ".tif" || ext == ".tiff")
-        return {"tiff", OIIO::TypeDesc::UINT16, OIIO::TypeDesc::UINT16, true};
-    if (ext == ".exr") return {"openexr", OIIO::TypeDesc::HALF, OIIO::TypeDesc::FLOAT, false};
+        return {"tiff", OIIO::TypeDesc::UINT16, OIIO::TypeDesc::UINT16, true, true};
+    if (ext == ".exr") return {"openexr", OIIO::TypeDesc::HALF, OIIO::TypeDesc::FLOAT, false, true};
     throw InputError(path.string(), "",
                      "unsupported image format \"" + ext + "\" (use .png, .jpg, .tif or .exr)");
 }
 
+/// Throws InputError naming `path` unless `format` can store an alpha channel.
+void require_alpha(const std::filesystem::path& path, const Format& format) {
+    if (!format.alpha)
+        throw InputError(path.string(), "",
+                         "JPEG has no alpha channel: write a transparent image as .png, .tif "
+                         "or .exr");
+}
+
 } // namespace
 
-void check_output_path(const std::filesystem::path& path) {
+void check_output_path(const std::filesystem::path& path, bool with_alpha) {
     check_writable_file(path);
-    format_of(path);
+    const Format format = format_of(path);
+    if (with_alpha) require_alpha(path, format);
 }
 
 namespace {
+
+/// A premultiplied RGBA image (ImageKind::color_alpha) with its colours divided by their alpha,
+/// as PNG and TIFF files hold them; 0 where the alpha is.
+Image unpremultiplied(const Image& image) {
+    Image straight = image;
+    for (std::size_t i = 0; i < straight.pixels.size(); i += 4) {
+        const float a = straight.pixels[i + 3];
+        for (int c = 0; c < 3; ++c) {
+            float& v = straight.pixels[i + std::size_t(c)];
+            v = a > 0.0f ? v / a : 0.0f;
+        }
+    }
+    return straight;
+}
 
 /// `image` in `format`, the one `path` names, ready for OpenImageIO to write; 8-bit sRGB codes
 /// are kept in `codes`, which must outlive the result. Throws InputError naming `path`.
@@ -61,7 +86,38 @@ OIIO::ImageBuf encode_image(const std::filesystem::path& path, const Format& for
     const OIIO::ImageSpec spec(image.width, image.height, image.channels, OIIO::TypeDesc::FLOAT);
     OIIO::ImageBuf linear(spec, const_cast<float*>(image.pixels.data()));
     OIIO::ImageBuf encoded;
-    if (format.integer && kind == ImageKind::color && format.color_type == OIIO::TypeDesc::UINT8) {
+    if (kind == ImageKind::color_alpha) {
+        require_alpha(path, format);
+        if (image.channels != 4)
+            throw InputError(path.string(), "",
+                             "cannot encode: a transparent image has 4 channels");
+    }
+    if (format.integer && kind == ImageKind::color_alpha) {
+        // PNG and TIFF readers expect unassociated alpha. The colours are divided by it here,
+        // in linear light and before rounding: OpenImageIO's writers would divide the encoded
+        // integers, which is wrong for sRGB codes and coarse where the alpha is faint.
+        const Image straight = unpremultiplied(image);
+        OIIO::ImageSpec spec_out(image.width, image.height, 4, format.color_type);
+        spec_out.attribute("oiio:UnassociatedAlpha", 1);
+        spec_out.attribute("oiio:ColorSpace", "sRGB");
+        if (format.color_type == OIIO::TypeDesc::UINT8) {
+            codes.resize(straight.pixels.size());
+            const Srgb8Encoder& encoder = srgb8_encoder();
+            for (std::size_t i = 0; i < codes.size(); ++i) {
+                const float v = straight.pixels[i];
+                codes[i] = i % 4 == 3 ? std::uint8_t(std::lround(std::clamp(v, 0.0f, 1.0f) * 255))
+                                      : encoder(v);
+            }
+            encoded.reset(spec_out, codes.data());
+        } else {
+            const OIIO::ImageBuf straight_buf(spec, const_cast<float*>(straight.pixels.data()));
+            OIIO::ImageBuf srgb;
+            OIIO::ImageBufAlgo::colorconvert(srgb, straight_buf, "linear", "sRGB", false);
+            encoded.reset(spec_out);
+            encoded.copy_pixels(srgb);
+        }
+    } else if (format.integer && kind == ImageKind::color &&
+               format.color_type == OIIO::TypeDesc::UINT8) {
         // Encoded here rather than by colorconvert(), which approximates pow() for every channel
         // (a code in 2,000 comes out one too low or high) and leaves floats that the writer then
         // rounds in another pass: exact, in a tenth of the time (srgb8.h).
@@ -78,7 +134,8 @@ OIIO::ImageBuf encode_image(const std::filesystem::path& path, const Format& for
         const auto stats = OIIO::ImageBufAlgo::computePixelStats(linear);
         const float largest = stats.max.empty() ? 0.0f : stats.max[0];
         encoded = OIIO::ImageBufAlgo::mul(linear, largest > 0 ? 1.0f / largest : 1.0f);
-    } else if (format.color_type == OIIO::TypeDesc::HALF && kind == ImageKind::color) {
+    } else if (format.color_type == OIIO::TypeDesc::HALF &&
+               (kind == ImageKind::color || kind == ImageKind::color_alpha)) {
         // A colour past the largest half float (a light of intensity 1e5 on a white wall) would
         // be stored as infinity, which poisons every filter and composite downstream.
         encoded = OIIO::ImageBufAlgo::clamp(linear, -kLargestHalf, kLargestHalf);
@@ -103,7 +160,8 @@ void add_image(FileBatch& batch, const std::filesystem::path& path, const Image&
     const Format format = format_of(path);
     std::vector<std::uint8_t> codes; // the pixels of `encoded` when it holds 8-bit sRGB
     OIIO::ImageBuf encoded = encode_image(path, format, image, kind, codes);
-    const OIIO::TypeDesc type = kind == ImageKind::color ? format.color_type : format.data_type;
+    const bool color = kind == ImageKind::color || kind == ImageKind::color_alpha;
+    const OIIO::TypeDesc type = color ? format.color_type : format.data_type;
     const auto error_of = [&] {
         const std::string error = encoded.geterror();
         return error.empty() ? std::string("unknown error") : error;

@@ -15,11 +15,16 @@ enum class ImageKind {
     data,   ///< 0..1 values stored as they are (float in .exr)
     normal, ///< -1..1 vectors: stored as 0.5 n + 0.5 in integer files
     depth,  ///< distances: divided by the largest in integer files
+    /// linear RGB premultiplied by the fourth channel, its coverage (transparent_image()):
+    /// unassociated alpha and sRGB-encoded colour in .png/.tif, premultiplied half floats in
+    /// .exr, as each format's readers expect; .jpg has no alpha channel and is refused
+    color_alpha,
 };
 
 /// Throws InputError unless `path` has a supported extension (.png .jpg .jpeg .tif .tiff .exr)
-/// and its folder exists and is writable. Call before a long render.
-void check_output_path(const std::filesystem::path& path);
+/// and its folder exists and is writable. Call before a long render. `with_alpha`: the image
+/// will be ImageKind::color_alpha, which a .jpg cannot hold.
+void check_output_path(const std::filesystem::path& path, bool with_alpha = false);
 
 /// Writes `image` to `path` (format from the extension) via a temporary file in the same folder
 /// that is renamed into place. Throws InputError (WriteError when the file system fails).

@@ -243,6 +243,58 @@ TEST_CASE("a scene read from standard input renders as from its file", "[cli]") 
     std::filesystem::remove_all(dir);
 }
 
+TEST_CASE("render --transparent writes RGBA without the background, and JPEG is refused",
+          "[cli][transparent]") {
+    const auto dir = scratch("transparent");
+    std::filesystem::create_directories(dir);
+    const auto scene = write_file("transparent/scene.json", R"({
+        "background": [0.2, 0.5, 0.9], "outline": { "width": 2, "units": "pixels" },
+        "objects": [{"type": "sphere"}]})");
+    const std::string render = "render " + scene.string() + " --width 64 -q ";
+    const auto opaque = dir / "opaque.exr", rgba = dir / "rgba.exr", alpha = dir / "alpha.exr";
+    REQUIRE(run(render + "-o " + opaque.string()).status == 0);
+    // Asking for the alpha AOV as well renders it once, for both.
+    const Run r =
+        run(render + "--transparent -o " + rgba.string() + " --aov alpha=" + alpha.string());
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    const OIIO::ImageBuf image(opaque.string()), transparent(rgba.string()), mask(alpha.string());
+    REQUIRE(transparent.spec().nchannels == 4);
+    REQUIRE(transparent.spec().channel_name(3) == "A");
+    // Over the scene's background it is the opaque render (to half-float precision), and its
+    // alpha is the AOV's.
+    OIIO::ImageBuf sky(
+        OIIO::ImageSpec(image.spec().width, image.spec().height, 4, OIIO::TypeDesc::FLOAT));
+    OIIO::ImageBufAlgo::fill(sky, {0.2f, 0.5f, 0.9f, 1.0f});
+    const OIIO::ImageBuf over = OIIO::ImageBufAlgo::over(transparent, sky);
+    const auto colour = OIIO::ImageBufAlgo::compare(
+        OIIO::ImageBufAlgo::channels(over, 3, {0, 1, 2}), image, 2e-3f, 2e-3f);
+    CHECK(colour.maxerror < 2e-3);
+    const auto coverage = OIIO::ImageBufAlgo::compare(
+        OIIO::ImageBufAlgo::channels(transparent, 1, {3}), mask, 1e-3f, 1e-3f);
+    CHECK(coverage.maxerror < 1e-3);
+    float corner[4];
+    transparent.getpixel(0, 0, corner);
+    CHECK(corner[3] == 0.0f);
+    CHECK(corner[2] == 0.0f); // the sky's blue is gone
+
+    // PNG and TIFF have the alpha channel too; JPEG cannot, and nothing is rendered.
+    for (const char* name : {"rgba.png", "rgba.tif"}) {
+        const Run ok = run(render + "--transparent -o " + (dir / name).string());
+        INFO(ok.err);
+        CHECK(ok.status == 0);
+        CHECK(OIIO::ImageBuf((dir / name).string()).spec().nchannels == 4);
+    }
+    const auto jpg = dir / "rgba.jpg";
+    const Run refused = run(render + "--transparent -o " + jpg.string());
+    CHECK(refused.status == 2);
+    CHECK(refused.err == "inkgrid: " + jpg.string() +
+                             ": JPEG has no alpha channel: write a transparent image as .png, "
+                             ".tif or .exr\n");
+    CHECK_FALSE(std::filesystem::exists(jpg));
+    std::filesystem::remove_all(dir);
+}
+
 TEST_CASE("two images named for one file are refused before rendering", "[cli][error]") {
     const auto dir = scratch("clash");
     std::filesystem::create_directories(dir);

@@ -156,3 +156,73 @@ TEST_CASE("bad output paths are refused before anything is written", "[image][er
                Contains("missing.png: cannot read"));
     CHECK(std::filesystem::file_size(good) == size);
 }
+
+namespace {
+/// A file's pixels as stored, with their alpha left unassociated (OpenImageIO would otherwise
+/// multiply PNG and TIFF colours by it on reading).
+std::vector<float> stored_unassociated(const std::filesystem::path& path, OIIO::ImageSpec* spec) {
+    OIIO::ImageSpec config;
+    config.attribute("oiio:UnassociatedAlpha", 1);
+    OIIO::ImageBuf file(path.string(), 0, 0, nullptr, &config);
+    REQUIRE(file.read(0, 0, true, OIIO::TypeDesc::FLOAT));
+    *spec = file.nativespec();
+    std::vector<float> values(std::size_t(spec->image_pixels()) * std::size_t(spec->nchannels));
+    REQUIRE(file.get_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, values.data()));
+    return values;
+}
+} // namespace
+
+TEST_CASE("a transparent image: unassociated sRGB in PNG and TIFF, premultiplied in EXR",
+          "[image][transparent]") {
+    // Premultiplied RGBA: nothing; a quarter-covered pixel of colour (0.4, 0.2, 0.1); an opaque
+    // one.
+    Image rgba(3, 1, 4);
+    rgba.pixels = {0, 0, 0, 0, 0.1f, 0.05f, 0.025f, 0.25f, 0.5f, 0.25f, 0.75f, 1};
+    const float straight[3][3] = {{0, 0, 0}, {0.4f, 0.2f, 0.1f}, {0.5f, 0.25f, 0.75f}};
+    const float alpha[3] = {0, 0.25f, 1};
+
+    const auto png = scratch("rgba.png");
+    write_image(png, rgba, ImageKind::color_alpha);
+    OIIO::ImageSpec spec;
+    std::vector<float> stored = stored_unassociated(png, &spec);
+    REQUIRE(spec.nchannels == 4);
+    REQUIRE(spec.alpha_channel == 3);
+    const Srgb8Encoder& encode = srgb8_encoder();
+    for (int i = 0; i < 3; ++i) {
+        INFO("pixel " << i);
+        for (int c = 0; c < 3; ++c)
+            CHECK(std::lround(stored[std::size_t(4 * i + c)] * 255) == encode(straight[i][c]));
+        CHECK(std::lround(stored[std::size_t(4 * i + 3)] * 255) == std::lround(alpha[i] * 255));
+    }
+
+    const auto tif = scratch("rgba.tif");
+    write_image(tif, rgba, ImageKind::color_alpha);
+    stored = stored_unassociated(tif, &spec);
+    REQUIRE(spec.nchannels == 4);
+    CHECK(spec.format == OIIO::TypeDesc::UINT16);
+    CHECK(spec.get_int_attribute("oiio:UnassociatedAlpha") == 1);
+    for (int i = 0; i < 3; ++i) {
+        INFO("pixel " << i);
+        for (int c = 0; c < 3; ++c)
+            CHECK(stored[std::size_t(4 * i + c)] ==
+                  Approx(linear_to_srgb(straight[i][c])).margin(2.0 / 65535));
+        CHECK(stored[std::size_t(4 * i + 3)] == Approx(alpha[i]).margin(1.0 / 65535));
+    }
+
+    const auto exr = scratch("rgba.exr");
+    write_image(exr, rgba, ImageKind::color_alpha);
+    const Image back = read_image(exr);
+    REQUIRE(back.channels == 4);
+    for (std::size_t i = 0; i < rgba.pixels.size(); ++i)
+        CHECK(back.pixels[i] == Approx(rgba.pixels[i]).epsilon(1e-3)); // half floats
+
+    // JPEG has no alpha: refused before a render, and by the writer.
+    const auto jpg = scratch("rgba.jpg");
+    std::filesystem::remove(jpg);
+    CHECK_NOTHROW(check_output_path(jpg));
+    CHECK_THAT(error_of([&] { check_output_path(jpg, true); }),
+               Contains("rgba.jpg: JPEG has no alpha channel"));
+    CHECK_THAT(error_of([&] { write_image(jpg, rgba, ImageKind::color_alpha); }),
+               Contains("JPEG has no alpha channel"));
+    CHECK_FALSE(std::filesystem::exists(jpg));
+}

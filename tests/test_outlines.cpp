@@ -6,6 +6,7 @@
 #include "io/scene_loader.h"
 #include "renderer/outline.h"
 #include "renderer/outline_tracer.h"
+#include "renderer/transparent.h"
 
 #include <algorithm>
 #include <array>
@@ -286,6 +287,38 @@ TEST_CASE("the alpha AOV covers the scene and the ink outside it, and nothing el
     CHECK(above_one == 0);
     CHECK(sum(alpha) - sum(bare) == Approx(0.5f * sum(outline)).epsilon(0.1));
     CHECK(alpha.at(0, 0)[0] == 0.0f);
+}
+
+TEST_CASE("the transparent image over another background is the render with that background",
+          "[outline][render][aov][transparent]") {
+    // Every sample is linear in the background, so taking it out with the alpha AOV and putting
+    // another in its place must give what rendering with the other gives: along the silhouette,
+    // in the ink beyond it, and in the open background alike. A red ink shows the line's colour
+    // is kept.
+    Scene scene = sphere_scene(48);
+    for (Style& style : scene.styles) style.outline.color = glm::vec3(0.8f, 0.1f, 0.1f);
+    Scene other = scene;
+    scene.background = glm::vec3(0.2f, 0.5f, 0.9f);
+    other.background = glm::vec3(1.0f, 0.9f, 0.0f);
+    const RenderResult first = render_with(scene, {Aov::alpha});
+    const Image rgba = transparent_image(first.beauty, *first.aov(Aov::alpha), scene.background);
+    const Image expected = render_with(other, {}).beauty;
+    REQUIRE(rgba.channels == 4);
+    Image composite(rgba.width, rgba.height, 3);
+    int edge = 0; // pixels partly covered, where the test has something to check
+    for (int y = 0; y < rgba.height; ++y)
+        for (int x = 0; x < rgba.width; ++x) {
+            const float* p = rgba.at(x, y);
+            edge += p[3] > 0.0f && p[3] < 1.0f;
+            for (int c = 0; c < 3; ++c)
+                composite.at(x, y)[c] = p[c] + (1.0f - p[3]) * other.background[c];
+        }
+    CHECK(edge > 300);
+    CHECK(max_abs_difference(composite, expected) < 1e-5f);
+    // Where only the background shows, nothing is left.
+    for (int c = 0; c < 4; ++c) CHECK(rgba.at(0, 0)[c] == 0.0f);
+    CHECK_THROWS_AS(transparent_image(first.beauty, first.beauty, scene.background),
+                    std::invalid_argument);
 }
 
 TEST_CASE("line width matches the request at two resolutions, relative or in pixels",
