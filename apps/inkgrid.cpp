@@ -7,6 +7,7 @@
 #include "io/image_file.h"
 #include "io/input_error.h"
 #include "io/input_limits.h"
+#include "io/model_scene.h"
 #include "io/output_file.h"
 #include "io/printable_text.h"
 #include "io/scene_loader.h"
@@ -206,14 +207,17 @@ int run_render(const RenderArgs& args, const InterruptHandler& interrupt) {
     LoadOptions load_options;
     load_options.missing_texture =
         args.missing_texture == "magenta" ? MissingTexture::magenta : MissingTexture::error;
-    LoadedScene loaded = args.scene.empty()  ? load_default_scene(load_options)
-                         : args.scene == "-" ? load_scene_from_standard_input(load_options)
-                                             : load_scene(args.scene, load_options);
+    LoadedScene loaded = args.scene.empty()          ? load_default_scene(load_options)
+                         : args.scene == "-"         ? load_scene_from_standard_input(load_options)
+                         : is_model_file(args.scene) ? load_model_scene(args.scene, load_options)
+                                                     : load_scene(args.scene, load_options);
     if (interrupt.signal()) throw Interrupted{interrupt.signal()};
     for (const std::string& warning : loaded.warnings)
         std::fprintf(stderr, "inkgrid: warning: %s\n", warning.c_str());
     Scene& scene = loaded.scene;
     apply_overrides(scene, args);
+    if (!args.scene.empty() && args.scene != "-" && is_model_file(args.scene))
+        frame_model(scene); // for the picture's shape, if --width and --height changed it
 
     const std::filesystem::path output = args.output;
     const std::vector<AovOutput> aov_outputs = parse_aov_args(args.aovs);
@@ -338,8 +342,8 @@ int main(int argc, char** argv) {
         app.add_subcommand("render", "Render a scene file (or the built-in kitchen) to an image");
     render_cmd
         ->add_option("scene", args.scene,
-                     "Scene JSON file, or - for standard input (default: the built-in kitchen "
-                     "scene)")
+                     "Scene JSON file, a model (.obj) to render alone, framed on a floor, or - "
+                     "for a scene on standard input (default: the built-in kitchen scene)")
         ->check(not_empty("an empty file name: give a scene file, or none for the built-in "
                           "kitchen"));
     render_cmd->add_option("-o,--output", args.output, "Output image: .png, .jpg, .tif or .exr")

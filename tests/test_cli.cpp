@@ -194,6 +194,10 @@ TEST_CASE("bad input: exit status 2, one line naming the file and the problem, n
          "scene.json' renders a scene file)"},
         {"", "render -o out.webpx", "unsupported image format"},
         {"", "render -o /no/such/folder/out.png", "folder /no/such/folder does not exist"},
+        // A model given alone is checked as a scene's mesh is.
+        {"", "render " + obj_bad.string(), "broken.obj: line 3: face refers to vertex 7"},
+        {"", "render " + obj_nan.string(),
+         "nan.obj: line 3: vertex coordinate \"nan\" is not finite"},
     };
     for (std::size_t i = 0; i < cases.size(); ++i) {
         const Case& c = cases[i];
@@ -215,6 +219,22 @@ TEST_CASE("bad input: exit status 2, one line naming the file and the problem, n
             CHECK_THAT(r.err, Contains("error-" + std::to_string(i) + ".json") || Contains(".obj"));
         }
     }
+}
+
+TEST_CASE("render MODEL.obj renders the model alone, framed on a floor", "[cli][model]") {
+    const auto out = scratch("model.png");
+    std::filesystem::remove(out);
+    const Run r = run("render " + (kSource / "assets/models/bunny.obj").string() + " -o " +
+                      out.string() + " --width 80 --spp 1 -q");
+    INFO(r.err);
+    CHECK(r.status == 0);
+    CHECK_THAT(r.err, Matches("80x60, 1 spp, [^\n]+; wrote [^\n]+model.png\n"));
+    const OIIO::ImageBuf image(out.string());
+    CHECK(image.spec().width == 80);
+    // Something dark is drawn (outlines, hatching), not only the paper (0.97 in sRGB).
+    const auto stats = OIIO::ImageBufAlgo::computePixelStats(image);
+    REQUIRE(stats.min.size() == 3);
+    CHECK(stats.min[0] < 0.6f);
 }
 
 TEST_CASE("a scene read from standard input renders as from its file", "[cli]") {

@@ -1,0 +1,133 @@
+#include "io/model_scene.h"
+
+#include "io/input_file.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
+#include <nlohmann/json.hpp>
+
+namespace inkgrid {
+
+namespace {
+
+/// Everything but the camera, for a model whose largest side is 1 with its base centred on the
+/// origin: the hatching's gaps are sized for that, as in assets/scenes/bunny.json.
+constexpr const char* kModelScene = R"({
+  "image": { "width": 800, "height": 600, "spp": 4 },
+  "outline": { "width": 2 },
+  "ambient": [0.05, 0.05, 0.05],
+  "lights": [
+    { "type": "point", "position": [-2.5, 4.0, 3.0], "intensity": 0.95 },
+    { "type": "point", "position": [3.0, 1.5, 2.0], "intensity": 0.2 }
+  ],
+  "materials": {
+    "model": { "diffuse": [0.85, 0.85, 0.85], "specular": [0.15, 0.15, 0.15], "shininess": 24 },
+    "paper": { "diffuse": [0.93, 0.91, 0.86] }
+  },
+  "styles": {
+    "model": { "pattern": "crosshatch", "gap": 0.018, "width": 0.0085, "k": 3 },
+    "floor": { "pattern": "lines-u", "gap": 0.035, "width": 0.016, "k": 3,
+               "grid": { "rotate": [0, 30, 0] } }
+  },
+  "objects": [
+    { "name": "model", "type": "mesh", "style": "model" },
+    { "name": "floor", "type": "plane", "point": [0, 0, 0], "size": [40, 40],
+      "material": "paper", "style": "floor" }
+  ]
+})";
+
+/// The camera: this far round to the right of the model's front (+z) and this far above it,
+/// with this vertical field of view.
+constexpr float kAzimuthDegrees = 30.0f, kElevationDegrees = 20.0f, kFovDegrees = 30.0f;
+/// The model's box fills at most this fraction of the picture's height and width.
+constexpr double kFill = 0.85;
+
+/// The model's box in world space.
+struct Bounds {
+    glm::dvec3 low{std::numeric_limits<double>::infinity()};
+    glm::dvec3 high{-std::numeric_limits<double>::infinity()};
+};
+
+Bounds bounds_of(const Mesh& mesh) {
+    Bounds b;
+    for (const glm::vec3& p : mesh.positions) {
+        b.low = glm::min(b.low, glm::dvec3(p));
+        b.high = glm::max(b.high, glm::dvec3(p));
+    }
+    return b;
+}
+
+} // namespace
+
+void frame_model(Scene& scene) {
+    const Bounds box = bounds_of(scene.objects.front().mesh);
+    const glm::dvec3 centre = (box.low + box.high) * 0.5;
+    const double azimuth = glm::radians(double(kAzimuthDegrees));
+    const double elevation = glm::radians(double(kElevationDegrees));
+    const glm::dvec3 towards_camera(std::sin(azimuth) * std::cos(elevation), std::sin(elevation),
+                                    std::cos(azimuth) * std::cos(elevation));
+    const glm::dvec3 right = glm::normalize(glm::cross(-towards_camera, glm::dvec3(0, 1, 0)));
+    const glm::dvec3 up = glm::cross(right, -towards_camera);
+    const double tan_half_height = std::tan(glm::radians(0.5 * double(kFovDegrees)));
+    const double tan_half_width =
+        tan_half_height * double(scene.image.width) / double(scene.image.height);
+    // Far enough that every corner of the box lies inside the frame with its margin: a corner q
+    // (from the centre) seen from distance d lies at depth d - q.towards, and at q.up and
+    // q.right off the axis.
+    double distance = 0.0;
+    for (int i = 0; i < 8; ++i) {
+        const glm::dvec3 corner(i & 1 ? box.high.x : box.low.x, i & 2 ? box.high.y : box.low.y,
+                                i & 4 ? box.high.z : box.low.z);
+        const glm::dvec3 q = corner - centre;
+        const double in_front = glm::dot(q, towards_camera);
+        distance =
+            std::max({distance, in_front + std::abs(glm::dot(q, up)) / (kFill * tan_half_height),
+                      in_front + std::abs(glm::dot(q, right)) / (kFill * tan_half_width)});
+    }
+    Camera& camera = scene.camera;
+    camera.fov_degrees = kFovDegrees;
+    camera.look_at = glm::vec3(centre);
+    camera.position = glm::vec3(centre + towards_camera * distance);
+    camera.up = glm::vec3(0.0f, 1.0f, 0.0f);
+}
+
+bool is_model_file(const std::filesystem::path& path) {
+    return lower_extension(path) == ".obj";
+}
+
+LoadedScene load_model_scene(const std::filesystem::path& path, const LoadOptions& options) {
+    nlohmann::json scene = nlohmann::json::parse(kModelScene);
+    nlohmann::json& model = scene["objects"][0];
+    model["file"] = path.string();
+    LoadedScene loaded = parse_scene(scene.dump(), path.string(), "", options);
+    Object& fitted = loaded.scene.objects.front();
+    // The model keeps its MTL materials when it has any; a mesh without them is drawn in "model"
+    // rather than the default grey, which is darker.
+    if (fitted.mesh.materials.empty()) {
+        const auto& materials = loaded.scene.materials;
+        const auto grey = std::find_if(materials.begin(), materials.end(),
+                                       [](const Material& m) { return m.name == "model"; });
+        fitted.material = std::uint32_t(grey - materials.begin());
+    }
+    const Bounds box = bounds_of(fitted.mesh);
+    const glm::dvec3 size = box.high - box.low;
+    // Never 0: the OBJ loader refuses a mesh without a triangle of some area.
+    const double largest = std::max({size.x, size.y, size.z});
+    // In double precision, so that a model far from the origin keeps what detail its floats
+    // have.
+    const double scale = 1.0 / largest;
+    const glm::dvec3 base((box.low.x + box.high.x) * 0.5, box.low.y,
+                          (box.low.z + box.high.z) * 0.5);
+    for (glm::vec3& p : fitted.mesh.positions) p = glm::vec3((glm::dvec3(p) - base) * scale);
+    fitted.translation = glm::vec3((glm::dvec3(fitted.translation) - base) * scale);
+
+    frame_model(loaded.scene);
+    return loaded;
+}
+
+} // namespace inkgrid

@@ -1,0 +1,177 @@
+// 'inkgrid render model.obj': a model alone is fitted, framed and lit the same whatever its units.
+#include "io/input_error.h"
+#include "io/model_scene.h"
+#include "renderer/surface_hit.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <string>
+
+#include <glm/geometric.hpp>
+
+#include <catch2/catch.hpp>
+
+#include "input_error_of.h"
+#include "render_helpers.h"
+#include "scratch_dir.h"
+
+using namespace inkgrid;
+using Catch::Matchers::Contains;
+using inkgrid::test::render_with;
+
+namespace {
+
+const inkgrid::test::ScratchDir kScratch("inkgrid-test-model");
+
+/// An OBJ file of an L-shaped block (two boxes, 2 x 1 x 1 and 1 x 1 x 1 on top of one end),
+/// scaled by `scale` and moved by `offset`: lopsided, so that a wrong fit or a mirrored view
+/// shows.
+std::filesystem::path write_block(const std::string& name, double scale, glm::dvec3 offset) {
+    const auto path = kScratch.path() / name;
+    std::ofstream out(path);
+    out.precision(17);
+    int base = 0;
+    const auto box = [&](glm::dvec3 low, glm::dvec3 high) {
+        for (int i = 0; i < 8; ++i) {
+            const glm::dvec3 corner(i & 1 ? high.x : low.x, i & 2 ? high.y : low.y,
+                                    i & 4 ? high.z : low.z);
+            const glm::dvec3 p = corner * scale + offset;
+            out << "v " << p.x << ' ' << p.y << ' ' << p.z << '\n';
+        }
+        // Quads of corners (bit 0: x, bit 1: y, bit 2: z), wound outwards.
+        const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                                 {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+        for (const auto& f : faces)
+            out << "f " << base + f[0] + 1 << ' ' << base + f[1] + 1 << ' ' << base + f[2] + 1
+                << ' ' << base + f[3] + 1 << '\n';
+        base += 8;
+    };
+    box({0, 0, 0}, {2, 1, 1});
+    box({0, 1, 0}, {1, 2, 1});
+    return path;
+}
+
+struct Box {
+    glm::vec3 low{std::numeric_limits<float>::infinity()};
+    glm::vec3 high{-std::numeric_limits<float>::infinity()};
+};
+
+Box box_of(const Mesh& mesh) {
+    Box b;
+    for (const glm::vec3& p : mesh.positions)
+        b.low = glm::min(b.low, p), b.high = glm::max(b.high, p);
+    return b;
+}
+
+/// Pixels of the object AOV showing object 0 (the model).
+int model_pixels(const Image& object, bool border_only) {
+    const glm::vec3 model = object_id_color(0);
+    int n = 0;
+    for (int y = 0; y < object.height; ++y)
+        for (int x = 0; x < object.width; ++x) {
+            const bool border = x == 0 || y == 0 || x == object.width - 1 || y == object.height - 1;
+            if (border_only && !border) continue;
+            const float* p = object.at(x, y);
+            n += glm::length(glm::vec3(p[0], p[1], p[2]) - model) < 1e-4f;
+        }
+    return n;
+}
+
+} // namespace
+
+TEST_CASE("a model alone is fitted: its largest side 1, its base centred on the floor",
+          "[model][scene]") {
+    const auto path = write_block("far.obj", 250.0, {1000.0, -50.0, 20.0});
+    const LoadedScene loaded = load_model_scene(path);
+    const Scene& scene = loaded.scene;
+    REQUIRE(scene.objects.size() == 2);
+    const Box box = box_of(scene.objects[0].mesh);
+    const glm::vec3 size = box.high - box.low;
+    CHECK(std::max({size.x, size.y, size.z}) == Approx(1.0f).margin(1e-6));
+    CHECK(size.y == Approx(1.0f).margin(1e-6)); // 2 x 2 x 1 in its own units
+    CHECK(size.z == Approx(0.5f).margin(1e-6));
+    CHECK(box.low.y == Approx(0.0f).margin(1e-6));
+    CHECK(box.low.x + box.high.x == Approx(0.0f).margin(1e-6));
+    CHECK(box.low.z + box.high.z == Approx(0.0f).margin(1e-6));
+    // The floor is the plane through the origin, facing up, under the whole model.
+    const Box floor = box_of(scene.objects[1].mesh);
+    CHECK(floor.low.y == 0.0f);
+    CHECK(floor.high.y == 0.0f);
+    CHECK(floor.low.x < -5.0f);
+    CHECK(floor.high.z > 5.0f);
+    // Looked at from in front, to the right and above, at the middle of its box.
+    const Camera& camera = scene.camera;
+    CHECK(camera.look_at.y == Approx(0.5f).margin(1e-6));
+    CHECK(camera.position.x > 0.0f);
+    CHECK(camera.position.y > camera.look_at.y);
+    CHECK(camera.position.z > 0.0f);
+    // No MTL: the model's own light grey, and its outlines are drawn.
+    CHECK(scene.materials[scene.objects[0].material].name == "model");
+    CHECK(scene.styles[scene.objects[0].style].outline.enabled);
+    CHECK(loaded.warnings.empty());
+}
+
+TEST_CASE("a model is framed whole, and drawn the same whatever its units and position",
+          "[model][render]") {
+    const auto small = load_model_scene(write_block("unit.obj", 1.0, {0.0, 0.0, 0.0})).scene;
+    const auto large =
+        load_model_scene(write_block("large.obj", 1000.0, {5000.0, 20.0, -300.0})).scene;
+    const auto render_small = [](Scene scene) {
+        scene.image.width = 160, scene.image.height = 120, scene.image.spp = 4;
+        return render_with(scene, {Aov::object});
+    };
+    const RenderResult a = render_small(small), b = render_small(large);
+    const Image& object = *a.aov(Aov::object);
+    // In the picture, not cut by its edges, and filling a good part of it.
+    const int pixels = model_pixels(object, false);
+    INFO("model pixels " << pixels);
+    CHECK(pixels > object.width * object.height / 8);
+    CHECK(model_pixels(object, true) == 0);
+    // The same picture: the fitted vertices differ by rounding only, which moves a sample at
+    // an edge or a hatch line's border now and then.
+    int differing = 0;
+    for (std::size_t i = 0; i < a.beauty.pixels.size(); ++i)
+        differing += std::abs(a.beauty.pixels[i] - b.beauty.pixels[i]) > 0.05f;
+    CHECK(differing < int(a.beauty.pixels.size() / 500));
+}
+
+TEST_CASE("a model is framed again for a picture of another shape", "[model][render]") {
+    // Wide side to the camera: the block's 2-unit length, in a tall, narrow picture.
+    Scene scene = load_model_scene(write_block("tall.obj", 1.0, {0.0, 0.0, 0.0})).scene;
+    scene.image.width = 60, scene.image.height = 160, scene.image.spp = 1;
+    const auto border_pixels = [&] {
+        return model_pixels(*render_with(scene, {Aov::object}).aov(Aov::object), true);
+    };
+    REQUIRE(border_pixels() > 0); // framed for 4:3, the model is cut at the sides
+    frame_model(scene);
+    CHECK(border_pixels() == 0);
+    CHECK(model_pixels(*render_with(scene, {Aov::object}).aov(Aov::object), false) > 60 * 160 / 8);
+}
+
+TEST_CASE("a model keeps its MTL materials", "[model][scene]") {
+    const auto path = std::filesystem::path(INKGRID_SOURCE_DIR) / "assets/models/two-tone-box.obj";
+    const Scene scene = load_model_scene(path).scene;
+    const Mesh& mesh = scene.objects[0].mesh;
+    REQUIRE_FALSE(mesh.materials.empty());
+    const auto [low, high] = std::minmax_element(mesh.materials.begin(), mesh.materials.end());
+    CHECK(*low != *high); // two colours
+    for (std::uint32_t m : mesh.materials) CHECK(scene.materials[m].name != "model");
+}
+
+TEST_CASE("a model with no area, or a broken one, is refused naming the file", "[model][error]") {
+    const auto point = kScratch.path() / "point.obj";
+    std::ofstream(point) << "v 1 2 3\nv 1 2 3\nv 1 2 3\nf 1 2 3\n";
+    CHECK_THAT(inkgrid::test::input_error_of([&] { load_model_scene(point); }),
+               Contains("point.obj: the file has no usable triangles"));
+    const auto broken = kScratch.path() / "broken.obj";
+    std::ofstream(broken) << "v 0 0 0\nv 1 0 0\nf 1 2 9\n";
+    CHECK_THAT(inkgrid::test::input_error_of([&] { load_model_scene(broken); }),
+               Contains("broken.obj: line 3: face refers to vertex 9"));
+    CHECK_THAT(inkgrid::test::input_error_of([&] { load_model_scene(kScratch.path() / "no.obj"); }),
+               Contains("no.obj: no such file"));
+    CHECK(is_model_file("x.OBJ"));
+    CHECK_FALSE(is_model_file("x.json"));
+}
