@@ -21,8 +21,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <new>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -70,6 +72,8 @@ struct RenderArgs {
     std::string max_memory; ///< empty: default_memory_limit()
     bool partial = false;
     bool transparent = false;
+    std::string up;   ///< empty: ModelView's default
+    std::string view; ///< "AZIMUTH,ELEVATION", empty: ModelView's default
 };
 
 struct AovOutput {
@@ -147,6 +151,40 @@ void check_outputs_distinct(const std::filesystem::path& output,
     }
 }
 
+/// The command line's --up and --view, which only a model file takes.
+ModelView model_view(const RenderArgs& args, bool model) {
+    if (!model && !(args.up.empty() && args.view.empty()))
+        throw InputError(args.up.empty() ? "--view" : "--up", "",
+                         "applies to a model file (.obj) only: a scene file places its own "
+                         "camera and objects");
+    ModelView view;
+    if (!args.up.empty()) {
+        view.up = args.up;
+        if (const auto problem = model_view_problem(view))
+            throw InputError("--up", args.up, *problem);
+    }
+    if (!args.view.empty()) {
+        const auto number = [](const std::string& text) -> std::optional<double> {
+            char* end = nullptr;
+            const double value = std::strtod(text.c_str(), &end);
+            if (text.empty() || end != text.c_str() + text.size()) return std::nullopt;
+            return value;
+        };
+        const std::size_t comma = args.view.find(',');
+        const auto azimuth =
+            comma == std::string::npos ? std::nullopt : number(args.view.substr(0, comma));
+        const auto elevation =
+            comma == std::string::npos ? std::nullopt : number(args.view.substr(comma + 1));
+        if (!azimuth || !elevation)
+            throw InputError("--view", args.view,
+                             "expected AZIMUTH,ELEVATION in degrees, such as 30,20");
+        view.azimuth_degrees = *azimuth, view.elevation_degrees = *elevation;
+        if (const auto problem = model_view_problem(view))
+            throw InputError("--view", args.view, *problem);
+    }
+    return view;
+}
+
 /// Applies the command line's overrides to a loaded scene.
 void apply_overrides(Scene& scene, const RenderArgs& args) {
     ImageSettings& image = scene.image;
@@ -207,17 +245,18 @@ int run_render(const RenderArgs& args, const InterruptHandler& interrupt) {
     LoadOptions load_options;
     load_options.missing_texture =
         args.missing_texture == "magenta" ? MissingTexture::magenta : MissingTexture::error;
-    LoadedScene loaded = args.scene.empty()          ? load_default_scene(load_options)
-                         : args.scene == "-"         ? load_scene_from_standard_input(load_options)
-                         : is_model_file(args.scene) ? load_model_scene(args.scene, load_options)
-                                                     : load_scene(args.scene, load_options);
+    const bool model = !args.scene.empty() && args.scene != "-" && is_model_file(args.scene);
+    const ModelView view = model_view(args, model);
+    LoadedScene loaded = args.scene.empty()  ? load_default_scene(load_options)
+                         : args.scene == "-" ? load_scene_from_standard_input(load_options)
+                         : model             ? load_model_scene(args.scene, load_options, view)
+                                             : load_scene(args.scene, load_options);
     if (interrupt.signal()) throw Interrupted{interrupt.signal()};
     for (const std::string& warning : loaded.warnings)
         std::fprintf(stderr, "inkgrid: warning: %s\n", warning.c_str());
     Scene& scene = loaded.scene;
     apply_overrides(scene, args);
-    if (!args.scene.empty() && args.scene != "-" && is_model_file(args.scene))
-        frame_model(scene); // for the picture's shape, if --width and --height changed it
+    if (model) frame_model(scene, view); // for the picture's shape, if --width/--height changed it
 
     const std::filesystem::path output = args.output;
     const std::vector<AovOutput> aov_outputs = parse_aov_args(args.aovs);
@@ -383,6 +422,16 @@ int main(int argc, char** argv) {
                          format_bytes(default_memory_limit()) + " here)")
         ->check(not_empty("an empty value: give a size such as 2G or 512M, or leave the option "
                           "out"));
+    render_cmd
+        ->add_option("--up", args.up,
+                     "A model's axis that points up: y (default), z, x, -y, -z or -x")
+        ->check(not_empty("an empty value: give y, z, x, -y, -z or -x, or leave the option out"));
+    render_cmd
+        ->add_option("--view", args.view,
+                     "Where the camera looks at a model from: AZIMUTH,ELEVATION in degrees, "
+                     "round to the right of its front and above it (default 30,20)")
+        ->check(not_empty("an empty value: give AZIMUTH,ELEVATION such as 30,20, or leave the "
+                          "option out"));
     render_cmd->add_flag("--transparent", args.transparent,
                          "Write the image with an alpha channel and without the scene's "
                          "background, for compositing (.png, .tif or .exr)");

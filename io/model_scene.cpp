@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <string>
 
 #include <glm/geometric.hpp>
@@ -41,9 +42,23 @@ constexpr const char* kModelScene = R"({
   ]
 })";
 
-/// The camera: this far round to the right of the model's front (+z) and this far above it,
-/// with this vertical field of view.
-constexpr float kAzimuthDegrees = 30.0f, kElevationDegrees = 20.0f, kFovDegrees = 30.0f;
+/// The camera's vertical field of view.
+constexpr float kFovDegrees = 30.0f;
+
+/// The model's rotation (scene-file "rotate", degrees about x, then y, then z) that turns each
+/// axis it may have up to +y. A "z" up model's front, -y as in Blender, comes to face +z.
+struct UpAxis {
+    const char* name;
+    double rotate[3];
+};
+constexpr UpAxis kUpAxes[] = {{"y", {0, 0, 0}},    {"z", {-90, 0, 0}}, {"x", {0, 0, 90}},
+                              {"-y", {180, 0, 0}}, {"-z", {90, 0, 0}}, {"-x", {0, 0, -90}}};
+
+const UpAxis* up_axis(const std::string& name) {
+    for (const UpAxis& axis : kUpAxes)
+        if (name == axis.name) return &axis;
+    return nullptr;
+}
 /// The model's box fills at most this fraction of the picture's height and width.
 constexpr double kFill = 0.85;
 
@@ -64,11 +79,22 @@ Bounds bounds_of(const Mesh& mesh) {
 
 } // namespace
 
-void frame_model(Scene& scene) {
+std::optional<std::string> model_view_problem(const ModelView& view) {
+    if (!up_axis(view.up))
+        return "unknown up axis \"" + view.up + "\" (expected y, z, x, -y, -z or -x)";
+    if (!std::isfinite(view.azimuth_degrees))
+        return "the azimuth must be a finite number of degrees";
+    if (!(std::abs(view.elevation_degrees) <= 89.0))
+        return "the elevation must be from -89 to 89 degrees";
+    return std::nullopt;
+}
+
+void frame_model(Scene& scene, const ModelView& view) {
+    if (const auto problem = model_view_problem(view)) throw std::invalid_argument(*problem);
     const Bounds box = bounds_of(scene.objects.front().mesh);
     const glm::dvec3 centre = (box.low + box.high) * 0.5;
-    const double azimuth = glm::radians(double(kAzimuthDegrees));
-    const double elevation = glm::radians(double(kElevationDegrees));
+    const double azimuth = glm::radians(view.azimuth_degrees);
+    const double elevation = glm::radians(view.elevation_degrees);
     const glm::dvec3 towards_camera(std::sin(azimuth) * std::cos(elevation), std::sin(elevation),
                                     std::cos(azimuth) * std::cos(elevation));
     const glm::dvec3 right = glm::normalize(glm::cross(-towards_camera, glm::dvec3(0, 1, 0)));
@@ -100,10 +126,14 @@ bool is_model_file(const std::filesystem::path& path) {
     return lower_extension(path) == ".obj";
 }
 
-LoadedScene load_model_scene(const std::filesystem::path& path, const LoadOptions& options) {
+LoadedScene load_model_scene(const std::filesystem::path& path, const LoadOptions& options,
+                             const ModelView& view) {
+    if (const auto problem = model_view_problem(view)) throw std::invalid_argument(*problem);
     nlohmann::json scene = nlohmann::json::parse(kModelScene);
     nlohmann::json& model = scene["objects"][0];
     model["file"] = path.string();
+    const double* rotate = up_axis(view.up)->rotate;
+    model["transform"]["rotate"] = {rotate[0], rotate[1], rotate[2]};
     LoadedScene loaded = parse_scene(scene.dump(), path.string(), "", options);
     Object& fitted = loaded.scene.objects.front();
     // The model keeps its MTL materials when it has any; a mesh without them is drawn in "model"
@@ -126,7 +156,7 @@ LoadedScene load_model_scene(const std::filesystem::path& path, const LoadOption
     for (glm::vec3& p : fitted.mesh.positions) p = glm::vec3((glm::dvec3(p) - base) * scale);
     fitted.translation = glm::vec3((glm::dvec3(fitted.translation) - base) * scale);
 
-    frame_model(loaded.scene);
+    frame_model(loaded.scene, view);
     return loaded;
 }
 

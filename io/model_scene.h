@@ -4,20 +4,38 @@
 #include "io/scene_loader.h"
 
 #include <filesystem>
+#include <optional>
+#include <string>
 
 namespace inkgrid {
 
-/// The model, scaled so that its largest side is 1 and its base centred on a floor at the
-/// origin (y up, as OBJ files are), framed whole by a camera in front, to the right and above,
+/// How a model file is set up and seen.
+struct ModelView {
+    /// The model's axis that points up: "y" (OBJ's convention, the default), "z" (CAD and many
+    /// scans), "x", or one of them with a minus sign for a model upside down.
+    std::string up = "y";
+    /// Where the camera is: this many degrees round to the right of the model's front (+z, or
+    /// -y for a "z" up model) and this many above it.
+    double azimuth_degrees = 30.0, elevation_degrees = 20.0;
+};
+
+/// What is wrong with a view (an unknown axis, an elevation outside -89 to 89 degrees, a number
+/// that is not finite), or nothing.
+std::optional<std::string> model_view_problem(const ModelView& view);
+
+/// The model, turned so that `view.up` points up, scaled so that its largest side is 1 and its
+/// base centred on a floor at the origin, framed whole by a camera placed as `view` says,
 /// lit by a key light from the upper left and a faint fill, crosshatched with ink outlines on a
 /// line-hatched floor. Its MTL materials are used; without them it is a light grey. The same
 /// picture whatever the model's units or position. `path` is taken from the current folder.
-/// Throws InputError naming the file, as load_scene() does for its OBJ files.
-LoadedScene load_model_scene(const std::filesystem::path& path, const LoadOptions& options = {});
+/// Throws InputError naming the file, as load_scene() does for its OBJ files, and
+/// std::invalid_argument for a view with a problem (model_view_problem()).
+LoadedScene load_model_scene(const std::filesystem::path& path, const LoadOptions& options = {},
+                             const ModelView& view = {});
 
 /// Points the camera of a scene from load_model_scene() at its model again, framed whole for the
 /// scene's image size as it is now: for a width and height other than the scene's.
-void frame_model(Scene& scene);
+void frame_model(Scene& scene, const ModelView& view = {});
 
 /// Whether `path` names a model file (.obj) rather than a scene file.
 bool is_model_file(const std::filesystem::path& path);

@@ -151,6 +151,59 @@ TEST_CASE("a model is framed again for a picture of another shape", "[model][ren
     CHECK(model_pixels(*render_with(scene, {Aov::object}).aov(Aov::object), false) > 60 * 160 / 8);
 }
 
+TEST_CASE("a model's up axis and the camera's view", "[model][scene]") {
+    const auto path = write_block("axes.obj", 1.0, {0.0, 0.0, 0.0}); // 2 x 2 x 1
+    const auto fitted_size = [&](const std::string& up) {
+        ModelView view;
+        view.up = up;
+        const Box box = box_of(load_model_scene(path, {}, view).scene.objects[0].mesh);
+        CHECK(box.low.y == Approx(0.0f).margin(1e-6));
+        return box.high - box.low;
+    };
+    // Up z: the file's z (1 deep) is the height, its y the depth.
+    const glm::vec3 z_up = fitted_size("z");
+    CHECK(z_up.x == Approx(1.0f).margin(1e-6));
+    CHECK(z_up.y == Approx(0.5f).margin(1e-6));
+    CHECK(z_up.z == Approx(1.0f).margin(1e-6));
+    const glm::vec3 x_up = fitted_size("-x");
+    CHECK(x_up.y == Approx(1.0f).margin(1e-6));
+    CHECK(x_up.z == Approx(0.5f).margin(1e-6));
+    // -y turns the block over: its tall part, over x = 0 to 1 in the file, now hangs below.
+    ModelView over;
+    over.up = "-y";
+    const Mesh& flipped = load_model_scene(path, {}, over).scene.objects[0].mesh;
+    Mesh first_box; // the file's first 8 vertices
+    first_box.positions.assign(flipped.positions.begin(), flipped.positions.begin() + 8);
+    const Box top_box = box_of(first_box);
+    CHECK(top_box.high.y == Approx(1.0f).margin(1e-6)); // the 2 x 1 x 1 box is on top now
+
+    // The view: straight from the front, and from the right.
+    ModelView front;
+    front.azimuth_degrees = 0, front.elevation_degrees = 0;
+    Camera camera = load_model_scene(path, {}, front).scene.camera;
+    CHECK(camera.position.x == Approx(camera.look_at.x).margin(1e-5));
+    CHECK(camera.position.y == Approx(camera.look_at.y).margin(1e-5));
+    CHECK(camera.position.z > camera.look_at.z + 1.0f);
+    ModelView side;
+    side.azimuth_degrees = 90, side.elevation_degrees = 45;
+    camera = load_model_scene(path, {}, side).scene.camera;
+    const glm::vec3 from = glm::normalize(camera.position - camera.look_at);
+    CHECK(from.x == Approx(std::sqrt(0.5f)).margin(1e-5));
+    CHECK(from.y == Approx(std::sqrt(0.5f)).margin(1e-5));
+    CHECK(from.z == Approx(0.0f).margin(1e-5));
+
+    ModelView bad;
+    bad.up = "up";
+    CHECK_THAT(*model_view_problem(bad), Contains("unknown up axis \"up\""));
+    bad = ModelView{};
+    bad.elevation_degrees = 90;
+    CHECK_THAT(*model_view_problem(bad), Contains("from -89 to 89"));
+    bad.elevation_degrees = 0, bad.azimuth_degrees = std::nan("");
+    CHECK_THAT(*model_view_problem(bad), Contains("finite"));
+    CHECK_FALSE(model_view_problem(ModelView{}));
+    CHECK_THROWS_AS(load_model_scene(path, {}, bad), std::invalid_argument);
+}
+
 TEST_CASE("a model keeps its MTL materials", "[model][scene]") {
     const auto path = std::filesystem::path(INKGRID_SOURCE_DIR) / "assets/models/two-tone-box.obj";
     const Scene scene = load_model_scene(path).scene;
