@@ -1,14 +1,17 @@
 // Image regression: small renders of the reference scenes against stored references.
 //
-// Each scene of assets/scenes named below is rendered in-process at 256x192, 4 spp, encoded to an
-// 8-bit sRGB PNG in the build tree exactly as `inkgrid render` writes it, read back, and compared
-// with tests/refs/NAME.png in that encoded space. The rule is the OpenImageIO testsuite's, minus
-// its any-pixel limit (see kFailThreshold and kMaxFailFraction). On failure the render and an
-// amplified difference image are left in build/tests/regression/ and named in the message.
+// Each scene of assets/scenes named below (or model of assets/models, for a name "model-MODEL",
+// rendered alone as 'inkgrid render MODEL.obj' does) is rendered in-process at 256x192, 4 spp,
+// encoded to an 8-bit sRGB PNG in the build tree exactly as `inkgrid render` writes it, read back,
+// and compared with tests/refs/NAME.png in that encoded space. The rule is the OpenImageIO
+// testsuite's, minus its any-pixel limit (see kFailThreshold and kMaxFailFraction). On failure the
+// render and an amplified difference image are left in build/tests/regression/ and named in the
+// message.
 //
 // References are regenerated on purpose only, never by the test: bash tools/update-references.sh
 // (see docs/gallery.md), then look at the new images before committing them.
 #include "io/image_file.h"
+#include "io/model_scene.h"
 #include "io/scene_loader.h"
 #include "renderer/render.h"
 
@@ -57,7 +60,11 @@ OIIO::ImageBuf read_encoded(const std::filesystem::path& path) {
 
 /// Renders `name` as tools/update-references.sh does and compares it with its reference.
 void check_scene(const std::string& name) {
-    const std::filesystem::path scene_file = kScenes / (name + ".json");
+    const std::string model_prefix = "model-";
+    const bool model = name.starts_with(model_prefix);
+    const std::filesystem::path scene_file =
+        model ? kScenes / ".." / "models" / (name.substr(model_prefix.size()) + ".obj")
+              : kScenes / (name + ".json");
     const std::filesystem::path reference = kRefs / (name + ".png");
     const std::string update_hint = "regenerate on purpose with: bash tools/update-references.sh " +
                                     name + " (see docs/gallery.md)";
@@ -65,11 +72,12 @@ void check_scene(const std::string& name) {
     if (!std::filesystem::exists(reference))
         FAIL("no reference " << reference.string() << "; " << update_hint);
 
-    LoadedScene loaded = load_scene(scene_file);
+    LoadedScene loaded = model ? load_model_scene(scene_file) : load_scene(scene_file);
     Scene& scene = loaded.scene;
     scene.image.width = kWidth;
     scene.image.height = kHeight;
     scene.image.spp = kSpp;
+    if (model) frame_model(scene); // as the CLI does after --width and --height
     RenderOptions options;
     options.threads = 2;
     const Image beauty = render(scene, options).beauty;
@@ -137,6 +145,9 @@ TEST_CASE("regression: kitchen-wide", "[regression]") {
 }
 TEST_CASE("regression: bunny", "[regression]") {
     check_scene("bunny");
+}
+TEST_CASE("regression: model-bunny", "[regression]") {
+    check_scene("model-bunny");
 }
 TEST_CASE("regression: suzanne", "[regression]") {
     check_scene("suzanne");

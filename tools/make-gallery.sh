@@ -160,6 +160,14 @@ section "Suzanne" suzanne.png \
 [the models](../assets/models/README.md)) cross-hatched in dark ink on a grid rotated by
 \`[20, 35, 0]\` and anchored to the object: turn the head and the lines turn with it." \
   "$(render suzanne)"
+"$inkgrid" render assets/models/bunny.obj -o "$images/model-bunny.png" --width 640 --quiet 2>/dev/null
+section "A model on its own" model-bunny.png \
+  "The Stanford bunny cross-hatched on a lined paper floor, its shadow falling behind it to the right" \
+  "An OBJ file rendered without a scene file ([a model alone](../README.md#a-model-alone)): the
+model scaled to one unit and set on a paper floor, seen from 30° to its right and 20° above,
+cross-hatched under a key light from the upper left. \`--view\` and \`--up\` turn the camera and
+the model." \
+  "$shown_inkgrid render assets/models/bunny.obj -o $images/model-bunny.png --width 640"
 section "The example scene" example.png \
   "A red ball and the bunny on a lined floor" \
   "\`assets/scenes/example.json\`, the scene [the format reference](scene-format.md#assetsscenesexamplejson-explained) explains key by key." \

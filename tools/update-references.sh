@@ -2,7 +2,8 @@
 # update-references.sh: regenerate the image-regression references tests/refs/NAME.png on purpose.
 #
 #   bash tools/update-references.sh            # every scene the regression test checks
-#   bash tools/update-references.sh suzanne    # only some (names of assets/scenes/NAME.json)
+#   bash tools/update-references.sh suzanne    # only some (names of assets/scenes/NAME.json, or
+#                                              # model-NAME for assets/models/NAME.obj alone)
 #
 # The test (tests/test_regression.cpp) never writes references: when a change to the renderer or
 # to a scene is intended, run this, LOOK at the new images (and at `git diff --stat tests/refs`),
@@ -36,7 +37,10 @@ fi
 
 mkdir -p tests/refs
 for name in "${names[@]}"; do
-  "$build/apps/inkgrid" render "assets/scenes/$name.json" -o "tests/refs/$name.png" \
+  # "model-NAME" is assets/models/NAME.obj rendered alone, as 'inkgrid render NAME.obj' does.
+  source="assets/scenes/$name.json"
+  [[ "$name" == model-* ]] && source="assets/models/${name#model-}.obj"
+  "$build/apps/inkgrid" render "$source" -o "tests/refs/$name.png" \
     --width "$WIDTH" --height "$HEIGHT" --spp "$SPP" --threads 2 --quiet 2>/dev/null
   printf '%-20s %6d bytes\n' "$name" "$(stat -c %s "tests/refs/$name.png")"
 done
