@@ -337,3 +337,29 @@ TEST_CASE("textures: JSON and MTL maps load, a missing file names the material a
     REQUIRE(m.objects[0].mesh.uvs.size() == 3);
     CHECK(m.objects[0].mesh.uvs[1] == glm::vec2(1, 0));
 }
+
+TEST_CASE("a scene whose hatching floats cannot hold is warned about", "[scene][precision]") {
+    // A sphere and a floor at x = X, hatched with 0.1-unit gaps (times the grid's scale).
+    const auto scene_at = [](const std::string& x, const std::string& style) {
+        return R"({ "styles": { "s": )" + style + R"( }, "default_style": "s",
+          "objects": [ { "type": "sphere", "center": [)" +
+               x + R"(, 0.6, 0], "radius": 0.6 },
+                       { "name": "floor", "type": "plane", "point": [)" +
+               x + R"(, 0, 0] } ] })";
+    };
+    const std::string lines = R"({ "pattern": "crosshatch", "gap": 0.1, "width": 0.04 })";
+    const auto warnings = [&](const std::string& x, const std::string& style) {
+        return parse_scene(scene_at(x, style), "far.json", kScenes).warnings;
+    };
+    CHECK(warnings("1e5", lines).empty()); // the step there is 1/128: clean lines
+    const auto far = warnings("1e6", lines);
+    REQUIRE(far.size() == 1);
+    CHECK(far[0] == "far.json: object \"sphere 0\" reaches 1e+06 units from the origin, where a "
+                    "float's step (0.0625) is more than an eighth of its hatching's gap (0.1): its "
+                    "lines will break up; move the scene nearer the origin (and 1 more object)");
+    // Gaps ten times wider hold; phong draws no lines.
+    CHECK(warnings("1e6", R"({ "pattern": "crosshatch", "gap": 0.1, "width": 0.04,
+                               "grid": { "scale": 10 } })")
+              .empty());
+    CHECK(warnings("1e6", R"({ "pattern": "phong" })").empty());
+}
