@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -27,6 +28,8 @@
 #include <optional>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 
@@ -72,8 +75,9 @@ struct RenderArgs {
     std::string max_memory; ///< empty: default_memory_limit()
     bool partial = false;
     bool transparent = false;
-    std::string up;   ///< empty: ModelView's default
-    std::string view; ///< "AZIMUTH,ELEVATION", empty: ModelView's default
+    std::string up;     ///< empty: ModelView's default
+    std::string view;   ///< "AZIMUTH,ELEVATION", empty: ModelView's default
+    std::string format; ///< of the image on standard output (-o -); empty: png
 };
 
 struct AovOutput {
@@ -92,15 +96,23 @@ ImageKind kind_of(Aov aov) {
     }
 }
 
-/// The render's images, the beauty (or `transparent`, its RGBA without the background) and each
-/// AOV, to be written together.
-std::vector<ImageToWrite> images_of(const std::filesystem::path& output, const RenderResult& result,
-                                    const Image* transparent, const std::vector<AovOutput>& aovs) {
-    std::vector<ImageToWrite> images{transparent
-                                         ? ImageToWrite{output, transparent, ImageKind::color_alpha}
-                                         : ImageToWrite{output, &result.beauty, ImageKind::color}};
-    for (const AovOutput& a : aovs) images.push_back({a.path, result.aov(a.aov), kind_of(a.aov)});
-    return images;
+/// The output name that means standard output.
+constexpr const char* kStandardOutputArg = "-";
+
+/// Writes the render's images: the beauty (or `transparent`, its RGBA without the background) to
+/// `output` and each AOV to its file. The files are replaced all together or not at all; an
+/// image for standard output (-o -) goes there once they are in place.
+void write_outputs(const RenderArgs& args, const RenderResult& result, const Image* transparent,
+                   const std::vector<AovOutput>& aovs) {
+    const Image& image = transparent ? *transparent : result.beauty;
+    const ImageKind kind = transparent ? ImageKind::color_alpha : ImageKind::color;
+    const bool to_stdout = args.output == kStandardOutputArg;
+    std::vector<ImageToWrite> files;
+    if (!to_stdout) files.push_back({args.output, &image, kind});
+    for (const AovOutput& a : aovs) files.push_back({a.path, result.aov(a.aov), kind_of(a.aov)});
+    write_images(files);
+    if (to_stdout)
+        write_image_to_standard_output(args.format.empty() ? "png" : args.format, image, kind);
 }
 
 std::string aov_name_list() {
@@ -134,11 +146,12 @@ std::filesystem::path file_identity(const std::filesystem::path& path) {
     return error ? absolute : folder / absolute.filename();
 }
 
-/// Refuses two images written to one file: the second would silently replace the first.
+/// Refuses two images written to one file: the second would silently replace the first. An
+/// empty `output`: the image goes to standard output.
 void check_outputs_distinct(const std::filesystem::path& output,
                             const std::vector<AovOutput>& aov_outputs) {
-    std::vector<std::pair<std::filesystem::path, std::string>> seen{
-        {file_identity(output), "the image (-o)"}};
+    std::vector<std::pair<std::filesystem::path, std::string>> seen;
+    if (!output.empty()) seen.emplace_back(file_identity(output), "the image (-o)");
     for (const AovOutput& a : aov_outputs) {
         const std::string what = "--aov " + std::string(aov_info(a.aov).name);
         const std::filesystem::path identity = file_identity(a.path);
@@ -149,6 +162,32 @@ void check_outputs_distinct(const std::filesystem::path& output,
                                      ": give each its own file");
         seen.emplace_back(identity, what);
     }
+}
+
+/// Checks the outputs before rendering: each path, or standard output for -o -.
+void check_outputs(const RenderArgs& args, const std::vector<AovOutput>& aovs) {
+    const bool to_stdout = args.output == kStandardOutputArg;
+    if (!args.format.empty() && !to_stdout)
+        throw InputError("--format", args.format,
+                         "applies to -o - only: a file's format follows its extension");
+    if (to_stdout) {
+        check_standard_output_format(args.format.empty() ? "png" : args.format, args.transparent);
+        if (::isatty(STDOUT_FILENO))
+            throw InputError(kStandardOutputName, "",
+                             "is a terminal: send the image to a pipe or a file (inkgrid render "
+                             "-o - | ..., or > out.png)");
+    } else {
+        check_output_path(args.output, args.transparent);
+    }
+    for (const AovOutput& a : aovs) {
+        if (a.path == kStandardOutputArg)
+            throw InputError("--aov", std::string(aov_info(a.aov).name) + "=-",
+                             "only the image (-o -) can go to standard output: give the AOV a "
+                             "file");
+        check_output_path(a.path);
+    }
+    check_outputs_distinct(to_stdout ? std::filesystem::path() : std::filesystem::path(args.output),
+                           aovs);
 }
 
 /// The command line's --up and --view, which only a model file takes.
@@ -258,11 +297,14 @@ int run_render(const RenderArgs& args, const InterruptHandler& interrupt) {
     apply_overrides(scene, args);
     if (model) frame_model(scene, view); // for the picture's shape, if --width/--height changed it
 
-    const std::filesystem::path output = args.output;
+    // What messages call the image's destination.
+    const std::string output =
+        args.output == kStandardOutputArg ? kStandardOutputName : args.output;
     const std::vector<AovOutput> aov_outputs = parse_aov_args(args.aovs);
-    check_output_path(output, args.transparent);
-    for (const AovOutput& a : aov_outputs) check_output_path(a.path);
-    check_outputs_distinct(output, aov_outputs);
+    check_outputs(args, aov_outputs);
+    // A reader that closes the pipe early makes the write fail with EPIPE, which is reported,
+    // rather than kill the process before it can say so.
+    if (args.output == kStandardOutputArg) std::signal(SIGPIPE, SIG_IGN);
 
     threads_to_use("inkgrid", args.threads, "the render uses");
 
@@ -309,21 +351,21 @@ int run_render(const RenderArgs& args, const InterruptHandler& interrupt) {
         // Without --partial nothing is written: a file under the output name would pass for a
         // finished render.
         if (args.partial) {
-            write_images(images_of(output, result, rgba, aov_outputs));
+            write_outputs(args, result, rgba, aov_outputs);
             std::fprintf(stderr, "inkgrid: interrupted by %s: the finished tiles are in %s\n",
-                         signal_name(interrupt.signal()), output.string().c_str());
+                         signal_name(interrupt.signal()), printable(output).c_str());
             return 128 + interrupt.signal();
         }
         throw Interrupted{interrupt.signal()};
     }
 
-    write_images(images_of(output, result, rgba, aov_outputs));
+    write_outputs(args, result, rgba, aov_outputs);
     // Where the image went: from another folder, 'inkgrid.sh render' writes it to that one.
     const std::size_t n = aov_outputs.size();
     const std::string also =
         n == 0 ? "" : " and " + std::to_string(n) + " AOV image" + (n == 1 ? "" : "s");
     std::fprintf(stderr, "%s; wrote %s%s\n", summary_line(scene, result.stats).c_str(),
-                 printable(output.string()).c_str(), also.c_str());
+                 printable(output).c_str(), also.c_str());
     return 0;
 }
 
@@ -385,8 +427,14 @@ int main(int argc, char** argv) {
                      "for a scene on standard input (default: the built-in kitchen scene)")
         ->check(not_empty("an empty file name: give a scene file, or none for the built-in "
                           "kitchen"));
-    render_cmd->add_option("-o,--output", args.output, "Output image: .png, .jpg, .tif or .exr")
+    render_cmd
+        ->add_option("-o,--output", args.output,
+                     "Output image: .png, .jpg, .tif or .exr, or - for standard output")
         ->capture_default_str();
+    render_cmd
+        ->add_option("--format", args.format,
+                     "Format of the image on standard output (-o -): png (default), jpg or exr")
+        ->check(not_empty("an empty value: give png, jpg or exr, or leave the option out"));
     render_cmd->add_option("--spp", args.spp, "Samples per pixel (overrides the scene)")
         ->check(CLI::Range(1, limits::kMaxSpp));
     render_cmd->add_option("--threads", args.threads, "Render threads (default: all cores)")

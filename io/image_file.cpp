@@ -7,6 +7,7 @@
 #include "io/texture_file.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
@@ -14,6 +15,8 @@
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include <unistd.h>
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imagebuf.h>
@@ -35,22 +38,26 @@ struct Format {
     bool alpha;   ///< can store an alpha channel
 };
 
-Format format_of(const std::filesystem::path& path) {
-    const std::string ext = lower_extension(path);
+/// The format of extension `ext` (lower case, with its dot); `name` is the file, for messages.
+Format format_of_extension(const std::string& ext, const std::string& name) {
     if (ext == ".png") return {"png", OIIO::TypeDesc::UINT8, OIIO::TypeDesc::UINT8, true, true};
     if (ext == ".jpg" || ext == ".jpeg")
         return {"jpeg", OIIO::TypeDesc::UINT8, OIIO::TypeDesc::UINT8, true, false};
     if (ext == ".tif" || ext == ".tiff")
         return {"tiff", OIIO::TypeDesc::UINT16, OIIO::TypeDesc::UINT16, true, true};
     if (ext == ".exr") return {"openexr", OIIO::TypeDesc::HALF, OIIO::TypeDesc::FLOAT, false, true};
-    throw InputError(path.string(), "",
+    throw InputError(name, "",
                      "unsupported image format \"" + ext + "\" (use .png, .jpg, .tif or .exr)");
 }
 
+Format format_of(const std::filesystem::path& path) {
+    return format_of_extension(lower_extension(path), path.string());
+}
+
 /// Throws InputError naming `path` unless `format` can store an alpha channel.
-void require_alpha(const std::filesystem::path& path, const Format& format) {
+void require_alpha(const std::string& name, const Format& format) {
     if (!format.alpha)
-        throw InputError(path.string(), "",
+        throw InputError(name, "",
                          "JPEG has no alpha channel: write a transparent image as .png, .tif "
                          "or .exr");
 }
@@ -60,7 +67,7 @@ void require_alpha(const std::filesystem::path& path, const Format& format) {
 void check_output_path(const std::filesystem::path& path, bool with_alpha) {
     check_writable_file(path);
     const Format format = format_of(path);
-    if (with_alpha) require_alpha(path, format);
+    if (with_alpha) require_alpha(path.string(), format);
 }
 
 namespace {
@@ -87,7 +94,7 @@ OIIO::ImageBuf encode_image(const std::filesystem::path& path, const Format& for
     OIIO::ImageBuf linear(spec, const_cast<float*>(image.pixels.data()));
     OIIO::ImageBuf encoded;
     if (kind == ImageKind::color_alpha) {
-        require_alpha(path, format);
+        require_alpha(path.string(), format);
         if (image.channels != 4)
             throw InputError(path.string(), "",
                              "cannot encode: a transparent image has 4 channels");
@@ -154,6 +161,21 @@ OIIO::ImageBuf encode_image(const std::filesystem::path& path, const Format& for
     return encoded;
 }
 
+/// `encoded` as the bytes of a `format` file; `name` names it in messages.
+std::vector<unsigned char> encode_in_memory(const std::string& name, const Format& format,
+                                            OIIO::ImageBuf& encoded, OIIO::TypeDesc type) {
+    std::vector<unsigned char> bytes;
+    OIIO::Filesystem::IOVecOutput memory(bytes);
+    encoded.set_write_ioproxy(&memory);
+    // The writer is given the format; the name it is given only labels its messages.
+    if (!encoded.write(std::filesystem::path(name).filename().string(), type, format.name)) {
+        const std::string error = encoded.geterror();
+        throw InputError(
+            name, "", "cannot encode: " + (error.empty() ? std::string("unknown error") : error));
+    }
+    return bytes;
+}
+
 /// Adds `image` to `batch` as the file `path`.
 void add_image(FileBatch& batch, const std::filesystem::path& path, const Image& image,
                ImageKind kind) {
@@ -180,12 +202,27 @@ void add_image(FileBatch& batch, const std::filesystem::path& path, const Image&
     }
     // The others are encoded in memory and written by FileBatch, which sees every error of the
     // file system: the PNG writer lets a full disk pass, and the JPEG writer ends the program.
-    std::vector<unsigned char> bytes;
-    OIIO::Filesystem::IOVecOutput memory(bytes);
-    encoded.set_write_ioproxy(&memory);
-    if (!encoded.write(path.filename().string(), type, format.name))
-        throw InputError(path.string(), "", "cannot encode: " + error_of());
-    batch.add(path, bytes);
+    batch.add(path, encode_in_memory(path.string(), format, encoded, type));
+}
+
+/// Standard output as the formats that can go there name it, for messages.
+std::string standard_output_name(const std::string& format) {
+    return std::string(kStandardOutputName) + " (" + format + ")";
+}
+
+/// The format `format` names (png, jpg, jpeg or exr, any case), for standard output. Throws
+/// InputError for TIFF, whose library writes only to files, and for what is not a format.
+Format standard_output_format(const std::string& format) {
+    std::string ext = "." + format;
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    if (ext == ".tif" || ext == ".tiff")
+        throw InputError(kStandardOutputName, "",
+                         "TIFF cannot be written to standard output (libtiff writes files "
+                         "only): use png, jpg or exr, or write a .tif file");
+    if (ext != ".png" && ext != ".jpg" && ext != ".jpeg" && ext != ".exr")
+        throw InputError(kStandardOutputName, "",
+                         "unsupported image format \"" + format + "\" (use png, jpg or exr)");
+    return format_of_extension(ext, kStandardOutputName);
 }
 
 } // namespace
@@ -195,6 +232,23 @@ void write_images(std::span<const ImageToWrite> images) {
     // One encoded image in memory at a time: each goes to its temporary file before the next.
     for (const ImageToWrite& out : images) add_image(batch, out.path, *out.image, out.kind);
     batch.commit();
+}
+
+void check_standard_output_format(const std::string& format, bool with_alpha) {
+    const Format f = standard_output_format(format);
+    if (with_alpha) require_alpha(standard_output_name(format), f);
+}
+
+void write_image_to_standard_output(const std::string& format_name, const Image& image,
+                                    ImageKind kind) {
+    const Format format = standard_output_format(format_name);
+    const std::string name = standard_output_name(format_name);
+    std::vector<std::uint8_t> codes;
+    OIIO::ImageBuf encoded = encode_image(name, format, image, kind, codes);
+    const bool color = kind == ImageKind::color || kind == ImageKind::color_alpha;
+    const std::vector<unsigned char> bytes =
+        encode_in_memory(name, format, encoded, color ? format.color_type : format.data_type);
+    write_all(STDOUT_FILENO, bytes, kStandardOutputName);
 }
 
 void write_image(const std::filesystem::path& path, const Image& image, ImageKind kind) {

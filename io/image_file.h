@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <span>
+#include <string>
 
 namespace inkgrid {
 
@@ -40,6 +41,18 @@ struct ImageToWrite {
 /// Writes every image as write_image() does, and all or none: if one cannot be written, every
 /// path keeps what it held (FileBatch).
 void write_images(std::span<const ImageToWrite> images);
+
+/// How messages name standard output.
+inline constexpr const char* kStandardOutputName = "<stdout>";
+
+/// Throws InputError unless `format` (png, jpg, jpeg or exr, any case; not TIFF, which libtiff
+/// writes to files only) can go to standard output, and hold an alpha channel if `with_alpha`.
+void check_standard_output_format(const std::string& format, bool with_alpha = false);
+
+/// Writes `image` to standard output as a `format` file, as write_image() encodes it: for
+/// scripts that pipe the picture on. Throws InputError for a format it cannot take, WriteError
+/// when the write fails (a reader that has closed the pipe).
+void write_image_to_standard_output(const std::string& format, const Image& image, ImageKind kind);
 
 /// Reads an image file as linear float (sRGB-decoded for 8/16-bit files). Throws InputError.
 Image read_image(const std::filesystem::path& path);

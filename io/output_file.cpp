@@ -60,20 +60,25 @@ void remove_temporary(const std::filesystem::path& temporary) noexcept {
     forget_pending(temporary);
 }
 
-/// Writes all of `bytes` to a new file `temporary`; on failure removes it and returns errno.
-int write_whole_file(const std::filesystem::path& temporary, std::span<const unsigned char> bytes) {
-    const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
-    if (fd < 0) return errno;
-    int error = 0;
-    for (std::size_t done = 0; done < bytes.size() && !error;) {
+/// Writes all of `bytes` to `fd`, through short writes and interruptions; 0 or errno.
+int write_all_bytes(int fd, std::span<const unsigned char> bytes) {
+    for (std::size_t done = 0; done < bytes.size();) {
         const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
         if (n > 0)
             done += std::size_t(n);
         else if (n < 0 && errno != EINTR)
-            error = errno;
+            return errno;
         else if (n == 0)
-            error = EIO;
+            return EIO;
     }
+    return 0;
+}
+
+/// Writes all of `bytes` to a new file `temporary`; on failure removes it and returns errno.
+int write_whole_file(const std::filesystem::path& temporary, std::span<const unsigned char> bytes) {
+    const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    if (fd < 0) return errno;
+    int error = write_all_bytes(fd, bytes);
     // Some file systems (network ones, quotas) report a failed write only when it is closed.
     if (::close(fd) != 0 && !error) error = errno;
     if (error) ::unlink(temporary.c_str());
@@ -204,6 +209,10 @@ void write_text_file(const std::filesystem::path& path, std::string_view text) {
 void remove_pending_temporaries() noexcept {
     for (PendingSlot& slot : g_pending)
         if (slot.state.load() == kReady) ::unlink(slot.name);
+}
+
+void write_all(int fd, std::span<const unsigned char> bytes, const std::string& name) {
+    if (const int error = write_all_bytes(fd, bytes)) throw WriteError(name, reason_of(error));
 }
 
 } // namespace inkgrid

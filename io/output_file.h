@@ -63,6 +63,11 @@ class FileBatch {
 /// `path` on any failure, and leaves what was there before untouched.
 void write_text_file(const std::filesystem::path& path, std::string_view text);
 
+/// Writes all of `bytes` to the open descriptor `fd` (standard output, a pipe), through short
+/// writes. Throws WriteError naming `name` with the system's reason ("Broken pipe" when the
+/// reader has gone, if SIGPIPE is ignored).
+void write_all(int fd, std::span<const unsigned char> bytes, const std::string& name);
+
 /// Removes the temporary files of every batch not yet committed. Safe in a signal handler: for a
 /// program that is about to be killed, so that it leaves no hidden file behind.
 void remove_pending_temporaries() noexcept;

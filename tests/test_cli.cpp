@@ -1,10 +1,13 @@
 // The inkgrid command as a user runs it: exit codes, one-line messages, files written or not.
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <sys/wait.h>
 
@@ -319,6 +322,58 @@ TEST_CASE("render --transparent writes RGBA without the background, and JPEG is 
                              ": JPEG has no alpha channel: write a transparent image as .png, "
                              ".tif or .exr\n");
     CHECK_FALSE(std::filesystem::exists(jpg));
+    std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("render -o - writes the image to standard output for a pipe", "[cli][stdout]") {
+    const auto dir = scratch("stdout");
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    const std::string render = std::string(INKGRID_EXE) + " render --width 64 --spp 1 -q ";
+    const auto shell = [&](const std::string& command) {
+        const int raw = std::system(("cd " + dir.string() + " && " + command).c_str());
+        return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    };
+    // Byte for byte the PNG the same render writes to a file; the summary names <stdout>.
+    REQUIRE(shell(render + "-o file.png") == 0);
+    CHECK(shell(render + "-o - 2> err.txt | cat > piped.png") == 0);
+    CHECK(read_file(dir / "piped.png") == read_file(dir / "file.png"));
+    CHECK_THAT(read_file(dir / "err.txt"), Matches("64x48, [^\n]+; wrote <stdout>\n"));
+    // --format picks another; the AOVs still go to their files.
+    CHECK(shell(render + "-o - --format exr --aov depth=d.exr > piped.exr 2> err.txt") == 0);
+    const OIIO::ImageBuf exr((dir / "piped.exr").string());
+    CHECK(exr.spec().width == 64);
+    CHECK(std::string(exr.file_format_name()) == "openexr");
+    CHECK(std::filesystem::exists(dir / "d.exr"));
+    // A reader that stops early (the PNG, some 400 KB, is more than the pipe holds): one line,
+    // status 1.
+    CHECK(shell("{ " + std::string(INKGRID_EXE) +
+                " render --width 1024 --spp 1 -q -o - 2> err.txt; echo $? > status.txt; } | "
+                "head -c 10 > /dev/null") == 0);
+    CHECK(read_file(dir / "status.txt") == "1\n");
+    CHECK(read_file(dir / "err.txt") == "inkgrid: <stdout>: cannot write: Broken pipe\n");
+    // Refused before rendering: TIFF, JPEG with alpha, an AOV to standard output, --format with
+    // a file, and a terminal.
+    const std::vector<std::pair<std::string, std::string>> refused = {
+        {"-o - --format tif", "inkgrid: <stdout>: TIFF cannot be written to standard output"},
+        {"-o - --format jpg --transparent", "inkgrid: <stdout> (jpg): JPEG has no alpha channel"},
+        {"-o - --format gif", "inkgrid: <stdout>: unsupported image format \"gif\""},
+        {"-o - --aov depth=-", "inkgrid: --aov: depth=-: only the image (-o -) can go to "
+                               "standard output"},
+        {"-o x.png --format jpg",
+         "inkgrid: --format: jpg: applies to -o - only: a file's format follows its extension"},
+    };
+    for (const auto& [args, message] : refused) {
+        INFO(args);
+        CHECK(shell(render + args + " > out.bin 2> err.txt") == 2);
+        CHECK_THAT(read_file(dir / "err.txt"), Contains(message));
+        CHECK(line_count(read_file(dir / "err.txt")) == 1);
+        CHECK(std::filesystem::file_size(dir / "out.bin") == 0);
+    }
+    if (shell("command -v script > /dev/null") == 0) {
+        CHECK(shell("script -qec '" + render + "-o -' /dev/null > tty.txt") == 2);
+        CHECK_THAT(read_file(dir / "tty.txt"), Contains("<stdout>: is a terminal"));
+    }
     std::filesystem::remove_all(dir);
 }
 
