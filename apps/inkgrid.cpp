@@ -78,6 +78,7 @@ struct RenderArgs {
     std::string up;     ///< empty: ModelView's default
     std::string view;   ///< "AZIMUTH,ELEVATION", empty: ModelView's default
     std::string format; ///< of the image on standard output (-o -); empty: png
+    bool no_floor = false;
 };
 
 struct AovOutput {
@@ -192,11 +193,15 @@ void check_outputs(const RenderArgs& args, const std::vector<AovOutput>& aovs) {
 
 /// The command line's --up and --view, which only a model file takes.
 ModelView model_view(const RenderArgs& args, bool model) {
-    if (!model && !(args.up.empty() && args.view.empty()))
-        throw InputError(args.up.empty() ? "--view" : "--up", "",
-                         "applies to a model file (.obj) only: a scene file places its own "
-                         "camera and objects");
+    if (!model && !(args.up.empty() && args.view.empty() && !args.no_floor))
+        throw InputError(!args.up.empty()     ? "--up"
+                         : !args.view.empty() ? "--view"
+                                              : "--no-floor",
+                         "",
+                         "applies to a model file (.obj) only: a scene places its own camera and "
+                         "objects");
     ModelView view;
+    view.floor = !args.no_floor;
     if (!args.up.empty()) {
         view.up = args.up;
         if (const auto problem = model_view_problem(view))
@@ -480,12 +485,15 @@ int main(int argc, char** argv) {
                      "round to the right of its front and above it (default 30,20)")
         ->check(not_empty("an empty value: give AZIMUTH,ELEVATION such as 30,20, or leave the "
                           "option out"));
+    render_cmd->add_flag("--no-floor", args.no_floor,
+                         "Draw a model alone on the background, without the floor under it");
     render_cmd->add_flag("--transparent", args.transparent,
                          "Write the image with an alpha channel and without the scene's "
                          "background, for compositing (.png, .tif or .exr)");
     render_cmd->add_flag("--partial", args.partial,
                          "When interrupted (SIGINT, SIGTERM), write the finished tiles to the "
-                         "output anyway (unfinished ones black)");
+                         "output anyway (unfinished ones black, or transparent with "
+                         "--transparent)");
 
     PatternsArgs patterns_args;
     CLI::App* patterns_cmd = app.add_subcommand(
@@ -523,7 +531,9 @@ int main(int argc, char** argv) {
     } catch (const Interrupted& e) {
         std::fprintf(stderr, "inkgrid: interrupted by %s: no image written%s\n",
                      signal_name(e.signal),
-                     patterns_cmd->parsed() ? "" : " (--partial writes the finished tiles)");
+                     patterns_cmd->parsed() ? ""
+                     : args.partial         ? " (it came before the render had begun)"
+                                            : " (--partial writes the finished tiles)");
         return 128 + e.signal;
     } catch (const WriteError& e) {
         std::fprintf(stderr, "inkgrid: %s\n", e.what());

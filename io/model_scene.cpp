@@ -17,7 +17,9 @@ namespace inkgrid {
 namespace {
 
 /// Everything but the camera, for a model whose largest side is 1 with its base centred on the
-/// origin: the hatching's gaps are sized for that, as in assets/scenes/bunny.json.
+/// origin: the hatching's gaps are sized for that, as in assets/scenes/bunny.json. The floor lies
+/// a thousandth below the base, so that a flat model (a sheet, a plate's underside) does not
+/// share its plane and flicker into it; its far edge draws no line.
 constexpr const char* kModelScene = R"({
   "image": { "width": 800, "height": 600, "spp": 4 },
   "outline": { "width": 2 },
@@ -37,8 +39,8 @@ constexpr const char* kModelScene = R"({
   },
   "objects": [
     { "name": "model", "type": "mesh", "style": "model" },
-    { "name": "floor", "type": "plane", "point": [0, 0, 0], "size": [40, 40],
-      "material": "paper", "style": "floor" }
+    { "name": "floor", "type": "plane", "point": [0, -0.001, 0], "size": [40, 40],
+      "material": "paper", "style": "floor", "outline": { "silhouette": false } }
   ]
 })";
 
@@ -86,6 +88,9 @@ std::optional<std::string> model_view_problem(const ModelView& view) {
         return "the azimuth must be a finite number of degrees";
     if (!(std::abs(view.elevation_degrees) <= 89.0))
         return "the elevation must be from -89 to 89 degrees";
+    if (view.floor && view.elevation_degrees < 0.0)
+        return "a negative elevation puts the camera under the floor (without one, --no-floor, "
+               "the model can be seen from below)";
     return std::nullopt;
 }
 
@@ -132,9 +137,12 @@ LoadedScene load_model_scene(const std::filesystem::path& path, const LoadOption
     nlohmann::json scene = nlohmann::json::parse(kModelScene);
     nlohmann::json& model = scene["objects"][0];
     model["file"] = path.string();
+    if (!view.floor) scene["objects"].erase(1);
     const double* rotate = up_axis(view.up)->rotate;
     model["transform"]["rotate"] = {rotate[0], rotate[1], rotate[2]};
-    LoadedScene loaded = parse_scene(scene.dump(), path.string(), "", options);
+    LoadOptions fitted_options = options;
+    fitted_options.fit_meshes = true; // in double precision, before the rounding to float
+    LoadedScene loaded = parse_scene(scene.dump(), path.string(), "", fitted_options);
     Object& fitted = loaded.scene.objects.front();
     // The model keeps its MTL materials when it has any; a mesh without them is drawn in "model"
     // rather than the default grey, which is darker.

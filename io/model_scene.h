@@ -14,13 +14,17 @@ struct ModelView {
     /// The model's axis that points up: "y" (OBJ's convention, the default), "z" (CAD and many
     /// scans), "x", or one of them with a minus sign for a model upside down.
     std::string up = "y";
-    /// Where the camera is: this many degrees round to the right of the model's front (+z, or
-    /// -y for a "z" up model) and this many above it.
+    /// Where the camera is: this many degrees round from the model's front (+z, or -y for a "z"
+    /// up model) to the viewer's right (towards +x), and this many above it.
     double azimuth_degrees = 30.0, elevation_degrees = 20.0;
+    /// Whether the model stands on a floor, which catches its shadow. Without one the model is
+    /// drawn on the scene's background alone (with --transparent: a cut-out), and may be seen
+    /// from below.
+    bool floor = true;
 };
 
-/// What is wrong with a view (an unknown axis, an elevation outside -89 to 89 degrees, a number
-/// that is not finite), or nothing.
+/// What is wrong with a view (an unknown axis, an elevation outside -89 to 89 degrees or below 0
+/// with a floor, an azimuth that is not finite), or nothing.
 std::optional<std::string> model_view_problem(const ModelView& view);
 
 /// The model, turned so that `view.up` points up, scaled so that its largest side is 1 and its

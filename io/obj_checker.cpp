@@ -51,7 +51,8 @@ std::string_view next_line(std::string_view text, std::size_t& start) {
 
 class ObjChecker {
   public:
-    ObjChecker(std::string file) : file_(std::move(file)) {}
+    ObjChecker(std::string file, bool keep_positions)
+        : file_(std::move(file)), keep_positions_(keep_positions) {}
 
     ObjLines check(std::string_view text) {
         std::size_t start = 0;
@@ -59,7 +60,9 @@ class ObjChecker {
             std::string_view rest = next_line(text, start);
             const std::string_view keyword = next_token(rest);
             if (keyword == "v") {
-                numbers(rest, 3, 3, "a vertex needs three coordinates", "vertex coordinate");
+                double xyz[3];
+                numbers(rest, 3, 3, "a vertex needs three coordinates", "vertex coordinate", xyz);
+                if (keep_positions_) lines_.exact_positions.emplace_back(xyz[0], xyz[1], xyz[2]);
                 ++lines_.positions;
             } else if (keyword == "vt") {
                 numbers(rest, 1, 2, "a texture coordinate needs at least one number",
@@ -86,7 +89,7 @@ class ObjChecker {
     /// Checks the first `checked` numbers of a statement (`required` of them must be there):
     /// each a plain decimal number, finite, at most limits::kMaxCoordinate in magnitude.
     void numbers(std::string_view rest, int required, int checked, const char* too_few,
-                 const char* what) const {
+                 const char* what, double* values = nullptr) const {
         for (int count = 0; count < checked; ++count) {
             const std::string_view token = next_token(rest);
             if (token.empty()) {
@@ -98,6 +101,7 @@ class ObjChecker {
             if (!std::isfinite(*x)) fail(std::string(what) + " " + quote(token) + " is not finite");
             if (std::abs(*x) > limits::kMaxCoordinate)
                 fail(std::string(what) + " " + quote(token) + " is out of range (|x| > 1e15)");
+            if (values) values[count] = *x;
         }
     }
 
@@ -165,6 +169,7 @@ class ObjChecker {
     }
 
     std::string file_;
+    bool keep_positions_;
     int line_ = 0;
     /// What the file defined so far: face indices refer to these counts.
     ObjLines lines_;
@@ -172,8 +177,8 @@ class ObjChecker {
 
 } // namespace
 
-ObjLines check_obj(const std::string& file, std::string_view text) {
-    return ObjChecker(file).check(text);
+ObjLines check_obj(const std::string& file, std::string_view text, bool keep_positions) {
+    return ObjChecker(file, keep_positions).check(text);
 }
 
 std::string check_mtl(const std::string& file, std::string_view text) {

@@ -8,6 +8,8 @@
 #include <string_view>
 #include <vector>
 
+#include <glm/vec3.hpp>
+
 namespace inkgrid {
 
 /// What the strict pass found in a file it accepted.
@@ -17,13 +19,17 @@ struct ObjLines {
     /// The file names of each `mtllib` statement, split as tinyobjloader splits them (at spaces;
     /// "\ " is a space in a name).
     std::vector<std::vector<std::string>> material_libraries;
+    /// Every `v` statement's coordinates as the file writes them, in double precision; only when
+    /// check_obj() is asked to keep them.
+    std::vector<glm::dvec3> exact_positions;
 };
 
 /// Checks every `v`, `vt`, `vn` and `f` statement of `text`: numbers plain, finite and within
 /// limits::kMaxCoordinate; every face corner's indices defined before the face; at most
 /// limits::kMaxFaceVertices corners. Lines end as tinyobjloader ends them ("\n", "\r\n" or a
 /// lone "\r"). Throws InputError naming `file` and the line.
-ObjLines check_obj(const std::string& file, std::string_view text);
+/// `keep_positions`: also fill ObjLines::exact_positions.
+ObjLines check_obj(const std::string& file, std::string_view text, bool keep_positions = false);
 
 /// The strict pass over an MTL file, for the statements inkgrid uses: `Kd` and `Ks` take one
 /// number or three, `Ns` one, each plain and finite (tinyobjloader reads "nan" and "abc" as 0,

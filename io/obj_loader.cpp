@@ -24,6 +24,13 @@ namespace inkgrid {
 
 namespace {
 
+/// `text` without the UTF-8 byte-order mark some editors put at its start: the first statement
+/// would read as an unknown keyword and be skipped, and with a vertex every index after it would
+/// shift.
+std::string_view without_byte_order_mark(std::string_view text) {
+    return text.starts_with("\xEF\xBB\xBF") ? text.substr(3) : text;
+}
+
 /// Reads the MTL files an OBJ names, from the OBJ's folder, only if they are plain files of a sane
 /// size (tinyobjloader would open "mtllib /dev/zero" and read it forever).
 class CheckedMtlReader : public tinyobj::MaterialReader {
@@ -80,7 +87,9 @@ class CheckedMtlReader : public tinyobj::MaterialReader {
         }
         std::string text;
         try {
-            text = check_mtl(path.string(), read_input_file(path, limits::kMaxObjFileBytes));
+            text =
+                check_mtl(path.string(),
+                          without_byte_order_mark(read_input_file(path, limits::kMaxObjFileBytes)));
         } catch (const InputError& e) {
             fail(e);
             return false;
@@ -128,7 +137,7 @@ Material to_material(const tinyobj::material_t& m, const std::string& file) {
 /// An input stream over text already in memory: std::istringstream would copy it first.
 class TextStreamBuffer : public std::streambuf {
   public:
-    explicit TextStreamBuffer(const std::string& text) {
+    explicit TextStreamBuffer(std::string_view text) {
         // The get area is only read from; std::streambuf has no const form of it.
         char* begin = const_cast<char*>(text.data());
         setg(begin, begin, begin + text.size());
@@ -182,8 +191,11 @@ class VertexIndex {
 class ObjBuilder {
   public:
     /// `warnings`: where tinyobjloader writes its warnings, so that the builder's come in order.
+    /// `exact`: every `v` in double precision (fit_unit_box), or empty.
     ObjBuilder(std::string file, const ObjLines& lines, Mesh& mesh, std::string& warnings)
-        : file_(std::move(file)), lines_(lines), mesh_(mesh), warnings_(warnings) {
+        : file_(std::move(file)), lines_(lines), mesh_(mesh), warnings_(warnings),
+          exact_(lines.exact_positions) {
+        if (!exact_.empty()) source_.reserve(exact_.size());
         positions_.reserve(std::size_t(lines.positions));
         normals_.reserve(std::size_t(lines.normals));
         texcoords_.reserve(std::size_t(lines.texcoords));
@@ -228,6 +240,23 @@ class ObjBuilder {
     /// Throws the first error a callback met, if any.
     void rethrow_failure() const {
         if (failure_) std::rethrow_exception(failure_);
+    }
+
+    /// With exact positions: the mesh's vertices as (p - centre) / largest side of their box,
+    /// in double precision until they are stored.
+    void fit_unit_box() {
+        if (exact_.empty()) return;
+        glm::dvec3 low(std::numeric_limits<double>::infinity()), high(-low);
+        for (const std::uint32_t i : source_) {
+            low = glm::min(low, exact_[i]);
+            high = glm::max(high, exact_[i]);
+        }
+        const glm::dvec3 size = high - low;
+        const double largest = std::max({size.x, size.y, size.z});
+        const glm::dvec3 centre = (low + high) * 0.5;
+        const double scale = largest > 0.0 ? 1.0 / largest : 1.0;
+        for (std::size_t k = 0; k < source_.size(); ++k)
+            mesh_.positions[k] = glm::vec3((exact_[source_[k]] - centre) * scale);
     }
 
     bool has_texcoords() const { return !texcoords_.empty(); }
@@ -297,10 +326,7 @@ class ObjBuilder {
             const VertexIndex::Key& a = vertices_[0];
             const VertexIndex::Key& b = vertices_[c];
             const VertexIndex::Key& d = vertices_[c + 1];
-            const glm::vec3 area =
-                glm::cross(positions_[std::size_t(b.v)] - positions_[std::size_t(a.v)],
-                           positions_[std::size_t(d.v)] - positions_[std::size_t(a.v)]);
-            if (!(glm::dot(area, area) > 0.0f)) {
+            if (!has_area(a.v, b.v, d.v)) {
                 if (degenerate_++ == 0 && face < lines_.faces.size())
                     first_degenerate_line_ = lines_.faces[face];
                 continue;
@@ -312,6 +338,21 @@ class ObjBuilder {
         }
     }
 
+    /// Whether the triangle of positions a, b, d has an area: in the precision the mesh is read
+    /// in (fit_unit_box(): a model far out or tiny in float is not degenerate in double).
+    bool has_area(int a, int b, int d) const {
+        if (!exact_.empty()) {
+            const glm::dvec3 pa = exact_[std::size_t(a)];
+            const glm::dvec3 area =
+                glm::cross(exact_[std::size_t(b)] - pa, exact_[std::size_t(d)] - pa);
+            return glm::dot(area, area) > 0.0;
+        }
+        const glm::vec3 pa = positions_[std::size_t(a)];
+        const glm::vec3 area =
+            glm::cross(positions_[std::size_t(b)] - pa, positions_[std::size_t(d)] - pa);
+        return glm::dot(area, area) > 0.0f;
+    }
+
     /// The mesh vertex of a face corner: OBJ indexes positions, normals and texture coordinates
     /// separately, Embree cannot.
     std::uint32_t vertex(const VertexIndex::Key& key) {
@@ -319,6 +360,7 @@ class ObjBuilder {
             vertex_of_.find_or_add(key, std::uint32_t(mesh_.positions.size()));
         if (inserted) {
             mesh_.positions.push_back(positions_[std::size_t(key.v)]);
+            if (!exact_.empty()) source_.push_back(std::uint32_t(key.v));
             mesh_.normals.push_back(key.n >= 0 ? normals_[std::size_t(key.n)] : glm::vec3(0.0f));
             // Every vertex gets one; load_obj() drops them all when the file has none.
             mesh_.uvs.push_back(key.t >= 0 ? texcoords_[std::size_t(key.t)] : glm::vec2(0.0f));
@@ -340,6 +382,8 @@ class ObjBuilder {
     int first_degenerate_line_ = 0;
     std::string& warnings_;
     std::exception_ptr failure_;
+    const std::vector<glm::dvec3>& exact_; ///< the file's positions in double, or empty
+    std::vector<std::uint32_t> source_;    ///< with exact_: the position of each mesh vertex
 };
 
 } // namespace
@@ -358,7 +402,7 @@ std::vector<glm::vec3> smooth_normals(const Mesh& mesh) {
     return normals;
 }
 
-ObjMesh load_obj(const std::filesystem::path& path) {
+ObjMesh load_obj(const std::filesystem::path& path, const ObjPlacement& placement) {
     const std::string file = path.string();
     // A PLY or STL file would parse as an OBJ of no statements, and be called empty. A file that
     // is missing or no file at all is named as that first.
@@ -370,8 +414,9 @@ ObjMesh load_obj(const std::filesystem::path& path) {
                              "\" (meshes are Wavefront OBJ files, named .obj)");
     }
     // One read: both passes see the same bytes, and tinyobjloader never opens the path itself.
-    const std::string text = read_input_file(path, limits::kMaxObjFileBytes);
-    const ObjLines lines = check_obj(file, text);
+    const std::string file_text = read_input_file(path, limits::kMaxObjFileBytes);
+    const std::string_view text = without_byte_order_mark(file_text);
+    const ObjLines lines = check_obj(file, text, placement.fit_unit_box);
 
     ObjMesh out;
     Mesh& mesh = out.mesh;
@@ -420,12 +465,20 @@ ObjMesh load_obj(const std::filesystem::path& path) {
             out.materials.push_back(Material{"default", glm::vec3(0.8f), glm::vec3(0.0f), 32.0f});
         }
     }
-    if (const std::size_t degenerate = builder.degenerate(); degenerate > 0)
+    const std::size_t degenerate = builder.degenerate();
+    if (degenerate > 0)
         out.warnings.push_back(file + ": dropped " + std::to_string(degenerate) +
                                " degenerate triangle" + (degenerate > 1 ? "s" : "") +
                                " (zero area; the first at line " +
                                std::to_string(builder.first_degenerate_line()) + ")");
-    if (mesh.triangles.empty()) throw InputError(file, "", "the file has no usable triangles");
+    if (mesh.triangles.empty())
+        throw InputError(file, "",
+                         degenerate > 0 ? "the file has no usable triangles (all " +
+                                              std::to_string(degenerate) +
+                                              " have zero area; the first at line " +
+                                              std::to_string(builder.first_degenerate_line()) + ")"
+                                        : std::string("the file has no usable triangles"));
+    builder.fit_unit_box();
     if (!builder.has_texcoords()) std::vector<glm::vec2>().swap(mesh.uvs);
 
     // Smooth normals where the file gave none: vertex() left those corners' normals zero.

@@ -10,6 +10,15 @@
 
 namespace inkgrid {
 
+/// How load_obj() places the vertices.
+struct ObjPlacement {
+    /// Read the vertices in double precision and store them as (p - centre) / largest side of the
+    /// box of those the faces use, rounded to float only then: for a model whose place and size
+    /// in its file do not matter (load_model_scene()), which neither far coordinates (a scan at
+    /// 1e8) nor a tiny size then strip of detail. Off: the file's coordinates, as floats.
+    bool fit_unit_box = false;
+};
+
 /// A mesh in its own coordinates, with the materials its MTL files define.
 struct ObjMesh {
     Mesh mesh; ///< smooth normals computed where the file has none; materials index `materials`
@@ -26,6 +35,6 @@ std::vector<glm::vec3> smooth_normals(const Mesh& mesh);
 /// limits::kMaxFaceVertices corners (docs/robustness.md). Polygons are fanned into triangles;
 /// degenerate triangles are dropped with a warning. Throws InputError naming the file and line of
 /// the first problem.
-ObjMesh load_obj(const std::filesystem::path& path);
+ObjMesh load_obj(const std::filesystem::path& path, const ObjPlacement& placement = {});
 
 } // namespace inkgrid

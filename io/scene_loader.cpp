@@ -76,7 +76,9 @@ class SceneReader {
         if (!objects) top.require("objects");
         read_objects(*objects);
         top.finish();
-        if (const auto far = far_hatching_warning(scene_)) warnings_.push_back(file_ + ": " + *far);
+        if (!options_.fit_meshes)
+            if (const auto far = far_hatching_warning(scene_))
+                warnings_.push_back(file_ + ": " + *far);
         return {std::move(scene_), std::move(warnings_)};
     }
 
@@ -352,7 +354,7 @@ class SceneReader {
             const std::filesystem::path path = base_dir_ / relative;
             object.terminator_offset =
                 float(f.number("terminator_offset", kMeshTerminatorOffset, 0.0, 1.0));
-            ObjMesh obj = load_obj(path);
+            ObjMesh obj = load_obj(path, {.fit_unit_box = options_.fit_meshes});
             for (std::string& w : obj.warnings) warnings_.push_back(std::move(w));
             object.mesh = std::move(obj.mesh);
             if (!names_material && !obj.materials.empty()) {

@@ -183,6 +183,9 @@ TEST_CASE("bad input: exit status 2, one line naming the file and the problem, n
         {R"({"objects": [{"type": "mesh", "file": "nan.obj"}]})", "",
          "nan.obj: line 3: vertex coordinate \"nan\" is not finite"},
         {"", "render --view 30,20", "--view: applies to a model file (.obj) only"},
+        {"", "render --no-floor", "--no-floor: applies to a model file (.obj) only"},
+        {"", "render " + obj_bad.string() + " --view 30,-10",
+         "--view: 30,-10: a negative elevation puts the camera under the floor"},
         {"", "render " + obj_bad.string() + " --view 30",
          "--view: 30: expected AZIMUTH,ELEVATION in degrees, such as 30,20"},
         {"", "render " + obj_bad.string() + " --view 0,90",
@@ -245,6 +248,16 @@ TEST_CASE("render MODEL.obj renders the model alone, framed on a floor", "[cli][
     const auto stats = OIIO::ImageBufAlgo::computePixelStats(image);
     REQUIRE(stats.min.size() == 3);
     CHECK(stats.min[0] < 0.6f);
+    // Without the floor, and transparent: a cut-out, clear around the model, opaque in it.
+    const auto cut = scratch("cut-out.png");
+    const Run c = run("render " + (kSource / "assets/models/bunny.obj").string() + " -o " +
+                      cut.string() + " --width 80 --spp 1 -q --no-floor --transparent");
+    INFO(c.err);
+    CHECK(c.status == 0);
+    const auto alpha = OIIO::ImageBufAlgo::computePixelStats(OIIO::ImageBuf(cut.string()));
+    REQUIRE(alpha.min.size() == 4);
+    CHECK(alpha.min[3] == 0.0f);
+    CHECK(alpha.max[3] == 1.0f);
 }
 
 TEST_CASE("a scene read from standard input renders as from its file", "[cli]") {

@@ -153,6 +153,39 @@ TEST_CASE("OBJ: every index, coordinate and face size is checked", "[validation]
                Contains("line 4: face refers to vertex 4"));
 }
 
+TEST_CASE("OBJ: a byte-order mark is skipped, and an all-degenerate file says so",
+          "[validation][obj]") {
+    // The mark would make the first "v" an unknown keyword: the face's 3 would be undefined.
+    const auto marked =
+        kScratch.write("bom.obj", "\xEF\xBB\xBFv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    const ObjMesh mesh = load_obj(marked);
+    CHECK(mesh.mesh.positions.size() == 3);
+    CHECK(mesh.mesh.triangles.size() == 1);
+    CHECK_THAT(obj_error("v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\nf 3 2 1\n"),
+               Contains("bad.obj: the file has no usable triangles (all 2 have zero area; the "
+                        "first at line 4)"));
+}
+
+TEST_CASE("OBJ: a fitted mesh keeps its detail at any place and size", "[validation][obj]") {
+    // The same triangle 1e8 out, and a billion times smaller: floats hold neither (the far one
+    // collapses to a line, the small one keeps 2 digits), double precision before the fit does.
+    const auto far = kScratch.write("far.obj", "v 100000000 0 0\nv 100000001 0 0\n"
+                                               "v 100000000 0.5 0\nf 1 2 3\n");
+    const auto tiny = kScratch.write("tiny.obj", "v 0 0 0\nv 1e-9 0 0\nv 0 0.5e-9 0\nf 1 2 3\n");
+    for (const auto& path : {far, tiny}) {
+        INFO(path.string());
+        const Mesh mesh = load_obj(path, {.fit_unit_box = true}).mesh;
+        REQUIRE(mesh.positions.size() == 3);
+        // Centred on its box, its largest side 1: (-0.5, -0.25), (0.5, -0.25), (-0.5, 0.25).
+        CHECK(mesh.positions[0] == glm::vec3(-0.5f, -0.25f, 0.0f));
+        CHECK(mesh.positions[1] == glm::vec3(0.5f, -0.25f, 0.0f));
+        CHECK(mesh.positions[2] == glm::vec3(-0.5f, 0.25f, 0.0f));
+    }
+    // Read as floats, the far one has no area left.
+    CHECK_THAT(inkgrid::test::input_error_of([&] { load_obj(far); }),
+               Contains("no usable triangles"));
+}
+
 TEST_CASE("input files: read whole, and refused past the limit while reading", "[validation]") {
     const auto path = kScratch.write("exact.txt", std::string(100000, 'x'));
     CHECK(read_input_file(path, 100000) == std::string(100000, 'x'));

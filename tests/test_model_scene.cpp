@@ -96,10 +96,10 @@ TEST_CASE("a model alone is fitted: its largest side 1, its base centred on the 
     CHECK(box.low.y == Approx(0.0f).margin(1e-6));
     CHECK(box.low.x + box.high.x == Approx(0.0f).margin(1e-6));
     CHECK(box.low.z + box.high.z == Approx(0.0f).margin(1e-6));
-    // The floor is the plane through the origin, facing up, under the whole model.
+    // The floor is the plane a thousandth under the model's base, facing up, under all of it.
     const Box floor = box_of(scene.objects[1].mesh);
-    CHECK(floor.low.y == 0.0f);
-    CHECK(floor.high.y == 0.0f);
+    CHECK(floor.low.y == -0.001f);
+    CHECK(floor.high.y == -0.001f);
     CHECK(floor.low.x < -5.0f);
     CHECK(floor.high.z > 5.0f);
     // Looked at from in front, to the right and above, at the middle of its box.
@@ -117,25 +117,38 @@ TEST_CASE("a model alone is fitted: its largest side 1, its base centred on the 
 TEST_CASE("a model is framed whole, and drawn the same whatever its units and position",
           "[model][render]") {
     const auto small = load_model_scene(write_block("unit.obj", 1.0, {0.0, 0.0, 0.0})).scene;
-    const auto large =
-        load_model_scene(write_block("large.obj", 1000.0, {5000.0, 20.0, -300.0})).scene;
     const auto render_small = [](Scene scene) {
         scene.image.width = 160, scene.image.height = 120, scene.image.spp = 4;
         return render_with(scene, {Aov::object});
     };
-    const RenderResult a = render_small(small), b = render_small(large);
+    const RenderResult a = render_small(small);
     const Image& object = *a.aov(Aov::object);
     // In the picture, not cut by its edges, and filling a good part of it.
     const int pixels = model_pixels(object, false);
     INFO("model pixels " << pixels);
     CHECK(pixels > object.width * object.height / 8);
     CHECK(model_pixels(object, true) == 0);
-    // The same picture: the fitted vertices differ by rounding only, which moves a sample at
-    // an edge or a hatch line's border now and then.
-    int differing = 0;
-    for (std::size_t i = 0; i < a.beauty.pixels.size(); ++i)
-        differing += std::abs(a.beauty.pixels[i] - b.beauty.pixels[i]) > 0.05f;
-    CHECK(differing < int(a.beauty.pixels.size() / 500));
+    // The same picture in millimetres far out, 1e8 out (a scan in world coordinates, where a
+    // float's step is 8 units) and a trillion times smaller: read in double precision and fitted
+    // before they are floats, they differ from the unit block by rounding only, which moves a
+    // sample at an edge or a hatch line's border now and then.
+    const struct {
+        const char* name;
+        double scale;
+        glm::dvec3 offset;
+    } variants[] = {{"large.obj", 1000.0, {5000.0, 20.0, -300.0}},
+                    {"far.obj", 1.0, {1e8, 1e8, -1e8}},
+                    {"tiny.obj", 1e-12, {0.0, 0.0, 0.0}}};
+    for (const auto& v : variants) {
+        INFO(v.name);
+        const LoadedScene other = load_model_scene(write_block(v.name, v.scale, v.offset));
+        CHECK(other.warnings.empty());
+        const RenderResult b = render_small(other.scene);
+        int differing = 0;
+        for (std::size_t i = 0; i < a.beauty.pixels.size(); ++i)
+            differing += std::abs(a.beauty.pixels[i] - b.beauty.pixels[i]) > 0.05f;
+        CHECK(differing < int(a.beauty.pixels.size() / 500));
+    }
 }
 
 TEST_CASE("a model is framed again for a picture of another shape", "[model][render]") {
@@ -202,6 +215,23 @@ TEST_CASE("a model's up axis and the camera's view", "[model][scene]") {
     CHECK_THAT(*model_view_problem(bad), Contains("finite"));
     CHECK_FALSE(model_view_problem(ModelView{}));
     CHECK_THROWS_AS(load_model_scene(path, {}, bad), std::invalid_argument);
+}
+
+TEST_CASE("a model without a floor, seen from below", "[model][scene]") {
+    const auto path = write_block("floorless.obj", 1.0, {0.0, 0.0, 0.0});
+    ModelView below;
+    below.elevation_degrees = -30;
+    CHECK_THAT(*model_view_problem(below), Contains("puts the camera under the floor"));
+    below.floor = false;
+    CHECK_FALSE(model_view_problem(below));
+    const Scene scene = load_model_scene(path, {}, below).scene;
+    CHECK(scene.objects.size() == 1);
+    CHECK(scene.camera.position.y < scene.camera.look_at.y);
+    // With a floor, it lies just under the model's base: a flat model does not share its plane.
+    const Scene floored = load_model_scene(path).scene;
+    REQUIRE(floored.objects.size() == 2);
+    CHECK(box_of(floored.objects[1].mesh).high.y < 0.0f);
+    CHECK(box_of(floored.objects[1].mesh).high.y > -0.01f);
 }
 
 TEST_CASE("a model keeps its MTL materials", "[model][scene]") {
