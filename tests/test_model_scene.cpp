@@ -184,7 +184,8 @@ TEST_CASE("a model's up axis and the camera's view", "[model][scene]") {
     // -y turns the block over: its tall part, over x = 0 to 1 in the file, now hangs below.
     ModelView over;
     over.up = "-y";
-    const Mesh& flipped = load_model_scene(path, {}, over).scene.objects[0].mesh;
+    const LoadedScene upside_down = load_model_scene(path, {}, over);
+    const Mesh& flipped = upside_down.scene.objects[0].mesh;
     Mesh first_box; // the file's first 8 vertices
     first_box.positions.assign(flipped.positions.begin(), flipped.positions.begin() + 8);
     const Box top_box = box_of(first_box);
