@@ -152,18 +152,26 @@ LoadedScene load_model_scene(const std::filesystem::path& path, const LoadOption
                                        [](const Material& m) { return m.name == "model"; });
         fitted.material = std::uint32_t(grey - materials.begin());
     }
+    // The loader fitted the mesh to a unit box about its centre in double precision, and turned
+    // it up; this sets its base on the floor (and scales it again, a no-op but for rounding).
     const Bounds box = bounds_of(fitted.mesh);
     const glm::dvec3 size = box.high - box.low;
     // Never 0: the OBJ loader refuses a mesh without a triangle of some area.
     const double largest = std::max({size.x, size.y, size.z});
-    // In double precision, so that a model far from the origin keeps what detail its floats
-    // have.
     const double scale = 1.0 / largest;
     const glm::dvec3 base((box.low.x + box.high.x) * 0.5, box.low.y,
                           (box.low.z + box.high.z) * 0.5);
     for (glm::vec3& p : fitted.mesh.positions) p = glm::vec3((glm::dvec3(p) - base) * scale);
     fitted.translation = glm::vec3((glm::dvec3(fitted.translation) - base) * scale);
 
+    // The lights turn with the camera, as a turntable's stay with its camera while the model
+    // turns: the model is lit alike, from the viewer's upper left, from every side.
+    const double turn = glm::radians(view.azimuth_degrees - ModelView{}.azimuth_degrees);
+    for (Light& light : loaded.scene.lights) {
+        const glm::dvec3 p(light.position);
+        light.position = glm::vec3(glm::dvec3(p.x * std::cos(turn) + p.z * std::sin(turn), p.y,
+                                              -p.x * std::sin(turn) + p.z * std::cos(turn)));
+    }
     frame_model(loaded.scene, view);
     return loaded;
 }

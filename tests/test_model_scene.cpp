@@ -206,6 +206,21 @@ TEST_CASE("a model's up axis and the camera's view", "[model][scene]") {
     CHECK(from.y == Approx(std::sqrt(0.5f)).margin(1e-5));
     CHECK(from.z == Approx(0.0f).margin(1e-5));
 
+    // The lights turn with the camera: from behind, the key light is where it was from the
+    // front, relative to the viewer.
+    const auto key_light_as_seen = [&](double azimuth) {
+        ModelView v;
+        v.azimuth_degrees = azimuth;
+        const Scene scene = load_model_scene(path, {}, v).scene;
+        const glm::vec3 to_camera = glm::normalize(scene.camera.position - scene.camera.look_at);
+        const glm::vec3 to_light = glm::normalize(scene.lights[0].position - scene.camera.look_at);
+        const glm::vec3 right = glm::normalize(glm::cross(glm::vec3(0, 1, 0), to_camera));
+        return glm::vec3(glm::dot(to_light, right), to_light.y, glm::dot(to_light, to_camera));
+    };
+    const glm::vec3 seen_front = key_light_as_seen(30), seen_behind = key_light_as_seen(210);
+    CHECK(seen_front.x < 0.0f); // from the viewer's left
+    for (int c = 0; c < 3; ++c) CHECK(seen_behind[c] == Approx(seen_front[c]).margin(1e-5));
+
     ModelView bad;
     bad.up = "up";
     CHECK_THAT(*model_view_problem(bad), Contains("unknown up axis \"up\""));
