@@ -482,7 +482,8 @@ int main(int argc, char** argv) {
     render_cmd
         ->add_option("--view", args.view,
                      "Where the camera looks at a model from: AZIMUTH,ELEVATION in degrees, "
-                     "round to the right of its front and above it (default 30,20)")
+                     "round from its front towards the viewer's right (+x) and above it "
+                     "(default 30,20)")
         ->check(not_empty("an empty value: give AZIMUTH,ELEVATION such as 30,20, or leave the "
                           "option out"));
     render_cmd->add_flag("--no-floor", args.no_floor,
