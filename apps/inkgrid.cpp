@@ -9,6 +9,7 @@
 #include "io/input_limits.h"
 #include "io/model_scene.h"
 #include "io/output_file.h"
+#include "io/plain_number.h"
 #include "io/printable_text.h"
 #include "io/scene_loader.h"
 #include "io/style_reader.h"
@@ -208,17 +209,11 @@ ModelView model_view(const RenderArgs& args, bool model) {
             throw InputError("--up", args.up, *problem);
     }
     if (!args.view.empty()) {
-        const auto number = [](const std::string& text) -> std::optional<double> {
-            char* end = nullptr;
-            const double value = std::strtod(text.c_str(), &end);
-            if (text.empty() || end != text.c_str() + text.size()) return std::nullopt;
-            return value;
-        };
         const std::size_t comma = args.view.find(',');
         const auto azimuth =
-            comma == std::string::npos ? std::nullopt : number(args.view.substr(0, comma));
+            comma == std::string::npos ? std::nullopt : plain_number(args.view.substr(0, comma));
         const auto elevation =
-            comma == std::string::npos ? std::nullopt : number(args.view.substr(comma + 1));
+            comma == std::string::npos ? std::nullopt : plain_number(args.view.substr(comma + 1));
         if (!azimuth || !elevation)
             throw InputError("--view", args.view,
                              "expected AZIMUTH,ELEVATION in degrees, such as 30,20");

@@ -2,6 +2,7 @@
 
 #include "io/input_error.h"
 #include "io/input_limits.h"
+#include "io/plain_number.h"
 
 #include <charconv>
 #include <cmath>
@@ -13,18 +14,6 @@
 namespace inkgrid {
 
 namespace {
-
-/// `token` as a plain decimal number (an optional sign, no trailing text), infinity when it is
-/// out of the range of a double, or nothing when it is not a number.
-std::optional<double> plain_number(std::string_view token) {
-    const std::string_view digits = !token.empty() && token[0] == '+' ? token.substr(1) : token;
-    double x = 0;
-    const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), x);
-    if (error == std::errc::invalid_argument || end != digits.data() + digits.size())
-        return std::nullopt;
-    if (error == std::errc::result_out_of_range) return std::numeric_limits<double>::infinity();
-    return x;
-}
 
 /// Splits off the next whitespace-separated token of `rest`.
 std::string_view next_token(std::string_view& rest) {
