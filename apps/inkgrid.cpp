@@ -80,6 +80,7 @@ struct RenderArgs {
     std::string view;   ///< "AZIMUTH,ELEVATION", empty: ModelView's default
     std::string format; ///< of the image on standard output (-o -); empty: png
     bool no_floor = false;
+    std::string texture_memory; ///< empty: limits::kDefaultTextureBudgetMB
 };
 
 struct AovOutput {
@@ -282,6 +283,14 @@ std::uint64_t memory_limit(const std::string& text) {
 int run_render(const RenderArgs& args, const InterruptHandler& interrupt) {
     MemoryBudget memory(memory_limit(args.max_memory));
     LoadOptions load_options;
+    if (!args.texture_memory.empty()) {
+        const auto bytes = parse_byte_size(args.texture_memory);
+        const std::uint64_t megabyte = std::uint64_t(1) << 20;
+        if (!bytes || *bytes < megabyte)
+            throw InputError("--texture-memory", args.texture_memory,
+                             "expected a size of at least 1M, such as 4G or 512M");
+        load_options.texture_budget_mb = std::size_t(*bytes / megabyte);
+    }
     load_options.missing_texture =
         args.missing_texture == "magenta" ? MissingTexture::magenta : MissingTexture::error;
     const bool model = !args.scene.empty() && args.scene != "-" && is_model_file(args.scene);
@@ -470,6 +479,12 @@ int main(int argc, char** argv) {
                          format_bytes(default_memory_limit()) + " here)")
         ->check(not_empty("an empty value: give a size such as 2G or 512M, or leave the option "
                           "out"));
+    render_cmd
+        ->add_option("--texture-memory", args.texture_memory,
+                     "Memory the scene's textures may take, decoded with their MIP levels, e.g. "
+                     "4G (default " +
+                         std::to_string(limits::kDefaultTextureBudgetMB) + "M)")
+        ->check(not_empty("an empty value: give a size such as 4G, or leave the option out"));
     render_cmd
         ->add_option("--up", args.up,
                      "A model's axis that points up: y (default), z, x, -y, -z or -x")

@@ -177,11 +177,13 @@ std::optional<TextureProblem> texture_file_problem(const std::filesystem::path& 
                                   " MB, more than ";
         const std::string total =
             "the texture budget of " + std::to_string(budget.megabytes) + " MB";
-        return TextureProblem{false,
-                              budget.used_bytes > 0
-                                  ? needs + "the " + std::to_string(std::llround(left / megabyte)) +
-                                        " MB left of " + total + " after the textures before it"
-                                  : needs + total};
+        // The budget is the command line's to raise: the message says how.
+        const std::string advice = " (inkgrid render --texture-memory raises it)";
+        return TextureProblem{
+            false, budget.used_bytes > 0
+                       ? needs + "the " + std::to_string(std::llround(left / megabyte)) +
+                             " MB left of " + total + " after the textures before it" + advice
+                       : needs + total + advice};
     }
     // A tiled file is decoded a tile at a time: a header may claim tiles far larger than the
     // image.

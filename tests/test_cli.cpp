@@ -390,6 +390,33 @@ TEST_CASE("render -o - writes the image to standard output for a pipe", "[cli][s
     std::filesystem::remove_all(dir);
 }
 
+TEST_CASE("render --texture-memory sets the textures' budget", "[cli][texture]") {
+    const auto dir = scratch("texture-memory");
+    std::filesystem::create_directories(dir);
+    // 600 x 600 RGB: 4 MB of floats while decoding and about 3.7 MB of MIP levels.
+    OIIO::ImageBuf texture(OIIO::ImageSpec(600, 600, 3, OIIO::TypeDesc::UINT8));
+    OIIO::ImageBufAlgo::fill(texture, {0.2f, 0.6f, 0.3f});
+    REQUIRE(texture.write((dir / "green.png").string()));
+    const auto scene = write_file("texture-memory/scene.json", R"({
+        "materials": { "m": { "diffuse_texture": "green.png" } },
+        "objects": [{"type": "sphere", "material": "m"}]})");
+    const std::string render =
+        "render " + scene.string() + " --width 32 --spp 1 -q -o " + (dir / "out.png").string();
+    const Run small = run(render + " --texture-memory 4M");
+    CHECK(small.status == 2);
+    CHECK_THAT(small.err, Contains("green.png: 600 x 600 x 3 channels needs 8 MB, more than the "
+                                   "texture budget of 4 MB (inkgrid render --texture-memory "
+                                   "raises it)"));
+    CHECK(line_count(small.err) == 1);
+    const Run enough = run(render + " --texture-memory 16M");
+    INFO(enough.err);
+    CHECK(enough.status == 0);
+    const Run bad = run(render + " --texture-memory 100K");
+    CHECK(bad.status == 2);
+    CHECK_THAT(bad.err, Contains("--texture-memory: 100K: expected a size of at least 1M"));
+    std::filesystem::remove_all(dir);
+}
+
 TEST_CASE("two images named for one file are refused before rendering", "[cli][error]") {
     const auto dir = scratch("clash");
     std::filesystem::create_directories(dir);
