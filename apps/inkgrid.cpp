@@ -4,8 +4,10 @@
 #include "apps/interrupt.h"
 #include "apps/pattern_chart.h"
 #include "apps/progress.h"
+#include "io/far_hatching.h"
 #include "io/image_file.h"
 #include "io/input_error.h"
+#include "io/input_file.h"
 #include "io/input_limits.h"
 #include "io/model_scene.h"
 #include "io/output_file.h"
@@ -30,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -104,7 +107,8 @@ constexpr const char* kStandardOutputArg = "-";
 
 /// Writes the render's images: the beauty (or `transparent`, its RGBA without the background) to
 /// `output` and each AOV to its file. The files are replaced all together or not at all; an
-/// image for standard output (-o -) goes there once they are in place.
+/// image for standard output (-o -) goes there once they are written and before they are put
+/// in place, so that a failed write there replaces none of them.
 void write_outputs(const RenderArgs& args, const RenderResult& result, const Image* transparent,
                    const std::vector<AovOutput>& aovs) {
     const Image& image = transparent ? *transparent : result.beauty;
@@ -113,9 +117,10 @@ void write_outputs(const RenderArgs& args, const RenderResult& result, const Ima
     std::vector<ImageToWrite> files;
     if (!to_stdout) files.push_back({args.output, &image, kind});
     for (const AovOutput& a : aovs) files.push_back({a.path, result.aov(a.aov), kind_of(a.aov)});
-    write_images(files);
-    if (to_stdout)
-        write_image_to_standard_output(args.format.empty() ? "png" : args.format, image, kind);
+    write_images(files, [&] {
+        if (to_stdout)
+            write_image_to_standard_output(args.format.empty() ? "png" : args.format, image, kind);
+    });
 }
 
 std::string aov_name_list() {
@@ -175,6 +180,9 @@ void check_outputs(const RenderArgs& args, const std::vector<AovOutput>& aovs) {
                          "applies to -o - only: a file's format follows its extension");
     if (to_stdout) {
         check_standard_output_format(args.format.empty() ? "png" : args.format, args.transparent);
+        if (::fcntl(STDOUT_FILENO, F_GETFD) == -1)
+            throw InputError(kStandardOutputName, "",
+                             "is closed: send the image to a pipe or a file");
         if (::isatty(STDOUT_FILENO))
             throw InputError(kStandardOutputName, "",
                              "is a terminal: send the image to a pipe or a file (inkgrid render "
@@ -288,7 +296,7 @@ int run_render(const RenderArgs& args, const InterruptHandler& interrupt) {
         const std::uint64_t megabyte = std::uint64_t(1) << 20;
         if (!bytes || *bytes < megabyte)
             throw InputError("--texture-memory", args.texture_memory,
-                             "expected a size of at least 1M, such as 4G or 512M");
+                             "expected a size from 1M to 8E, such as 4G or 512M");
         load_options.texture_budget_mb = std::size_t(*bytes / megabyte);
     }
     load_options.missing_texture =
@@ -305,6 +313,15 @@ int run_render(const RenderArgs& args, const InterruptHandler& interrupt) {
     Scene& scene = loaded.scene;
     apply_overrides(scene, args);
     if (model) frame_model(scene, view); // for the picture's shape, if --width/--height changed it
+    // After --pattern, which may leave no lines to break up; a model is moved to the origin.
+    if (!model)
+        if (const auto far = far_hatching_warning(scene))
+            std::fprintf(stderr, "inkgrid: warning: %s: %s\n",
+                         printable(args.scene.empty()  ? "<built-in kitchen scene>"
+                                   : args.scene == "-" ? kStandardInputName
+                                                       : args.scene)
+                             .c_str(),
+                         printable(*far).c_str());
 
     // What messages call the image's destination.
     const std::string output =

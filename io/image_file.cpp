@@ -54,12 +54,14 @@ Format format_of(const std::filesystem::path& path) {
     return format_of_extension(lower_extension(path), path.string());
 }
 
-/// Throws InputError naming `path` unless `format` can store an alpha channel.
-void require_alpha(const std::string& name, const Format& format) {
+/// Throws InputError naming `name` unless `format` can store an alpha channel; `instead` lists
+/// the formats that can, where `name` goes.
+void require_alpha(const std::string& name, const Format& format,
+                   const char* instead = ".png, .tif or .exr") {
     if (!format.alpha)
         throw InputError(name, "",
-                         "JPEG has no alpha channel: write a transparent image as .png, .tif "
-                         "or .exr");
+                         std::string("JPEG has no alpha channel: write a transparent image as ") +
+                             instead);
 }
 
 } // namespace
@@ -227,16 +229,19 @@ Format standard_output_format(const std::string& format) {
 
 } // namespace
 
-void write_images(std::span<const ImageToWrite> images) {
+void write_images(std::span<const ImageToWrite> images,
+                  const std::function<void()>& before_commit) {
     FileBatch batch;
     // One encoded image in memory at a time: each goes to its temporary file before the next.
     for (const ImageToWrite& out : images) add_image(batch, out.path, *out.image, out.kind);
+    // If it throws, the batch's destructor removes the temporary files: nothing is replaced.
+    if (before_commit) before_commit();
     batch.commit();
 }
 
 void check_standard_output_format(const std::string& format, bool with_alpha) {
     const Format f = standard_output_format(format);
-    if (with_alpha) require_alpha(standard_output_name(format), f);
+    if (with_alpha) require_alpha(standard_output_name(format), f, "png or exr");
 }
 
 void write_image_to_standard_output(const std::string& format_name, const Image& image,

@@ -5,6 +5,7 @@
 #include "renderer/image.h"
 
 #include <filesystem>
+#include <functional>
 #include <span>
 #include <string>
 
@@ -39,8 +40,10 @@ struct ImageToWrite {
 };
 
 /// Writes every image as write_image() does, and all or none: if one cannot be written, every
-/// path keeps what it held (FileBatch).
-void write_images(std::span<const ImageToWrite> images);
+/// path keeps what it held (FileBatch). `before_commit`, if given, runs once every file is
+/// written and none yet in place (the image for standard output): if it throws, none is.
+void write_images(std::span<const ImageToWrite> images,
+                  const std::function<void()>& before_commit = {});
 
 /// How messages name standard output.
 inline constexpr const char* kStandardOutputName = "<stdout>";

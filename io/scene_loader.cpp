@@ -1,7 +1,5 @@
 #include "io/scene_loader.h"
 
-#include "io/far_hatching.h"
-
 #include "io/input_error.h"
 #include "io/input_file.h"
 #include "io/input_limits.h"
@@ -76,9 +74,6 @@ class SceneReader {
         if (!objects) top.require("objects");
         read_objects(*objects);
         top.finish();
-        if (!options_.fit_meshes)
-            if (const auto far = far_hatching_warning(scene_))
-                warnings_.push_back(file_ + ": " + *far);
         return {std::move(scene_), std::move(warnings_)};
     }
 

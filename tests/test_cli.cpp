@@ -383,6 +383,9 @@ TEST_CASE("render -o - writes the image to standard output for a pipe", "[cli][s
         CHECK(line_count(read_file(dir / "err.txt")) == 1);
         CHECK(std::filesystem::file_size(dir / "out.bin") == 0);
     }
+    CHECK(shell(render + "-o - >&- 2> err.txt") == 2);
+    CHECK(read_file(dir / "err.txt") ==
+          "inkgrid: <stdout>: is closed: send the image to a pipe or a file\n");
     if (shell("command -v script > /dev/null") == 0) {
         CHECK(shell("script -qec '" + render + "-o -' /dev/null > tty.txt") == 2);
         CHECK_THAT(read_file(dir / "tty.txt"), Contains("<stdout>: is a terminal"));
@@ -413,8 +416,35 @@ TEST_CASE("render --texture-memory sets the textures' budget", "[cli][texture]")
     CHECK(enough.status == 0);
     const Run bad = run(render + " --texture-memory 100K");
     CHECK(bad.status == 2);
-    CHECK_THAT(bad.err, Contains("--texture-memory: 100K: expected a size of at least 1M"));
+    CHECK_THAT(bad.err, Contains("--texture-memory: 100K: expected a size from 1M to 8E"));
     std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("the far-from-origin warning follows --pattern, and -o - keeps the AOVs it fails with",
+          "[cli][stdout]") {
+    const auto far = write_file("far.json", R"({
+        "styles": { "s": { "pattern": "crosshatch", "gap": 0.1, "width": 0.04 } },
+        "default_style": "s", "camera": { "position": [1e6, 1, 4], "look_at": [1e6, 0.5, 0] },
+        "objects": [{"name": "ball", "type": "sphere", "center": [1e6, 0.5, 0]}]})");
+    const std::string render =
+        "render " + far.string() + " --width 32 --spp 1 -q -o " + scratch("far.png").string();
+    const Run lined = run(render);
+    CHECK(lined.status == 0);
+    CHECK_THAT(lined.err, Contains("inkgrid: warning: " + far.string() +
+                                   ": object \"ball\" reaches 1e+06 units from the origin"));
+    const Run flat = run(render + " --pattern flat");
+    CHECK(flat.status == 0);
+    CHECK_THAT(flat.err, !Contains("warning"));
+
+    // A failed write to standard output replaces no file (a full disk: /dev/full).
+    if (!std::filesystem::exists("/dev/full")) return;
+    const auto aov = scratch("kept-ink.png");
+    std::ofstream(aov) << "old";
+    const int raw = std::system((std::string(INKGRID_EXE) + " render --width 32 --spp 1 -q -o - " +
+                                 "--aov ink=" + aov.string() + " > /dev/full 2> /dev/null")
+                                    .c_str());
+    CHECK(WEXITSTATUS(raw) == 1);
+    CHECK(read_file(aov) == "old");
 }
 
 TEST_CASE("two images named for one file are refused before rendering", "[cli][error]") {

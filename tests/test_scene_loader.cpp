@@ -1,5 +1,6 @@
 // Scene files: the shipped scenes load, and every kind of bad input gives one clear message that
 // names the file, the place and the problem.
+#include "io/far_hatching.h"
 #include "io/image_file.h"
 #include "io/input_error.h"
 #include "io/obj_loader.h"
@@ -348,18 +349,17 @@ TEST_CASE("a scene whose hatching floats cannot hold is warned about", "[scene][
                x + R"(, 0, 0] } ] })";
     };
     const std::string lines = R"({ "pattern": "crosshatch", "gap": 0.1, "width": 0.04 })";
-    const auto warnings = [&](const std::string& x, const std::string& style) {
-        return parse_scene(scene_at(x, style), "far.json", kScenes).warnings;
+    const auto warning = [&](const std::string& x, const std::string& style) {
+        return far_hatching_warning(parse_scene(scene_at(x, style), "far.json", kScenes).scene);
     };
-    CHECK(warnings("1e5", lines).empty()); // the step there is 1/128: clean lines
-    const auto far = warnings("1e6", lines);
-    REQUIRE(far.size() == 1);
-    CHECK(far[0] == "far.json: object \"sphere 0\" reaches 1e+06 units from the origin, where a "
-                    "float's step (0.0625) is more than an eighth of its hatching's gap (0.1): its "
-                    "lines will break up; move the scene nearer the origin (and 1 more object)");
+    CHECK_FALSE(warning("1e5", lines)); // the step there is 1/128: clean lines
+    const auto far = warning("1e6", lines);
+    REQUIRE(far);
+    CHECK(*far == "object \"sphere 0\" reaches 1e+06 units from the origin, where a float's step "
+                  "(0.0625) is more than an eighth of its hatching's gap (0.1): its lines will "
+                  "break up; move the scene nearer the origin (and 1 more object)");
     // Gaps ten times wider hold; phong draws no lines.
-    CHECK(warnings("1e6", R"({ "pattern": "crosshatch", "gap": 0.1, "width": 0.04,
-                               "grid": { "scale": 10 } })")
-              .empty());
-    CHECK(warnings("1e6", R"({ "pattern": "phong" })").empty());
+    CHECK_FALSE(warning("1e6", R"({ "pattern": "crosshatch", "gap": 0.1, "width": 0.04,
+                                  "grid": { "scale": 10 } })"));
+    CHECK_FALSE(warning("1e6", R"({ "pattern": "phong" })"));
 }
