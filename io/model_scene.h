@@ -30,8 +30,9 @@ std::optional<std::string> model_view_problem(const ModelView& view);
 /// The model, turned so that `view.up` points up, scaled so that its largest side is 1 and its
 /// base centred on a floor at the origin (unless `view.floor` is false), framed whole by a camera
 /// placed as `view` says, lit by a key light from the viewer's upper left and a faint fill (both
-/// turning with the camera), crosshatched with ink outlines on a line-hatched floor. Its MTL materials are used; without them it is a light grey. The same
-/// picture whatever the model's units or position. `path` is taken from the current folder.
+/// turning with the camera), crosshatched with ink outlines on a line-hatched floor. Its MTL
+/// materials are used; without them it is a light grey. The same picture whatever the model's
+/// units or position. `path` is taken from the current folder.
 /// Throws InputError naming the file, as load_scene() does for its OBJ files, and
 /// std::invalid_argument for a view with a problem (model_view_problem()).
 LoadedScene load_model_scene(const std::filesystem::path& path, const LoadOptions& options = {},
