@@ -445,8 +445,8 @@ int main(int argc, char** argv) {
     };
 
     RenderArgs args;
-    CLI::App* render_cmd =
-        app.add_subcommand("render", "Render a scene file (or the built-in kitchen) to an image");
+    CLI::App* render_cmd = app.add_subcommand(
+        "render", "Render a scene file, a model (.obj) or the built-in kitchen to an image");
     render_cmd
         ->add_option("scene", args.scene,
                      "Scene JSON file, a model (.obj) to render alone, framed on a floor, or - "
