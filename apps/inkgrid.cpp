@@ -288,17 +288,28 @@ std::uint64_t memory_limit(const std::string& text) {
     return *bytes;
 }
 
+/// --texture-memory in whole megabytes, as the loader counts its budget.
+std::size_t texture_budget_mb(const std::string& text) {
+    if (text.empty()) return limits::kDefaultTextureBudgetMB;
+    const auto bytes = parse_byte_size(text);
+    const std::uint64_t megabyte = std::uint64_t(1) << 20;
+    if (!bytes || *bytes < megabyte)
+        throw InputError("--texture-memory", text,
+                         "expected a size from 1M to 8E, such as 4G or 512M");
+    return std::size_t(*bytes / megabyte);
+}
+
+/// How messages name the scene the command line gives.
+std::string scene_name(const RenderArgs& args) {
+    return args.scene.empty()  ? kDefaultSceneName
+           : args.scene == "-" ? kStandardInputName
+                               : args.scene;
+}
+
 int run_render(const RenderArgs& args, const InterruptHandler& interrupt) {
     MemoryBudget memory(memory_limit(args.max_memory));
     LoadOptions load_options;
-    if (!args.texture_memory.empty()) {
-        const auto bytes = parse_byte_size(args.texture_memory);
-        const std::uint64_t megabyte = std::uint64_t(1) << 20;
-        if (!bytes || *bytes < megabyte)
-            throw InputError("--texture-memory", args.texture_memory,
-                             "expected a size from 1M to 8E, such as 4G or 512M");
-        load_options.texture_budget_mb = std::size_t(*bytes / megabyte);
-    }
+    load_options.texture_budget_mb = texture_budget_mb(args.texture_memory);
     load_options.missing_texture =
         args.missing_texture == "magenta" ? MissingTexture::magenta : MissingTexture::error;
     const bool model = !args.scene.empty() && args.scene != "-" && is_model_file(args.scene);
@@ -316,11 +327,7 @@ int run_render(const RenderArgs& args, const InterruptHandler& interrupt) {
     // After --pattern, which may leave no lines to break up; a model is moved to the origin.
     if (!model)
         if (const auto far = far_hatching_warning(scene))
-            std::fprintf(stderr, "inkgrid: warning: %s: %s\n",
-                         printable(args.scene.empty()  ? "<built-in kitchen scene>"
-                                   : args.scene == "-" ? kStandardInputName
-                                                       : args.scene)
-                             .c_str(),
+            std::fprintf(stderr, "inkgrid: warning: %s: %s\n", printable(scene_name(args)).c_str(),
                          printable(*far).c_str());
 
     // What messages call the image's destination.

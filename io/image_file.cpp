@@ -7,7 +7,6 @@
 #include "io/texture_file.h"
 
 #include <algorithm>
-#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
@@ -52,6 +51,12 @@ Format format_of_extension(const std::string& ext, const std::string& name) {
 
 Format format_of(const std::filesystem::path& path) {
     return format_of_extension(lower_extension(path), path.string());
+}
+
+/// What `format` stores an image of `kind` as: its colour type for colours, else its data type.
+OIIO::TypeDesc stored_type(const Format& format, ImageKind kind) {
+    const bool color = kind == ImageKind::color || kind == ImageKind::color_alpha;
+    return color ? format.color_type : format.data_type;
 }
 
 /// Throws InputError naming `name` unless `format` can store an alpha channel; `instead` lists
@@ -184,8 +189,7 @@ void add_image(FileBatch& batch, const std::filesystem::path& path, const Image&
     const Format format = format_of(path);
     std::vector<std::uint8_t> codes; // the pixels of `encoded` when it holds 8-bit sRGB
     OIIO::ImageBuf encoded = encode_image(path, format, image, kind, codes);
-    const bool color = kind == ImageKind::color || kind == ImageKind::color_alpha;
-    const OIIO::TypeDesc type = color ? format.color_type : format.data_type;
+    const OIIO::TypeDesc type = stored_type(format, kind);
     const auto error_of = [&] {
         const std::string error = encoded.geterror();
         return error.empty() ? std::string("unknown error") : error;
@@ -215,8 +219,7 @@ std::string standard_output_name(const std::string& format) {
 /// The format `format` names (png, jpg, jpeg or exr, any case), for standard output. Throws
 /// InputError for TIFF, whose library writes only to files, and for what is not a format.
 Format standard_output_format(const std::string& format) {
-    std::string ext = "." + format;
-    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    const std::string ext = lower_extension("image." + format);
     if (ext == ".tif" || ext == ".tiff")
         throw InputError(kStandardOutputName, "",
                          "TIFF cannot be written to standard output (libtiff writes files "
@@ -250,9 +253,8 @@ void write_image_to_standard_output(const std::string& format_name, const Image&
     const std::string name = standard_output_name(format_name);
     std::vector<std::uint8_t> codes;
     OIIO::ImageBuf encoded = encode_image(name, format, image, kind, codes);
-    const bool color = kind == ImageKind::color || kind == ImageKind::color_alpha;
     const std::vector<unsigned char> bytes =
-        encode_in_memory(name, format, encoded, color ? format.color_type : format.data_type);
+        encode_in_memory(name, format, encoded, stored_type(format, kind));
     write_all(STDOUT_FILENO, bytes, kStandardOutputName);
 }
 

@@ -191,7 +191,8 @@ class VertexIndex {
 class ObjBuilder {
   public:
     /// `warnings`: where tinyobjloader writes its warnings, so that the builder's come in order.
-    /// `exact`: every `v` in double precision (fit_unit_box), or empty.
+    /// When `lines` holds the exact positions (fit_unit_box), triangles are tested for area and
+    /// the mesh fitted (fit_unit_box()) in those.
     ObjBuilder(std::string file, const ObjLines& lines, Mesh& mesh, std::string& warnings)
         : file_(std::move(file)), lines_(lines), mesh_(mesh), warnings_(warnings),
           exact_(lines.exact_positions) {

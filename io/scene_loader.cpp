@@ -493,8 +493,7 @@ LoadedScene load_scene(const std::filesystem::path& path, const LoadOptions& opt
 }
 
 LoadedScene load_default_scene(const LoadOptions& options) {
-    return parse_scene(default_scene_json(), "<built-in kitchen scene>", default_scene_dir(),
-                       options);
+    return parse_scene(default_scene_json(), kDefaultSceneName, default_scene_dir(), options);
 }
 
 } // namespace inkgrid

@@ -57,6 +57,9 @@ std::string_view default_scene_json();
 /// assets/scenes.
 std::filesystem::path default_scene_dir();
 
+/// How messages name the built-in default scene.
+inline constexpr const char* kDefaultSceneName = "<built-in kitchen scene>";
+
 /// The built-in default scene, parsed.
 LoadedScene load_default_scene(const LoadOptions& options = {});
 
