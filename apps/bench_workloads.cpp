@@ -1,6 +1,6 @@
 #include "apps/bench_workloads.h"
 
-#include "io/obj_loader.h"
+#include "io/vertex_normals.h"
 
 #include <algorithm>
 #include <cmath>

@@ -79,9 +79,10 @@ struct RenderArgs {
     std::string max_memory; ///< empty: default_memory_limit()
     bool partial = false;
     bool transparent = false;
-    std::string up;     ///< empty: ModelView's default
-    std::string view;   ///< "AZIMUTH,ELEVATION", empty: ModelView's default
-    std::string format; ///< of the image on standard output (-o -); empty: png
+    std::string up;           ///< empty: ModelView's default
+    std::string view;         ///< "AZIMUTH,ELEVATION", empty: ModelView's default
+    std::string smooth_angle; ///< degrees, empty: ModelView's default
+    std::string format;       ///< of the image on standard output (-o -); empty: png
     bool no_floor = false;
     std::string texture_memory; ///< empty: limits::kDefaultTextureBudgetMB
 };
@@ -201,8 +202,12 @@ void check_outputs(const RenderArgs& args, const std::vector<AovOutput>& aovs) {
                            aovs);
 }
 
-/// The command line's --up and --view, which only a model file takes.
+/// The command line's --up, --view, --no-floor and --smooth-angle, which only a model file takes.
 ModelView model_view(const RenderArgs& args, bool model) {
+    if (!model && !args.smooth_angle.empty())
+        throw InputError("--smooth-angle", "",
+                         "applies to a model file (.obj) only: in a scene, give the mesh a "
+                         "\"smooth_angle\"");
     if (!model && !(args.up.empty() && args.view.empty() && !args.no_floor))
         throw InputError(!args.up.empty()     ? "--up"
                          : !args.view.empty() ? "--view"
@@ -229,6 +234,15 @@ ModelView model_view(const RenderArgs& args, bool model) {
         view.azimuth_degrees = *azimuth, view.elevation_degrees = *elevation;
         if (const auto problem = model_view_problem(view))
             throw InputError("--view", args.view, *problem);
+    }
+    if (!args.smooth_angle.empty()) {
+        const auto degrees = plain_number(args.smooth_angle);
+        if (!degrees)
+            throw InputError("--smooth-angle", args.smooth_angle,
+                             "expected a number of degrees from 0 to 180, such as 60");
+        view.smooth_angle_degrees = *degrees;
+        if (const auto problem = model_view_problem(view))
+            throw InputError("--smooth-angle", args.smooth_angle, *problem);
     }
     return view;
 }
@@ -522,6 +536,14 @@ int main(int argc, char** argv) {
                           "option out"));
     render_cmd->add_flag("--no-floor", args.no_floor,
                          "Draw a model alone on the background, without the floor under it");
+    render_cmd
+        ->add_option("--smooth-angle", args.smooth_angle,
+                     "For a model without normals: facets meeting at more than this many "
+                     "degrees are shaded as a crease, gentler edges smooth; 0 is faceted, 180 "
+                     "smooth everywhere (default " +
+                         std::to_string(int(kDefaultSmoothAngle)) + ")")
+        ->check(not_empty("an empty value: give a number of degrees such as 60, or leave the "
+                          "option out"));
     render_cmd->add_flag("--transparent", args.transparent,
                          "Write the image with an alpha channel and without the scene's "
                          "background, for compositing (.png, .tif or .exr)");

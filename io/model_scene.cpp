@@ -91,6 +91,8 @@ std::optional<std::string> model_view_problem(const ModelView& view) {
     if (view.floor && view.elevation_degrees < 0.0)
         return "a negative elevation puts the camera under the floor (without one, --no-floor, "
                "the model can be seen from below)";
+    if (!(view.smooth_angle_degrees >= 0.0 && view.smooth_angle_degrees <= 180.0))
+        return "the smooth angle must be from 0 to 180 degrees";
     return std::nullopt;
 }
 
@@ -137,6 +139,7 @@ LoadedScene load_model_scene(const std::filesystem::path& path, const LoadOption
     nlohmann::json scene = nlohmann::json::parse(kModelScene);
     nlohmann::json& model = scene["objects"][0];
     model["file"] = path.string();
+    model["smooth_angle"] = view.smooth_angle_degrees;
     if (!view.floor) scene["objects"].erase(1);
     const double* rotate = up_axis(view.up)->rotate;
     model["transform"]["rotate"] = {rotate[0], rotate[1], rotate[2]};

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "io/scene_loader.h"
+#include "io/vertex_normals.h"
 
 #include <filesystem>
 #include <optional>
@@ -21,10 +22,13 @@ struct ModelView {
     /// drawn on the scene's background alone (with --transparent: a cut-out), and may be seen
     /// from below.
     bool floor = true;
+    /// Where the file gives no normals: facets meeting at more than this many degrees are shaded
+    /// as a crease, gentler edges smooth (the mesh's `smooth_angle`, 0 to 180).
+    double smooth_angle_degrees = kDefaultSmoothAngle;
 };
 
 /// What is wrong with a view (an unknown axis, an elevation outside -89 to 89 degrees or below 0
-/// with a floor, an azimuth that is not finite), or nothing.
+/// with a floor, an azimuth that is not finite, a smooth angle outside 0 to 180), or nothing.
 std::optional<std::string> model_view_problem(const ModelView& view);
 
 /// The model, turned so that `view.up` points up, scaled so that its largest side is 1 and its

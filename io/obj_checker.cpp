@@ -62,6 +62,12 @@ class ObjChecker {
             } else if (keyword == "f") {
                 face(rest);
                 lines_.faces.push_back(line_);
+                if (groups_seen_) lines_.smoothing_groups.push_back(group_);
+            } else if (keyword == "s") {
+                group_ = smoothing_group(rest);
+                // Faces before the first `s` are in none (the format's default).
+                if (!groups_seen_) lines_.smoothing_groups.assign(lines_.faces.size(), 0);
+                groups_seen_ = true;
             } else if (keyword == "mtllib") {
                 lines_.material_libraries.push_back(library_names(rest));
             }
@@ -91,6 +97,19 @@ class ObjChecker {
                 fail(std::string(what) + " " + quote(token) + " is out of range (|x| > 1e15)");
             if (values) values[count] = *x;
         }
+    }
+
+    /// An `s` statement's group: `off` or 0 for none, else a number to 2^32 - 1.
+    std::uint32_t smoothing_group(std::string_view rest) const {
+        const std::string_view token = next_token(rest);
+        if (token.empty()) fail("a smoothing group statement needs \"off\" or a number");
+        if (token == "off") return 0;
+        std::uint32_t group = 0;
+        const auto [end, error] = std::from_chars(token.data(), token.data() + token.size(), group);
+        if (error != std::errc() || end != token.data() + token.size())
+            fail("smoothing group " + quote(token) +
+                 " is not \"off\" or a whole number from 0 to 4294967295");
+        return group;
     }
 
     /// The names of an `mtllib` statement: tinyobjloader's split, at each space not escaped by a
@@ -161,6 +180,8 @@ class ObjChecker {
     int line_ = 0;
     /// What the file defined so far: face indices refer to these counts.
     ObjLines lines_;
+    bool groups_seen_ = false; ///< an `s` statement so far
+    std::uint32_t group_ = 0;  ///< the smoothing group in force
 };
 
 } // namespace

@@ -15,6 +15,8 @@ namespace inkgrid {
 /// What the strict pass found in a file it accepted.
 struct ObjLines {
     std::vector<int> faces; ///< line of face k, in file order
+    /// The smoothing group (`s`) of face k, 0 for `s off`; empty when the file has no `s`.
+    std::vector<std::uint32_t> smoothing_groups;
     long positions = 0, texcoords = 0, normals = 0;
     /// The file names of each `mtllib` statement, split as tinyobjloader splits them (at spaces;
     /// "\ " is a space in a name).
@@ -24,7 +26,7 @@ struct ObjLines {
     std::vector<glm::dvec3> exact_positions;
 };
 
-/// Checks every `v`, `vt`, `vn` and `f` statement of `text`: numbers plain, finite and within
+/// Checks every `v`, `vt`, `vn`, `f` and `s` statement of `text`: numbers plain, finite and within
 /// limits::kMaxCoordinate; every face corner's indices defined before the face; at most
 /// limits::kMaxFaceVertices corners. Lines end as tinyobjloader ends them ("\n", "\r\n" or a
 /// lone "\r"). Throws InputError naming `file` and the line.

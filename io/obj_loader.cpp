@@ -196,7 +196,7 @@ class ObjBuilder {
     ObjBuilder(std::string file, const ObjLines& lines, Mesh& mesh, std::string& warnings)
         : file_(std::move(file)), lines_(lines), mesh_(mesh), warnings_(warnings),
           exact_(lines.exact_positions) {
-        if (!exact_.empty()) source_.reserve(exact_.size());
+        source_.reserve(std::size_t(lines.positions));
         positions_.reserve(std::size_t(lines.positions));
         normals_.reserve(std::size_t(lines.normals));
         texcoords_.reserve(std::size_t(lines.texcoords));
@@ -204,6 +204,7 @@ class ObjBuilder {
         // A triangle per face and a vertex per position, as in most meshes; more grow.
         mesh.triangles.reserve(lines.faces.size());
         triangle_materials_.reserve(lines.faces.size());
+        if (!lines.smoothing_groups.empty()) triangle_groups_.reserve(lines.faces.size());
         mesh.positions.reserve(std::size_t(lines.positions));
         mesh.normals.reserve(std::size_t(lines.positions));
         if (lines.texcoords > 0) mesh.uvs.reserve(std::size_t(lines.positions));
@@ -265,6 +266,10 @@ class ObjBuilder {
     const std::vector<tinyobj::material_t>& materials() const { return materials_; }
     /// The material in force for each triangle of the mesh: an index into materials(), or -1.
     const std::vector<int>& triangle_materials() const { return triangle_materials_; }
+    /// The file's position (`v`, from 0) of each mesh vertex.
+    const std::vector<std::uint32_t>& vertex_positions() const { return source_; }
+    /// The smoothing group of each triangle of the mesh, or empty when the file has no `s`.
+    const std::vector<std::uint32_t>& triangle_groups() const { return triangle_groups_; }
     std::size_t degenerate() const { return degenerate_; }
     int first_degenerate_line() const { return first_degenerate_line_; }
 
@@ -336,6 +341,9 @@ class ObjBuilder {
             const std::uint32_t va = vertex(a), vb = vertex(b), vd = vertex(d);
             mesh_.triangles.emplace_back(va, vb, vd);
             triangle_materials_.push_back(material_);
+            if (!lines_.smoothing_groups.empty())
+                triangle_groups_.push_back(
+                    face < lines_.smoothing_groups.size() ? lines_.smoothing_groups[face] : 0);
         }
     }
 
@@ -361,7 +369,7 @@ class ObjBuilder {
             vertex_of_.find_or_add(key, std::uint32_t(mesh_.positions.size()));
         if (inserted) {
             mesh_.positions.push_back(positions_[std::size_t(key.v)]);
-            if (!exact_.empty()) source_.push_back(std::uint32_t(key.v));
+            source_.push_back(std::uint32_t(key.v));
             mesh_.normals.push_back(key.n >= 0 ? normals_[std::size_t(key.n)] : glm::vec3(0.0f));
             // Every vertex gets one; load_obj() drops them all when the file has none.
             mesh_.uvs.push_back(key.t >= 0 ? texcoords_[std::size_t(key.t)] : glm::vec2(0.0f));
@@ -378,32 +386,19 @@ class ObjBuilder {
     std::vector<VertexIndex::Key> vertices_; ///< the current face's corners, resolved
     std::vector<tinyobj::material_t> materials_;
     std::vector<int> triangle_materials_;
+    std::vector<std::uint32_t> triangle_groups_;
     int material_ = -1; ///< the `usemtl` in force
     std::size_t faces_ = 0, degenerate_ = 0;
     int first_degenerate_line_ = 0;
     std::string& warnings_;
     std::exception_ptr failure_;
     const std::vector<glm::dvec3>& exact_; ///< the file's positions in double, or empty
-    std::vector<std::uint32_t> source_;    ///< with exact_: the position of each mesh vertex
+    std::vector<std::uint32_t> source_;    ///< the file's position (`v`) of each mesh vertex
 };
 
 } // namespace
 
-std::vector<glm::vec3> smooth_normals(const Mesh& mesh) {
-    std::vector<glm::vec3> normals(mesh.positions.size(), glm::vec3(0.0f));
-    for (const glm::uvec3& t : mesh.triangles) {
-        const glm::vec3 n = glm::cross(mesh.positions[t.y] - mesh.positions[t.x],
-                                       mesh.positions[t.z] - mesh.positions[t.x]);
-        normals[t.x] += n, normals[t.y] += n, normals[t.z] += n;
-    }
-    for (glm::vec3& n : normals) {
-        const float length = glm::length(n);
-        n = length > 0 ? n / length : glm::vec3(0.0f);
-    }
-    return normals;
-}
-
-ObjMesh load_obj(const std::filesystem::path& path, const ObjPlacement& placement) {
+ObjMesh load_obj(const std::filesystem::path& path, const ObjOptions& options) {
     const std::string file = path.string();
     // A PLY or STL file would parse as an OBJ of no statements, and be called empty. A file that
     // is missing or no file at all is named as that first.
@@ -417,7 +412,7 @@ ObjMesh load_obj(const std::filesystem::path& path, const ObjPlacement& placemen
     // One read: both passes see the same bytes, and tinyobjloader never opens the path itself.
     const std::string file_text = read_input_file(path, limits::kMaxObjFileBytes);
     const std::string_view text = without_byte_order_mark(file_text);
-    const ObjLines lines = check_obj(file, text, placement.fit_unit_box);
+    const ObjLines lines = check_obj(file, text, options.fit_unit_box);
 
     ObjMesh out;
     Mesh& mesh = out.mesh;
@@ -482,13 +477,9 @@ ObjMesh load_obj(const std::filesystem::path& path, const ObjPlacement& placemen
     builder.fit_unit_box();
     if (!builder.has_texcoords()) std::vector<glm::vec2>().swap(mesh.uvs);
 
-    // Smooth normals where the file gave none: vertex() left those corners' normals zero.
-    const auto missing = [](const glm::vec3& n) { return glm::dot(n, n) == 0.0f; };
-    if (std::any_of(mesh.normals.begin(), mesh.normals.end(), missing)) {
-        const std::vector<glm::vec3> smooth = smooth_normals(mesh);
-        for (std::size_t i = 0; i < mesh.normals.size(); ++i)
-            if (missing(mesh.normals[i])) mesh.normals[i] = smooth[i];
-    }
+    // Normals where the file gave none: vertex() left those corners' normals zero.
+    fill_missing_normals(mesh, builder.vertex_positions(), builder.triangle_groups(),
+                         options.smooth_angle);
     for (glm::vec3& n : mesh.normals) {
         const float length = glm::length(n);
         if (length > 0 && std::isfinite(length)) n /= length;

@@ -2,6 +2,7 @@
 // numbers and indices are reported with their line.
 #pragma once
 
+#include "io/vertex_normals.h"
 #include "renderer/scene.h"
 
 #include <filesystem>
@@ -10,31 +11,31 @@
 
 namespace inkgrid {
 
-/// How load_obj() places the vertices.
-struct ObjPlacement {
+/// How load_obj() places the vertices and makes the normals the file does not give.
+struct ObjOptions {
     /// Read the vertices in double precision and store them as (p - centre) / largest side of the
     /// box of those the faces use, rounded to float only then: for a model whose place and size
     /// in its file do not matter (load_model_scene()), which neither far coordinates (a scan at
     /// 1e8) nor a tiny size then strip of detail. Off: the file's coordinates, as floats.
     bool fit_unit_box = false;
+    /// Where the file gives no `vn`, faces meeting at more than this many degrees get normals of
+    /// their own at the edge (fill_missing_normals()).
+    float smooth_angle = kDefaultSmoothAngle;
 };
 
 /// A mesh in its own coordinates, with the materials its MTL files define.
 struct ObjMesh {
-    Mesh mesh; ///< smooth normals computed where the file has none; materials index `materials`
+    Mesh mesh; ///< normals made where the file has none; materials index `materials`
     std::vector<Material> materials;            ///< empty when the file uses no MTL material
     std::vector<std::string> material_textures; ///< map_Kd path per material, or empty
     std::vector<std::string> warnings;
 };
-
-/// Area-weighted vertex normals of a mesh (zero where no triangle has area).
-std::vector<glm::vec3> smooth_normals(const Mesh& mesh);
 
 /// Loads and validates an OBJ file and its MTL files: every number finite and within
 /// limits::kMaxCoordinate, every index of every face corner defined before the face, at most
 /// limits::kMaxFaceVertices corners (docs/robustness.md). Polygons are fanned into triangles;
 /// degenerate triangles are dropped with a warning. Throws InputError naming the file and line of
 /// the first problem.
-ObjMesh load_obj(const std::filesystem::path& path, const ObjPlacement& placement = {});
+ObjMesh load_obj(const std::filesystem::path& path, const ObjOptions& options = {});
 
 } // namespace inkgrid

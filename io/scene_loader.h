@@ -30,7 +30,7 @@ struct LoadOptions {
     /// limits::kDefaultTextureBudgetMB).
     std::size_t texture_budget_mb = limits::kDefaultTextureBudgetMB;
     /// Each mesh file read about the centre of its box and scaled to a largest side of 1, in
-    /// double precision (ObjPlacement::fit_unit_box): for load_model_scene(), which places the
+    /// double precision (ObjOptions::fit_unit_box): for load_model_scene(), which places the
     /// model itself.
     bool fit_meshes = false;
 };

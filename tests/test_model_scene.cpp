@@ -250,6 +250,39 @@ TEST_CASE("a model without a floor, seen from below", "[model][scene]") {
     CHECK(box_of(floored.objects[1].mesh).high.y > -0.01f);
 }
 
+TEST_CASE("a model without normals has flat sides at its creases, or is smooth at 180",
+          "[model][render]") {
+    const auto path = write_block("creased.obj", 1.0, {0.0, 0.0, 0.0});
+    // The normals the model's pixels show, one sample a pixel: the block's faces are planes, so
+    // flat shading gives one normal for each face the camera sees.
+    const auto normals_seen = [&](double smooth_angle) {
+        ModelView view;
+        view.smooth_angle_degrees = smooth_angle;
+        Scene scene = load_model_scene(path, {}, view).scene;
+        scene.image.width = 160, scene.image.height = 120, scene.image.spp = 1;
+        const RenderResult r = render_with(scene, {Aov::normal, Aov::object});
+        const Image& object = *r.aov(Aov::object);
+        const Image& normal = *r.aov(Aov::normal);
+        std::vector<glm::vec3> seen;
+        for (int y = 0; y < object.height; ++y)
+            for (int x = 0; x < object.width; ++x) {
+                const float* o = object.at(x, y);
+                if (glm::length(glm::vec3(o[0], o[1], o[2]) - object_id_color(0)) > 1e-4f) continue;
+                const float* n = normal.at(x, y);
+                const glm::vec3 v(n[0], n[1], n[2]);
+                if (std::find(seen.begin(), seen.end(), v) == seen.end()) seen.push_back(v);
+            }
+        return seen.size();
+    };
+    CHECK(normals_seen(kDefaultSmoothAngle) == 3); // front, side and top
+    CHECK(normals_seen(0.0) == 3);
+    CHECK(normals_seen(180.0) > 100); // rounded across every edge
+    ModelView bad;
+    bad.smooth_angle_degrees = 181.0;
+    CHECK_THAT(*model_view_problem(bad),
+               Contains("the smooth angle must be from 0 to 180 degrees"));
+}
+
 TEST_CASE("a model keeps its MTL materials", "[model][scene]") {
     const auto path = std::filesystem::path(INKGRID_SOURCE_DIR) / "assets/models/two-tone-box.obj";
     const Scene scene = load_model_scene(path).scene;
