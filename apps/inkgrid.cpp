@@ -247,8 +247,10 @@ ModelView model_view(const RenderArgs& args, bool model) {
     return view;
 }
 
-/// Applies the command line's overrides to a loaded scene.
-void apply_overrides(Scene& scene, const RenderArgs& args) {
+/// Applies the command line's overrides to a loaded scene. For a model file (`model`), --pattern
+/// draws the model in it and leaves the floor its lines: the floor is the picture's setting, not
+/// the subject.
+void apply_overrides(Scene& scene, const RenderArgs& args, bool model) {
     ImageSettings& image = scene.image;
     const double aspect = double(image.width) / double(image.height);
     if (args.width > 0 && args.height > 0) {
@@ -275,7 +277,10 @@ void apply_overrides(Scene& scene, const RenderArgs& args) {
             throw InputError("--pattern", args.pattern,
                              "not a pattern: give 8 characters of 0 and 1 or one of " +
                                  pattern_name_list());
-        for (Style& style : scene.styles) style.hatch.pattern = *pattern;
+        if (model)
+            scene.styles.at(scene.objects.front().style).hatch.pattern = *pattern;
+        else
+            for (Style& style : scene.styles) style.hatch.pattern = *pattern;
     }
     if (args.no_outlines)
         for (Style& style : scene.styles) style.outline.enabled = false;
@@ -336,7 +341,7 @@ int run_render(const RenderArgs& args, const InterruptHandler& interrupt) {
     for (const std::string& warning : loaded.warnings)
         std::fprintf(stderr, "inkgrid: warning: %s\n", warning.c_str());
     Scene& scene = loaded.scene;
-    apply_overrides(scene, args);
+    apply_overrides(scene, args, model);
     if (model) frame_model(scene, view); // for the picture's shape, if --width/--height changed it
     // After --pattern, which may leave no lines to break up; a model is moved to the origin.
     if (!model)
@@ -496,7 +501,8 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1, limits::kMaxImageSide));
     render_cmd
         ->add_option("--pattern", args.pattern,
-                     "Pattern for every object: 8 characters of 0/1 or one of " +
+                     "Pattern for every object (for a model file, the model alone): 8 "
+                     "characters of 0/1 or one of " +
                          pattern_name_list())
         ->check(not_empty("an empty value: give 8 characters of 0 and 1 or a pattern's name"));
     render_cmd->add_option("--aov", args.aovs,

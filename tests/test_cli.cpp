@@ -260,6 +260,33 @@ TEST_CASE("render MODEL.obj renders the model alone, framed on a floor", "[cli][
     CHECK(alpha.max[3] == 1.0f);
 }
 
+TEST_CASE("a model file's pattern draws the model and leaves the floor its lines", "[cli][model]") {
+    const std::string bunny = (kSource / "assets/models/bunny.obj").string();
+    const auto mask = scratch("pattern-mask.png"), ink = scratch("pattern-ink.exr");
+    // The model's pixels: the same camera without the floor, transparent around the model.
+    REQUIRE(run("render " + bunny + " --width 80 --spp 1 -q --no-floor --transparent -o " +
+                mask.string())
+                .status == 0);
+    const Run r = run("render " + bunny + " --width 80 --spp 1 -q --pattern phong -o " +
+                      scratch("pattern.png").string() + " --aov ink=" + ink.string());
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    const OIIO::ImageBuf coverage(mask.string()), drawn(ink.string());
+    int model = 0, model_inked = 0, floor = 0, floor_inked = 0;
+    for (int y = 0; y < 60; ++y)
+        for (int x = 0; x < 80; ++x) {
+            float a[4], i[1];
+            coverage.getpixel(x, y, a, 4);
+            drawn.getpixel(x, y, i, 1);
+            if (a[3] == 1.0f) model++, model_inked += i[0] == 1.0f;
+            if (a[3] == 0.0f && y > 40) floor++, floor_inked += i[0] == 1.0f; // under the horizon
+        }
+    CHECK(model > 200);
+    CHECK(model_inked == model); // "phong": every sample in the lit colour
+    CHECK(floor > 1000);
+    CHECK(floor_inked < floor / 2); // the floor's lines, with paper between them
+}
+
 TEST_CASE("a scene read from standard input renders as from its file", "[cli]") {
     const auto dir = scratch("stdin");
     std::filesystem::create_directories(dir);
