@@ -144,11 +144,12 @@ std::vector<AovOutput> parse_aov_args(const std::vector<std::string>& args) {
     return outputs;
 }
 
-/// The directory entry a path names, so that two spellings of it ("out.png", "./out.png",
-/// through a linked folder) compare equal. The last part is not followed: an image is renamed
-/// into place over that entry, so a symbolic link there is replaced, not written through.
+/// The file a path's image replaces, so that two spellings of it ("out.png", "./out.png",
+/// through a linked folder, a symbolic link to it) compare equal: an image is written through a
+/// link at the path (link_target()), into the file it leads to.
 std::filesystem::path file_identity(const std::filesystem::path& path) {
-    const std::filesystem::path absolute = std::filesystem::absolute(path).lexically_normal();
+    const std::filesystem::path absolute =
+        std::filesystem::absolute(link_target(path)).lexically_normal();
     std::error_code error;
     const std::filesystem::path folder =
         std::filesystem::weakly_canonical(absolute.parent_path(), error);

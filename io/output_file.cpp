@@ -87,30 +87,45 @@ int write_whole_file(const std::filesystem::path& temporary, std::span<const uns
 
 } // namespace
 
-void check_writable_file(const std::filesystem::path& path) {
+std::filesystem::path link_target(const std::filesystem::path& path) {
+    std::filesystem::path target = path;
+    // As many links as the kernel follows in one path (MAXSYMLINKS).
+    for (int links = 0; links <= 40; ++links) {
+        struct stat there {};
+        if (::lstat(target.c_str(), &there) != 0 || !S_ISLNK(there.st_mode)) return target;
+        std::error_code ec;
+        const std::filesystem::path next = std::filesystem::read_symlink(target, ec);
+        if (ec) throw InputError(path.string(), "", "cannot write: " + ec.message());
+        target = next.is_absolute() ? next : target.parent_path() / next;
+    }
+    throw InputError(path.string(), "", "cannot write: " + reason_of(ELOOP));
+}
+
+void check_writable_file(const std::filesystem::path& given) {
     std::error_code ec;
-    if (path.empty()) throw InputError("(empty file name)", "", "cannot write: no file name");
+    if (given.empty()) throw InputError("(empty file name)", "", "cannot write: no file name");
+    const std::filesystem::path path = link_target(given);
     if (std::filesystem::is_directory(path, ec))
-        throw InputError(path.string(), "", "cannot write: it is a folder, not a file name");
+        throw InputError(given.string(), "", "cannot write: it is a folder, not a file name");
     const std::filesystem::path folder = path.parent_path().empty() ? "." : path.parent_path();
     struct stat folder_stat {};
     if (::stat(folder.c_str(), &folder_stat) != 0)
-        throw InputError(path.string(), "",
+        throw InputError(given.string(), "",
                          errno == ENOTDIR
                              ? "cannot write: a part of " + folder.string() + " is not a folder"
                              : "cannot write: folder " + folder.string() + " does not exist");
     if (!S_ISDIR(folder_stat.st_mode))
-        throw InputError(path.string(), "",
+        throw InputError(given.string(), "",
                          "cannot write: " + folder.string() + " is a file, not a folder");
     if (::access(folder.c_str(), W_OK) != 0)
-        throw InputError(path.string(), "",
+        throw InputError(given.string(), "",
                          "cannot write: folder " + folder.string() + " is not writable");
     // In a folder with the sticky bit (/tmp, say) only a file's owner may replace it.
     struct stat file_stat {};
     const uid_t me = ::geteuid();
     if ((folder_stat.st_mode & S_ISVTX) && me != 0 && folder_stat.st_uid != me &&
         ::lstat(path.c_str(), &file_stat) == 0 && file_stat.st_uid != me)
-        throw InputError(path.string(), "",
+        throw InputError(given.string(), "",
                          "cannot write: the file belongs to another user, and folder " +
                              folder.string() + " lets only a file's owner replace it");
 }
@@ -141,7 +156,8 @@ void FileBatch::add(const std::filesystem::path& path, std::span<const unsigned 
 void FileBatch::add(
     const std::filesystem::path& path,
     const std::function<std::string(const std::filesystem::path& temporary)>& write) {
-    const std::filesystem::path temporary = temporary_beside(path);
+    const std::filesystem::path target = link_target(path);
+    const std::filesystem::path temporary = temporary_beside(target);
     note_pending(temporary);
     const std::string error = write(temporary);
     if (!error.empty()) {
@@ -149,7 +165,7 @@ void FileBatch::add(
         discard();
         throw WriteError(path, error);
     }
-    entries_.push_back({path, temporary});
+    entries_.push_back({path, target, temporary});
 }
 
 void FileBatch::commit() {
@@ -161,25 +177,25 @@ void FileBatch::commit() {
         for (std::size_t i = done.size(); i-- > 0;) {
             const Entry& e = entries_[i];
             if (done[i] == Done::swapped)
-                ::renameat2(AT_FDCWD, e.temporary.c_str(), AT_FDCWD, e.path.c_str(),
+                ::renameat2(AT_FDCWD, e.temporary.c_str(), AT_FDCWD, e.target.c_str(),
                             RENAME_EXCHANGE);
             else if (done[i] == Done::created)
-                ::unlink(e.path.c_str());
+                ::unlink(e.target.c_str());
             // Done::replaced: the file system cannot swap, and the old file is gone.
         }
     };
     for (const Entry& e : entries_) {
         struct stat there {};
-        const bool exists = ::lstat(e.path.c_str(), &there) == 0;
+        const bool exists = ::lstat(e.target.c_str(), &there) == 0;
         int error = 0;
         if (exists && S_ISDIR(there.st_mode)) {
             error = EISDIR;
-        } else if (exists && ::renameat2(AT_FDCWD, e.temporary.c_str(), AT_FDCWD, e.path.c_str(),
+        } else if (exists && ::renameat2(AT_FDCWD, e.temporary.c_str(), AT_FDCWD, e.target.c_str(),
                                          RENAME_EXCHANGE) == 0) {
             done.push_back(Done::swapped);
         } else if (exists && errno != EINVAL && errno != ENOSYS && errno != ENOENT) {
             error = errno;
-        } else if (::rename(e.temporary.c_str(), e.path.c_str()) == 0) {
+        } else if (::rename(e.temporary.c_str(), e.target.c_str()) == 0) {
             done.push_back(exists ? Done::replaced : Done::created);
         } else {
             error = errno;

@@ -23,8 +23,14 @@ class WriteError : public InputError {
         : InputError(path.string(), "", "cannot write: " + reason) {}
 };
 
+/// The file that writing `path` replaces: `path` itself, or, where it is a symbolic link, the
+/// file it leads to (through further links; it need not exist yet). A link given as an output
+/// stays a link, as the shell's `>` and cp keep it. Throws InputError on a loop of links.
+std::filesystem::path link_target(const std::filesystem::path& path);
+
 /// Throws InputError unless `path` names a file (not a folder) in a folder that exists and is
-/// writable, and that this process may replace. Call before a long computation whose result
+/// writable, and that this process may replace (for a symbolic link: the file it leads to,
+/// link_target()). Call before a long computation whose result
 /// goes there.
 void check_writable_file(const std::filesystem::path& path);
 
@@ -35,7 +41,8 @@ std::filesystem::path temporary_beside(const std::filesystem::path& path);
 /// Files that replace what is at their paths together: add() writes each one's bytes to its
 /// temporary file, commit() moves them all into place. If any write or move fails, what was at
 /// every path is left as it was (a file replaced before the failure is put back), no temporary
-/// file remains, and WriteError names the file that failed.
+/// file remains, and WriteError names the file that failed. A path that is a symbolic link has
+/// the file it leads to replaced (link_target()).
 class FileBatch {
   public:
     FileBatch() = default;
@@ -53,7 +60,9 @@ class FileBatch {
 
   private:
     struct Entry {
-        std::filesystem::path path, temporary;
+        std::filesystem::path path;      ///< as given, for messages
+        std::filesystem::path target;    ///< what is replaced: link_target(path)
+        std::filesystem::path temporary; ///< beside the target
     };
     void discard() noexcept;
     std::vector<Entry> entries_;

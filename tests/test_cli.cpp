@@ -505,17 +505,31 @@ TEST_CASE("two images named for one file are refused before rendering", "[cli][e
         CHECK_FALSE(std::filesystem::exists(one));
         CHECK_FALSE(std::filesystem::exists(other));
     }
-    // One AOV into two files is two images, and a link in the last place is replaced, not
-    // written through: neither clashes.
+    // A symbolic link is written through, as the shell's > writes through it: a link to a file
+    // another image goes to clashes with it, and a link given alone stays a link.
     std::filesystem::remove(one);
-    std::filesystem::create_symlink(other, dir / "to-other.png");
-    const Run twice = run("render --width 32 --spp 1 -q -o " + (dir / "to-other.png").string() +
-                          " --aov depth=" + one.string() + " --aov depth=" + other.string());
+    std::filesystem::remove(other);
+    std::filesystem::create_symlink("other.png", dir / "to-other.png");
+    const Run clash = run("render --width 32 --spp 1 -q -o " + (dir / "to-other.png").string() +
+                          " --aov depth=" + other.string());
+    CHECK(clash.status == 2);
+    CHECK_THAT(clash.err, Contains("named for two images, the image (-o) and --aov depth"));
+    // One AOV into two files is two images: no clash.
+    const Run twice =
+        run("render --width 32 --spp 1 -q -o " + (dir / "to-other.png").string() +
+            " --aov depth=" + one.string() + " --aov depth=" + (dir / "two.png").string());
     INFO(twice.err);
     CHECK(twice.status == 0);
     CHECK(std::filesystem::exists(one));
-    CHECK(std::filesystem::exists(other));
-    CHECK(std::filesystem::is_regular_file(std::filesystem::symlink_status(dir / "to-other.png")));
+    CHECK(std::filesystem::is_regular_file(std::filesystem::symlink_status(other)));
+    CHECK(std::filesystem::is_symlink(dir / "to-other.png"));
+    CHECK(std::filesystem::read_symlink(dir / "to-other.png") == "other.png");
+    // A loop of links is refused, naming the path given.
+    std::filesystem::create_symlink("loop-b.png", dir / "loop-a.png");
+    std::filesystem::create_symlink("loop-a.png", dir / "loop-b.png");
+    const Run loop = run("render --width 32 --spp 1 -q -o " + (dir / "loop-a.png").string());
+    CHECK(loop.status == 2);
+    CHECK_THAT(loop.err, Contains("loop-a.png: cannot write: Too many levels of symbolic links"));
     std::filesystem::remove_all(dir);
     std::filesystem::remove(linked);
 }

@@ -72,6 +72,39 @@ TEST_CASE("output paths are checked before the work", "[output][error]") {
                Contains("cannot write: a part of " + (file / "sub").string() + " is not a folder"));
 }
 
+TEST_CASE("a symbolic link given as the file is written through and stays a link", "[output]") {
+    const auto folder = scratch.path() / "linked";
+    std::filesystem::create_directories(folder / "real");
+    write_text_file(folder / "real" / "out.txt", "old");
+    // Relative to the link's folder, through two links.
+    std::filesystem::create_symlink("real/out.txt", folder / "first.txt");
+    std::filesystem::create_symlink(folder / "first.txt", scratch.path() / "second.txt");
+    CHECK(link_target(scratch.path() / "second.txt") == folder / "real" / "out.txt");
+    CHECK(link_target(folder / "real" / "out.txt") == folder / "real" / "out.txt");
+    CHECK(link_target(folder / "new.txt") == folder / "new.txt");
+    CHECK_NOTHROW(check_writable_file(scratch.path() / "second.txt"));
+    write_text_file(scratch.path() / "second.txt", "new");
+    CHECK(read_all(folder / "real" / "out.txt") == "new");
+    CHECK(std::filesystem::is_symlink(folder / "first.txt"));
+    CHECK(std::filesystem::is_symlink(scratch.path() / "second.txt"));
+    for (const auto& entry : std::filesystem::directory_iterator(folder / "real"))
+        CHECK_THAT(entry.path().filename().string(), !Contains(".tmp"));
+    // A link to a file not there yet (as `>` does, the file is made), and one into a missing
+    // folder, named by the path given.
+    std::filesystem::create_symlink("real/made.txt", folder / "dangling.txt");
+    write_text_file(folder / "dangling.txt", "made");
+    CHECK(read_all(folder / "real" / "made.txt") == "made");
+    std::filesystem::create_symlink("gone/x.txt", folder / "nowhere.txt");
+    CHECK_THAT(test::input_error_of([&] { check_writable_file(folder / "nowhere.txt"); }),
+               Contains((folder / "nowhere.txt").string() + ": cannot write: folder " +
+                        (folder / "gone").string() + " does not exist"));
+    std::filesystem::create_symlink("loop.txt", folder / "loop.txt");
+    CHECK_THAT(test::input_error_of([&] { write_text_file(folder / "loop.txt", "x"); }),
+               Contains("loop.txt: cannot write: Too many levels of symbolic links"));
+    std::filesystem::remove_all(folder);
+    std::filesystem::remove(scratch.path() / "second.txt");
+}
+
 TEST_CASE("files written together replace what was there all together", "[output]") {
     const auto a = scratch.path() / "together-a.txt", b = scratch.path() / "together-b.txt";
     std::filesystem::remove(b);
