@@ -4,6 +4,8 @@
 
 #include <cstdio>
 #include <optional>
+#include <regex>
+#include <string>
 
 #include "renderer/render.h"
 
@@ -14,7 +16,27 @@ namespace inkgrid {
 /// The exit status of a run refused for bad input: a bad option, a file that does not load.
 inline constexpr int kExitBadInput = 2;
 
-/// Parses the command line into `app`. On a bad option prints "PROGRAM: PROBLEM" and then
+/// CLI11's messages for the commonest mistakes, in the programs' own words: "--spp: Value 0 not
+/// in range 1 to 4096" becomes "--spp: 0: expected a whole number from 1 to 4096" (every range
+/// the programs check is of whole numbers), "--spp: 1 required INT:INT in [1 - 4096] missing"
+/// "--spp: needs a value", and "--output: At Most 1 required but received 2" "--output: given 2
+/// times: give it once". Others are kept as they are.
+inline std::string plain_cli_message(const std::string& message) {
+    static const std::regex range("^(.*): Value (.*) not in range (\\S+) to (\\S+)$");
+    static const std::regex missing("^(.*): 1 required .* missing$");
+    static const std::regex twice("^(.*): At Most 1 required but received ([0-9]+)$");
+    std::smatch m;
+    if (std::regex_match(message, m, range))
+        return m[1].str() + ": " + m[2].str() + ": expected a whole number from " + m[3].str() +
+               " to " + m[4].str();
+    if (std::regex_match(message, m, missing)) return m[1].str() + ": needs a value";
+    if (std::regex_match(message, m, twice))
+        return m[1].str() + ": given " + m[2].str() + " times: give it once";
+    return message;
+}
+
+/// Parses the command line into `app`. On a bad option prints "PROGRAM: PROBLEM"
+/// (plain_cli_message()) and then
 /// `usage` (a line pointing to --help) on stderr. Returns the status to exit with when the run
 /// stops here (0 after --help, which CLI11 prints), or nothing when it goes on.
 inline std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv,
@@ -23,7 +45,7 @@ inline std::optional<int> parse_command_line(CLI::App& app, int argc, char** arg
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
         if (e.get_exit_code() == 0) return app.exit(e);
-        std::fprintf(stderr, "%s: %s\n%s\n", program, e.what(), usage);
+        std::fprintf(stderr, "%s: %s\n%s\n", program, plain_cli_message(e.what()).c_str(), usage);
         return kExitBadInput;
     }
     return std::nullopt;

@@ -260,6 +260,25 @@ TEST_CASE("render MODEL.obj renders the model alone, framed on a floor", "[cli][
     CHECK(alpha.max[3] == 1.0f);
 }
 
+TEST_CASE("the parser's messages for common option mistakes are plain", "[cli][error]") {
+    const struct {
+        std::string args, message;
+    } cases[] = {
+        {"render -q --spp", "inkgrid: --spp: needs a value\n"},
+        {"render --spp 0", "inkgrid: --spp: 0: expected a whole number from 1 to 4096\n"},
+        {"render -o a.png -o b.png", "inkgrid: --output: given 2 times: give it once\n"},
+        // Others keep CLI11's words.
+        {"render --bogus", "inkgrid: The following argument was not expected: --bogus\n"},
+    };
+    for (const auto& c : cases) {
+        const Run r = run(c.args);
+        INFO(c.args << "\n" << r.err);
+        CHECK(r.status == 2);
+        CHECK(r.err.starts_with(c.message));
+        CHECK_THAT(r.err, Contains("for usage."));
+    }
+}
+
 TEST_CASE("a model file's pattern draws the model and leaves the floor its lines", "[cli][model]") {
     const std::string bunny = (kSource / "assets/models/bunny.obj").string();
     const auto mask = scratch("pattern-mask.png"), ink = scratch("pattern-ink.exr");
