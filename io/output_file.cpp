@@ -93,6 +93,19 @@ std::filesystem::path link_target(const std::filesystem::path& path) {
     for (int links = 0; links <= 40; ++links) {
         struct stat there {};
         if (::lstat(target.c_str(), &there) != 0 || !S_ISLNK(there.st_mode)) return target;
+        // The kernel's rule for links in a shared folder (fs.protected_symlinks), which reading
+        // the link by hand would bypass: in a world-writable folder with the sticky bit (/tmp),
+        // another user's link is followed only if the folder is theirs.
+        const std::filesystem::path folder =
+            target.parent_path().empty() ? "." : target.parent_path();
+        struct stat folder_stat {};
+        if (::stat(folder.c_str(), &folder_stat) == 0 && (folder_stat.st_mode & S_ISVTX) &&
+            (folder_stat.st_mode & S_IWOTH) && there.st_uid != ::geteuid() &&
+            there.st_uid != folder_stat.st_uid)
+            throw InputError(path.string(), "",
+                             "cannot write: " + target.string() +
+                                 " is another user's symbolic link in a shared folder, which is "
+                                 "not followed");
         std::error_code ec;
         const std::filesystem::path next = std::filesystem::read_symlink(target, ec);
         if (ec) throw InputError(path.string(), "", "cannot write: " + ec.message());

@@ -25,7 +25,9 @@ class WriteError : public InputError {
 
 /// The file that writing `path` replaces: `path` itself, or, where it is a symbolic link, the
 /// file it leads to (through further links; it need not exist yet). A link given as an output
-/// stays a link, as the shell's `>` and cp keep it. Throws InputError on a loop of links.
+/// stays a link, as the shell's `>` and cp keep it. Throws InputError on a loop of links, and on
+/// another user's link in a shared folder with the sticky bit, as the kernel refuses to follow
+/// one (fs.protected_symlinks).
 std::filesystem::path link_target(const std::filesystem::path& path);
 
 /// Throws InputError unless `path` names a file (not a folder) in a folder that exists and is

@@ -8,6 +8,9 @@
 #include <sstream>
 #include <string>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <catch2/catch.hpp>
 
 #include "input_error_of.h"
@@ -103,6 +106,33 @@ TEST_CASE("a symbolic link given as the file is written through and stays a link
                Contains("loop.txt: cannot write: Too many levels of symbolic links"));
     std::filesystem::remove_all(folder);
     std::filesystem::remove(scratch.path() / "second.txt");
+}
+
+TEST_CASE("another user's link in a shared folder is not followed", "[output][error]") {
+    // Making a link another user's takes root (lchown); the CI runs the tests as root.
+    if (::geteuid() != 0) {
+        WARN("not root: another user's link cannot be made here");
+        return;
+    }
+    const auto shared = scratch.path() / "shared";
+    std::filesystem::create_directories(shared);
+    REQUIRE(::chmod(shared.c_str(), 01777) == 0); // as /tmp
+    write_text_file(scratch.path() / "victim.txt", "mine");
+    const auto planted = shared / "out.txt";
+    std::filesystem::create_symlink(scratch.path() / "victim.txt", planted);
+    REQUIRE(::lchown(planted.c_str(), 65534, 65534) == 0);
+    const std::string refused = "out.txt is another user's symbolic link in a shared folder";
+    CHECK_THAT(test::input_error_of([&] { check_writable_file(planted); }), Contains(refused));
+    CHECK_THAT(test::input_error_of([&] { write_text_file(planted, "x"); }), Contains(refused));
+    CHECK(read_all(scratch.path() / "victim.txt") == "mine");
+    // One's own link there is followed; so is another user's in a folder of theirs.
+    REQUIRE(::lchown(planted.c_str(), 0, 0) == 0);
+    write_text_file(planted, "new");
+    CHECK(read_all(scratch.path() / "victim.txt") == "new");
+    REQUIRE(::lchown(planted.c_str(), 65534, 65534) == 0);
+    REQUIRE(::chmod(shared.c_str(), 0755) == 0);
+    CHECK_NOTHROW(check_writable_file(planted));
+    std::filesystem::remove_all(shared);
 }
 
 TEST_CASE("files written together replace what was there all together", "[output]") {
