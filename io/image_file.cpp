@@ -116,12 +116,10 @@ OIIO::ImageBuf encode_image(const std::filesystem::path& path, const Format& for
         spec_out.attribute("oiio:ColorSpace", "sRGB");
         if (format.color_type == OIIO::TypeDesc::UINT8) {
             codes.resize(straight.pixels.size());
-            const Srgb8Encoder& encoder = srgb8_encoder();
-            for (std::size_t i = 0; i < codes.size(); ++i) {
-                const float v = straight.pixels[i];
-                codes[i] = i % 4 == 3 ? std::uint8_t(std::lround(std::clamp(v, 0.0f, 1.0f) * 255))
-                                      : encoder(v);
-            }
+            srgb8_encoder().encode(straight.pixels, codes);
+            for (std::size_t i = 3; i < codes.size(); i += 4) // alpha is not a colour
+                codes[i] =
+                    std::uint8_t(std::lround(std::clamp(straight.pixels[i], 0.0f, 1.0f) * 255));
             encoded.reset(spec_out, codes.data());
         } else {
             const OIIO::ImageBuf straight_buf(spec, const_cast<float*>(straight.pixels.data()));
@@ -168,6 +166,12 @@ OIIO::ImageBuf encode_image(const std::filesystem::path& path, const Format& for
     return encoded;
 }
 
+/// Why OpenImageIO could not write `image`, for a message.
+std::string write_error_of(const OIIO::ImageBuf& image) {
+    const std::string error = image.geterror();
+    return error.empty() ? std::string("unknown error") : error;
+}
+
 /// `encoded` as the bytes of a `format` file; `name` names it in messages.
 std::vector<unsigned char> encode_in_memory(const std::string& name, const Format& format,
                                             OIIO::ImageBuf& encoded, OIIO::TypeDesc type) {
@@ -175,11 +179,8 @@ std::vector<unsigned char> encode_in_memory(const std::string& name, const Forma
     OIIO::Filesystem::IOVecOutput memory(bytes);
     encoded.set_write_ioproxy(&memory);
     // The writer is given the format; the name it is given only labels its messages.
-    if (!encoded.write(std::filesystem::path(name).filename().string(), type, format.name)) {
-        const std::string error = encoded.geterror();
-        throw InputError(
-            name, "", "cannot encode: " + (error.empty() ? std::string("unknown error") : error));
-    }
+    if (!encoded.write(std::filesystem::path(name).filename().string(), type, format.name))
+        throw InputError(name, "", "cannot encode: " + write_error_of(encoded));
     return bytes;
 }
 
@@ -190,10 +191,6 @@ void add_image(FileBatch& batch, const std::filesystem::path& path, const Image&
     std::vector<std::uint8_t> codes; // the pixels of `encoded` when it holds 8-bit sRGB
     OIIO::ImageBuf encoded = encode_image(path, format, image, kind, codes);
     const OIIO::TypeDesc type = stored_type(format, kind);
-    const auto error_of = [&] {
-        const std::string error = encoded.geterror();
-        return error.empty() ? std::string("unknown error") : error;
-    };
     if (std::string_view(format.name) == "tiff") {
         // libtiff reports every failed write, but cannot write its Exif block to memory (the
         // file comes out without its image's size): it writes the temporary file itself.
@@ -202,7 +199,7 @@ void add_image(FileBatch& batch, const std::filesystem::path& path, const Image&
             if (encoded.write(temporary.string(), type, format.name)) return std::string();
             // The system's reason says more than OpenImageIO's "Could not open" with the
             // temporary file's name.
-            return errno != 0 ? std::string(std::strerror(errno)) : error_of();
+            return errno != 0 ? std::string(std::strerror(errno)) : write_error_of(encoded);
         });
         return;
     }

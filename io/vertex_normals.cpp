@@ -48,6 +48,7 @@ class Fans {
 void fill_missing_normals(Mesh& mesh, std::span<const std::uint32_t> points,
                           std::span<const std::uint32_t> groups, float smooth_angle) {
     const std::size_t vertex_count = mesh.positions.size();
+    // Cleared as each vertex gets its normal.
     std::vector<char> missing(vertex_count);
     bool any_missing = false;
     for (std::size_t v = 0; v < vertex_count; ++v)
@@ -95,7 +96,8 @@ void fill_missing_normals(Mesh& mesh, std::span<const std::uint32_t> points,
 
     /// One corner at the point being treated.
     struct Corner {
-        std::uint32_t triangle, vertex, fan;
+        std::uint32_t corner, vertex, fan; ///< corner: triangle * 3 + which of its three
+        std::uint32_t triangle() const { return corner / 3; }
     };
     std::vector<Corner> around;
     Fans fans;
@@ -104,7 +106,6 @@ void fill_missing_normals(Mesh& mesh, std::span<const std::uint32_t> points,
     // (fan << 32 | vertex, index in `around`) of the corners without a normal
     std::vector<std::pair<std::uint64_t, std::uint32_t>> uses;
     std::vector<std::pair<std::uint32_t, std::uint32_t>> renumbered; // (corner, copy)
-    std::vector<char> claimed(vertex_count, 0);
     const auto normal_of = [&](std::uint32_t fan) {
         const float length = glm::length(sums[fan]);
         return length > 0 ? sums[fan] / length : glm::vec3(0.0f);
@@ -114,7 +115,7 @@ void fill_missing_normals(Mesh& mesh, std::span<const std::uint32_t> points,
         bool needed = false;
         for (std::uint32_t k = first[p]; k < first[p + 1]; ++k) {
             const std::uint32_t vertex = triangles[corners[k] / 3][corners[k] % 3];
-            around.push_back({corners[k] / 3, vertex, 0});
+            around.push_back({corners[k], vertex, 0});
             needed |= missing[vertex] != 0;
         }
         if (!needed) continue;
@@ -125,9 +126,9 @@ void fill_missing_normals(Mesh& mesh, std::span<const std::uint32_t> points,
         const std::uint32_t count = std::uint32_t(around.size());
         fans.reset(count);
         edges.clear();
-        for (std::uint32_t k = first[p], i = 0; i < count; ++k, ++i) {
-            const glm::uvec3& t = triangles[corners[k] / 3];
-            const std::uint32_t j = corners[k] % 3;
+        for (std::uint32_t i = 0; i < count; ++i) {
+            const glm::uvec3& t = triangles[around[i].triangle()];
+            const std::uint32_t j = around[i].corner % 3;
             edges.push_back(std::uint64_t(point(t[(j + 1) % 3])) << 32 | i);
             edges.push_back(std::uint64_t(point(t[(j + 2) % 3])) << 32 | i);
         }
@@ -135,7 +136,7 @@ void fill_missing_normals(Mesh& mesh, std::span<const std::uint32_t> points,
         for (std::size_t e = 1; e < edges.size(); ++e) {
             const std::uint32_t a = std::uint32_t(edges[e - 1]), b = std::uint32_t(edges[e]);
             if (edges[e] >> 32 == edges[e - 1] >> 32 &&
-                smooth_across(around[a].triangle, around[b].triangle))
+                smooth_across(around[a].triangle(), around[b].triangle()))
                 fans.join(a, b);
         }
 
@@ -143,13 +144,13 @@ void fill_missing_normals(Mesh& mesh, std::span<const std::uint32_t> points,
         bool one_vertex_one_fan = true;
         for (std::uint32_t i = 0; i < count; ++i) {
             around[i].fan = fans.find(i);
-            sums[around[i].fan] += area[around[i].triangle];
+            sums[around[i].fan] += area[around[i].triangle()];
             one_vertex_one_fan &=
                 around[i].fan == around[0].fan && around[i].vertex == around[0].vertex;
         }
         if (one_vertex_one_fan) { // most points of a smooth mesh
             mesh.normals[around[0].vertex] = normal_of(around[0].fan);
-            claimed[around[0].vertex] = 1;
+            missing[around[0].vertex] = 0;
             continue;
         }
         // One vertex for each (fan, vertex) pair: the vertex itself for its first fan, a copy
@@ -163,8 +164,8 @@ void fill_missing_normals(Mesh& mesh, std::span<const std::uint32_t> points,
             const std::uint64_t use = uses[u].first;
             const std::uint32_t fan = std::uint32_t(use >> 32), vertex = std::uint32_t(use);
             std::uint32_t target = vertex;
-            if (!claimed[vertex]) {
-                claimed[vertex] = 1;
+            if (missing[vertex]) {
+                missing[vertex] = 0;
                 mesh.normals[vertex] = normal_of(fan);
             } else {
                 target = std::uint32_t(mesh.positions.size());
@@ -178,7 +179,7 @@ void fill_missing_normals(Mesh& mesh, std::span<const std::uint32_t> points,
             }
             for (; u < uses.size() && uses[u].first == use; ++u)
                 if (target != vertex)
-                    renumbered.emplace_back(corners[first[p] + uses[u].second], target);
+                    renumbered.emplace_back(around[uses[u].second].corner, target);
         }
     }
     for (const auto& [corner, copy] : renumbered) mesh.triangles[corner / 3][corner % 3] = copy;
