@@ -1,6 +1,7 @@
 #include "io/vertex_normals.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <numeric>
 #include <utility>
@@ -43,6 +44,47 @@ class Fans {
     std::vector<std::uint32_t> parent_;
 };
 
+/// Per point, the first point at the same position, or the point itself where no earlier one is
+/// there. `point_position(p)` is the position of point `p`, or null where no vertex stands for it.
+/// A hash table rather than a sort: on a mesh that shares its points, as most do, this finds
+/// nothing to weld at the cost of one pass. A point whose search runs past `kLongestProbe` slots
+/// (never, unless a file's coordinates were chosen to collide) is left apart, so that such a file
+/// costs seconds, not hours.
+template <class PositionOf>
+std::vector<std::uint32_t> first_point_at_each_position(std::uint32_t point_count,
+                                                        PositionOf point_position) {
+    // At a quarter full, a search runs past 64 slots with a chance of about 0.53^64, 1e-18.
+    int slot_bits = 4;
+    while ((std::size_t(1) << slot_bits) < 4 * std::size_t(point_count)) ++slot_bits;
+    const std::size_t capacity = std::size_t(1) << slot_bits;
+    constexpr std::uint32_t kEmpty = ~0u;
+    constexpr int kLongestProbe = 64;
+    std::vector<std::uint32_t> table(capacity, kEmpty);
+    std::vector<std::uint32_t> first(point_count);
+    const auto bits = [](float f) { return std::bit_cast<std::uint32_t>(f + 0.0f); }; // -0 is 0
+    for (std::uint32_t p = 0; p < point_count; ++p) {
+        first[p] = p;
+        const glm::vec3* position = point_position(p);
+        if (!position) continue;
+        std::uint64_t hash = bits(position->x);
+        hash = (hash * 0x9E3779B97F4A7C15ull) ^ bits(position->y);
+        hash = (hash * 0x9E3779B97F4A7C15ull) ^ bits(position->z);
+        hash *= 0x9E3779B97F4A7C15ull;
+        std::size_t slot = hash >> (64 - slot_bits);
+        for (int probe = 0; probe < kLongestProbe; ++probe, slot = (slot + 1) & (capacity - 1)) {
+            if (table[slot] == kEmpty) {
+                table[slot] = p;
+                break;
+            }
+            if (*point_position(table[slot]) == *position) {
+                first[p] = table[slot];
+                break;
+            }
+        }
+    }
+    return first;
+}
+
 } // namespace
 
 void fill_missing_normals(Mesh& mesh, std::span<const std::uint32_t> points,
@@ -55,12 +97,32 @@ void fill_missing_normals(Mesh& mesh, std::span<const std::uint32_t> points,
         any_missing |= missing[v] = glm::dot(mesh.normals[v], mesh.normals[v]) == 0.0f;
     if (!any_missing) return;
 
-    const auto point = [&](std::uint32_t vertex) {
-        return points.empty() ? vertex : points[vertex];
-    };
     const std::uint32_t point_count = points.empty()
                                           ? std::uint32_t(vertex_count)
                                           : *std::max_element(points.begin(), points.end()) + 1;
+    // Corners at one position meet there even where the file names different points for them:
+    // a file that writes each face's corners anew (as STL converters do) means one surface.
+    std::vector<std::uint32_t> welded;
+    {
+        std::vector<std::uint32_t> vertex_of(points.empty() ? 0 : point_count, ~0u); // one each
+        if (!points.empty())
+            for (std::size_t v = 0; v < vertex_count; ++v) vertex_of[points[v]] = std::uint32_t(v);
+        const std::vector<std::uint32_t> first =
+            first_point_at_each_position(point_count, [&](std::uint32_t p) -> const glm::vec3* {
+                const std::uint32_t v = points.empty() ? p : vertex_of[p];
+                return v == ~0u ? nullptr : &mesh.positions[v];
+            });
+        bool any_welded = false;
+        for (std::uint32_t p = 0; p < point_count && !any_welded; ++p) any_welded = first[p] != p;
+        if (any_welded) {
+            welded.resize(vertex_count);
+            for (std::size_t v = 0; v < vertex_count; ++v)
+                welded[v] = first[points.empty() ? std::uint32_t(v) : points[v]];
+        }
+    }
+    const auto point = [&](std::uint32_t vertex) {
+        return !welded.empty() ? welded[vertex] : points.empty() ? vertex : points[vertex];
+    };
     const std::vector<glm::uvec3>& triangles = mesh.triangles; // renumbered only at the end
 
     std::vector<glm::vec3> area(triangles.size()); // the facet normal times twice the area

@@ -25,7 +25,9 @@ std::vector<glm::vec3> smooth_normals(const Mesh& mesh);
 /// one fan is split, one copy per fan (each with the vertex's position and texture coordinate).
 ///
 /// `points`: per vertex, the point it stands for (an OBJ file's `v`, which the corners either side
-/// of a texture seam share as different vertices), or empty for a point per vertex.
+/// of a texture seam share as different vertices), or empty for a point per vertex. Points at
+/// exactly the same position are one point: a file that writes each face's corners anew (a
+/// converted STL file) is smoothed as if it shared them.
 /// `groups`: per triangle, its OBJ smoothing group (`s N`; 0 for `s off`, which shares no
 /// normal), or empty for one group holding every triangle. Facet normals follow the triangles'
 /// winding, so a triangle wound against its neighbours meets them at more than 90 degrees.

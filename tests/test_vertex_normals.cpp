@@ -134,16 +134,46 @@ TEST_CASE("both sides of a texture seam get one smooth normal", "[normals]") {
     CHECK(near(normals[3], mean));                               // position 2, second side
     CHECK(near(normals[4], mean));                               // position 1
     CHECK(seam.uvs[seam.triangles[1][0]] == glm::vec2(0, 0.5f)); // kept through the copy
+}
 
-    // Faces meet where they share a `v`: a file that writes each face's corners anew (as
-    // converted STL files do) is drawn faceted, as the file describes it.
-    const Mesh soup = load("soup.obj",
-                           "v 0 0 0\nv 1 0 0\nv 0.5 1 0\nv 1 0 0\nv 0 0 0\n"
-                           "v 0.5 -0.866025 0.5\nf 1 2 3\nf 4 5 6\n",
-                           60.0f);
-    const std::vector<glm::vec3> soup_normals = corner_normals(soup);
-    CHECK(soup_normals[0] == glm::vec3(0, 0, 1));
-    CHECK(near(soup_normals[4], facet(soup, soup.triangles[1])));
+TEST_CASE("corners at one position meet there though the file names each anew", "[normals]") {
+    // A ridge whose second face writes its corners anew, as converted STL files do: smoothed as
+    // if it shared them.
+    const Mesh ridge = load("ridge-soup.obj",
+                            "v 0 0 0\nv 1 0 0\nv 0.5 1 0\nv 1 0 0\nv 0 0 0\n"
+                            "v 0.5 -0.866025 0.5\nf 1 2 3\nf 4 5 6\n",
+                            60.0f);
+    const glm::vec3 mean = glm::normalize(
+        glm::vec3(0.0f, std::sin(glm::radians(15.0f)), std::cos(glm::radians(15.0f))));
+    for (const glm::vec3& n : {corner_normals(ridge)[0], corner_normals(ridge)[1],
+                               corner_normals(ridge)[3], corner_normals(ridge)[4]})
+        CHECK(near(n, mean));
+
+    // The cube, every triangle with three `v` of its own, some zeros written as -0: flat faces at
+    // the default angle, and at 180 the normals of the cube that shares its corners.
+    const Mesh shared = cube();
+    std::string text;
+    for (std::size_t t = 0; t < shared.triangles.size(); ++t) {
+        for (int j = 0; j < 3; ++j) {
+            const glm::vec3 p = shared.positions[shared.triangles[t][j]];
+            text += "v";
+            for (int axis = 0; axis < 3; ++axis)
+                text += p[axis] == 0 && t % 2 ? " -0" : p[axis] == 0 ? " 0" : " 1";
+            text += "\n";
+        }
+        text += "f " + std::to_string(3 * t + 1) + " " + std::to_string(3 * t + 2) + " " +
+                std::to_string(3 * t + 3) + "\n";
+    }
+    const std::vector<glm::vec3> flat = corner_normals(load("cube-soup.obj", text, 60.0f));
+    const std::vector<glm::vec3> round = corner_normals(load("cube-soup.obj", text, 180.0f));
+    const std::vector<glm::vec3> smooth = smooth_normals(shared);
+    REQUIRE(flat.size() == 36);
+    REQUIRE(round.size() == 36);
+    for (std::size_t t = 0; t < shared.triangles.size(); ++t)
+        for (int j = 0; j < 3; ++j) {
+            CHECK(near(flat[3 * t + j], facet(shared, shared.triangles[t])));
+            CHECK(near(round[3 * t + j], smooth[shared.triangles[t][j]]));
+        }
 }
 
 TEST_CASE("OBJ smoothing groups decide which faces share normals", "[normals][obj]") {
