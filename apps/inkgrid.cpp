@@ -544,11 +544,12 @@ int main(int argc, char** argv) {
     render_cmd->add_flag("--no-floor", args.no_floor,
                          "Draw a model alone on the background, without the floor under it");
     render_cmd
-        ->add_option("--smooth-angle", args.smooth_angle,
-                     "For a model without normals: facets meeting at more than this many "
-                     "degrees are shaded as a crease, gentler edges smooth; 0 is faceted, 180 "
-                     "smooth everywhere (default " +
-                         std::to_string(int(kDefaultSmoothAngle)) + ")")
+        ->add_option(
+            "--smooth-angle", args.smooth_angle,
+            "For a model without normals: facets meeting at more than this many "
+            "degrees are shaded and inked as a crease, gentler edges smooth; 0 is faceted, "
+            "180 smooth everywhere (default " +
+                std::to_string(int(kDefaultSmoothAngle)) + ")")
         ->check(not_empty("an empty value: give a number of degrees such as 60, or leave the "
                           "option out"));
     render_cmd->add_flag("--transparent", args.transparent,

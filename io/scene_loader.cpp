@@ -349,8 +349,9 @@ class SceneReader {
             const std::filesystem::path path = base_dir_ / relative;
             object.terminator_offset =
                 float(f.number("terminator_offset", kMeshTerminatorOffset, 0.0, 1.0));
-            const float smooth_angle =
-                float(f.number("smooth_angle", kDefaultSmoothAngle, 0.0, 180.0));
+            // By default an edge is shaded as a crease where the object's outline draws one.
+            const float smooth_angle = float(f.number(
+                "smooth_angle", scene_.styles[object.style].outline.crease_degrees, 0.0, 180.0));
             ObjMesh obj =
                 load_obj(path, {.fit_unit_box = options_.fit_meshes, .smooth_angle = smooth_angle});
             for (std::string& w : obj.warnings) warnings_.push_back(std::move(w));

@@ -9,9 +9,10 @@
 
 namespace inkgrid {
 
-/// A mesh's `smooth_angle` when its scene does not give one, in degrees: the outlines' default
-/// `crease_angle`, so that an edge drawn as a crease is also shaded as one.
-inline constexpr float kDefaultSmoothAngle = 60.0f;
+/// A mesh's `smooth_angle` when nothing else gives one, in degrees: the outlines' default
+/// `crease_angle`, so that an edge drawn as a crease is also shaded as one. (In a scene file the
+/// default is the object's own `crease_angle`.)
+inline constexpr float kDefaultSmoothAngle = Outline{}.crease_degrees;
 
 /// Area-weighted vertex normals of a mesh (zero where no triangle has area), smooth across every
 /// edge: for generated meshes that have no creases.

@@ -277,6 +277,12 @@ TEST_CASE("a model without normals has flat sides at its creases, or is smooth a
     CHECK(normals_seen(kDefaultSmoothAngle) == 3); // front, side and top
     CHECK(normals_seen(0.0) == 3);
     CHECK(normals_seen(180.0) > 100); // rounded across every edge
+    // The outlines ink the model's creases at the same angle; the floor keeps the default.
+    ModelView gentle;
+    gentle.smooth_angle_degrees = 30.0;
+    const Scene creased = load_model_scene(path, {}, gentle).scene;
+    CHECK(creased.styles[creased.objects[0].style].outline.crease_degrees == 30.0f);
+    CHECK(creased.styles[creased.objects[1].style].outline.crease_degrees == kDefaultSmoothAngle);
     ModelView bad;
     bad.smooth_angle_degrees = 181.0;
     CHECK_THAT(*model_view_problem(bad),

@@ -215,7 +215,8 @@ TEST_CASE("a bad smoothing group names its line", "[normals][obj][errors]") {
     CHECK(error("s 4294967295") == "(no error)");
 }
 
-TEST_CASE("a scene's mesh takes smooth_angle from 0 to 180", "[normals][scene]") {
+TEST_CASE("a scene's mesh takes smooth_angle from 0 to 180, by default its crease_angle",
+          "[normals][scene]") {
     kScratch.write("cube.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 0 0 1\nv 1 0 1\nv 0 1 1\n"
                                "v 1 1 1\nf 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\n"
                                "f 2 4 8 6\n");
@@ -231,6 +232,20 @@ TEST_CASE("a scene's mesh takes smooth_angle from 0 to 180", "[normals][scene]")
     CHECK(vertices(R"(, "smooth_angle": 89.9)") == 24);
     CHECK(vertices(R"(, "smooth_angle": 90.1)") == 8);
     CHECK(vertices(R"(, "smooth_angle": 180)") == 8);
+    // Without smooth_angle, the object's outline crease_angle, from whichever level sets it.
+    const auto outlined = [&](const std::string& outline, const std::string& object) {
+        const std::string scene = R"({"outline": )" + outline +
+                                  R"(, "objects": [{"type": "mesh", "file": "cube.obj")" + object +
+                                  "}]}";
+        return parse_scene(scene, "s.json", kScratch.path())
+            .scene.objects.at(0)
+            .mesh.positions.size();
+    };
+    CHECK(outlined(R"({"crease_angle": 100})", "") == 8);
+    CHECK(outlined(R"({"crease_angle": 80})", "") == 24);
+    CHECK(outlined("true", R"(, "outline": {"crease_angle": 100})") == 8);
+    CHECK(outlined(R"({"crease_angle": 100})", R"(, "outline": {"crease_angle": 80})") == 24);
+    CHECK(outlined(R"({"crease_angle": 100})", R"(, "smooth_angle": 80)") == 24);
 
     const auto error = [&](const std::string& angle) {
         return inkgrid::test::input_error_of(
