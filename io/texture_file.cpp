@@ -2,6 +2,7 @@
 
 #include "io/input_file.h"
 #include "io/input_limits.h"
+#include "renderer/image_rows.h"
 #include "renderer/mip_pyramid.h"
 
 #include <algorithm>
@@ -72,31 +73,19 @@ class StderrSilenced {
 /// memory), and returns what is wrong: a truncated or corrupt file fails here, before the render
 /// rather than as black texels during it, and so do texels that are not finite.
 std::optional<std::string> pixel_problem(OIIO::ImageInput& input, const OIIO::ImageSpec& spec) {
-    const int rows_per_tile = spec.tile_width > 0 ? std::max(1, spec.tile_height) : 1;
+    ImageRows rows(input, OIIO::TypeDesc::FLOAT);
     const std::size_t row_floats = std::size_t(spec.width) * std::size_t(spec.nchannels);
-    const int band = std::max(rows_per_tile, int((std::size_t(4) << 20) / (row_floats * 4)) /
-                                                 rows_per_tile * rows_per_tile);
-    std::vector<float> texels;
-    for (int y = spec.y; y < spec.y + spec.height; y += band) {
-        const int end = std::min(y + band, spec.y + spec.height);
-        texels.resize(row_floats * std::size_t(end - y));
-        const bool read =
-            spec.tile_width > 0
-                ? input.read_tiles(0, 0, spec.x, spec.x + spec.width, y, end, spec.z, spec.z + 1, 0,
-                                   spec.nchannels, OIIO::TypeDesc::FLOAT, texels.data())
-                : input.read_scanlines(0, 0, y, end, spec.z, 0, spec.nchannels,
-                                       OIIO::TypeDesc::FLOAT, texels.data());
-        if (!read) return "cannot decode the pixels: " + last_line(input.geterror());
-        for (std::size_t i = 0; i < texels.size(); ++i) {
+    for (int y = 0; y < spec.height; ++y) {
+        const auto* texels = static_cast<const float*>(rows.row(y));
+        if (!texels) return "cannot decode the pixels: " + last_line(rows.error());
+        for (std::size_t i = 0; i < row_floats; ++i) {
             const float t = texels[i];
             if (!std::isfinite(t)) return "texel values must be finite";
             if (t < 0.0f) {
                 // A colour below black has no meaning to the shading (a float file can hold one).
-                const std::size_t pixel = i / std::size_t(spec.nchannels);
                 char where[96];
-                std::snprintf(where, sizeof where, "%g at pixel (%zu, %zu)", double(t),
-                              pixel % std::size_t(spec.width),
-                              std::size_t(y - spec.y) + pixel / std::size_t(spec.width));
+                std::snprintf(where, sizeof where, "%g at pixel (%zu, %d)", double(t),
+                              i / std::size_t(spec.nchannels), y);
                 return std::string("texel values must not be negative (the first: ") + where +
                        "); clamp them, for example: oiiotool IN --clamp:min=0 -o OUT";
             }
@@ -108,6 +97,28 @@ std::optional<std::string> pixel_problem(OIIO::ImageInput& input, const OIIO::Im
     if (message.find("Premature end") != std::string::npos)
         return "cannot decode the pixels: the file is cut short (" + last_line(message) + ")";
     return std::nullopt;
+}
+
+/// The bytes a texture of `spec` takes with `filter` at its most, as it loads
+/// (renderer/texture_sampler.cpp): its rows are decoded a band at a time, a row of floats at once.
+double texture_bytes(const OIIO::ImageSpec& spec, TextureFilter filter) {
+    // In double: 200000 x 200000 x 4 x 4 does not fit in 32 bits, and must not wrap.
+    const double w = spec.width, h = spec.height;
+    const double rows = double(ImageRows::band_bytes_of(spec, spec.format == OIIO::TypeDesc::UINT8
+                                                                  ? OIIO::TypeDesc::UINT8
+                                                                  : OIIO::TypeDesc::FLOAT)) +
+                        w * 12.0;
+    switch (filter) {
+    case TextureFilter::mipmap:
+        return MipPyramid::stored_bytes(spec.width, spec.height) +
+               MipPyramid::build_bytes(spec.width, spec.height) + rows;
+    case TextureFilter::sat:
+        return (w + 1) * (h + 1) * 24 + rows;
+    case TextureFilter::oiio:
+        break;
+    }
+    // OpenImageIO's TextureSystem holds the texels it reads as floats.
+    return w * h * spec.nchannels * sizeof(float);
 }
 
 } // namespace
@@ -163,27 +174,26 @@ std::optional<TextureProblem> texture_file_problem(const std::filesystem::path& 
     if (spec.nchannels < 1 || spec.nchannels > limits::kMaxTextureChannels)
         return TextureProblem{false, "the image has " + std::to_string(spec.nchannels) +
                                          " channels (1 to 4 are allowed)"};
-    // In double: 200000 x 200000 x 4 x 4 does not fit in 32 bits, and must not wrap.
-    const double pixels = double(spec.width) * double(spec.height);
-    double bytes = pixels * spec.nchannels * sizeof(float);
-    if (filter == TextureFilter::sat) bytes += (double(spec.width) + 1) * (spec.height + 1) * 24;
-    if (filter == TextureFilter::mipmap) bytes += MipPyramid::stored_bytes(spec.width, spec.height);
+    const double bytes = texture_bytes(spec, filter);
     const double megabyte = double(1 << 20);
     const double left = double(budget.megabytes) * megabyte - budget.used_bytes;
     if (bytes > left) {
+        // Rounded so that what is needed never reads as fitting in what is left.
         const std::string needs = std::to_string(spec.width) + " x " + std::to_string(spec.height) +
                                   " x " + std::to_string(spec.nchannels) + " channels needs " +
-                                  std::to_string(std::llround(bytes / megabyte)) +
+                                  std::to_string(std::llround(std::ceil(bytes / megabyte))) +
                                   " MB, more than ";
         const std::string total =
             "the texture budget of " + std::to_string(budget.megabytes) + " MB";
         // The budget is the command line's to raise: the message says how.
         const std::string advice = " (inkgrid render --texture-memory raises it)";
         return TextureProblem{
-            false, budget.used_bytes > 0
-                       ? needs + "the " + std::to_string(std::llround(left / megabyte)) +
-                             " MB left of " + total + " after the textures before it" + advice
-                       : needs + total + advice};
+            false,
+            budget.used_bytes > 0
+                ? needs + "the " +
+                      std::to_string(std::llround(std::floor(std::max(0.0, left) / megabyte))) +
+                      " MB left of " + total + " after the textures before it" + advice
+                : needs + total + advice};
     }
     // A tiled file is decoded a tile at a time: a header may claim tiles far larger than the
     // image.

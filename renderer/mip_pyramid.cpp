@@ -58,53 +58,107 @@ double shrink_span(int n, int m, int k, Add&& add) {
     return ratio;
 }
 
-} // namespace
-
-MipPyramid::MipPyramid(int width, int height, std::vector<glm::vec3> texels) {
-    if (width <= 0 || height <= 0 || texels.size() != std::size_t(width) * std::size_t(height))
-        throw std::invalid_argument("MipPyramid: texel count does not match the size");
-    const auto store = [this](int w, int h, const std::vector<glm::vec3>& level) {
-        std::vector<HalfTexel> tiled(tiled_size(w, h));
-        for (int y = 0; y < h; ++y) {
-            const glm::vec3* row = level.data() + std::size_t(y) * w;
-            HalfTexel* to = tiled.data() + tiled_row(y, w);
-            for (int x = 0; x < w; ++x) to[tiled_column(x)] = to_half_texel(row[x]);
-        }
-        levels_.push_back({w, h, std::move(tiled)});
-    };
-    store(width, height, texels);
-    std::vector<glm::vec3> above = std::move(texels); // the last level stored, in float
-    while (levels_.back().width > 1 || levels_.back().height > 1) {
-        const int above_w = levels_.back().width, above_h = levels_.back().height;
-        const int w = next_side(above_w), h = next_side(above_h);
-        std::vector<glm::vec3> next(std::size_t(w) * h);
-        // Rows first, then columns: the box filter is separable. Both passes go row by row, so
-        // that the columns' pass reads whole rows rather than walking down each column, which
-        // misses the cache at every texel of a large level (a 4096x4096 texture's levels took
-        // 0.68 s that way).
-        std::vector<glm::vec3> rows(std::size_t(w) * above_h);
-        for (int y = 0; y < above_h; ++y) {
-            const glm::vec3* row = above.data() + std::size_t(y) * above_w;
+/// The level below one of above_w x above_h texels (next_side() of each), in float: each texel
+/// the exact mean of the area it covers, rows first, then columns, as the box filter is
+/// separable. `row_of(j)` gives row j of the level above; it is called once for each row, top to
+/// bottom, so that the level above need not be held whole, and what it returns need only last
+/// until the next call.
+/// Tricky: both passes go row by row, keeping the last few rows shrunk along x, so that the
+/// columns' pass reads whole rows rather than walking down each column, which misses the cache at
+/// every texel of a large level (a 4096x4096 texture's levels took 0.68 s that way). A span of
+/// the columns' pass covers at most four rows (the ratio of two sides is below 3), and the one
+/// after it starts at most one row back, so four are kept, and the top row for the wrap at the
+/// bottom edge.
+template <class RowOf>
+std::vector<glm::vec3> shrink_level(int above_w, int above_h, RowOf&& row_of) {
+    const int w = next_side(above_w), h = next_side(above_h);
+    constexpr int kKept = 4;
+    std::vector<glm::vec3> kept(std::size_t(kKept) * std::size_t(w));
+    std::vector<glm::vec3> top(static_cast<std::size_t>(w));
+    int fetched = 0;
+    const auto shrunk_row = [&](int j) -> const glm::vec3* {
+        for (; fetched <= j; ++fetched) {
+            const glm::vec3* row = row_of(fetched);
+            glm::vec3* out = kept.data() + std::size_t(fetched % kKept) * std::size_t(w);
             for (int x = 0; x < w; ++x) {
                 glm::dvec3 sum(0.0);
                 const double length = shrink_span(above_w, w, x, [&](int i, double overlap) {
                     sum += overlap * glm::dvec3(row[i]);
                 });
-                rows[std::size_t(y) * w + x] = glm::vec3(sum / length);
+                out[x] = glm::vec3(sum / length);
             }
+            if (fetched == 0) std::copy(out, out + w, top.begin());
         }
-        std::vector<glm::dvec3> sums(static_cast<std::size_t>(w));
-        for (int y = 0; y < h; ++y) {
-            std::fill(sums.begin(), sums.end(), glm::dvec3(0.0));
-            const double length = shrink_span(above_h, h, y, [&](int j, double overlap) {
-                const glm::vec3* row = rows.data() + std::size_t(j) * w;
-                for (int x = 0; x < w; ++x) sums[std::size_t(x)] += overlap * glm::dvec3(row[x]);
-            });
-            for (int x = 0; x < w; ++x)
-                next[std::size_t(y) * w + x] = glm::vec3(sums[std::size_t(x)] / length);
-        }
-        store(w, h, next);
+        if (j == 0) return top.data();
+        if (fetched - j > kKept) throw std::logic_error("MipPyramid: a row no longer kept");
+        return kept.data() + std::size_t(j % kKept) * std::size_t(w);
+    };
+    std::vector<glm::vec3> next(std::size_t(w) * std::size_t(h));
+    std::vector<glm::dvec3> sums(static_cast<std::size_t>(w));
+    for (int y = 0; y < h; ++y) {
+        std::fill(sums.begin(), sums.end(), glm::dvec3(0.0));
+        const double length = shrink_span(above_h, h, y, [&](int j, double overlap) {
+            const glm::vec3* row = shrunk_row(j);
+            for (int x = 0; x < w; ++x) sums[std::size_t(x)] += overlap * glm::dvec3(row[x]);
+        });
+        for (int x = 0; x < w; ++x)
+            next[std::size_t(y) * w + x] = glm::vec3(sums[std::size_t(x)] / length);
+    }
+    if (fetched < above_h) shrunk_row(above_h - 1); // every row is read, as the caller expects
+    return next;
+}
+
+} // namespace
+
+namespace {
+
+const std::vector<glm::vec3>& checked(const std::vector<glm::vec3>& texels, int width, int height) {
+    if (width <= 0 || height <= 0 || texels.size() != std::size_t(width) * std::size_t(height))
+        throw std::invalid_argument("MipPyramid: texel count does not match the size");
+    return texels;
+}
+
+} // namespace
+
+MipPyramid::MipPyramid(int width, int height, const std::vector<glm::vec3>& texels)
+    : MipPyramid(width, height,
+                 [&all = checked(texels, width, height), width](int y, glm::vec3* row) {
+                     const glm::vec3* from = all.data() + std::size_t(y) * std::size_t(width);
+                     std::copy(from, from + width, row);
+                 }) {}
+
+MipPyramid::MipPyramid(int width, int height, const RowReader& read_row) {
+    if (width <= 0 || height <= 0) throw std::invalid_argument("MipPyramid: no texels");
+    const auto store_row = [](Level& level, int y, const glm::vec3* row) {
+        HalfTexel* to = level.texels.data() + tiled_row(y, level.width);
+        for (int x = 0; x < level.width; ++x) to[tiled_column(x)] = to_half_texel(row[x]);
+    };
+    const auto store = [&](int w, int h, const std::vector<glm::vec3>& level) {
+        levels_.push_back({w, h, std::vector<HalfTexel>(tiled_size(w, h))});
+        for (int y = 0; y < h; ++y) store_row(levels_.back(), y, level.data() + std::size_t(y) * w);
+    };
+    // Level 0 is stored as its rows come, and level 1 computed from them.
+    levels_.push_back({width, height, std::vector<HalfTexel>(tiled_size(width, height))});
+    std::vector<glm::vec3> row(static_cast<std::size_t>(width));
+    const auto level_zero_row = [&](int y) {
+        read_row(y, row.data());
+        store_row(levels_.front(), y, row.data());
+        return row.data();
+    };
+    if (width == 1 && height == 1) {
+        level_zero_row(0);
+        return;
+    }
+    std::vector<glm::vec3> above = shrink_level(width, height, level_zero_row);
+    int above_w = next_side(width), above_h = next_side(height); // the last level, in float
+    for (;;) {
+        store(above_w, above_h, above);
+        if (above_w == 1 && above_h == 1) break;
+        std::vector<glm::vec3> next = shrink_level(above_w, above_h, [&](int y) {
+            return above.data() + std::size_t(y) * std::size_t(above_w);
+        });
         above = std::move(next);
+        above_w = next_side(above_w), above_h = next_side(above_h);
     }
 }
 
@@ -112,6 +166,20 @@ glm::vec3 MipPyramid::texel(int level, int x, int y) const {
     const Level& l = levels_[std::size_t(level)];
     return to_vec3(l.texels[std::size_t(tiled_row(wrap(y, l.height), l.width)) +
                             std::size_t(tiled_column(wrap(x, l.width)))]);
+}
+
+double MipPyramid::build_bytes(int width, int height) {
+    // Building level k + 1 holds level k in float (not level 0, which comes a row at a time),
+    // level k + 1 in float, a row of level 0 and the kept rows, and the sums in double.
+    double most = 0.0;
+    for (int w = std::max(1, width), h = std::max(1, height), k = 0; w > 1 || h > 1;
+         w = next_side(w), h = next_side(h), ++k) {
+        const double next = double(next_side(w)) * double(next_side(h));
+        const double above = k == 0 ? double(w) : double(w) * double(h);
+        const double rows = 5.0 * next_side(w) * 12.0 + next_side(w) * 24.0;
+        most = std::max(most, (above + next) * 12.0 + rows);
+    }
+    return most;
 }
 
 double MipPyramid::stored_bytes(int width, int height) {

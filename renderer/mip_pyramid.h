@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -34,7 +35,15 @@ class MipPyramid {
     /// area it covers in the level above, wrapping around the edges as the texture repeats. Each
     /// level is computed in float from the float one above, and only then rounded to halves, so
     /// that the rounding does not add up from level to level.
-    MipPyramid(int width, int height, std::vector<glm::vec3> texels);
+    MipPyramid(int width, int height, const std::vector<glm::vec3>& texels);
+
+    /// Fills `row` (`width` texels) with row `y` of level 0; MipPyramid() calls it once for each
+    /// row, top to bottom. May throw, which the constructor passes on.
+    using RowReader = std::function<void(int y, glm::vec3* row)>;
+    /// The same pyramid, its level 0 read a row at a time, so that no float copy of the whole
+    /// image is ever held: a large texture is built in its halves, the float copy of level 1 and
+    /// of level 2, and a few rows (stored_bytes() + build_bytes()).
+    MipPyramid(int width, int height, const RowReader& read_row);
 
     /// The colour averaged over a footprint centred on (s, t) and spanned by the derivatives
     /// (ds/dx, dt/dx) and (ds/dy, dt/dy), in texture coordinates ([0,1)^2 is the image, t down,
@@ -52,6 +61,9 @@ class MipPyramid {
     /// The bytes a pyramid of a width x height texture keeps its texels in, all levels and
     /// their tiles' padding: for a memory budget, before the texture is read.
     static double stored_bytes(int width, int height);
+    /// The most memory building such a pyramid takes besides stored_bytes(): the float copies of
+    /// two levels and the rows being shrunk.
+    static double build_bytes(int width, int height);
 
     int levels() const { return int(levels_.size()); }
     int width(int level) const { return levels_[std::size_t(level)].width; }

@@ -1,5 +1,6 @@
 #include "renderer/texture_sampler.h"
 
+#include "renderer/image_rows.h"
 #include "renderer/mip_pyramid.h"
 #include "renderer/srgb_curve.h"
 
@@ -9,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -32,12 +34,6 @@ bool is_srgb(const OIIO::ImageSpec& spec) {
     return !spec.format.is_floating_point();
 }
 
-/// An image file's texels as linear RGB, rows top to bottom (grey files fill all three).
-struct LinearImage {
-    int width = 0, height = 0;
-    std::vector<glm::vec3> texels;
-};
-
 /// The linear value of each 8-bit code: OpenImageIO's conversion of the code to a float, then
 /// srgb_to_linear() of it when the file holds sRGB.
 std::array<float, 256> code_values(bool srgb) {
@@ -59,53 +55,67 @@ glm::vec3 texel_rgb(const T* pixels, int channels, std::size_t i, Value&& value)
     return {value(t[0]), value(t[channels > 1 ? 1 : 0]), value(t[channels > 2 ? 2 : 0])};
 }
 
-LinearImage read_linear(const std::string& path) {
-    const auto input = OIIO::ImageInput::open(path);
-    if (!input) throw std::runtime_error(path + ": cannot read texture: " + OIIO::geterror());
-    const OIIO::ImageSpec spec = input->spec();
-    const bool srgb = is_srgb(spec);
-    const int channels = spec.nchannels;
-    LinearImage image{spec.width, spec.height, {}};
-    image.texels.resize(std::size_t(spec.width) * spec.height);
-    const auto read = [&](OIIO::TypeDesc type, void* data) {
-        if (!input->read_image(0, 0, 0, channels, type, data))
-            throw std::runtime_error(path + ": cannot read texture: " + input->geterror());
-    };
-    // Tricky: the pixels are read as new[] of a plain type, which leaves them unset until read,
-    // rather than into a vector, which would zero them first.
-    const std::size_t values = image.texels.size() * std::size_t(channels);
-    if (spec.format == OIIO::TypeDesc::UINT8) {
-        // The usual texture: its bytes straight from the file, each decoded once per code, in
-        // place of a float copy of the file, a second one, and srgb_to_linear() per channel.
-        const std::unique_ptr<std::uint8_t[]> pixels(new std::uint8_t[values]);
-        read(OIIO::TypeDesc::UINT8, pixels.get());
-        const std::array<float, 256> linear = code_values(srgb);
-        for (std::size_t i = 0; i < image.texels.size(); ++i)
-            image.texels[i] = texel_rgb(pixels.get(), channels, i,
-                                        [&](std::uint8_t code) { return linear[code]; });
-        return image;
+/// An image file's rows as linear RGB, read top to bottom a band at a time (grey files fill all
+/// three channels), so that the whole file is never held decoded.
+class LinearRows {
+  public:
+    explicit LinearRows(const std::string& path) : path_(path) {
+        input_ = OIIO::ImageInput::open(path);
+        if (!input_) throw std::runtime_error(path + ": cannot read texture: " + OIIO::geterror());
+        const OIIO::ImageSpec& spec = input_->spec();
+        srgb_ = is_srgb(spec);
+        // The usual texture, 8 bits a channel, is read as its bytes, each decoded once per code
+        // rather than per texel.
+        bytes_ = spec.format == OIIO::TypeDesc::UINT8;
+        if (bytes_) code_values_ = code_values(srgb_);
+        rows_.emplace(*input_, bytes_ ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT);
     }
-    const std::unique_ptr<float[]> pixels(new float[values]);
-    read(OIIO::TypeDesc::FLOAT, pixels.get());
-    // Decoded before any filtering, so that every filter averages light, not sRGB codes.
-    for (std::size_t i = 0; i < image.texels.size(); ++i)
-        image.texels[i] = texel_rgb(pixels.get(), channels, i,
-                                    [&](float v) { return srgb ? srgb_to_linear(v) : v; });
-    return image;
-}
+
+    int width() const { return input_->spec().width; }
+    int height() const { return input_->spec().height; }
+
+    /// Row y (0 at the top) into `row`; rows in order. Throws std::runtime_error naming the file.
+    void read(int y, glm::vec3* row) {
+        const void* pixels = rows_->row(y);
+        if (!pixels) throw std::runtime_error(path_ + ": cannot read texture: " + rows_->error());
+        const int channels = input_->spec().nchannels;
+        const std::size_t count = std::size_t(width());
+        if (bytes_) {
+            const auto* codes = static_cast<const std::uint8_t*>(pixels);
+            for (std::size_t i = 0; i < count; ++i)
+                row[i] = texel_rgb(codes, channels, i,
+                                   [&](std::uint8_t code) { return code_values_[code]; });
+            return;
+        }
+        // Decoded before any filtering, so that every filter averages light, not sRGB codes.
+        const auto* values = static_cast<const float*>(pixels);
+        for (std::size_t i = 0; i < count; ++i)
+            row[i] = texel_rgb(values, channels, i,
+                               [&](float v) { return srgb_ ? srgb_to_linear(v) : v; });
+    }
+
+  private:
+    std::string path_;
+    std::unique_ptr<OIIO::ImageInput> input_;
+    bool srgb_ = false, bytes_ = false;
+    std::array<float, 256> code_values_{};
+    std::optional<ImageRows> rows_;
+};
 
 /// A summed-area table over one image, repeating periodically, in double precision so that
 /// large tables keep small box averages accurate.
 class SummedAreaTable {
   public:
-    explicit SummedAreaTable(const LinearImage& image) {
-        width_ = image.width, height_ = image.height;
+    explicit SummedAreaTable(LinearRows& image) {
+        width_ = image.width(), height_ = image.height();
         // sums_ has a zero row and column in front: sums_(x, y) is the sum over [0,x) x [0,y).
         sums_.assign(std::size_t(width_ + 1) * (height_ + 1), glm::dvec3(0.0));
+        std::vector<glm::vec3> texels(static_cast<std::size_t>(width_));
         for (int y = 0; y < height_; ++y) {
+            image.read(y, texels.data());
             glm::dvec3 row(0.0);
             for (int x = 0; x < width_; ++x) {
-                row += glm::dvec3(image.texels[std::size_t(y) * width_ + x]);
+                row += glm::dvec3(texels[std::size_t(x)]);
                 at(x + 1, y + 1) = at(x + 1, y) + row;
             }
         }
@@ -206,11 +216,12 @@ TextureSampler::TextureSampler(const Scene& scene) : impl_(std::make_unique<Impl
     for (const Texture& texture : scene.textures) {
         Impl::Entry entry{texture.filter, texture.path, nullptr, false, nullptr, nullptr};
         if (texture.filter == TextureFilter::sat) {
-            entry.sat = std::make_unique<SummedAreaTable>(read_linear(texture.path));
+            LinearRows rows(texture.path);
+            entry.sat = std::make_unique<SummedAreaTable>(rows);
         } else if (texture.filter == TextureFilter::mipmap) {
-            LinearImage image = read_linear(texture.path);
-            entry.pyramid =
-                std::make_unique<MipPyramid>(image.width, image.height, std::move(image.texels));
+            LinearRows rows(texture.path);
+            entry.pyramid = std::make_unique<MipPyramid>(
+                rows.width(), rows.height(), [&](int y, glm::vec3* row) { rows.read(y, row); });
         } else {
             if (!impl_->system) {
                 impl_->system = OIIO::TextureSystem::create(false);

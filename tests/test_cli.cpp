@@ -442,7 +442,8 @@ TEST_CASE("render -o - writes the image to standard output for a pipe", "[cli][s
 TEST_CASE("render --texture-memory sets the textures' budget", "[cli][texture]") {
     const auto dir = scratch("texture-memory");
     std::filesystem::create_directories(dir);
-    // 600 x 600 RGB: 4 MB of floats while decoding and about 3.7 MB of MIP levels.
+    // 600 x 600 RGB: about 3.7 MB of MIP levels, 1.3 MB of two levels in float while they are
+    // built, and 1 MB of the file's bytes, rounded up.
     OIIO::ImageBuf texture(OIIO::ImageSpec(600, 600, 3, OIIO::TypeDesc::UINT8));
     OIIO::ImageBufAlgo::fill(texture, {0.2f, 0.6f, 0.3f});
     REQUIRE(texture.write((dir / "green.png").string()));
@@ -453,7 +454,7 @@ TEST_CASE("render --texture-memory sets the textures' budget", "[cli][texture]")
         "render " + scene.string() + " --width 32 --spp 1 -q -o " + (dir / "out.png").string();
     const Run small = run(render + " --texture-memory 4M");
     CHECK(small.status == 2);
-    CHECK_THAT(small.err, Contains("green.png: 600 x 600 x 3 channels needs 8 MB, more than the "
+    CHECK_THAT(small.err, Contains("green.png: 600 x 600 x 3 channels needs 7 MB, more than the "
                                    "texture budget of 4 MB (inkgrid render --texture-memory "
                                    "raises it)"));
     CHECK(line_count(small.err) == 1);

@@ -9,6 +9,7 @@
 #include "io/scene_loader.h"
 #include "io/texture_file.h"
 #include "renderer/embree_scene.h"
+#include "renderer/mip_pyramid.h"
 #include "renderer/render.h"
 
 #include <filesystem>
@@ -273,11 +274,11 @@ TEST_CASE("textures: format list, budget from the header, missing ones magenta o
         R"({"materials": {"m": {"diffuse": [0.2, 0.3, 0.4], "diffuse_texture": "tiny.png"}},
             "objects": [{"type": "plane", "material": "m"}]})";
     CHECK(error_of(scene) == "(no error)");
-    // 4 x 2 x 3 floats are 96 bytes: over a budget of 0 MB, within 1 MB.
+    // A 4 x 2 texture needs under 2 KB: over a budget of 0 MB (the need rounded up), within 1 MB.
     LoadOptions no_budget;
     no_budget.texture_budget_mb = 0;
     CHECK_THAT(error_of(scene, no_budget),
-               Contains("texture ") && Contains("tiny.png: 4 x 2 x 3 channels needs 0 MB, more "
+               Contains("texture ") && Contains("tiny.png: 4 x 2 x 3 channels needs 1 MB, more "
                                                 "than the texture budget of 0 MB"));
     // The extension picks the reader: a PNG named .exr is not read as a PNG.
     std::filesystem::copy_file(kScratch.path() / "tiny.png", kScratch.path() / "tiny.exr",
@@ -291,9 +292,10 @@ TEST_CASE("textures: format list, budget from the header, missing ones magenta o
     CHECK_THAT(texture_extension_list(), Contains(".png") && Contains(".exr"));
     CHECK(budget.used_bytes == 0);
     CHECK_FALSE(texture_file_problem(kScratch.path() / "tiny.png", TextureFilter::mipmap, budget));
-    // The file's floats, and the MIP levels' texels, 8 bytes each, in 8 x 8 tiles: the 4x2,
-    // 2x1 and 1x1 levels take one each.
-    CHECK(budget.used_bytes == 4 * 2 * 3 * 4 + 3 * 64 * 8);
+    // The MIP levels' texels, 8 bytes each, in 8 x 8 tiles (the 4x2, 2x1 and 1x1 levels take one
+    // each), the float copies while they are built, the file's two rows of 4 x 3 bytes, and a
+    // row of 4 float texels.
+    CHECK(budget.used_bytes == 3 * 64 * 8 + MipPyramid::build_bytes(4, 2) + 2 * 4 * 3 + 4 * 12);
 
     // A JPEG cut short: libjpeg would draw its missing rows grey and call it a success.
     Image noise(64, 64, 3);
@@ -308,8 +310,9 @@ TEST_CASE("textures: format list, budget from the header, missing ones magenta o
     CHECK_THAT(cut->what, Contains("cannot decode the pixels: the file is cut short") &&
                               Contains("Premature end of JPEG file"));
 
-    // The budget is for the scene's textures together: 2 MB holds one 288 x 288 RGB texture in
-    // floats (972 KB) with its MIP levels (871 KB) but not two.
+    // The budget is for the scene's textures together: 2 MB holds one 288 x 288 RGB texture (its
+    // MIP levels, 871 KB; two of them in float while they are built, 304 KB; the file's bytes,
+    // 243 KB) but not two. The need is rounded up and what is left down.
     Image quarter(288, 288, 3);
     write_image(kScratch.path() / "a.png", quarter, ImageKind::color);
     write_image(kScratch.path() / "b.png", quarter, ImageKind::color);

@@ -4,6 +4,7 @@
 
 #include <bit>
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
 #include <catch2/catch.hpp>
@@ -134,6 +135,46 @@ TEST_CASE("a pyramid's memory is its levels in whole 8 x 8 tiles of 8-byte texel
     const double texels = 200000.0 * 200000.0;
     CHECK(MipPyramid::stored_bytes(200000, 200000) / (texels * 8 * 4 / 3) ==
           Approx(1.0).margin(1e-4));
+}
+
+TEST_CASE("a pyramid read a row at a time is the same, and holds two levels in float at most",
+          "[texture]") {
+    // The rows come once each, top to bottom, and the levels are the same to the bit as from the
+    // whole image (odd sizes wrap a level's last row around to its first).
+    for (const auto& [w, h] :
+         {std::pair{37, 100}, std::pair{5, 3}, std::pair{1, 7}, std::pair{9, 1}}) {
+        const std::vector<glm::vec3> texels = noise(w, h);
+        const MipPyramid whole(w, h, texels);
+        int next = 0;
+        bool in_order = true;
+        // Tricky: the width copied, since Clang 14 cannot capture a structured binding.
+        const MipPyramid rows(w, h, [&, width = w](int y, glm::vec3* row) {
+            in_order &= y == next++;
+            for (int x = 0; x < width; ++x) row[x] = texels[std::size_t(y) * width + x];
+        });
+        INFO(w << "x" << h);
+        CHECK(in_order);
+        CHECK(next == h);
+        REQUIRE(rows.levels() == whole.levels());
+        int differ = 0;
+        for (int level = 0; level < whole.levels(); ++level)
+            for (int y = 0; y < whole.height(level); ++y)
+                for (int x = 0; x < whole.width(level); ++x)
+                    differ += rows.texel(level, x, y) != whole.texel(level, x, y);
+        CHECK(differ == 0);
+    }
+    // A reader that fails stops the build with its error.
+    CHECK_THROWS_WITH(MipPyramid(8, 8,
+                                 [](int y, glm::vec3*) {
+                                     if (y == 5) throw std::runtime_error("row 5 is corrupt");
+                                 }),
+                      "row 5 is corrupt");
+
+    // 8192 x 8192: at most levels 1 and 2 in float (while level 2 is made from level 1), and a
+    // few of their rows: 3.75 bytes a texel of level 0, where a float copy of it took 12.
+    const double most = (4096.0 * 4096.0 + 2048.0 * 2048.0) * 12 + 5 * 2048 * 12 + 2048 * 24;
+    CHECK(MipPyramid::build_bytes(8192, 8192) == most);
+    CHECK(MipPyramid::build_bytes(1, 1) == 0);
 }
 
 TEST_CASE("a long footprint blurs across stripes and stays sharp along them", "[texture]") {

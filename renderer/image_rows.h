@@ -1,0 +1,46 @@
+// An open image file's rows, decoded a band at a time in the order they come, so that reading a
+// large texture never holds the whole file's pixels at once.
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <string>
+
+#include <OpenImageIO/imageio.h>
+
+namespace inkgrid {
+
+class ImageRows {
+  public:
+    /// Reads `input`'s first image (its data window: `spec.width` x `spec.height` pixels of
+    /// `spec.nchannels` channels) as `type` (OpenImageIO's conversion from the file's own), in
+    /// bands of about `band_bytes`: whole tile rows for a tiled file, since a tile is decoded
+    /// whole.
+    ImageRows(OIIO_NAMESPACE::ImageInput& input, OIIO_NAMESPACE::TypeDesc type,
+              std::size_t band_bytes = std::size_t(4) << 20);
+
+    /// Row `y` (0 is the top of the data window), its pixels' channels interleaved; valid until
+    /// the next call. Rows must be asked for in order (the same row again is free). Null when
+    /// the file cannot be decoded there: error() then says why.
+    const void* row(int y);
+
+    /// OpenImageIO's message for the read that failed, or empty.
+    const std::string& error() const { return error_; }
+
+    /// The memory a reader of `spec`'s image as `type` holds: one band.
+    static std::size_t band_bytes_of(const OIIO_NAMESPACE::ImageSpec& spec,
+                                     OIIO_NAMESPACE::TypeDesc type,
+                                     std::size_t band_bytes = std::size_t(4) << 20);
+
+  private:
+    OIIO_NAMESPACE::ImageInput& input_;
+    OIIO_NAMESPACE::ImageSpec spec_;
+    OIIO_NAMESPACE::TypeDesc type_;
+    std::size_t row_bytes_ = 0;
+    int band_rows_ = 1;
+    int band_begin_ = 0, band_end_ = 0; ///< the rows in `band_`, from the top of the data window
+    std::unique_ptr<unsigned char[]> band_;
+    std::string error_;
+};
+
+} // namespace inkgrid
