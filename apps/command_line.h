@@ -19,12 +19,17 @@ inline constexpr int kExitBadInput = 2;
 /// CLI11's messages for the commonest mistakes, in the programs' own words: "--spp: Value 0 not
 /// in range 1 to 4096" becomes "--spp: 0: expected a whole number from 1 to 4096" (every range
 /// the programs check is of whole numbers), "--spp: 1 required INT:INT in [1 - 4096] missing"
-/// "--spp: needs a value", and "--output: At Most 1 required but received 2" "--output: given 2
-/// times: give it once". Others are kept as they are.
-inline std::string plain_cli_message(const std::string& message) {
+/// "--spp: needs a value", "--output: At Most 1 required but received 2" "--output: given 2
+/// times: give it once", "--missing-texture: foo not in {error,magenta}" "--missing-texture: foo:
+/// expected error or magenta", "The following argument was not expected: --bogus" "--bogus:
+/// unknown option" (or, for a word that is not an option, "b.json: one argument too many"), and
+/// "A subcommand is required" "give a command: " and `commands`. Others are kept as they are.
+inline std::string plain_cli_message(const std::string& message, const std::string& commands = "") {
     static const std::regex range("^(.*): Value (.*) not in range (\\S+) to (\\S+)$");
     static const std::regex missing("^(.*): 1 required .* missing$");
     static const std::regex twice("^(.*): At Most 1 required but received ([0-9]+)$");
+    static const std::regex choice("^(.*): (.*) not in \\{(.*)\\}$");
+    static const std::regex extra("^The following arguments? (?:was|were) not expected: (.*)$");
     std::smatch m;
     if (std::regex_match(message, m, range))
         return m[1].str() + ": " + m[2].str() + ": expected a whole number from " + m[3].str() +
@@ -32,6 +37,24 @@ inline std::string plain_cli_message(const std::string& message) {
     if (std::regex_match(message, m, missing)) return m[1].str() + ": needs a value";
     if (std::regex_match(message, m, twice))
         return m[1].str() + ": given " + m[2].str() + " times: give it once";
+    if (std::regex_match(message, m, choice)) {
+        std::string names = m[3].str();
+        const std::size_t last = names.rfind(',');
+        if (last != std::string::npos) names.replace(last, 1, " or ");
+        for (std::size_t comma; (comma = names.find(',')) != std::string::npos;)
+            names.replace(comma, 1, ", ");
+        return m[1].str() + ": " + m[2].str() + ": expected " + names;
+    }
+    if (std::regex_match(message, m, extra)) {
+        // CLI11 lists the words left over, the last first; the first is the one to fix.
+        const std::string words = m[1].str();
+        const std::string word = words.substr(words.rfind(' ') + 1);
+        if (word.size() > 1 && word[0] == '-')
+            return word.substr(0, word.find('=')) + ": unknown option";
+        return word + ": one argument too many";
+    }
+    if (message == "A subcommand is required" && !commands.empty())
+        return "give a command: " + commands;
     return message;
 }
 
@@ -45,7 +68,15 @@ inline std::optional<int> parse_command_line(CLI::App& app, int argc, char** arg
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
         if (e.get_exit_code() == 0) return app.exit(e);
-        std::fprintf(stderr, "%s: %s\n%s\n", program, plain_cli_message(e.what()).c_str(), usage);
+        std::string commands;
+        const auto subcommands = app.get_subcommands([](const CLI::App*) { return true; });
+        for (std::size_t i = 0; i < subcommands.size(); ++i)
+            commands += (i == 0                        ? ""
+                         : i + 1 == subcommands.size() ? " or "
+                                                       : ", ") +
+                        subcommands[i]->get_name();
+        std::fprintf(stderr, "%s: %s\n%s\n", program, plain_cli_message(e.what(), commands).c_str(),
+                     usage);
         return kExitBadInput;
     }
     return std::nullopt;

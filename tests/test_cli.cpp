@@ -267,8 +267,12 @@ TEST_CASE("the parser's messages for common option mistakes are plain", "[cli][e
         {"render -q --spp", "inkgrid: --spp: needs a value\n"},
         {"render --spp 0", "inkgrid: --spp: 0: expected a whole number from 1 to 4096\n"},
         {"render -o a.png -o b.png", "inkgrid: --output: given 2 times: give it once\n"},
-        // Others keep CLI11's words.
-        {"render --bogus", "inkgrid: The following argument was not expected: --bogus\n"},
+        {"render --missing-texture grey",
+         "inkgrid: --missing-texture: grey: expected error or magenta\n"},
+        {"render --bogus=3 --other", "inkgrid: --bogus: unknown option\n"},
+        {"render a.json b.json c.json", "inkgrid: b.json: one argument too many\n"},
+        {"", "inkgrid: give a command: render or patterns\n"},
+        {"render --width", "inkgrid: --width: needs a value\n"},
     };
     for (const auto& c : cases) {
         const Run r = run(c.args);
