@@ -21,6 +21,11 @@ float reach(const Object& object) {
     return largest;
 }
 
+/// The largest coordinate, in magnitude, of a point.
+float largest_coordinate(glm::vec3 p) {
+    return std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)});
+}
+
 /// The step between floats at `value`.
 float float_step(float value) {
     return std::nextafter(value, std::numeric_limits<float>::infinity()) - value;
@@ -37,11 +42,20 @@ std::string number(double value) {
 std::optional<std::string> far_hatching_warning(const Scene& scene) {
     std::optional<std::string> first;
     int others = 0;
+    // A pixel's width at unit distance, at the image's centre (wider towards its edges).
+    const float pixel_angle = 2.0f *
+                              std::tan(0.5f * scene.camera.fov_degrees * 3.14159265f / 180.0f) /
+                              float(std::max(1, scene.image.height));
     for (const Object& object : scene.objects) {
         const Style& style = scene.styles[object.style];
         if (style.hatch.pattern.constant()) continue;
         const float gap = style.hatch.gap * style.grid.scale;
-        const float far = reach(object);
+        // Lines show only where a pixel is narrower than their gap: within gap / pixel_angle of
+        // the camera. Beyond, each pixel filters them to their mean density, and broken lines
+        // look the same as whole ones, so the far end of a huge floor is no reason to warn.
+        const float resolved = gap / pixel_angle;
+        const float far =
+            std::min(reach(object), largest_coordinate(scene.camera.position) + resolved);
         const float step = float_step(far);
         if (!(step > gap / 8.0f)) continue;
         if (first) {

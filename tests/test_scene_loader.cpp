@@ -18,6 +18,7 @@
 
 using namespace inkgrid;
 using Catch::Matchers::Contains;
+using Catch::Matchers::StartsWith;
 
 namespace {
 const std::filesystem::path kScenes = std::filesystem::path(INKGRID_SOURCE_DIR) / "assets/scenes";
@@ -340,9 +341,12 @@ TEST_CASE("textures: JSON and MTL maps load, a missing file names the material a
 }
 
 TEST_CASE("a scene whose hatching floats cannot hold is warned about", "[scene][precision]") {
-    // A sphere and a floor at x = X, hatched with 0.1-unit gaps (times the grid's scale).
+    // A sphere and a floor at x = X, hatched with 0.1-unit gaps (times the grid's scale), and
+    // the camera 4 units in front of them.
     const auto scene_at = [](const std::string& x, const std::string& style) {
         return R"({ "styles": { "s": )" + style + R"( }, "default_style": "s",
+          "camera": { "position": [)" +
+               x + R"(, 1, 4], "look_at": [)" + x + R"(, 0.5, 0] },
           "objects": [ { "type": "sphere", "center": [)" +
                x + R"(, 0.6, 0], "radius": 0.6 },
                        { "name": "floor", "type": "plane", "point": [)" +
@@ -362,4 +366,29 @@ TEST_CASE("a scene whose hatching floats cannot hold is warned about", "[scene][
     CHECK_FALSE(warning("1e6", R"({ "pattern": "crosshatch", "gap": 0.1, "width": 0.04,
                                   "grid": { "scale": 10 } })"));
     CHECK_FALSE(warning("1e6", R"({ "pattern": "phong" })"));
+
+    // Only where the lines are wider than a pixel: a floor reaching 5e6 units from the camera
+    // at the origin is filtered to its mean density far before its lines could break up, and
+    // so is a ball a million units off.
+    const auto seen_from_origin = [&](const std::string& objects) {
+        return far_hatching_warning(parse_scene(R"({ "styles": { "s": )" + lines +
+                                                    R"( }, "default_style": "s",
+                          "objects": [)" + objects + "] }",
+                                                "far.json", kScenes)
+                                        .scene);
+    };
+    CHECK_FALSE(seen_from_origin(R"({ "type": "plane", "size": [1e7, 1e7] })"));
+    CHECK_FALSE(seen_from_origin(R"({ "type": "sphere", "center": [1e6, 0, 0] })"));
+    // 0.1-unit gaps are wider than a pixel (0.0017 units at unit distance, 45 degrees over 480
+    // rows) out to about 60 units from the camera: a floor 1e7 units wide, seen from a million
+    // units out, is warned about where it is seen, not at its edge 6e6 units out.
+    const auto huge = far_hatching_warning(
+        parse_scene(R"({ "styles": { "s": )" + lines + R"( }, "default_style": "s",
+                      "camera": { "position": [1e6, 1, 4], "look_at": [1e6, 0.5, 0] },
+                      "objects": [{ "name": "floor", "type": "plane", "point": [1e6, 0, 0],
+                                    "size": [1e7, 1e7] }] })",
+                    "far.json", kScenes)
+            .scene);
+    REQUIRE(huge);
+    CHECK_THAT(*huge, StartsWith("object \"floor\" reaches 1e+06 units from the origin"));
 }
