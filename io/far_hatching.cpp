@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <limits>
 
+#include <glm/trigonometric.hpp>
+
 namespace inkgrid {
 
 namespace {
@@ -43,8 +45,7 @@ std::optional<std::string> far_hatching_warning(const Scene& scene) {
     std::optional<std::string> first;
     int others = 0;
     // A pixel's width at unit distance, at the image's centre (wider towards its edges).
-    const float pixel_angle = 2.0f *
-                              std::tan(0.5f * scene.camera.fov_degrees * 3.14159265f / 180.0f) /
+    const float pixel_angle = 2.0f * std::tan(glm::radians(0.5f * scene.camera.fov_degrees)) /
                               float(std::max(1, scene.image.height));
     for (const Object& object : scene.objects) {
         const Style& style = scene.styles[object.style];
