@@ -108,10 +108,7 @@ std::vector<glm::vec3> shrink_level(int above_w, int above_h, RowOf&& row_of) {
     return next;
 }
 
-} // namespace
-
-namespace {
-
+/// `texels`, once they are known to be a width x height image.
 const std::vector<glm::vec3>& checked(const std::vector<glm::vec3>& texels, int width, int height) {
     if (width <= 0 || height <= 0 || texels.size() != std::size_t(width) * std::size_t(height))
         throw std::invalid_argument("MipPyramid: texel count does not match the size");
