@@ -4,6 +4,7 @@
 #include "io/input_file.h"
 #include "io/input_limits.h"
 #include "io/obj_checker.h"
+#include "io/texture_search.h"
 
 #include <algorithm>
 #include <cmath>
@@ -443,9 +444,16 @@ ObjMesh load_obj(const std::filesystem::path& path, const ObjOptions& options) {
         out.materials.push_back(to_material(m, file));
         // Texture paths in an MTL file are relative to the OBJ's folder (tinyobjloader's
         // search path for the MTL itself).
-        out.material_textures.push_back(m.diffuse_texname.empty()
-                                            ? std::string()
-                                            : (path.parent_path() / m.diffuse_texname).string());
+        if (m.diffuse_texname.empty()) {
+            out.material_textures.emplace_back();
+            continue;
+        }
+        const FoundTexture texture = find_mtl_texture(path.parent_path(), m.diffuse_texname);
+        if (!texture.as_written)
+            out.warnings.push_back(
+                printable(file + ": material \"" + m.name + "\": texture \"" + m.diffuse_texname +
+                          "\" is not there as written; using " + texture.path.string()));
+        out.material_textures.push_back(texture.path.string());
     }
     if (!out.materials.empty()) {
         const std::uint32_t fallback_material = std::uint32_t(out.materials.size());

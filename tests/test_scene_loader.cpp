@@ -340,6 +340,38 @@ TEST_CASE("textures: JSON and MTL maps load, a missing file names the material a
     CHECK(m.objects[0].mesh.uvs[1] == glm::vec2(1, 0));
 }
 
+TEST_CASE("an MTL's texture named by another machine's path is found beside the model",
+          "[scene][obj][texture]") {
+    const inkgrid::test::ScratchDir dir("inkgrid-test-texture-search");
+    std::filesystem::create_directories(dir.path() / "maps");
+    std::filesystem::create_directories(dir.path() / "Textures");
+    dir.write("maps/bark.png", "not read here");
+    dir.write("Textures/Leaf.png", "not read here");
+    dir.write("moss.png", "not read here");
+    dir.write("model.obj", "mtllib model.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n");
+    // The texture each map_Kd finds, and the warning it gives (empty: found as written).
+    const auto found = [&](const std::string& map) {
+        dir.write("model.mtl", "newmtl a\nKd 1 1 1\nmap_Kd " + map + "\n");
+        const ObjMesh obj = load_obj(dir.path() / "model.obj");
+        REQUIRE(obj.material_textures.size() == 1);
+        const std::string path = obj.material_textures[0];
+        const std::string warning = obj.warnings.empty() ? "" : obj.warnings[0];
+        return std::pair{std::filesystem::path(path).lexically_relative(dir.path()).string(),
+                         warning};
+    };
+    CHECK(found("maps/bark.png") == std::pair<std::string, std::string>{"maps/bark.png", ""});
+    CHECK(found("maps\\bark.png").first == "maps/bark.png");
+    CHECK_THAT(found("maps\\bark.png").second,
+               Contains("model.obj: material \"a\": texture \"maps\\bark.png\" is not there as "
+                        "written; using ") &&
+                   Contains("maps/bark.png"));
+    CHECK(found("C:\\Users\\someone\\Desktop\\bark.png").first == "maps/bark.png");
+    CHECK(found("/home/someone/tree/moss.png").first == "moss.png");
+    CHECK(found("LEAF.PNG").first == "Textures/Leaf.png"); // Windows paths ignore case
+    // Nowhere: the path as written, for the error to name.
+    CHECK(found("D:\\gone.png") == std::pair<std::string, std::string>{"D:\\gone.png", ""});
+}
+
 TEST_CASE("a scene whose hatching floats cannot hold is warned about", "[scene][precision]") {
     // A sphere and a floor at x = X, hatched with 0.1-unit gaps (times the grid's scale), and
     // the camera 4 units in front of them.
