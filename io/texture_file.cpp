@@ -73,11 +73,16 @@ class StderrSilenced {
 /// memory), and returns what is wrong: a truncated or corrupt file fails here, before the render
 /// rather than as black texels during it, and so do texels that are not finite.
 std::optional<std::string> pixel_problem(OIIO::ImageInput& input, const OIIO::ImageSpec& spec) {
-    ImageRows rows(input, OIIO::TypeDesc::FLOAT);
+    // An 8-bit file's codes are all colours: it is decoded as they are, without a conversion to
+    // floats that no value could fail.
+    const bool codes = spec.format == OIIO::TypeDesc::UINT8;
+    ImageRows rows(input, codes ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT);
     const std::size_t row_floats = std::size_t(spec.width) * std::size_t(spec.nchannels);
     for (int y = 0; y < spec.height; ++y) {
-        const auto* texels = static_cast<const float*>(rows.row(y));
-        if (!texels) return "cannot decode the pixels: " + last_line(rows.error());
+        const void* row = rows.row(y);
+        if (!row) return "cannot decode the pixels: " + last_line(rows.error());
+        if (codes) continue;
+        const auto* texels = static_cast<const float*>(row);
         for (std::size_t i = 0; i < row_floats; ++i) {
             const float t = texels[i];
             if (!std::isfinite(t)) return "texel values must be finite";
