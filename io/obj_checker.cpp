@@ -4,6 +4,7 @@
 #include "io/input_limits.h"
 #include "io/plain_number.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -190,6 +191,59 @@ ObjLines check_obj(const std::string& file, std::string_view text, bool keep_pos
     return ObjChecker(file, keep_positions).check(text);
 }
 
+namespace {
+
+/// A `map_Kd` statement's options and file name (after the keyword), written for tinyobjloader:
+/// `-o`, `-s` and `-t` with all three of their numbers, the ones left out filled in with their
+/// defaults. Tricky: tinyobjloader reads three numbers after each of them whatever follows, so
+/// `map_Kd -s 4 2 wood.png` lost its file name to the third. Throws InputError for a number of
+/// those three that is not one, or a `-s` that is not > 0 (at most 1e15).
+std::string texture_statement(const std::string& file, const std::string& place,
+                              std::string_view keyword, std::string_view rest) {
+    std::string out(keyword);
+    for (;;) {
+        std::string_view after = rest;
+        const std::string_view option = next_token(after);
+        static constexpr std::string_view kOptions[] = {
+            "-blendu",  "-blendv", "-bm", "-boost", "-cc", "-clamp",  "-colorspace",
+            "-imfchan", "-mm",     "-o",  "-s",     "-t",  "-texres", "-type"};
+        if (std::find(std::begin(kOptions), std::end(kOptions), option) == std::end(kOptions))
+            break; // the file name, even one that begins with "-"
+        rest = after;
+        out.append(" ").append(option);
+        const bool triple = option == "-o" || option == "-s" || option == "-t";
+        if (!triple) {
+            // The others take one word (-mm two), which tinyobjloader reads right.
+            for (int i = 0; i < (option == "-mm" ? 2 : 1); ++i)
+                out.append(" ").append(next_token(rest));
+            continue;
+        }
+        int count = 0;
+        for (std::string_view ahead = rest; count < 3;) {
+            const std::string_view token = next_token(ahead);
+            const auto x = plain_number(token);
+            if (token.empty() || !x) break;
+            if (!std::isfinite(*x) || (option == "-s" && !(*x > 0 && *x <= limits::kMaxCoordinate)))
+                throw InputError(file, place,
+                                 std::string(keyword) + " " + std::string(option) + " " +
+                                     quote(token) +
+                                     (option == "-s" ? " is not a number > 0 and at most 1e15"
+                                                     : " is not a finite number"));
+            out.append(" ").append(token);
+            rest = ahead, ++count;
+        }
+        if (count == 0)
+            throw InputError(file, place,
+                             std::string(keyword) + " " + std::string(option) + " needs a number");
+        for (; count < 3; ++count) out.append(option == "-s" ? " 1" : " 0");
+    }
+    // The file name: the rest of the line, which may hold spaces.
+    while (!rest.empty() && (rest.front() == ' ' || rest.front() == '\t')) rest.remove_prefix(1);
+    return out.append(" ").append(rest);
+}
+
+} // namespace
+
 std::string check_mtl(const std::string& file, std::string_view text) {
     std::string out;
     out.reserve(text.size());
@@ -199,6 +253,11 @@ std::string check_mtl(const std::string& file, std::string_view text) {
         std::string_view rest = next_line(text, start);
         const std::string_view whole = text.substr(line_start, start - line_start);
         const std::string_view keyword = next_token(rest);
+        if (keyword == "map_Kd") {
+            out += texture_statement(file, "line " + std::to_string(line), keyword, rest);
+            out += '\n';
+            continue;
+        }
         const bool colour = keyword == "Kd" || keyword == "Ks";
         if (!colour && keyword != "Ns") {
             out += whole;

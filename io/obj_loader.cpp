@@ -132,6 +132,11 @@ Material to_material(const tinyobj::material_t& m, const std::string& file) {
     out.diffuse = glm::vec3(m.diffuse[0], m.diffuse[1], m.diffuse[2]);
     out.specular = glm::vec3(m.specular[0], m.specular[1], m.specular[2]);
     out.shininess = m.shininess > 0 ? float(m.shininess) : 32.0f;
+    if (!m.diffuse_texname.empty()) {
+        // `map_Kd -s u v`: the texture repeats u times across and v times up, as a scene
+        // texture's "scale" does (and as other OBJ readers take it); check_mtl() checked them.
+        out.uv_scale = glm::vec2(m.diffuse_texopt.scale[0], m.diffuse_texopt.scale[1]);
+    }
     return out;
 }
 
@@ -448,6 +453,10 @@ ObjMesh load_obj(const std::filesystem::path& path, const ObjOptions& options) {
             out.material_textures.emplace_back();
             continue;
         }
+        const tinyobj::real_t* offset = m.diffuse_texopt.origin_offset;
+        if (offset[0] != 0 || offset[1] != 0)
+            out.warnings.push_back(printable(file + ": material \"" + m.name +
+                                             "\": map_Kd -o (an offset) is ignored"));
         const FoundTexture texture = find_mtl_texture(path.parent_path(), m.diffuse_texname);
         if (!texture.as_written)
             out.warnings.push_back(

@@ -18,6 +18,7 @@
 
 using namespace inkgrid;
 using Catch::Matchers::Contains;
+using Catch::Matchers::EndsWith;
 using Catch::Matchers::StartsWith;
 
 namespace {
@@ -370,6 +371,37 @@ TEST_CASE("an MTL's texture named by another machine's path is found beside the 
     CHECK(found("LEAF.PNG").first == "Textures/Leaf.png"); // Windows paths ignore case
     // Nowhere: the path as written, for the error to name.
     CHECK(found("D:\\gone.png") == std::pair<std::string, std::string>{"D:\\gone.png", ""});
+}
+
+TEST_CASE("an MTL's map_Kd -s repeats the texture, and -o is ignored with a warning",
+          "[scene][obj][texture]") {
+    const inkgrid::test::ScratchDir dir("inkgrid-test-texture-options");
+    dir.write("wood.png", "not read here");
+    dir.write("model.obj", "mtllib model.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n");
+    const auto load = [&](const std::string& map) {
+        dir.write("model.mtl", "newmtl a\nKd 1 1 1\nmap_Kd " + map + "\n");
+        return load_obj(dir.path() / "model.obj");
+    };
+    const ObjMesh scaled = load("-s 4 2 wood.png");
+    REQUIRE(scaled.materials.size() == 1);
+    CHECK(scaled.materials[0].uv_scale == glm::vec2(4, 2));
+    CHECK(scaled.warnings.empty());
+    CHECK_THAT(scaled.material_textures[0], EndsWith("wood.png"));
+    CHECK(load("wood.png").materials[0].uv_scale == glm::vec2(1, 1));
+    const ObjMesh offset = load("-o 0.5 0.25 wood.png");
+    REQUIRE(offset.warnings.size() == 1);
+    CHECK_THAT(offset.warnings[0], Contains("material \"a\": map_Kd -o (an offset) is ignored"));
+    // One number or two: the others are the defaults.
+    CHECK(load("-s 3 wood.png").materials[0].uv_scale == glm::vec2(3, 1));
+    CHECK(load("-blendu off -s 2 5 1 -clamp off wood.png").materials[0].uv_scale ==
+          glm::vec2(2, 5));
+    CHECK_THAT(load("-s 2 2 my wood.png").material_textures[0], EndsWith("my wood.png"));
+    CHECK_THAT(inkgrid::test::input_error_of([&] { load("-s 0 2 wood.png"); }),
+               Contains("model.mtl: line 3: map_Kd -s \"0\" is not a number > 0 and at most 1e15"));
+    CHECK_THAT(inkgrid::test::input_error_of([&] { load("-o nan wood.png"); }),
+               Contains("model.mtl: line 3: map_Kd -o \"nan\" is not a finite number"));
+    CHECK_THAT(inkgrid::test::input_error_of([&] { load("-s wood.png"); }),
+               Contains("model.mtl: line 3: map_Kd -s needs a number"));
 }
 
 TEST_CASE("a scene whose hatching floats cannot hold is warned about", "[scene][precision]") {
