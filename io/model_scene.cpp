@@ -139,8 +139,8 @@ LoadedScene load_model_scene(const std::filesystem::path& path, const LoadOption
     nlohmann::json scene = nlohmann::json::parse(kModelScene);
     nlohmann::json& model = scene["objects"][0];
     model["file"] = path.string();
-    // The model's creases are shaded and inked at one angle; the floor has none.
-    model["smooth_angle"] = view.smooth_angle_degrees;
+    // The model's creases are inked at this angle, and so shaded (a mesh's smooth_angle follows
+    // its crease_angle); the floor has none.
     model["outline"] = {{"crease_angle", view.smooth_angle_degrees}};
     if (!view.floor) scene["objects"].erase(1);
     const double* rotate = up_axis(view.up)->rotate;

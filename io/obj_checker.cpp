@@ -185,14 +185,6 @@ class ObjChecker {
     std::uint32_t group_ = 0;  ///< the smoothing group in force
 };
 
-} // namespace
-
-ObjLines check_obj(const std::string& file, std::string_view text, bool keep_positions) {
-    return ObjChecker(file, keep_positions).check(text);
-}
-
-namespace {
-
 /// A `map_Kd` statement's options and file name (after the keyword), written for tinyobjloader:
 /// `-o`, `-s` and `-t` with all three of their numbers, the ones left out filled in with their
 /// defaults. Tricky: tinyobjloader reads three numbers after each of them whatever follows, so
@@ -243,6 +235,10 @@ std::string texture_statement(const std::string& file, const std::string& place,
 }
 
 } // namespace
+
+ObjLines check_obj(const std::string& file, std::string_view text, bool keep_positions) {
+    return ObjChecker(file, keep_positions).check(text);
+}
 
 std::string check_mtl(const std::string& file, std::string_view text) {
     std::string out;

@@ -75,8 +75,9 @@ class StderrSilenced {
 std::optional<std::string> pixel_problem(OIIO::ImageInput& input, const OIIO::ImageSpec& spec) {
     // An 8-bit file's codes are all colours: it is decoded as they are, without a conversion to
     // floats that no value could fail.
-    const bool codes = spec.format == OIIO::TypeDesc::UINT8;
-    ImageRows rows(input, codes ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT);
+    const OIIO::TypeDesc type = ImageRows::texture_type(spec);
+    const bool codes = type == OIIO::TypeDesc::UINT8;
+    ImageRows rows(input, type);
     const std::size_t row_floats = std::size_t(spec.width) * std::size_t(spec.nchannels);
     for (int y = 0; y < spec.height; ++y) {
         const void* row = rows.row(y);
@@ -109,10 +110,8 @@ std::optional<std::string> pixel_problem(OIIO::ImageInput& input, const OIIO::Im
 double texture_bytes(const OIIO::ImageSpec& spec, TextureFilter filter) {
     // In double: 200000 x 200000 x 4 x 4 does not fit in 32 bits, and must not wrap.
     const double w = spec.width, h = spec.height;
-    const double rows = double(ImageRows::band_bytes_of(spec, spec.format == OIIO::TypeDesc::UINT8
-                                                                  ? OIIO::TypeDesc::UINT8
-                                                                  : OIIO::TypeDesc::FLOAT)) +
-                        w * 12.0;
+    const double rows =
+        double(ImageRows::band_bytes_of(spec, ImageRows::texture_type(spec))) + w * 12.0;
     switch (filter) {
     case TextureFilter::mipmap:
         return MipPyramid::stored_bytes(spec.width, spec.height) +

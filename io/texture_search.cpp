@@ -4,6 +4,7 @@
 #include <cctype>
 #include <string_view>
 #include <system_error>
+#include <utility>
 #include <vector>
 
 namespace inkgrid {
@@ -28,19 +29,26 @@ bool equal_ignoring_case(std::string_view a, std::string_view b) {
            });
 }
 
-/// The folder and its first kMostSubfolders subfolders, in name order.
-std::vector<fs::path> folders_to_search(const fs::path& folder) {
-    std::vector<fs::path> subfolders;
+/// What `folder` holds ("" is the current folder), in name order: each entry's name, and
+/// whether it is a folder. Empty where the folder cannot be read.
+std::vector<std::pair<std::string, bool>> listing(const fs::path& folder) {
+    std::vector<std::pair<std::string, bool>> entries;
     std::error_code error;
     for (fs::directory_iterator it(folder.empty() ? fs::path(".") : folder, error), end;
          !error && it != end; it.increment(error)) {
         std::error_code ignored;
-        if (it->is_directory(ignored)) subfolders.push_back(folder / it->path().filename());
+        entries.emplace_back(it->path().filename().string(), it->is_directory(ignored));
     }
-    std::sort(subfolders.begin(), subfolders.end());
-    if (subfolders.size() > kMostSubfolders) subfolders.resize(kMostSubfolders);
-    subfolders.insert(subfolders.begin(), folder);
-    return subfolders;
+    std::sort(entries.begin(), entries.end());
+    return entries;
+}
+
+/// The folder and its first kMostSubfolders subfolders, in name order.
+std::vector<fs::path> folders_to_search(const fs::path& folder) {
+    std::vector<fs::path> folders{folder};
+    for (const auto& [name, is_folder] : listing(folder))
+        if (is_folder && folders.size() <= kMostSubfolders) folders.push_back(folder / name);
+    return folders;
 }
 
 } // namespace
@@ -59,15 +67,9 @@ FoundTexture find_mtl_texture(const fs::path& folder, const std::string& name) {
     const std::vector<fs::path> folders = folders_to_search(folder);
     for (const fs::path& f : folders)
         if (fs::path candidate = f / base; is_there(candidate)) return {candidate, false};
-    for (const fs::path& f : folders) {
-        std::error_code error;
-        std::vector<fs::path> matches;
-        for (fs::directory_iterator it(f.empty() ? fs::path(".") : f, error), end;
-             !error && it != end; it.increment(error))
-            if (equal_ignoring_case(it->path().filename().string(), base))
-                matches.push_back(f / it->path().filename());
-        if (!matches.empty()) return {*std::min_element(matches.begin(), matches.end()), false};
-    }
+    for (const fs::path& f : folders)
+        for (const auto& entry : listing(f))
+            if (equal_ignoring_case(entry.first, base)) return {f / entry.first, false};
     return {as_written, true};
 }
 

@@ -45,11 +45,11 @@ class Fans {
 };
 
 /// Per point, the first point at the same position, or the point itself where no earlier one is
-/// there. `point_position(p)` is the position of point `p`, or null where no vertex stands for it.
-/// A hash table rather than a sort: on a mesh that shares its points, as most do, this finds
-/// nothing to weld at the cost of one pass. A point whose search runs past `kLongestProbe` slots
-/// (never, unless a file's coordinates were chosen to collide) is left apart, so that such a file
-/// costs seconds, not hours.
+/// there; empty when no two points share a position. `point_position(p)` is the position of point
+/// `p`, or null where no vertex stands for it. A hash table rather than a sort: on a mesh that
+/// shares its points, as most do, this finds nothing to weld at the cost of one pass. A point whose
+/// search runs past `kLongestProbe` slots (never, unless a file's coordinates were chosen to
+/// collide) is left apart, so that such a file costs seconds, not hours.
 template <class PositionOf>
 std::vector<std::uint32_t> first_point_at_each_position(std::uint32_t point_count,
                                                         PositionOf point_position) {
@@ -61,6 +61,7 @@ std::vector<std::uint32_t> first_point_at_each_position(std::uint32_t point_coun
     constexpr int kLongestProbe = 64;
     std::vector<std::uint32_t> table(capacity, kEmpty);
     std::vector<std::uint32_t> first(point_count);
+    bool any_shared = false;
     const auto bits = [](float f) { return std::bit_cast<std::uint32_t>(f + 0.0f); }; // -0 is 0
     for (std::uint32_t p = 0; p < point_count; ++p) {
         first[p] = p;
@@ -78,10 +79,12 @@ std::vector<std::uint32_t> first_point_at_each_position(std::uint32_t point_coun
             }
             if (*point_position(table[slot]) == *position) {
                 first[p] = table[slot];
+                any_shared = true;
                 break;
             }
         }
     }
+    if (!any_shared) first.clear();
     return first;
 }
 
@@ -112,9 +115,7 @@ void fill_missing_normals(Mesh& mesh, std::span<const std::uint32_t> points,
                 const std::uint32_t v = points.empty() ? p : vertex_of[p];
                 return v == ~0u ? nullptr : &mesh.positions[v];
             });
-        bool any_welded = false;
-        for (std::uint32_t p = 0; p < point_count && !any_welded; ++p) any_welded = first[p] != p;
-        if (any_welded) {
+        if (!first.empty()) {
             welded.resize(vertex_count);
             for (std::size_t v = 0; v < vertex_count; ++v)
                 welded[v] = first[points.empty() ? std::uint32_t(v) : points[v]];

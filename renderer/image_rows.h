@@ -27,6 +27,13 @@ class ImageRows {
     /// OpenImageIO's message for the read that failed, or empty.
     const std::string& error() const { return error_; }
 
+    /// The type a texture's rows are read as: an 8-bit file's own codes, which every value of is
+    /// a colour and which decode through a table of 256; any other file's values as floats.
+    static OIIO_NAMESPACE::TypeDesc texture_type(const OIIO_NAMESPACE::ImageSpec& spec) {
+        return spec.format == OIIO_NAMESPACE::TypeDesc::UINT8 ? OIIO_NAMESPACE::TypeDesc::UINT8
+                                                              : OIIO_NAMESPACE::TypeDesc::FLOAT;
+    }
+
     /// The memory a reader of `spec`'s image as `type` holds: one band.
     static std::size_t band_bytes_of(const OIIO_NAMESPACE::ImageSpec& spec,
                                      OIIO_NAMESPACE::TypeDesc type,

@@ -66,9 +66,10 @@ class LinearRows {
         srgb_ = is_srgb(spec);
         // The usual texture, 8 bits a channel, is read as its bytes, each decoded once per code
         // rather than per texel.
-        bytes_ = spec.format == OIIO::TypeDesc::UINT8;
+        const OIIO::TypeDesc type = ImageRows::texture_type(spec);
+        bytes_ = type == OIIO::TypeDesc::UINT8;
         if (bytes_) code_values_ = code_values(srgb_);
-        rows_.emplace(*input_, bytes_ ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT);
+        rows_.emplace(*input_, type);
     }
 
     int width() const { return input_->spec().width; }
