@@ -185,7 +185,8 @@ class ObjChecker {
     std::uint32_t group_ = 0;  ///< the smoothing group in force
 };
 
-/// A `map_Kd` statement's options and file name (after the keyword), written for tinyobjloader:
+/// A `map_Kd` or `map_d` statement's options and file name (after the keyword), written for
+/// tinyobjloader:
 /// `-o`, `-s` and `-t` with all three of their numbers, the ones left out filled in with their
 /// defaults. Tricky: tinyobjloader reads three numbers after each of them whatever follows, so
 /// `map_Kd -s 4 2 wood.png` lost its file name to the third. Throws InputError for a number of
@@ -249,7 +250,7 @@ std::string check_mtl(const std::string& file, std::string_view text) {
         std::string_view rest = next_line(text, start);
         const std::string_view whole = text.substr(line_start, start - line_start);
         const std::string_view keyword = next_token(rest);
-        if (keyword == "map_Kd") {
+        if (keyword == "map_Kd" || keyword == "map_d") {
             out += texture_statement(file, "line " + std::to_string(line), keyword, rest);
             out += '\n';
             continue;

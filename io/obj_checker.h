@@ -37,8 +37,9 @@ ObjLines check_obj(const std::string& file, std::string_view text, bool keep_pos
 /// number or three, `Ns` one, each plain and finite (tinyobjloader reads "nan" and "abc" as 0,
 /// and "0.5x" as 0.5). Returns the text for tinyobjloader, with a one-number colour written out
 /// as three: in MTL "Kd 0.5" is grey, where tinyobjloader would read (0.5, 0, 0), and a
-/// `map_Kd`'s `-o`, `-s` and `-t` with all three numbers (`-s` > 0), which tinyobjloader needs to
-/// find the file name after them. Throws InputError naming `file` and the line.
+/// `map_Kd`'s or `map_d`'s `-o`, `-s` and `-t` with all three numbers (`-s` > 0), which
+/// tinyobjloader needs to find the file name after them. Throws InputError naming `file` and the
+/// line.
 std::string check_mtl(const std::string& file, std::string_view text);
 
 } // namespace inkgrid

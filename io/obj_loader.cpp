@@ -137,6 +137,8 @@ Material to_material(const tinyobj::material_t& m, const std::string& file) {
         // texture's "scale" does (and as other OBJ readers take it); check_mtl() checked them.
         out.uv_scale = glm::vec2(m.diffuse_texopt.scale[0], m.diffuse_texopt.scale[1]);
     }
+    if (!m.alpha_texname.empty())
+        out.cutout_scale = glm::vec2(m.alpha_texopt.scale[0], m.alpha_texopt.scale[1]);
     return out;
 }
 
@@ -447,22 +449,32 @@ ObjMesh load_obj(const std::filesystem::path& path, const ObjOptions& options) {
     }
     for (const tinyobj::material_t& m : builder.materials()) {
         out.materials.push_back(to_material(m, file));
+        const std::string material = file + ": material \"" + m.name + "\": ";
         // Texture paths in an MTL file are relative to the OBJ's folder (tinyobjloader's
         // search path for the MTL itself).
-        if (m.diffuse_texname.empty()) {
-            out.material_textures.emplace_back();
-            continue;
-        }
-        const tinyobj::real_t* offset = m.diffuse_texopt.origin_offset;
-        if (offset[0] != 0 || offset[1] != 0)
-            out.warnings.push_back(printable(file + ": material \"" + m.name +
-                                             "\": map_Kd -o (an offset) is ignored"));
-        const FoundTexture texture = find_mtl_texture(path.parent_path(), m.diffuse_texname);
-        if (!texture.as_written)
+        const auto find = [&](const std::string& name, const tinyobj::texture_option_t& options,
+                              const char* keyword) -> std::string {
+            if (name.empty()) return {};
+            if (options.origin_offset[0] != 0 || options.origin_offset[1] != 0)
+                out.warnings.push_back(
+                    printable(material + keyword + " -o (an offset) is ignored"));
+            const FoundTexture texture = find_mtl_texture(path.parent_path(), name);
+            if (!texture.as_written)
+                out.warnings.push_back(printable(material + "texture \"" + name +
+                                                 "\" is not there as written; using " +
+                                                 texture.path.string()));
+            return texture.path.string();
+        };
+        // tinyobjloader's default channel for map_d is 'm' (the matte, its alpha); 'l', the
+        // luminance, is what a grey mask without alpha gives too.
+        const char channel = m.alpha_texopt.imfchan;
+        if (!m.alpha_texname.empty() && channel != 'm' && channel != 'l')
             out.warnings.push_back(
-                printable(file + ": material \"" + m.name + "\": texture \"" + m.diffuse_texname +
-                          "\" is not there as written; using " + texture.path.string()));
-        out.material_textures.push_back(texture.path.string());
+                printable(material + "map_d -imfchan " + std::string(1, channel) +
+                          " is ignored: a cut-out reads the alpha channel, else the mean of "
+                          "the channels"));
+        out.material_files.push_back({find(m.diffuse_texname, m.diffuse_texopt, "map_Kd"),
+                                      find(m.alpha_texname, m.alpha_texopt, "map_d")});
     }
     if (!out.materials.empty()) {
         const std::uint32_t fallback_material = std::uint32_t(out.materials.size());
@@ -474,7 +486,7 @@ ObjMesh load_obj(const std::filesystem::path& path, const ObjOptions& options) {
             mesh.materials.push_back(valid ? std::uint32_t(id) : fallback_material);
         }
         if (uses_fallback) {
-            out.material_textures.emplace_back();
+            out.material_files.emplace_back();
             out.materials.push_back(Material{"default", glm::vec3(0.8f), glm::vec3(0.0f), 32.0f});
         }
     }

@@ -23,11 +23,17 @@ struct ObjOptions {
     float smooth_angle = kDefaultSmoothAngle;
 };
 
+/// The image files an MTL material names, found (find_mtl_texture()); empty where it names none.
+struct ObjMaterialFiles {
+    std::string diffuse; ///< map_Kd
+    std::string cutout;  ///< map_d, for Material::cutout
+};
+
 /// A mesh in its own coordinates, with the materials its MTL files define.
 struct ObjMesh {
     Mesh mesh; ///< normals made where the file has none; materials index `materials`
-    std::vector<Material> materials;            ///< empty when the file uses no MTL material
-    std::vector<std::string> material_textures; ///< map_Kd path per material, or empty
+    std::vector<Material> materials;              ///< empty when the file uses no MTL material
+    std::vector<ObjMaterialFiles> material_files; ///< one per material
     std::vector<std::string> warnings;
 };
 

@@ -121,6 +121,7 @@ class SceneReader {
         m.shininess = float(f.number("shininess", m.shininess, 0.0, 1e6));
         if (const Json* t = f.get("diffuse_texture"))
             read_texture(*t, f.pointer_to("diffuse_texture"), m);
+        if (const Json* c = f.get("cutout")) read_cutout(*c, f.pointer_to("cutout"), m);
         f.finish();
         return m;
     }
@@ -152,6 +153,25 @@ class SceneReader {
         if (m.diffuse_texture == kNoTexture) m.diffuse = kMissingTextureColor;
     }
 
+    /// "cutout": "file.png" or {"file": ..., "threshold": 0.5, "scale": [su, sv]}; the scale
+    /// defaults to the diffuse texture's, so that one image can be both.
+    void read_cutout(const Json& value, const std::string& pointer, Material& m) {
+        std::string file;
+        m.cutout_scale = m.uv_scale;
+        if (value.is_string()) {
+            file = value.get<std::string>();
+        } else {
+            JsonFields f(value, pointer, file_);
+            m.cutout_threshold = float(f.number("threshold", m.cutout_threshold, 0.0, 1.0));
+            m.cutout_scale = f.positive_vec2("scale", m.cutout_scale);
+            file = f.required_string("file");
+            f.finish();
+        }
+        check_path_text(file, value.is_string() ? pointer : pointer + "/file");
+        m.cutout = add_texture((base_dir_ / file).string(), TextureFilter::coverage,
+                               file_ + ": " + pointer + ": material " + quote(m.name));
+    }
+
     /// A path string must name something: "" would be the scene's folder, and the operating
     /// system would read a path with a NUL as the part before it.
     void check_path_text(const std::string& path, const std::string& pointer) const {
@@ -171,7 +191,9 @@ class SceneReader {
             const std::string message = owner + ": texture " + path + ": " + problem->what;
             if (!problem->missing || options_.missing_texture == MissingTexture::error)
                 throw InputError(owner, "", "texture " + path + ": " + problem->what);
-            warnings_.push_back(printable(message) + "; drawn in magenta");
+            warnings_.push_back(printable(message) + (filter == TextureFilter::coverage
+                                                          ? "; drawn without its cut-out"
+                                                          : "; drawn in magenta"));
             return kNoTexture;
         }
         scene_.textures.push_back({path, filter});
@@ -360,12 +382,15 @@ class SceneReader {
                 const std::uint32_t first = std::uint32_t(scene_.materials.size());
                 for (std::size_t i = 0; i < obj.materials.size(); ++i) {
                     Material& m = obj.materials[i];
-                    if (!obj.material_textures[i].empty()) {
+                    const std::string owner = path.string() + ": material " + quote(m.name);
+                    const ObjMaterialFiles& files = obj.material_files[i];
+                    if (!files.diffuse.empty()) {
                         m.diffuse_texture =
-                            add_texture(obj.material_textures[i], TextureFilter::mipmap,
-                                        path.string() + ": material " + quote(m.name));
+                            add_texture(files.diffuse, TextureFilter::mipmap, owner);
                         if (m.diffuse_texture == kNoTexture) m.diffuse = kMissingTextureColor;
                     }
+                    if (!files.cutout.empty())
+                        m.cutout = add_texture(files.cutout, TextureFilter::coverage, owner);
                     add_material(std::move(m));
                 }
                 for (std::uint32_t& m : object.mesh.materials) m += first;

@@ -2,6 +2,7 @@
 
 #include "io/input_file.h"
 #include "io/input_limits.h"
+#include "renderer/coverage_mask.h"
 #include "renderer/image_rows.h"
 #include "renderer/mip_pyramid.h"
 
@@ -118,6 +119,9 @@ double texture_bytes(const OIIO::ImageSpec& spec, TextureFilter filter) {
                MipPyramid::build_bytes(spec.width, spec.height) + rows;
     case TextureFilter::sat:
         return (w + 1) * (h + 1) * 24 + rows;
+    case TextureFilter::coverage: // CoverageMask::read(): a band, a code a texel
+        return CoverageMask::stored_bytes(spec.width, spec.height) +
+               double(ImageRows::band_bytes_of(spec, ImageRows::texture_type(spec)));
     case TextureFilter::oiio:
         break;
     }

@@ -1,6 +1,7 @@
 #include "renderer/embree_scene.h"
 
 #include "renderer/cancelled.h"
+#include "renderer/cutouts.h"
 #include "renderer/memory_budget.h"
 
 #include <cmath>
@@ -11,6 +12,7 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 #include <embree3/rtcore.h>
 #include <glm/geometric.hpp>
@@ -39,6 +41,12 @@ struct EmbreeScene::Impl {
     const std::atomic<bool>* cancel = nullptr;
     std::atomic<std::uint64_t> refused{0}; ///< size of the allocation the budget refused
     PacketCall native = PacketCall::sixteen;
+    /// What the filter of a geometry with a cut-out needs to know: by geometry id.
+    struct CutoutFilter {
+        const Cutouts* cutouts;
+        std::size_t object;
+    };
+    std::vector<CutoutFilter> cutout_filters;
 
     /// Records the first error only: a C++ exception must never unwind through Embree's C frames.
     static void on_error(void* user, RTCError code, const char* message) noexcept {
@@ -158,7 +166,28 @@ struct EmbreeScene::Impl {
         if (device) rtcReleaseDevice(device);
     }
 
+    /// Rejects the hits that fall in a cut-out's holes, for camera rays, shadow rays and probes
+    /// alike. Embree calls it for every candidate hit on the geometry, with packets of up to 16.
+    static void cutout_filter(const RTCFilterFunctionNArguments* args) noexcept {
+        const auto* filter = static_cast<const CutoutFilter*>(args->geometryUserPtr);
+        const unsigned n = args->N;
+        for (unsigned i = 0; i < n; ++i) {
+            if (args->valid[i] != -1) continue;
+            const glm::vec3 ng(RTCHitN_Ng_x(args->hit, n, i), RTCHitN_Ng_y(args->hit, n, i),
+                               RTCHitN_Ng_z(args->hit, n, i));
+            if (!filter->cutouts->covers(filter->object, RTCHitN_primID(args->hit, n, i),
+                                         RTCHitN_u(args->hit, n, i), RTCHitN_v(args->hit, n, i),
+                                         ng))
+                args->valid[i] = 0;
+        }
+    }
+
     void attach(RTCGeometry geom, unsigned geom_id) {
+        if (geom_id < cutout_filters.size() && cutout_filters[geom_id].cutouts) {
+            rtcSetGeometryUserData(geom, &cutout_filters[geom_id]);
+            rtcSetGeometryIntersectFilterFunction(geom, &cutout_filter);
+            rtcSetGeometryOccludedFilterFunction(geom, &cutout_filter);
+        }
         rtcCommitGeometry(geom);
         rtcAttachGeometryByID(scene, geom, geom_id);
         rtcReleaseGeometry(geom);
@@ -166,7 +195,7 @@ struct EmbreeScene::Impl {
 };
 
 EmbreeScene::EmbreeScene(const Scene& scene, int threads, MemoryBudget* budget,
-                         const std::atomic<bool>* cancel)
+                         const std::atomic<bool>* cancel, const Cutouts* cutouts)
     : impl_(std::make_unique<Impl>()) {
     const std::string config = threads > 0 ? "threads=" + std::to_string(threads) : "";
     impl_->device = rtcNewDevice(config.c_str());
@@ -199,6 +228,11 @@ EmbreeScene::EmbreeScene(const Scene& scene, int threads, MemoryBudget* budget,
     // Large meshes also get compact leaves (indices instead of vertex copies): less memory per
     // triangle for a few percent of tracing speed.
     if (large) rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_COMPACT);
+    if (cutouts) {
+        impl_->cutout_filters.assign(scene.objects.size(), {nullptr, 0});
+        for (std::size_t i = 0; i < scene.objects.size(); ++i)
+            if (cutouts->on_object(i)) impl_->cutout_filters[i] = {cutouts, i};
+    }
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
         const Object& object = scene.objects[i];
         if (object.kind == ShapeKind::sphere)

@@ -10,6 +10,7 @@
 
 namespace inkgrid {
 
+class Cutouts;
 class MemoryBudget;
 
 /// Above this many triangles the BVH is built in medium quality with compact leaves: spatial
@@ -24,9 +25,11 @@ class EmbreeScene {
     /// Builds the BVH. `threads` limits Embree's build threads (0: all cores). Throws
     /// std::runtime_error with Embree's message when Embree refuses the scene. With a `budget`,
     /// Embree's allocations are counted against it and refused beyond it (MemoryLimitError);
-    /// setting `*cancel` stops the build (RenderCancelled).
+    /// setting `*cancel` stops the build (RenderCancelled). With `cutouts` (which must outlive
+    /// this), every ray passes the holes in the objects that have them.
     explicit EmbreeScene(const Scene& scene, int threads = 0, MemoryBudget* budget = nullptr,
-                         const std::atomic<bool>* cancel = nullptr);
+                         const std::atomic<bool>* cancel = nullptr,
+                         const Cutouts* cutouts = nullptr);
     ~EmbreeScene();
     EmbreeScene(const EmbreeScene&) = delete;
     EmbreeScene& operator=(const EmbreeScene&) = delete;

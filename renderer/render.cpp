@@ -2,6 +2,7 @@
 
 #include "renderer/camera.h"
 #include "renderer/cancelled.h"
+#include "renderer/cutouts.h"
 #include "renderer/embree_scene.h"
 #include "renderer/memory_budget.h"
 #include "renderer/outline_tracer.h"
@@ -1143,9 +1144,13 @@ PreparedScene::PreparedScene(const Scene& scene, int threads, MemoryBudget* memo
             throw MemoryLimitError("the BVH of " + std::to_string(triangles) + " triangles",
                                    estimate, memory->used(), memory->limit());
     }
+    // The cut-outs' masks are read before the BVH build, whose time is Embree's alone.
+    const bool any_cutout = std::any_of(scene.materials.begin(), scene.materials.end(),
+                                        [](const Material& m) { return m.cutout != kNoTexture; });
+    if (any_cutout) cutouts_ = std::make_unique<Cutouts>(scene);
     const auto start = std::chrono::steady_clock::now();
     embree_ = std::make_unique<EmbreeScene>(scene, threads > 0 ? frame_thread_count(threads) : 0,
-                                            memory, cancel);
+                                            memory, cancel, cutouts_.get());
     build_seconds_ =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     textures_ = std::make_unique<TextureSampler>(scene);

@@ -97,14 +97,15 @@ int frame_thread_count(int requested);
 /// when cancelled before the frame starts.
 RenderResult render(const Scene& scene, const RenderOptions& options = {});
 
+class Cutouts;
 class EmbreeScene;
 class TextureSampler;
 
-/// What a scene needs before its first frame and keeps across frames: the BVH and the opened
-/// textures (whose MIP levels are built on first use).
+/// What a scene needs before its first frame and keeps across frames: the BVH, the cut-outs'
+/// masks and the opened textures. It refers to the scene, which must outlive it.
 class PreparedScene {
   public:
-    /// Builds the BVH with up to `threads` threads (0: all) and opens the textures. Throws
+    /// Builds the BVH with up to `threads` threads (0: all) and reads the textures. Throws
     /// std::runtime_error when Embree or a texture fails. With a `memory` budget, refuses early
     /// (MemoryLimitError) a scene whose BVH cannot fit, then counts Embree's allocations; a set
     /// `*cancel` stops the build (RenderCancelled).
@@ -121,6 +122,7 @@ class PreparedScene {
     PacketCall native_packet_call() const;
 
   private:
+    std::unique_ptr<Cutouts> cutouts_; ///< before embree_, whose filters use it
     std::unique_ptr<EmbreeScene> embree_;
     std::unique_ptr<TextureSampler> textures_;
     double build_seconds_ = 0;

@@ -47,6 +47,9 @@ enum class TextureFilter {
     mipmap, ///< MIP levels in memory, anisotropic trilinear (MipPyramid): fast, the default
     oiio,   ///< OpenImageIO's TextureSystem: MIP-mapped, anisotropic, tile-cached (for big files)
     sat,    ///< summed-area table box filter (Crow 1984), as in the report
+    /// Not a colour: a cut-out's coverage (Material::cutout), one channel kept at full
+    /// resolution and read bilinearly at the hit point (CoverageMask).
+    coverage,
 };
 
 /// An image file mapped over surfaces, wrapping periodically.
@@ -65,6 +68,12 @@ struct Material {
     float shininess = 32.0f;
     std::int32_t diffuse_texture = kNoTexture; ///< index into Scene::textures; multiplies diffuse
     glm::vec2 uv_scale{1.0f};                  ///< texture repeats per unit of (u, v)
+    /// Index into Scene::textures of a TextureFilter::coverage texture, or kNoTexture: the
+    /// surface is there only where that texture's coverage is at least cutout_threshold, so
+    /// that a quad can be a leaf. Camera rays, shadow rays and outline probes all pass the holes.
+    std::int32_t cutout = kNoTexture;
+    float cutout_threshold = 0.5f;
+    glm::vec2 cutout_scale{1.0f}; ///< the cut-out's repeats per unit of (u, v)
 };
 
 /// Ink lines drawn where the image changes from one surface to another (feature lines found by

@@ -216,7 +216,9 @@ TextureSampler::TextureSampler(const Scene& scene) : impl_(std::make_unique<Impl
     OIIO::attribute("try_all_readers", 0);
     for (const Texture& texture : scene.textures) {
         Impl::Entry entry{texture.filter, texture.path, nullptr, false, nullptr, nullptr};
-        if (texture.filter == TextureFilter::sat) {
+        if (texture.filter == TextureFilter::coverage) {
+            // A cut-out's mask, which Cutouts reads; no colour is looked up in it.
+        } else if (texture.filter == TextureFilter::sat) {
             LinearRows rows(texture.path);
             entry.sat = std::make_unique<SummedAreaTable>(rows);
         } else if (texture.filter == TextureFilter::mipmap) {

@@ -164,3 +164,6 @@ TEST_CASE("regression: example", "[regression]") {
 TEST_CASE("regression: outlines", "[regression]") {
     check_scene("outlines");
 }
+TEST_CASE("regression: cutouts", "[regression]") {
+    check_scene("cutouts");
+}

@@ -354,8 +354,8 @@ TEST_CASE("an MTL's texture named by another machine's path is found beside the 
     const auto found = [&](const std::string& map) {
         dir.write("model.mtl", "newmtl a\nKd 1 1 1\nmap_Kd " + map + "\n");
         const ObjMesh obj = load_obj(dir.path() / "model.obj");
-        REQUIRE(obj.material_textures.size() == 1);
-        const std::string path = obj.material_textures[0];
+        REQUIRE(obj.material_files.size() == 1);
+        const std::string path = obj.material_files[0].diffuse;
         const std::string warning = obj.warnings.empty() ? "" : obj.warnings[0];
         return std::pair{std::filesystem::path(path).lexically_relative(dir.path()).string(),
                          warning};
@@ -386,7 +386,7 @@ TEST_CASE("an MTL's map_Kd -s repeats the texture, and -o is ignored with a warn
     REQUIRE(scaled.materials.size() == 1);
     CHECK(scaled.materials[0].uv_scale == glm::vec2(4, 2));
     CHECK(scaled.warnings.empty());
-    CHECK_THAT(scaled.material_textures[0], EndsWith("wood.png"));
+    CHECK_THAT(scaled.material_files[0].diffuse, EndsWith("wood.png"));
     CHECK(load("wood.png").materials[0].uv_scale == glm::vec2(1, 1));
     const ObjMesh offset = load("-o 0.5 0.25 wood.png");
     REQUIRE(offset.warnings.size() == 1);
@@ -395,13 +395,97 @@ TEST_CASE("an MTL's map_Kd -s repeats the texture, and -o is ignored with a warn
     CHECK(load("-s 3 wood.png").materials[0].uv_scale == glm::vec2(3, 1));
     CHECK(load("-blendu off -s 2 5 1 -clamp off wood.png").materials[0].uv_scale ==
           glm::vec2(2, 5));
-    CHECK_THAT(load("-s 2 2 my wood.png").material_textures[0], EndsWith("my wood.png"));
+    CHECK_THAT(load("-s 2 2 my wood.png").material_files[0].diffuse, EndsWith("my wood.png"));
     CHECK_THAT(inkgrid::test::input_error_of([&] { load("-s 0 2 wood.png"); }),
                Contains("model.mtl: line 3: map_Kd -s \"0\" is not a number > 0 and at most 1e15"));
     CHECK_THAT(inkgrid::test::input_error_of([&] { load("-o nan wood.png"); }),
                Contains("model.mtl: line 3: map_Kd -o \"nan\" is not a finite number"));
     CHECK_THAT(inkgrid::test::input_error_of([&] { load("-s wood.png"); }),
                Contains("model.mtl: line 3: map_Kd -s needs a number"));
+}
+
+TEST_CASE("cut-outs: a JSON material's cutout and an MTL's map_d", "[scene][cutout]") {
+    const inkgrid::test::ScratchDir dir("inkgrid-test-cutouts");
+    {
+        Image tiny(2, 2, 3);
+        for (float& p : tiny.pixels) p = 0.5f;
+        write_image(dir.path() / "leaf.png", tiny, ImageKind::color);
+    }
+    const auto material_of = [&](const std::string& material) {
+        const Scene s = parse_scene(R"({"materials": {"leaf": )" + material +
+                                        R"(}, "objects": [{"type": "plane", "material": "leaf"}]})",
+                                    "cut.json", dir.path().string())
+                            .scene;
+        const Material& m = s.materials[s.objects[0].material];
+        if (m.cutout != kNoTexture)
+            CHECK(s.textures[std::size_t(m.cutout)].filter == TextureFilter::coverage);
+        return m;
+    };
+    const Material plain = material_of(R"({"cutout": "leaf.png"})");
+    CHECK(plain.cutout != kNoTexture);
+    CHECK(plain.diffuse_texture == kNoTexture);
+    CHECK(plain.cutout_threshold == 0.5f);
+    CHECK(plain.cutout_scale == glm::vec2(1, 1));
+    // One file as both colour and cut-out: two textures, the cut-out at the colour's scale.
+    const Material both = material_of(
+        R"({"diffuse_texture": {"file": "leaf.png", "scale": [3, 2]}, "cutout": "leaf.png"})");
+    CHECK(both.cutout != both.diffuse_texture);
+    CHECK(both.cutout_scale == glm::vec2(3, 2));
+    const Material own = material_of(
+        R"({"diffuse_texture": {"file": "leaf.png", "scale": [3, 2]},
+            "cutout": {"file": "leaf.png", "threshold": 0.25, "scale": [1, 4]}})");
+    CHECK(own.cutout_threshold == 0.25f);
+    CHECK(own.cutout_scale == glm::vec2(1, 4));
+
+    const auto error = [&](const std::string& material) {
+        return inkgrid::test::input_error_of([&] { material_of(material); });
+    };
+    CHECK_THAT(error(R"({"cutout": {"file": "leaf.png", "threshold": 2}})"),
+               Contains("cut.json: /materials/leaf/cutout/threshold") && Contains("1"));
+    CHECK_THAT(error(R"({"cutout": {"file": "leaf.png", "treshold": 0.5}})"),
+               Contains("/materials/leaf/cutout") && Contains("treshold"));
+    CHECK_THAT(error(R"({"cutout": "nowhere.png"})"),
+               Contains("cut.json: /materials/leaf/cutout: material \"leaf\"") &&
+                   Contains("nowhere.png: no such file"));
+    CHECK_THAT(error(R"({"cutout": ""})"), Contains("/materials/leaf/cutout: the path is empty"));
+    // Missing, drawn without it where missing textures are magenta.
+    LoadOptions magenta;
+    magenta.missing_texture = MissingTexture::magenta;
+    const LoadedScene lost =
+        parse_scene(R"({"materials": {"leaf": {"diffuse": [0, 1, 0], "cutout": "gone.png"}},
+                        "objects": [{"type": "plane", "material": "leaf"}]})",
+                    "cut.json", dir.path().string(), magenta);
+    const Material& m = lost.scene.materials[lost.scene.objects[0].material];
+    CHECK(m.cutout == kNoTexture);
+    CHECK(m.diffuse == glm::vec3(0, 1, 0));
+    REQUIRE(lost.warnings.size() == 1);
+    CHECK_THAT(lost.warnings[0], Contains("gone.png: no such file; drawn without its cut-out"));
+
+    // map_d, with its own -s, or the map_Kd's scale where it has none.
+    dir.write("leaf.obj", "mtllib leaf.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\n"
+                          "vt 0 1\nusemtl a\nf 1/1 2/2 3/3\n");
+    const auto mtl = [&](const std::string& maps) {
+        dir.write("leaf.mtl", "newmtl a\nKd 1 1 1\n" + maps);
+        return parse_scene(R"({"objects": [{"type": "mesh", "file": "leaf.obj"}]})", "obj.json",
+                           dir.path().string());
+    };
+    const LoadedScene scaled = mtl("map_Kd leaf.png\nmap_d -s 2 2 leaf.png\n");
+    const Material& a = scaled.scene.materials[scaled.scene.objects[0].mesh.materials[0]];
+    REQUIRE(a.cutout != kNoTexture);
+    CHECK(scaled.scene.textures[std::size_t(a.cutout)].filter == TextureFilter::coverage);
+    CHECK_THAT(scaled.scene.textures[std::size_t(a.cutout)].path, EndsWith("leaf.png"));
+    CHECK(a.cutout_scale == glm::vec2(2, 2));
+    CHECK(a.uv_scale == glm::vec2(1, 1));
+    CHECK(scaled.warnings.empty());
+    const LoadedScene channel = mtl("map_d -imfchan r leaf.png\n");
+    REQUIRE(channel.warnings.size() == 1);
+    CHECK_THAT(channel.warnings[0],
+               Contains("material \"a\": map_d -imfchan r is ignored: a cut-out reads the alpha "
+                        "channel, else the mean of the channels"));
+    CHECK_THAT(inkgrid::test::input_error_of([&] { mtl("map_d gone.png\n"); }),
+               Contains("leaf.obj: material \"a\"") && Contains("gone.png: no such file"));
+    CHECK_THAT(inkgrid::test::input_error_of([&] { mtl("map_d -s 0 leaf.png\n"); }),
+               Contains("leaf.mtl: line 3: map_d -s \"0\" is not a number > 0"));
 }
 
 TEST_CASE("a scene whose hatching floats cannot hold is warned about", "[scene][precision]") {

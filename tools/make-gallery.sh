@@ -147,6 +147,13 @@ section "The outline AOV" outlines-aov.png \
   "The \`outline\` AOV of the same render: each pixel's ink coverage, anti-aliased (the lines are
 box-filtered over each sample's stratum, so a straight line's pixels add up to its width)." \
   "$shown_inkgrid render assets/scenes/outlines.json -o outlines.png --aov outline=$images/outlines-aov.png"
+section "Cut-outs" cutouts.png \
+  "A potted plant of leaf cards in green lines and a wooden trellis before a dotted wall, both outlined, the plant's leafy shadow on the floor and the trellis's on the wall" \
+  "Flat cards drawn as leaves and as a lattice by their textures' alpha channels (\`cutout\`, see
+[the format](scene-format.md#cut-outs)): three crossed cards make the plant, one the trellis.
+Camera rays, shadow rays and outline probes all pass the holes, so the leaves and the bars are
+outlined along their own edges, and their shadows have the leaves' and the lattice's shapes." \
+  "$(render cutouts)"
 section "The bunny in coloured light" bunny.png \
   "The Stanford bunny cross-hatched, with orange lines on its left and blue lines on its right" \
   "The Stanford bunny (\`../models/bunny.obj\`, scaled to about one unit) cross-hatched, under an

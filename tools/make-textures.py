@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Generates the kitchen's textures (assets/textures/*.png) procedurally, with the standard library
+"""Generates the scenes' textures (assets/textures/*.png) procedurally, with the standard library
 only. Run from anywhere: python3 tools/make-textures.py. The PNGs are committed; this script is
 how they were made and how to make them again."""
 import math
@@ -11,8 +11,9 @@ import zlib
 OUT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "assets", "textures")
 
 
-def write_png(path, width, height, pixel):
-    """pixel(x, y) -> (r, g, b) in 0..255; rows top to bottom; 8-bit sRGB."""
+def write_png(path, width, height, pixel, channels=3):
+    """pixel(x, y) -> (r, g, b), or (r, g, b, a) with channels=4, in 0..255; rows top to bottom;
+    8-bit sRGB (the alpha linear, as PNG has it)."""
     rows = bytearray()
     for y in range(height):
         rows.append(0)  # filter: none
@@ -23,7 +24,7 @@ def write_png(path, width, height, pixel):
         body = kind + data
         return struct.pack(">I", len(data)) + body + struct.pack(">I", zlib.crc32(body) & 0xFFFFFFFF)
 
-    png = b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0))
+    png = b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 6 if channels == 4 else 2, 0, 0, 0))
     png += chunk(b"sRGB", b"\x00") + chunk(b"IDAT", zlib.compress(bytes(rows), 9)) + chunk(b"IEND", b"")
     with open(path, "wb") as f:
         f.write(png)
@@ -61,7 +62,57 @@ def wallpaper(size=512, stripes=8):
     write_png(os.path.join(OUT, "wallpaper.png"), size, size, pixel)
 
 
+def leaves(size=256, count=34):
+    """A spray of leaves for a cut-out card: RGBA, the alpha 255 on a leaf and 0 between them.
+    The colour between the leaves is their mean green, so that filtering the colour near a
+    leaf's edge does not darken it."""
+    rng = random.Random(7)
+    shapes = []
+    for i in range(count):
+        angle = rng.uniform(0, 2 * math.pi)
+        reach = math.sqrt(rng.uniform(0.02, 1.0)) * 0.36 * size
+        cx, cy = size / 2 + reach * math.cos(angle), size / 2 + reach * math.sin(angle)
+        turn = angle + rng.uniform(-0.5, 0.5)  # leaves point away from the middle
+        length, width = rng.uniform(0.08, 0.12) * size, rng.uniform(0.03, 0.045) * size
+        tone = rng.uniform(-25, 25)
+        shapes.append((cx, cy, math.cos(turn), math.sin(turn), length, width, tone))
+    mean = (70, 135, 60)
+
+    def pixel(x, y):
+        for cx, cy, c, s, length, width, tone in reversed(shapes):  # the last drawn on top
+            dx, dy = x + 0.5 - cx, y + 0.5 - cy
+            along, across = dx * c + dy * s, -dx * s + dy * c
+            # A pointed leaf: an ellipse narrowed towards its tip.
+            taper = 1.0 - 0.45 * max(0.0, along / length)
+            if (along / length) ** 2 + (across / (width * taper)) ** 2 <= 1.0:
+                vein = abs(across) < 1.2 and abs(along) < 0.85 * length
+                base = (150, 190, 110) if vein else (70 + tone, 135 + tone, 60 + tone / 2)
+                return base + (255,)
+        return mean + (0,)
+
+    write_png(os.path.join(OUT, "leaves.png"), size, size, pixel, channels=4)
+
+
+def trellis(size=128, bars=2, bar=14):
+    """A diagonal wooden lattice for a cut-out screen: RGBA, the alpha 0 between the bars."""
+    period = size // bars
+
+    def pixel(x, y):
+        a, b = (x + y) % period, (x - y) % period
+        on_a, on_b = a < bar, b < bar
+        if not (on_a or on_b):
+            return (176, 128, 82, 0)
+        # The bars of one direction pass over the other's, a little lighter.
+        grain = 8 * math.sin(0.9 * (a if on_a else b))
+        tone = 14 if on_a else 0
+        return (176 + tone + grain, 128 + tone + grain, 82 + tone, 255)
+
+    write_png(os.path.join(OUT, "trellis.png"), size, size, pixel, channels=4)
+
+
 if __name__ == "__main__":
     os.makedirs(OUT, exist_ok=True)
     floor_tiles()
     wallpaper()
+    leaves()
+    trellis()

@@ -1,0 +1,65 @@
+#include "renderer/cutouts.h"
+
+#include "renderer/surface_hit.h"
+
+#include <stdexcept>
+#include <string>
+
+#include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+
+namespace inkgrid {
+
+Cutouts::Cutouts(const Scene& scene) : scene_(scene) {
+    std::vector<int> mask_of_texture(scene.textures.size(), -1);
+    for (std::size_t t = 0; t < scene.textures.size(); ++t) {
+        if (scene.textures[t].filter != TextureFilter::coverage) continue;
+        mask_of_texture[t] = int(masks_.size());
+        masks_.push_back(CoverageMask::read(scene.textures[t].path));
+    }
+    // Tricky: the pointers into masks_ are taken only now that it no longer grows.
+    materials_.resize(scene.materials.size());
+    for (std::size_t m = 0; m < scene.materials.size(); ++m) {
+        const Material& material = scene.materials[m];
+        if (material.cutout == kNoTexture) continue;
+        const auto t = std::size_t(material.cutout);
+        if (material.cutout < 0 || t >= scene.textures.size() || mask_of_texture[t] < 0)
+            throw std::invalid_argument("material \"" + material.name +
+                                        "\": its cut-out is not a coverage texture");
+        materials_[m] = {&masks_[std::size_t(mask_of_texture[t])], material.cutout_scale,
+                         material.cutout_threshold};
+    }
+    on_object_.resize(scene.objects.size());
+    for (std::size_t o = 0; o < scene.objects.size(); ++o) {
+        const Object& object = scene.objects[o];
+        bool any = materials_[object.material].mask != nullptr;
+        if (object.kind == ShapeKind::mesh)
+            for (const std::uint32_t m : object.mesh.materials)
+                any |= materials_[m].mask != nullptr;
+        on_object_[o] = any;
+    }
+}
+
+bool Cutouts::covers(std::size_t object_index, unsigned prim, float u, float v,
+                     glm::vec3 ng) const noexcept {
+    const Object& object = scene_.objects[object_index];
+    glm::vec2 uv(0.0f);
+    std::uint32_t material = object.material;
+    if (object.kind == ShapeKind::sphere) {
+        // As the shading finds a sphere's texture coordinates (render.cpp).
+        uv = sphere_uv(glm::transpose(object.rotation) * glm::normalize(ng));
+    } else {
+        const Mesh& mesh = object.mesh;
+        if (!mesh.materials.empty()) material = mesh.materials[prim];
+        if (!mesh.uvs.empty()) {
+            const glm::uvec3 t = mesh.triangles[prim];
+            for (int c = 0; c < 2; ++c)
+                uv[c] =
+                    triangle_attribute(mesh.uvs[t.x][c], mesh.uvs[t.y][c], mesh.uvs[t.z][c], u, v);
+        }
+    }
+    const MaterialCutout& cutout = materials_[material];
+    return !cutout.mask || cutout.mask->at(uv * cutout.scale) >= cutout.threshold;
+}
+
+} // namespace inkgrid

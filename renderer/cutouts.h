@@ -1,0 +1,45 @@
+// Which hits on a scene's surfaces fall in the holes of their materials' cut-outs.
+#pragma once
+
+#include "renderer/coverage_mask.h"
+#include "renderer/scene.h"
+
+#include <cstddef>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+namespace inkgrid {
+
+/// The coverage masks of a scene's cut-outs (Material::cutout), loaded, and the test Embree's
+/// filter functions ask of every hit on an object with one (EmbreeScene).
+class Cutouts {
+  public:
+    /// Reads every TextureFilter::coverage texture of `scene`, which must outlive this. Throws
+    /// std::runtime_error naming a file that cannot be read, std::invalid_argument for a
+    /// material whose cut-out is not such a texture.
+    explicit Cutouts(const Scene& scene);
+
+    /// Whether any material object `object` is drawn in has a cut-out. Only such objects get a
+    /// filter: the others' hits cost nothing more.
+    bool on_object(std::size_t object) const { return on_object_[object]; }
+
+    /// Whether a hit on object `object` is on its surface rather than in a hole: on triangle
+    /// `prim` of a mesh at barycentrics (u, v), or on a sphere with geometric normal `ng` (any
+    /// length). A lane without texture coordinates reads the mask's corner texel, as a texture
+    /// does. Never throws: it runs inside Embree.
+    bool covers(std::size_t object, unsigned prim, float u, float v, glm::vec3 ng) const noexcept;
+
+  private:
+    struct MaterialCutout {
+        const CoverageMask* mask = nullptr; ///< nullptr: no cut-out
+        glm::vec2 scale{1.0f};
+        float threshold = 0.5f;
+    };
+    const Scene& scene_;
+    std::vector<CoverageMask> masks_;       ///< by texture index; empty for colour textures
+    std::vector<MaterialCutout> materials_; ///< by material index
+    std::vector<bool> on_object_;
+};
+
+} // namespace inkgrid
