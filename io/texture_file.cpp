@@ -168,7 +168,7 @@ std::optional<TextureProblem> texture_file_problem(const std::filesystem::path& 
     const StderrSilenced quiet;
     auto input = OIIO::ImageInput::create(format->reader);
     OIIO::ImageSpec spec;
-    if (!input || !input->open(path.string(), spec)) {
+    if (!input || !input->open(path.string(), spec, ImageRows::open_config())) {
         const std::string error = input ? input->geterror() : OIIO::geterror();
         OIIO::geterror(); // leave no pending message for later calls
         return TextureProblem{false, "not a readable " + std::string(format->reader) + " image" +

@@ -64,7 +64,8 @@ CoverageMask::CoverageMask(int width, int height, std::vector<std::uint8_t> code
 }
 
 CoverageMask CoverageMask::read(const std::string& path) {
-    auto input = OIIO::ImageInput::open(path);
+    const OIIO::ImageSpec config = ImageRows::open_config();
+    auto input = OIIO::ImageInput::open(path, &config);
     if (!input) throw std::runtime_error(path + ": cannot read cut-out: " + OIIO::geterror());
     const OIIO::ImageSpec& spec = input->spec();
     const OIIO::TypeDesc type = ImageRows::texture_type(spec);

@@ -34,6 +34,16 @@ class ImageRows {
                                                               : OIIO_NAMESPACE::TypeDesc::FLOAT;
     }
 
+    /// The configuration texture files are opened with: colours as stored, not multiplied by
+    /// their alpha, which OpenImageIO does by default for PNG and TIFF. So a colour texture's
+    /// colours are the ones an image editor shows, and a texel a cut-out leaves out keeps the
+    /// colour it was given rather than black, which filtering would smear over the leaf's edge.
+    static OIIO_NAMESPACE::ImageSpec open_config() {
+        OIIO_NAMESPACE::ImageSpec config;
+        config.attribute("oiio:UnassociatedAlpha", 1);
+        return config;
+    }
+
     /// The memory a reader of `spec`'s image as `type` holds: one band.
     static std::size_t band_bytes_of(const OIIO_NAMESPACE::ImageSpec& spec,
                                      OIIO_NAMESPACE::TypeDesc type,

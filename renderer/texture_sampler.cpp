@@ -60,7 +60,8 @@ glm::vec3 texel_rgb(const T* pixels, int channels, std::size_t i, Value&& value)
 class LinearRows {
   public:
     explicit LinearRows(const std::string& path) : path_(path) {
-        input_ = OIIO::ImageInput::open(path);
+        const OIIO::ImageSpec config = ImageRows::open_config();
+        input_ = OIIO::ImageInput::open(path, &config);
         if (!input_) throw std::runtime_error(path + ": cannot read texture: " + OIIO::geterror());
         const OIIO::ImageSpec& spec = input_->spec();
         srgb_ = is_srgb(spec);
@@ -230,6 +231,8 @@ TextureSampler::TextureSampler(const Scene& scene) : impl_(std::make_unique<Impl
                 impl_->system = OIIO::TextureSystem::create(false);
                 impl_->system->attribute("automip", 1);     // MIP levels in memory for plain images
                 impl_->system->attribute("gray_to_rgb", 1); // grey files fill all three channels
+                // Colours as stored, as the other filters read them (ImageRows::open_config()).
+                impl_->system->attribute("unassociatedalpha", 1);
                 // Untiled images are cut into 64-pixel tiles: threads then seldom share one tile
                 // (and its reference count), which kept the textured kitchen below 1.85x on 2
                 // threads.

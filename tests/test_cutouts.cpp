@@ -27,8 +27,9 @@ std::filesystem::path write_codes(const std::filesystem::path& path, int width, 
                                   int channels, const std::vector<std::uint8_t>& codes) {
     auto out = OIIO::ImageOutput::create(path.string());
     REQUIRE(out);
-    REQUIRE(
-        out->open(path.string(), OIIO::ImageSpec(width, height, channels, OIIO::TypeDesc::UINT8)));
+    OIIO::ImageSpec spec(width, height, channels, OIIO::TypeDesc::UINT8);
+    spec.attribute("oiio:UnassociatedAlpha", 1); // the codes as given
+    REQUIRE(out->open(path.string(), spec));
     REQUIRE(out->write_image(OIIO::TypeDesc::UINT8, codes.data()));
     REQUIRE(out->close());
     return path;

@@ -107,7 +107,9 @@ void write_flat(const std::filesystem::path& path, OIIO::TypeDesc type, std::vec
     for (int i = 0; i < 16; ++i) pixels.insert(pixels.end(), pixel.begin(), pixel.end());
     const auto out = OIIO::ImageOutput::create(path.string());
     REQUIRE(out);
-    REQUIRE(out->open(path.string(), OIIO::ImageSpec(4, 4, channels, type)));
+    OIIO::ImageSpec spec(4, 4, channels, type);
+    spec.attribute("oiio:UnassociatedAlpha", 1); // else PNG's writer divides colour by alpha
+    REQUIRE(out->open(path.string(), spec));
     REQUIRE(out->write_image(type, pixels.data()));
     REQUIRE(out->close());
 }
@@ -120,7 +122,9 @@ double srgb_code_to_linear(double code, double largest) {
 
 } // namespace
 
-TEST_CASE("texels decode to the sRGB curve's linear values for every kind of file", "[texture]") {
+TEST_CASE("texels decode to the sRGB curve's linear values for every kind of file and filter, "
+          "whatever their alpha",
+          "[texture]") {
     const test::ScratchDir dir("inkgrid-texture-decode");
     struct Case {
         std::string name;
@@ -131,6 +135,9 @@ TEST_CASE("texels decode to the sRGB curve's linear values for every kind of fil
     write_flat<std::uint8_t>(dir.path() / "rgb.png", OIIO::TypeDesc::UINT8, {200, 100, 50});
     write_flat<std::uint8_t>(dir.path() / "grey.png", OIIO::TypeDesc::UINT8, {150});
     write_flat<std::uint8_t>(dir.path() / "rgba.png", OIIO::TypeDesc::UINT8, {200, 100, 50, 255});
+    // A colour is as stored whatever its alpha says: OpenImageIO would multiply it by the alpha.
+    write_flat<std::uint8_t>(dir.path() / "faint.png", OIIO::TypeDesc::UINT8, {200, 100, 50, 40});
+    write_flat<std::uint8_t>(dir.path() / "clear.tif", OIIO::TypeDesc::UINT8, {200, 100, 50, 0});
     write_flat<std::uint16_t>(dir.path() / "deep.tif", OIIO::TypeDesc::UINT16,
                               {40000, 20000, 10000});
     write_flat<float>(dir.path() / "linear.exr", OIIO::TypeDesc::FLOAT, {0.25f, 0.5f, 2.0f});
@@ -138,13 +145,16 @@ TEST_CASE("texels decode to the sRGB curve's linear values for every kind of fil
         {"rgb.png", {r, g, b}},
         {"grey.png", {grey, grey, grey}},
         {"rgba.png", {r, g, b}},
+        {"faint.png", {r, g, b}},
+        {"clear.tif", {r, g, b}},
         {"deep.tif",
          {srgb_code_to_linear(40000, 65535), srgb_code_to_linear(20000, 65535),
           srgb_code_to_linear(10000, 65535)}},
         {"linear.exr", {0.25, 0.5, 2.0}}, // float files hold linear values
     };
     for (const Case& c : cases)
-        for (TextureFilter filter : {TextureFilter::mipmap, TextureFilter::sat}) {
+        for (TextureFilter filter :
+             {TextureFilter::mipmap, TextureFilter::sat, TextureFilter::oiio}) {
             INFO(c.name << ", filter " << int(filter));
             Scene scene;
             scene.textures = {{(dir.path() / c.name).string(), filter}};

@@ -62,10 +62,12 @@ def wallpaper(size=512, stripes=8):
     write_png(os.path.join(OUT, "wallpaper.png"), size, size, pixel)
 
 
-def leaves(size=256, count=34):
-    """A spray of leaves for a cut-out card: RGBA, the alpha 255 on a leaf and 0 between them.
-    The colour between the leaves is their mean green, so that filtering the colour near a
-    leaf's edge does not darken it."""
+def leaves(size=256, count=34, sub=4):
+    """A spray of leaves for a cut-out card: RGBA, the alpha each texel's share of leaf (sub x sub
+    samples a texel), so that the edge a threshold draws through it is smooth, not a texel
+    staircase. The colour is the topmost leaf's wherever a leaf touches the texel, and the
+    leaves' mean green where none does, so that filtering the colour near a leaf's edge neither
+    darkens nor lightens it."""
     rng = random.Random(7)
     shapes = []
     for i in range(count):
@@ -78,34 +80,55 @@ def leaves(size=256, count=34):
         shapes.append((cx, cy, math.cos(turn), math.sin(turn), length, width, tone))
     mean = (70, 135, 60)
 
-    def pixel(x, y):
+    def leaf_at(px, py):
+        """The topmost leaf's colour at a point, or None."""
         for cx, cy, c, s, length, width, tone in reversed(shapes):  # the last drawn on top
-            dx, dy = x + 0.5 - cx, y + 0.5 - cy
+            dx, dy = px - cx, py - cy
+            if abs(dx) > length or abs(dy) > length:
+                continue
             along, across = dx * c + dy * s, -dx * s + dy * c
             # A pointed leaf: an ellipse narrowed towards its tip.
             taper = 1.0 - 0.45 * max(0.0, along / length)
             if (along / length) ** 2 + (across / (width * taper)) ** 2 <= 1.0:
                 vein = abs(across) < 1.2 and abs(along) < 0.85 * length
-                base = (150, 190, 110) if vein else (70 + tone, 135 + tone, 60 + tone / 2)
-                return base + (255,)
-        return mean + (0,)
+                return (150, 190, 110) if vein else (70 + tone, 135 + tone, 60 + tone / 2)
+        return None
+
+    def pixel(x, y):
+        centre = leaf_at(x + 0.5, y + 0.5)
+        hits, first = 0, None
+        for j in range(sub):
+            for i in range(sub):
+                colour = leaf_at(x + (i + 0.5) / sub, y + (j + 0.5) / sub)
+                if colour is not None:
+                    hits += 1
+                    first = first or colour
+        colour = centre or first or mean
+        return colour + (255 * hits / (sub * sub),)
 
     write_png(os.path.join(OUT, "leaves.png"), size, size, pixel, channels=4)
 
 
-def trellis(size=128, bars=2, bar=14):
-    """A diagonal wooden lattice for a cut-out screen: RGBA, the alpha 0 between the bars."""
+def trellis(size=128, bars=2, bar=14, sub=4):
+    """A diagonal wooden lattice for a cut-out screen: RGBA, the alpha each texel's share of bar
+    (sub x sub samples a texel) and 0 between the bars."""
     period = size // bars
 
-    def pixel(x, y):
-        a, b = (x + y) % period, (x - y) % period
+    def wood(px, py):
+        a, b = (px + py) % period, (px - py) % period
         on_a, on_b = a < bar, b < bar
         if not (on_a or on_b):
-            return (176, 128, 82, 0)
+            return None
         # The bars of one direction pass over the other's, a little lighter.
         grain = 8 * math.sin(0.9 * (a if on_a else b))
         tone = 14 if on_a else 0
-        return (176 + tone + grain, 128 + tone + grain, 82 + tone, 255)
+        return (176 + tone + grain, 128 + tone + grain, 82 + tone)
+
+    def pixel(x, y):
+        samples = [wood(x + (i + 0.5) / sub, y + (j + 0.5) / sub) for j in range(sub) for i in range(sub)]
+        covered = [c for c in samples if c is not None]
+        colour = wood(x + 0.5, y + 0.5) or (covered[0] if covered else (176, 128, 82))
+        return colour + (255 * len(covered) / (sub * sub),)
 
     write_png(os.path.join(OUT, "trellis.png"), size, size, pixel, channels=4)
 
