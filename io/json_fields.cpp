@@ -170,6 +170,17 @@ glm::vec2 JsonFields::positive_vec2(std::string_view key, glm::vec2 fallback) {
     return glm::vec2(float(x), float(y));
 }
 
+glm::vec2 JsonFields::vec2(std::string_view key, glm::vec2 fallback) {
+    const Json* v = get(key);
+    if (!v) return fallback;
+    if (!v->is_array() || v->size() != 2 || !(*v)[0].is_number() || !(*v)[1].is_number())
+        fail(pointer_to(key), "expected an array of two numbers");
+    const double x = (*v)[0].get<double>(), y = (*v)[1].get<double>();
+    if (!(std::abs(x) <= limits::kMaxCoordinate && std::abs(y) <= limits::kMaxCoordinate))
+        fail(pointer_to(key), "both numbers must be from -1e15 to 1e15");
+    return glm::vec2(float(x), float(y));
+}
+
 void JsonFields::finish() const {
     for (const auto& [key, member] : value_.items())
         if (!read_.contains(key)) fail(pointer_to(key), "unknown key " + quote(key));

@@ -43,6 +43,8 @@ class JsonFields {
     /// A colour: three finite numbers >= 0.
     glm::vec3 color(std::string_view key, glm::vec3 fallback);
     glm::vec2 positive_vec2(std::string_view key, glm::vec2 fallback);
+    /// Two numbers from -1e15 to 1e15.
+    glm::vec2 vec2(std::string_view key, glm::vec2 fallback);
 
     /// Throws unless `key` is present, suggesting a misspelt key if there is one.
     void require(std::string_view key) const;

@@ -216,12 +216,18 @@ std::string texture_statement(const std::string& file, const std::string& place,
             const std::string_view token = next_token(ahead);
             const auto x = plain_number(token);
             if (token.empty() || !x) break;
-            if (!std::isfinite(*x) || (option == "-s" && !(*x > 0 && *x <= limits::kMaxCoordinate)))
+            // The scale and the offset as a scene texture's "scale" and "offset" take them.
+            const char* problem = nullptr;
+            if (option == "-s" && !(*x > 0 && *x <= limits::kMaxCoordinate))
+                problem = " is not a number > 0 and at most 1e15";
+            else if (!std::isfinite(*x))
+                problem = " is not a finite number";
+            else if (option == "-o" && !(std::abs(*x) <= limits::kMaxCoordinate))
+                problem = " is not a number from -1e15 to 1e15";
+            if (problem)
                 throw InputError(file, place,
                                  std::string(keyword) + " " + std::string(option) + " " +
-                                     quote(token) +
-                                     (option == "-s" ? " is not a number > 0 and at most 1e15"
-                                                     : " is not a finite number"));
+                                     quote(token) + problem);
             out.append(" ").append(token);
             rest = ahead, ++count;
         }

@@ -135,10 +135,16 @@ Material to_material(const tinyobj::material_t& m, const std::string& file) {
     if (!m.diffuse_texname.empty()) {
         // `map_Kd -s u v`: the texture repeats u times across and v times up, as a scene
         // texture's "scale" does (and as other OBJ readers take it); check_mtl() checked them.
+        // And `-o u v`, after the scale, as other OBJ readers take it.
         out.uv_scale = glm::vec2(m.diffuse_texopt.scale[0], m.diffuse_texopt.scale[1]);
+        out.uv_offset =
+            glm::vec2(m.diffuse_texopt.origin_offset[0], m.diffuse_texopt.origin_offset[1]);
     }
-    if (!m.alpha_texname.empty())
+    if (!m.alpha_texname.empty()) {
         out.cutout_scale = glm::vec2(m.alpha_texopt.scale[0], m.alpha_texopt.scale[1]);
+        out.cutout_offset =
+            glm::vec2(m.alpha_texopt.origin_offset[0], m.alpha_texopt.origin_offset[1]);
+    }
     return out;
 }
 
@@ -452,12 +458,8 @@ ObjMesh load_obj(const std::filesystem::path& path, const ObjOptions& options) {
         const std::string material = file + ": material \"" + m.name + "\": ";
         // Texture paths in an MTL file are relative to the OBJ's folder (tinyobjloader's
         // search path for the MTL itself).
-        const auto find = [&](const std::string& name, const tinyobj::texture_option_t& options,
-                              const char* keyword) -> std::string {
+        const auto find = [&](const std::string& name) -> std::string {
             if (name.empty()) return {};
-            if (options.origin_offset[0] != 0 || options.origin_offset[1] != 0)
-                out.warnings.push_back(
-                    printable(material + keyword + " -o (an offset) is ignored"));
             const FoundTexture texture = find_mtl_texture(path.parent_path(), name);
             if (!texture.as_written)
                 out.warnings.push_back(printable(material + "texture \"" + name +
@@ -473,8 +475,7 @@ ObjMesh load_obj(const std::filesystem::path& path, const ObjOptions& options) {
                 printable(material + "map_d -imfchan " + std::string(1, channel) +
                           " is ignored: a cut-out reads the alpha channel, else the mean of "
                           "the channels"));
-        out.material_files.push_back({find(m.diffuse_texname, m.diffuse_texopt, "map_Kd"),
-                                      find(m.alpha_texname, m.alpha_texopt, "map_d")});
+        out.material_files.push_back({find(m.diffuse_texname), find(m.alpha_texname)});
     }
     if (!out.materials.empty()) {
         const std::uint32_t fallback_material = std::uint32_t(out.materials.size());

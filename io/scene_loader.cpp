@@ -127,7 +127,7 @@ class SceneReader {
     }
 
     /// "diffuse_texture": "file.png" or {"file": ..., "filter": "mipmap" | "oiio" | "sat",
-    /// "scale": [su, sv]}.
+    /// "scale": [su, sv], "offset": [ou, ov]}.
     void read_texture(const Json& value, const std::string& pointer, Material& m) {
         std::string file;
         TextureFilter filter = TextureFilter::mipmap;
@@ -144,6 +144,7 @@ class SceneReader {
                 f.fail(f.pointer_to("filter"),
                        "expected \"mipmap\", \"oiio\" or \"sat\", got " + quote(name));
             m.uv_scale = f.positive_vec2("scale", m.uv_scale);
+            m.uv_offset = f.vec2("offset", m.uv_offset);
             file = f.required_string("file"); // last, so that a misspelt key is the hint
             f.finish();
         }
@@ -153,17 +154,20 @@ class SceneReader {
         if (m.diffuse_texture == kNoTexture) m.diffuse = kMissingTextureColor;
     }
 
-    /// "cutout": "file.png" or {"file": ..., "threshold": 0.5, "scale": [su, sv]}; the scale
-    /// defaults to the diffuse texture's, so that one image can be both.
+    /// "cutout": "file.png" or {"file": ..., "threshold": 0.5, "scale": [su, sv], "offset":
+    /// [ou, ov]}; the scale and offset default to the diffuse texture's, so that one image can
+    /// be both.
     void read_cutout(const Json& value, const std::string& pointer, Material& m) {
         std::string file;
         m.cutout_scale = m.uv_scale;
+        m.cutout_offset = m.uv_offset;
         if (value.is_string()) {
             file = value.get<std::string>();
         } else {
             JsonFields f(value, pointer, file_);
             m.cutout_threshold = float(f.number("threshold", m.cutout_threshold, 0.0, 1.0));
             m.cutout_scale = f.positive_vec2("scale", m.cutout_scale);
+            m.cutout_offset = f.vec2("offset", m.cutout_offset);
             file = f.required_string("file");
             f.finish();
         }

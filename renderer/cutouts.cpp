@@ -27,7 +27,7 @@ Cutouts::Cutouts(const Scene& scene) : scene_(scene) {
             throw std::invalid_argument("material \"" + material.name +
                                         "\": its cut-out is not a coverage texture");
         materials_[m] = {&masks_[std::size_t(mask_of_texture[t])], material.cutout_scale,
-                         material.cutout_threshold};
+                         material.cutout_offset, material.cutout_threshold};
     }
     on_object_.resize(scene.objects.size());
     for (std::size_t o = 0; o < scene.objects.size(); ++o) {
@@ -43,23 +43,26 @@ Cutouts::Cutouts(const Scene& scene) : scene_(scene) {
 bool Cutouts::covers(std::size_t object_index, unsigned prim, float u, float v,
                      glm::vec3 ng) const noexcept {
     const Object& object = scene_.objects[object_index];
-    glm::vec2 uv(0.0f);
-    std::uint32_t material = object.material;
-    if (object.kind == ShapeKind::sphere) {
-        // As the shading finds a sphere's texture coordinates (render.cpp).
-        uv = sphere_uv(glm::transpose(object.rotation) * glm::normalize(ng));
-    } else {
-        const Mesh& mesh = object.mesh;
-        if (!mesh.materials.empty()) material = mesh.materials[prim];
-        if (!mesh.uvs.empty()) {
-            const glm::uvec3 t = mesh.triangles[prim];
-            for (int c = 0; c < 2; ++c)
-                uv[c] =
-                    triangle_attribute(mesh.uvs[t.x][c], mesh.uvs[t.y][c], mesh.uvs[t.z][c], u, v);
-        }
-    }
+    const Mesh& mesh = object.mesh;
+    const bool sphere = object.kind == ShapeKind::sphere;
+    const std::uint32_t material =
+        sphere || mesh.materials.empty() ? object.material : mesh.materials[prim];
     const MaterialCutout& cutout = materials_[material];
-    return !cutout.mask || cutout.mask->at(uv * cutout.scale) >= cutout.threshold;
+    if (!cutout.mask) return true;
+    // As the shading finds the texture coordinates (render.cpp): a mesh without them reads the
+    // corner texel, neither scaled nor offset.
+    glm::vec2 uv(0.0f);
+    if (sphere) {
+        uv = sphere_uv(glm::transpose(object.rotation) * glm::normalize(ng)) * cutout.scale +
+             cutout.offset;
+    } else if (!mesh.uvs.empty()) {
+        const glm::uvec3 t = mesh.triangles[prim];
+        for (int c = 0; c < 2; ++c)
+            uv[c] = triangle_attribute(mesh.uvs[t.x][c], mesh.uvs[t.y][c], mesh.uvs[t.z][c], u, v) *
+                        cutout.scale[c] +
+                    cutout.offset[c];
+    }
+    return cutout.mask->at(uv) >= cutout.threshold;
 }
 
 } // namespace inkgrid

@@ -33,7 +33,7 @@ class Cutouts {
   private:
     struct MaterialCutout {
         const CoverageMask* mask = nullptr; ///< nullptr: no cut-out
-        glm::vec2 scale{1.0f};
+        glm::vec2 scale{1.0f}, offset{0.0f};
         float threshold = 0.5f;
     };
     const Scene& scene_;

@@ -542,10 +542,11 @@ class FrameRenderer {
         // Without texture coordinates a texture shows its corner texel: uv and its changes 0.
         glm::vec2 uv(0.0f), duv1(0.0f), duv2(0.0f);
         if (const glm::vec2* uvs = geometry.uvs) {
-            const glm::vec2 scale = hit.material->uv_scale;
+            const glm::vec2 scale = hit.material->uv_scale, offset = hit.material->uv_offset;
             for (int c = 0; c < 2; ++c)
                 uv[c] = triangle_attribute(uvs[tri.x][c], uvs[tri.y][c], uvs[tri.z][c], u, v) *
-                        scale[c];
+                            scale[c] +
+                        offset[c];
             duv1 = (uvs[tri.y] - uvs[tri.x]) * scale;
             duv2 = (uvs[tri.z] - uvs[tri.x]) * scale;
         }
@@ -624,7 +625,7 @@ class FrameRenderer {
         }
         if (!textured) return;
         glm::vec2 uv0(0.0f), uv1(0.0f), uv2(0.0f), duv1(0.0f), duv2(0.0f);
-        const glm::vec2 scale = material->uv_scale;
+        const glm::vec2 scale = material->uv_scale, offset = material->uv_offset;
         if (const glm::vec2* uvs = geometry.uvs) {
             uv0 = uvs[tri.x], uv1 = uvs[tri.y], uv2 = uvs[tri.z];
             duv1 = (uv1 - uv0) * scale;
@@ -643,8 +644,9 @@ class FrameRenderer {
                 // Without texture coordinates a texture shows its corner texel, as in
                 // prepare_hit().
                 const float value =
-                    geometry.uvs ? triangle_attribute(uv0[c], uv1[c], uv2[c], u, v) * scale[c]
-                                 : 0.0f;
+                    geometry.uvs
+                        ? triangle_attribute(uv0[c], uv1[c], uv2[c], u, v) * scale[c] + offset[c]
+                        : 0.0f;
                 t.uv[c][i] = valid.lane[i] != 0 ? value : t.uv[c][i];
             }
         }
@@ -920,13 +922,13 @@ class FrameRenderer {
         for (std::uint32_t lanes = scratch.textured_spheres; lanes; lanes &= lanes - 1) {
             const int i = std::countr_zero(lanes);
             const Hit& hit = scratch.hits[i];
-            const glm::vec2 scale = hit.material->uv_scale;
+            const glm::vec2 scale = hit.material->uv_scale, offset = hit.material->uv_offset;
             const UvDifferentials d = sphere_uv_differentials(
                 *hit.object->object, hit.uv, {h.position[0][i], h.position[1][i], h.position[2][i]},
                 {in.dpdx[0][i], in.dpdx[1][i], in.dpdx[2][i]},
                 {in.dpdy[0][i], in.dpdy[1][i], in.dpdy[2][i]});
-            set_footprint(uv, i, hit.uv * scale, {d.dx * scale, d.dy * scale}, scratch.jitter_x[i],
-                          scratch.jitter_y[i]);
+            set_footprint(uv, i, hit.uv * scale + offset, {d.dx * scale, d.dy * scale},
+                          scratch.jitter_x[i], scratch.jitter_y[i]);
         }
         for (std::uint32_t pending = scratch.textured; pending;) {
             const int texture = scratch.hits[std::countr_zero(pending)].material->diffuse_texture;

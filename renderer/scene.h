@@ -68,12 +68,15 @@ struct Material {
     float shininess = 32.0f;
     std::int32_t diffuse_texture = kNoTexture; ///< index into Scene::textures; multiplies diffuse
     glm::vec2 uv_scale{1.0f};                  ///< texture repeats per unit of (u, v)
+    glm::vec2 uv_offset{
+        0.0f}; ///< added after the scale: the texture's (u, v) at the object's (0, 0)
     /// Index into Scene::textures of a TextureFilter::coverage texture, or kNoTexture: the
     /// surface is there only where that texture's coverage is at least cutout_threshold, so
     /// that a quad can be a leaf. Camera rays, shadow rays and outline probes all pass the holes.
     std::int32_t cutout = kNoTexture;
     float cutout_threshold = 0.5f;
-    glm::vec2 cutout_scale{1.0f}; ///< the cut-out's repeats per unit of (u, v)
+    glm::vec2 cutout_scale{1.0f};  ///< the cut-out's repeats per unit of (u, v)
+    glm::vec2 cutout_offset{0.0f}; ///< added after cutout_scale
 };
 
 /// Ink lines drawn where the image changes from one surface to another (feature lines found by

@@ -1,5 +1,6 @@
 // Cut-outs: a material's coverage mask (CoverageMask) read from a file, and the holes it makes
-// for camera rays, shadow rays and outline probes alike.
+// for camera rays, shadow rays and outline probes alike; and where a texture or a cut-out lies
+// on a surface (scale and offset).
 #include "renderer/coverage_mask.h"
 #include "renderer/embree_scene.h"
 
@@ -203,6 +204,48 @@ TEST_CASE("a cut-out's threshold moves its edge, and its scale repeats it", "[cu
     CHECK(wall(R"(, "scale": [2, 1])", -0.75f));       // u 0.125
     CHECK(wall(R"(, "scale": [2, 1])", 0.25f));        // u 0.625
     CHECK_FALSE(wall(R"(, "scale": [2, 1])", -0.25f)); // u 0.375
+    // Moved by half: u 0.3 reads 0.8, where the coverage is 0.9.
+    CHECK_FALSE(wall(R"(, "offset": [0.5, 0])", -0.4f));
+    CHECK(wall(R"(, "offset": [0.5, 0])", 0.5f)); // u 0.75 reads 0.25
+}
+
+TEST_CASE("a texture's offset moves it across the surface, after its scale", "[texture][render]") {
+    const ScratchDir dir("inkgrid-texture-offset");
+    // Black on the left half, white on the right (as codes, sRGB 0 and 255).
+    const auto halves = write_codes(dir.path() / "halves.png", 2, 1, 1, {0, 255});
+    const auto brightness = [&](const std::string& placement, float x) {
+        Scene scene = card_scene(R"({ "diffuse": [1, 1, 1], "diffuse_texture": { "file": ")" +
+                                 halves.string() + "\"" + placement + " } }");
+        scene.ambient = glm::vec3(1.0f), scene.lights.clear(); // the texture's colour, unlit
+        return pixel_at_card(render_with(scene, {}).beauty, x, 0.0f)[0];
+    };
+    // u = (x + 1) / 2; the texel centres at u 0.25 (black) and 0.75 (white).
+    CHECK(brightness("", -0.5f) == Approx(0.0f).margin(0.1f));
+    CHECK(brightness("", 0.5f) == Approx(1.0f).margin(0.1f));
+    CHECK(brightness(R"(, "offset": [0.5, 0])", -0.5f) == Approx(1.0f).margin(0.1f));
+    CHECK(brightness(R"(, "offset": [0.5, 0])", 0.5f) == Approx(0.0f).margin(0.1f));
+    // Scaled twice, then moved by a quarter: u 0.25 reads 0.75, u 0.5 reads 1.25 (0.25).
+    CHECK(brightness(R"(, "scale": [2, 1], "offset": [0.25, 0])", -0.5f) ==
+          Approx(1.0f).margin(0.1f));
+    CHECK(brightness(R"(, "scale": [2, 1], "offset": [0.25, 0])", 0.0f) ==
+          Approx(0.0f).margin(0.1f));
+
+    // Packets on one triangle and lanes on their own (and spheres) place it alike.
+    for (const bool sphere : {false, true}) {
+        Scene scene =
+            card_scene(R"({ "diffuse": [1, 1, 1], "diffuse_texture": { "file": ")" +
+                       halves.string() + R"(", "scale": [3, 2], "offset": [0.3, 0.6] } })");
+        if (sphere) {
+            scene.objects[0].kind = ShapeKind::sphere;
+            scene.objects[0].sphere = {glm::vec3(0.0f), 1.0f};
+        }
+        RenderOptions lane_by_lane;
+        lane_by_lane.shared_triangles = false;
+        const Image shared = render(scene).beauty;
+        CHECK(identical(shared, render(scene, lane_by_lane).beauty));
+        scene.materials[scene.objects[0].material].uv_offset = glm::vec2(0.0f);
+        CHECK(max_abs_difference(shared, render(scene).beauty) > 0.5f);
+    }
 }
 
 TEST_CASE("outline probes see through a cut-out: its holes are outlined", "[cutout][outline]") {

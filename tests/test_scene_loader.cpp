@@ -373,8 +373,7 @@ TEST_CASE("an MTL's texture named by another machine's path is found beside the 
     CHECK(found("D:\\gone.png") == std::pair<std::string, std::string>{"D:\\gone.png", ""});
 }
 
-TEST_CASE("an MTL's map_Kd -s repeats the texture, and -o is ignored with a warning",
-          "[scene][obj][texture]") {
+TEST_CASE("an MTL's map_Kd -s repeats the texture, and -o moves it", "[scene][obj][texture]") {
     const inkgrid::test::ScratchDir dir("inkgrid-test-texture-options");
     dir.write("wood.png", "not read here");
     dir.write("model.obj", "mtllib model.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n");
@@ -388,9 +387,12 @@ TEST_CASE("an MTL's map_Kd -s repeats the texture, and -o is ignored with a warn
     CHECK(scaled.warnings.empty());
     CHECK_THAT(scaled.material_files[0].diffuse, EndsWith("wood.png"));
     CHECK(load("wood.png").materials[0].uv_scale == glm::vec2(1, 1));
-    const ObjMesh offset = load("-o 0.5 0.25 wood.png");
-    REQUIRE(offset.warnings.size() == 1);
-    CHECK_THAT(offset.warnings[0], Contains("material \"a\": map_Kd -o (an offset) is ignored"));
+    const ObjMesh offset = load("-s 2 2 -o 0.5 0.25 wood.png");
+    CHECK(offset.warnings.empty());
+    CHECK(offset.materials[0].uv_offset == glm::vec2(0.5f, 0.25f));
+    CHECK(offset.materials[0].uv_scale == glm::vec2(2, 2));
+    CHECK(load("wood.png").materials[0].uv_offset == glm::vec2(0, 0));
+    CHECK(load("-o -3 wood.png").materials[0].uv_offset == glm::vec2(-3, 0));
     // One number or two: the others are the defaults.
     CHECK(load("-s 3 wood.png").materials[0].uv_scale == glm::vec2(3, 1));
     CHECK(load("-blendu off -s 2 5 1 -clamp off wood.png").materials[0].uv_scale ==
@@ -400,6 +402,9 @@ TEST_CASE("an MTL's map_Kd -s repeats the texture, and -o is ignored with a warn
                Contains("model.mtl: line 3: map_Kd -s \"0\" is not a number > 0 and at most 1e15"));
     CHECK_THAT(inkgrid::test::input_error_of([&] { load("-o nan wood.png"); }),
                Contains("model.mtl: line 3: map_Kd -o \"nan\" is not a finite number"));
+    CHECK_THAT(
+        inkgrid::test::input_error_of([&] { load("-o 2e15 wood.png"); }),
+        Contains("model.mtl: line 3: map_Kd -o \"2e15\" is not a number from -1e15 to 1e15"));
     CHECK_THAT(inkgrid::test::input_error_of([&] { load("-s wood.png"); }),
                Contains("model.mtl: line 3: map_Kd -s needs a number"));
 }
@@ -436,6 +441,16 @@ TEST_CASE("cut-outs: a JSON material's cutout and an MTL's map_d", "[scene][cuto
             "cutout": {"file": "leaf.png", "threshold": 0.25, "scale": [1, 4]}})");
     CHECK(own.cutout_threshold == 0.25f);
     CHECK(own.cutout_scale == glm::vec2(1, 4));
+    CHECK(own.uv_offset == glm::vec2(0, 0));
+    // Offsets: the cut-out's follows the texture's unless it gives its own.
+    const Material moved = material_of(
+        R"({"diffuse_texture": {"file": "leaf.png", "offset": [0.5, -0.25]}, "cutout": "leaf.png"})");
+    CHECK(moved.uv_offset == glm::vec2(0.5f, -0.25f));
+    CHECK(moved.cutout_offset == glm::vec2(0.5f, -0.25f));
+    const Material apart = material_of(
+        R"({"diffuse_texture": {"file": "leaf.png", "offset": [0.5, -0.25]},
+            "cutout": {"file": "leaf.png", "offset": [0, 2]}})");
+    CHECK(apart.cutout_offset == glm::vec2(0, 2));
 
     const auto error = [&](const std::string& material) {
         return inkgrid::test::input_error_of([&] { material_of(material); });
@@ -448,6 +463,11 @@ TEST_CASE("cut-outs: a JSON material's cutout and an MTL's map_d", "[scene][cuto
                Contains("cut.json: /materials/leaf/cutout: material \"leaf\"") &&
                    Contains("nowhere.png: no such file"));
     CHECK_THAT(error(R"({"cutout": ""})"), Contains("/materials/leaf/cutout: the path is empty"));
+    CHECK_THAT(error(R"({"diffuse_texture": {"file": "leaf.png", "offset": [1e16, 0]}})"),
+               Contains("/materials/leaf/diffuse_texture/offset: both numbers must be from -1e15 "
+                        "to 1e15"));
+    CHECK_THAT(error(R"({"cutout": {"file": "leaf.png", "offset": [1]}})"),
+               Contains("/materials/leaf/cutout/offset: expected an array of two numbers"));
     // Missing, drawn without it where missing textures are magenta.
     LoadOptions magenta;
     magenta.missing_texture = MissingTexture::magenta;
@@ -469,12 +489,14 @@ TEST_CASE("cut-outs: a JSON material's cutout and an MTL's map_d", "[scene][cuto
         return parse_scene(R"({"objects": [{"type": "mesh", "file": "leaf.obj"}]})", "obj.json",
                            dir.path().string());
     };
-    const LoadedScene scaled = mtl("map_Kd leaf.png\nmap_d -s 2 2 leaf.png\n");
+    const LoadedScene scaled = mtl("map_Kd -o 0.5 0 leaf.png\nmap_d -s 2 2 -o 0 0.25 leaf.png\n");
     const Material& a = scaled.scene.materials[scaled.scene.objects[0].mesh.materials[0]];
     REQUIRE(a.cutout != kNoTexture);
     CHECK(scaled.scene.textures[std::size_t(a.cutout)].filter == TextureFilter::coverage);
     CHECK_THAT(scaled.scene.textures[std::size_t(a.cutout)].path, EndsWith("leaf.png"));
     CHECK(a.cutout_scale == glm::vec2(2, 2));
+    CHECK(a.cutout_offset == glm::vec2(0, 0.25f));
+    CHECK(a.uv_offset == glm::vec2(0.5f, 0));
     CHECK(a.uv_scale == glm::vec2(1, 1));
     CHECK(scaled.warnings.empty());
     const LoadedScene channel = mtl("map_d -imfchan r leaf.png\n");
