@@ -17,21 +17,25 @@ namespace OIIO = OIIO_NAMESPACE;
 namespace {
 
 /// A texel coordinate `x` (texel centres at whole numbers) wrapped into [0, size): the texel at
-/// or before it, the one after it (wrapping), and how far past the first it lies.
+/// or before it, the one after it (wrapping), and how far past the first it lies. In float, and
+/// without a division or fmod(): it runs for every candidate hit on a cut-out, inside Embree's
+/// traversal (fmod() in double had made the lookup 13 % of a frame of leaf cards).
 struct Span {
     int first, second;
     float fraction;
 };
 
-Span wrapped_span(double x, int size) {
-    if (!std::isfinite(x)) x = 0.0; // never from checked coordinates; keeps the cast defined
-    double inside = std::fmod(x, double(size));
-    if (inside < 0.0) inside += double(size);
-    const double floor = std::floor(inside);
-    int first = int(floor);
-    // Tricky: a tiny negative `inside` plus `size` rounds to `size` itself.
+Span wrapped_span(float x, int size, float inverse_size) {
+    // Beyond 2^24 a float holds no fraction, and the cast below would overflow: any texel will
+    // do. Checked coordinates (at most 1e15 times a scale) can get there only this way.
+    if (!(std::abs(x) < 16777216.0f)) x = 0.0f;
+    const float cell = std::floor(x);
+    // The cell's whole repeats taken off; the product may round a multiple of size just under
+    // its quotient, hence the corrections.
+    int first = int(cell - std::floor(cell * inverse_size) * float(size));
     if (first >= size) first -= size;
-    return {first, first + 1 == size ? 0 : first + 1, float(inside - floor)};
+    if (first < 0) first += size;
+    return {first, first + 1 == size ? 0 : first + 1, x - cell};
 }
 
 /// The code of one pixel's coverage from its channels `values` (codes or floats).
@@ -61,6 +65,7 @@ CoverageMask::CoverageMask(int width, int height, std::vector<std::uint8_t> code
     : width_(width), height_(height), codes_(std::move(codes)) {
     if (width <= 0 || height <= 0 || codes_.size() != std::size_t(width) * std::size_t(height))
         throw std::invalid_argument("CoverageMask: expected width x height codes, both > 0");
+    inverse_width_ = 1.0f / float(width), inverse_height_ = 1.0f / float(height);
 }
 
 CoverageMask CoverageMask::read(const std::string& path) {
@@ -90,10 +95,9 @@ CoverageMask CoverageMask::read(const std::string& path) {
 }
 
 float CoverageMask::at(glm::vec2 uv) const {
-    // Texel centres at whole numbers; rows from the top, as v runs up. In double, so that a
-    // coordinate far out along a repeating mask still finds its texel.
-    const Span x = wrapped_span(double(uv.x) * width_ - 0.5, width_);
-    const Span y = wrapped_span((1.0 - double(uv.y)) * height_ - 0.5, height_);
+    // Texel centres at whole numbers; rows from the top, as v runs up.
+    const Span x = wrapped_span(uv.x * float(width_) - 0.5f, width_, inverse_width_);
+    const Span y = wrapped_span((1.0f - uv.y) * float(height_) - 0.5f, height_, inverse_height_);
     const auto code = [&](int column, int row) {
         return float(codes_[std::size_t(row) * std::size_t(width_) + std::size_t(column)]);
     };
@@ -101,7 +105,7 @@ float CoverageMask::at(glm::vec2 uv) const {
         code(x.first, y.first) + (code(x.second, y.first) - code(x.first, y.first)) * x.fraction;
     const float bottom =
         code(x.first, y.second) + (code(x.second, y.second) - code(x.first, y.second)) * x.fraction;
-    return (top + (bottom - top) * y.fraction) / 255.0f;
+    return (top + (bottom - top) * y.fraction) * (1.0f / 255.0f);
 }
 
 } // namespace inkgrid

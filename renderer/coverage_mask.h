@@ -36,6 +36,7 @@ class CoverageMask {
 
   private:
     int width_ = 0, height_ = 0;
+    float inverse_width_ = 0.0f, inverse_height_ = 0.0f;
     std::vector<std::uint8_t> codes_;
 };
 

@@ -96,12 +96,12 @@ bool sees_wall(const Image& objects, float x, float y) {
 TEST_CASE("a coverage mask is bilinear between texel centres, repeating, v up", "[cutout]") {
     // Two rows: top 0 255, bottom 255 51.
     const CoverageMask mask(2, 2, {0, 255, 255, 51});
-    CHECK(mask.at({0.25f, 0.75f}) == 0.0f);        // the top left texel's centre
-    CHECK(mask.at({0.75f, 0.75f}) == 1.0f);        // top right
-    CHECK(mask.at({0.75f, 0.25f}) == 0.2f);        // bottom right
-    CHECK(mask.at({0.5f, 0.75f}) == Approx(0.5f)); // between the top row's centres
-    CHECK(mask.at({0.0f, 0.75f}) == Approx(0.5f)); // the same, across the wrap
-    CHECK(mask.at({0.25f, 0.5f}) == Approx(0.5f)); // between the left column's centres
+    CHECK(mask.at({0.25f, 0.75f}) == 0.0f);         // the top left texel's centre
+    CHECK(mask.at({0.75f, 0.75f}) == 1.0f);         // top right
+    CHECK(mask.at({0.75f, 0.25f}) == Approx(0.2f)); // bottom right
+    CHECK(mask.at({0.5f, 0.75f}) == Approx(0.5f));  // between the top row's centres
+    CHECK(mask.at({0.0f, 0.75f}) == Approx(0.5f));  // the same, across the wrap
+    CHECK(mask.at({0.25f, 0.5f}) == Approx(0.5f));  // between the left column's centres
     CHECK(mask.at({0.5f, 0.5f}) == Approx((0.0f + 1.0f + 1.0f + 0.2f) / 4.0f));
     for (const glm::vec2 uv : {glm::vec2(0.1f, 0.9f), glm::vec2(0.6f, 0.3f)}) {
         CHECK(mask.at(uv + glm::vec2(1.0f, 0.0f)) == Approx(mask.at(uv)));
@@ -246,6 +246,22 @@ TEST_CASE("a texture's offset moves it across the surface, after its scale", "[t
         scene.materials[scene.objects[0].material].uv_offset = glm::vec2(0.0f);
         CHECK(max_abs_difference(shared, render(scene).beauty) > 0.5f);
     }
+}
+
+TEST_CASE("a cut-out at threshold 0 draws the image without it, bit for bit", "[cutout][render]") {
+    // Every hit then passes the filter: only the filter's cost differs.
+    const ScratchDir dir("inkgrid-cutout-none");
+    const auto hole = square_hole(dir);
+    const std::string outline = R"({ "width": 2, "units": "pixels" })";
+    const Scene solid = card_scene(R"({ "diffuse": [0.9, 0.3, 0.3] })", outline);
+    const Scene filtered = card_scene(material_with(hole, R"(, "threshold": 0)"), outline);
+    REQUIRE(filtered.materials[filtered.objects[0].material].cutout != kNoTexture);
+    const RenderResult a = render_with(solid, {Aov::outline});
+    const RenderResult b = render_with(filtered, {Aov::outline});
+    CHECK(identical(a.beauty, b.beauty));
+    CHECK(identical(*a.aov(Aov::outline), *b.aov(Aov::outline)));
+    CHECK(a.stats.shadow_rays == b.stats.shadow_rays);
+    CHECK(a.stats.probe_rays == b.stats.probe_rays);
 }
 
 TEST_CASE("outline probes see through a cut-out: its holes are outlined", "[cutout][outline]") {
