@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 #include <istream>
 #include <map>
@@ -476,6 +477,14 @@ ObjMesh load_obj(const std::filesystem::path& path, const ObjOptions& options) {
                           " is ignored: a cut-out reads the alpha channel, else the mean of "
                           "the channels"));
         out.material_files.push_back({find(m.diffuse_texname), find(m.alpha_texname)});
+        // A glass's d 0.3 would otherwise be drawn opaque without a word.
+        if (m.dissolve < 1 && m.dissolve >= 0) {
+            char value[32];
+            std::snprintf(value, sizeof value, "%g", double(m.dissolve));
+            out.warnings.push_back(printable(material + "d " + value +
+                                             " (partly transparent) is drawn opaque; only "
+                                             "map_d cuts holes"));
+        }
     }
     if (!out.materials.empty()) {
         const std::uint32_t fallback_material = std::uint32_t(out.materials.size());

@@ -504,6 +504,12 @@ TEST_CASE("cut-outs: a JSON material's cutout and an MTL's map_d", "[scene][cuto
     CHECK_THAT(channel.warnings[0],
                Contains("material \"a\": map_d -imfchan r is ignored: a cut-out reads the alpha "
                         "channel, else the mean of the channels"));
+    const LoadedScene glass = mtl("d 0.25\n");
+    REQUIRE(glass.warnings.size() == 1);
+    CHECK_THAT(glass.warnings[0],
+               Contains("leaf.obj: material \"a\": d 0.25 (partly transparent) is drawn opaque; "
+                        "only map_d cuts holes"));
+    CHECK(mtl("d 1\n").warnings.empty());
     CHECK_THAT(inkgrid::test::input_error_of([&] { mtl("map_d gone.png\n"); }),
                Contains("leaf.obj: material \"a\"") && Contains("gone.png: no such file"));
     CHECK_THAT(inkgrid::test::input_error_of([&] { mtl("map_d -s 0 leaf.png\n"); }),
