@@ -134,9 +134,9 @@ Material to_material(const tinyobj::material_t& m, const std::string& file) {
     out.specular = glm::vec3(m.specular[0], m.specular[1], m.specular[2]);
     out.shininess = m.shininess > 0 ? float(m.shininess) : 32.0f;
     if (!m.diffuse_texname.empty()) {
-        // `map_Kd -s u v`: the texture repeats u times across and v times up, as a scene
-        // texture's "scale" does (and as other OBJ readers take it); check_mtl() checked them.
-        // And `-o u v`, after the scale, as other OBJ readers take it.
+        // `map_Kd -s u v -o u v`: the texture repeats u times across and v times up, then
+        // moves, as a scene texture's "scale" and "offset" do (and as other OBJ readers take
+        // them); check_mtl() checked the numbers.
         out.uv_scale = glm::vec2(m.diffuse_texopt.scale[0], m.diffuse_texopt.scale[1]);
         out.uv_offset =
             glm::vec2(m.diffuse_texopt.origin_offset[0], m.diffuse_texopt.origin_offset[1]);

@@ -54,8 +54,10 @@ std::uint8_t coverage_code(const T* values, int channels, int alpha) {
             for (int c = 0; c < channels; ++c) value += values[c];
             value /= float(channels);
         }
-        // The check before the render let through only finite values of at least 0.
-        return std::uint8_t(std::lround(std::clamp(value, 0.0f, 1.0f) * 255.0f));
+        // The check before a scene file's render lets through only finite values of at least
+        // 0; a scene built in code may hold others, and NaN is no coverage.
+        value = value > 0.0f ? std::min(value, 1.0f) : 0.0f;
+        return std::uint8_t(std::lround(value * 255.0f));
     }
 }
 

@@ -37,7 +37,7 @@ class Cutouts {
         float threshold = 0.5f;
     };
     const Scene& scene_;
-    std::vector<CoverageMask> masks_;       ///< by texture index; empty for colour textures
+    std::vector<CoverageMask> masks_;       ///< one per coverage texture, in the scene's order
     std::vector<MaterialCutout> materials_; ///< by material index
     std::vector<bool> on_object_;
 };
