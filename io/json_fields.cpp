@@ -159,25 +159,27 @@ glm::vec3 JsonFields::color(std::string_view key, glm::vec3 fallback) {
 }
 
 glm::vec2 JsonFields::positive_vec2(std::string_view key, glm::vec2 fallback) {
+    return vec2_within(key, fallback, true);
+}
+
+glm::vec2 JsonFields::vec2(std::string_view key, glm::vec2 fallback) {
+    return vec2_within(key, fallback, false);
+}
+
+glm::vec2 JsonFields::vec2_within(std::string_view key, glm::vec2 fallback, bool positive) {
     const Json* v = get(key);
     if (!v) return fallback;
     if (!v->is_array() || v->size() != 2 || !(*v)[0].is_number() || !(*v)[1].is_number())
         fail(pointer_to(key), "expected an array of two numbers");
     // Checked as doubles: converting a double beyond the float range is undefined behaviour.
     const double x = (*v)[0].get<double>(), y = (*v)[1].get<double>();
-    if (!(x > 0 && y > 0 && x <= limits::kMaxCoordinate && y <= limits::kMaxCoordinate))
-        fail(pointer_to(key), "both numbers must be > 0 and at most 1e15");
-    return glm::vec2(float(x), float(y));
-}
-
-glm::vec2 JsonFields::vec2(std::string_view key, glm::vec2 fallback) {
-    const Json* v = get(key);
-    if (!v) return fallback;
-    if (!v->is_array() || v->size() != 2 || !(*v)[0].is_number() || !(*v)[1].is_number())
-        fail(pointer_to(key), "expected an array of two numbers");
-    const double x = (*v)[0].get<double>(), y = (*v)[1].get<double>();
-    if (!(std::abs(x) <= limits::kMaxCoordinate && std::abs(y) <= limits::kMaxCoordinate))
-        fail(pointer_to(key), "both numbers must be from -1e15 to 1e15");
+    const auto in_range = [positive](double a) {
+        return positive ? a > 0 && a <= limits::kMaxCoordinate
+                        : std::abs(a) <= limits::kMaxCoordinate;
+    };
+    if (!(in_range(x) && in_range(y)))
+        fail(pointer_to(key), positive ? "both numbers must be > 0 and at most 1e15"
+                                       : "both numbers must be from -1e15 to 1e15");
     return glm::vec2(float(x), float(y));
 }
 

@@ -60,6 +60,9 @@ class JsonFields {
     [[noreturn]] void fail(const std::string& pointer, const std::string& problem) const;
 
   private:
+    /// positive_vec2() when `positive`, else vec2().
+    glm::vec2 vec2_within(std::string_view key, glm::vec2 fallback, bool positive);
+
     const Json& value_;
     std::string pointer_;
     std::string file_;
