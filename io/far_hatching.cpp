@@ -44,9 +44,12 @@ std::string number(double value) {
 std::optional<std::string> far_hatching_warning(const Scene& scene) {
     std::optional<std::string> first;
     int others = 0;
-    // A pixel's width at unit distance, at the image's centre (wider towards its edges).
+    // A pixel's width at unit distance, at the image's centre (wider towards its edges); an
+    // orthographic pixel's at any distance.
+    const bool orthographic = scene.camera.projection == Projection::orthographic;
     const float pixel_angle = 2.0f * std::tan(glm::radians(0.5f * scene.camera.fov_degrees)) /
                               float(std::max(1, scene.image.height));
+    const float pixel = scene.camera.view_height / float(std::max(1, scene.image.height));
     for (const Object& object : scene.objects) {
         const Style& style = scene.styles[object.style];
         if (style.hatch.pattern.constant()) continue;
@@ -56,7 +59,9 @@ std::optional<std::string> far_hatching_warning(const Scene& scene) {
         // look the same as whole ones, so the far end of a huge floor is no reason to warn.
         const float resolved = gap / pixel_angle;
         const float far =
-            std::min(reach(object), largest_coordinate(scene.camera.position) + resolved);
+            orthographic ? (gap > pixel ? reach(object) : 0.0f)
+                         : std::min(reach(object),
+                                    largest_coordinate(scene.camera.position) + resolved);
         const float step = float_step(far);
         if (!(step > gap / 8.0f)) continue;
         if (first) {

@@ -10,6 +10,7 @@
 #include "io/style_reader.h"
 #include "io/texture_file.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -85,9 +86,20 @@ class SceneReader {
         c.look_at = f.vec3("look_at", c.look_at);
         c.up = f.vec3("up", c.up);
         c.fov_degrees = float(f.number("fov", c.fov_degrees, 0.1, 179.0));
-        f.finish();
+        const std::string projection = f.string("projection", "perspective");
+        if (projection == "orthographic")
+            c.projection = Projection::orthographic;
+        else if (projection != "perspective")
+            f.fail("/camera/projection",
+                   "expected \"perspective\" or \"orthographic\", got " + quote(projection));
         const glm::vec3 forward = c.look_at - c.position;
         if (!(glm::length(forward) > 1e-6f)) f.fail("/camera/look_at", "must differ from position");
+        // By default an orthographic view frames what the perspective one shows at look_at.
+        const double framed = 2.0 * double(glm::length(forward)) *
+                              std::tan(0.5 * double(c.fov_degrees) * 3.14159265358979 / 180.0);
+        c.view_height = float(f.number("height", std::clamp(framed, 1e-9, limits::kMaxCoordinate), 1e-9,
+                                       limits::kMaxCoordinate));
+        f.finish();
         if (!(glm::length(glm::cross(glm::normalize(forward), c.up)) > 1e-4f))
             f.fail("/camera/up", "must not be parallel to the view direction (or zero)");
     }

@@ -27,7 +27,9 @@ struct ProbeSurface {
     bool curved = false;      ///< an analytic surface, whose normal never creases
     glm::vec3 position{0.0f}; ///< world space
     glm::vec3 ng{0.0f};       ///< unit geometric normal, facing the camera
-    glm::vec3 dir{0.0f};      ///< unit ray direction from the eye
+    glm::vec3 origin{0.0f};   ///< where the ray started: the eye, or a point of an
+                              ///< orthographic camera's plane
+    glm::vec3 dir{0.0f};      ///< unit ray direction
     float t = 0.0f;           ///< distance along the ray
 };
 
@@ -45,7 +47,7 @@ struct OutlineRule {
     float taper_near = 0.0f, taper_far = 0.0f, taper_scale = 1.0f;
 
     bool draws_any() const { return silhouette || boundary || crease || intersection; }
-    /// Line width in pixels at distance `depth` from the eye.
+    /// Line width in pixels at distance `depth` along the camera's ray.
     float width_at(float depth) const;
     /// The widest this line gets at any depth.
     float max_width() const;
@@ -61,13 +63,26 @@ struct LineOwner {
     float depth = 0.0f;            ///< where the owner was seen, for its width taper
 };
 
-/// Relative error with which the tangent plane of `a` predicts the depth along `b`'s ray
-/// (infinite when the plane does not face that ray).
-inline float plane_depth_error(const ProbeSurface& a, const ProbeSurface& b, glm::vec3 eye) {
+/// What depths are compared against: two surfaces are one where either's tangent plane
+/// predicts the other's depth to within `threshold` times scale(t) of the ray's distance t.
+/// That is t itself for a perspective camera, whose pixels widen with distance, and a fixed
+/// length for an orthographic one, whose pixels do not: its view's height.
+struct DepthTolerance {
+    float threshold = 0.02f;
+    float per_distance = 1.0f; ///< 1: perspective; 0: orthographic
+    float fixed = 0.0f;        ///< 0: perspective; the view's height: orthographic
+    /// t * 1 + 0 is t to the bit, so that a perspective camera's comparisons are the plain ones.
+    float scale(float t) const { return t * per_distance + fixed; }
+};
+
+/// Error, relative to tolerance.scale(), with which the tangent plane of `a` predicts the depth
+/// along `b`'s ray (infinite when the plane does not face that ray).
+inline float plane_depth_error(const ProbeSurface& a, const ProbeSurface& b,
+                               const DepthTolerance& tolerance) {
     const float facing = glm::dot(b.dir, a.ng);
     if (!(facing < -1e-6f)) return std::numeric_limits<float>::infinity();
-    const float predicted = glm::dot(a.position - eye, a.ng) / facing;
-    return std::abs(b.t - predicted) / b.t;
+    const float predicted = glm::dot(a.position - b.origin, a.ng) / facing;
+    return std::abs(b.t - predicted) / tolerance.scale(b.t);
 }
 
 /// Compares a probe with its sample's centre. Lines, in order of precedence:
@@ -79,8 +94,7 @@ inline float plane_depth_error(const ProbeSurface& a, const ProbeSurface& b, glm
 /// - crease: one object, facet normals further apart than its crease angle (meshes only).
 /// `rules` holds one rule per object.
 inline LineOwner line_owner(const ProbeSurface& centre, const ProbeSurface& probe,
-                            std::span<const OutlineRule> rules, glm::vec3 eye,
-                            float depth_threshold) {
+                            std::span<const OutlineRule> rules, const DepthTolerance& depth) {
     const auto owned_if = [](bool draws, const ProbeSurface& s) {
         return draws ? LineOwner{s.object, s.t} : LineOwner{};
     };
@@ -92,8 +106,8 @@ inline LineOwner line_owner(const ProbeSurface& centre, const ProbeSurface& prob
 
     // Continuous when either tangent plane predicts the other's depth: a crease or a contact
     // bends the surface but does not break it, while an edge in front of a distant wall does.
-    const bool continuous = plane_depth_error(centre, probe, eye) <= depth_threshold ||
-                            plane_depth_error(probe, centre, eye) <= depth_threshold;
+    const bool continuous = plane_depth_error(centre, probe, depth) <= depth.threshold ||
+                            plane_depth_error(probe, centre, depth) <= depth.threshold;
     if (!continuous) {
         const ProbeSurface& nearer = centre.t <= probe.t ? centre : probe;
         return owned_if(rules[nearer.object].silhouette, nearer);
@@ -115,6 +129,7 @@ struct OutlineLanes {
     const std::uint32_t* material;
     const float* position[3];
     const float* ng[3];
+    const float* origin[3];
     const float* dir[3];
     const float* t;
 };
@@ -124,22 +139,24 @@ struct OutlineLanes {
 /// `cos_crease` (plain's object's). line_owner() finds no line wherever this holds; where it
 /// does not, it may still find none. Branch-free, so that a loop over a packet vectorises.
 inline bool shares_surface(const ProbeSurface& plain, const OutlineLanes& lanes, int i,
-                           glm::vec3 eye, float depth_threshold, float cos_crease) {
+                           const DepthTolerance& depth, float cos_crease) {
     const float px = lanes.position[0][i], py = lanes.position[1][i], pz = lanes.position[2][i];
     const float nx = lanes.ng[0][i], ny = lanes.ng[1][i], nz = lanes.ng[2][i];
+    const float ox = lanes.origin[0][i], oy = lanes.origin[1][i], oz = lanes.origin[2][i];
     const float dx = lanes.dir[0][i], dy = lanes.dir[1][i], dz = lanes.dir[2][i];
     const float t = lanes.t[i];
     // plane_depth_error() both ways, each valid only where its plane faces the other's ray.
     const float facing = dx * plain.ng.x + dy * plain.ng.y + dz * plain.ng.z;
-    const glm::vec3 from_eye = plain.position - eye;
-    const float predicted = glm::dot(from_eye, plain.ng) / facing;
+    const glm::vec3 from_origin = plain.position - glm::vec3(ox, oy, oz);
+    const float predicted = glm::dot(from_origin, plain.ng) / facing;
     const float facing_back = plain.dir.x * nx + plain.dir.y * ny + plain.dir.z * nz;
+    const glm::vec3 o = plain.origin;
     const float predicted_back =
-        ((px - eye.x) * nx + (py - eye.y) * ny + (pz - eye.z) * nz) / facing_back;
-    const float error = std::abs(t - predicted) / t;
-    const float error_back = std::abs(plain.t - predicted_back) / plain.t;
-    const bool continuous = ((facing < -1e-6f) & (error <= depth_threshold)) |
-                            ((facing_back < -1e-6f) & (error_back <= depth_threshold));
+        ((px - o.x) * nx + (py - o.y) * ny + (pz - o.z) * nz) / facing_back;
+    const float error = std::abs(t - predicted) / depth.scale(t);
+    const float error_back = std::abs(plain.t - predicted_back) / depth.scale(plain.t);
+    const bool continuous = ((facing < -1e-6f) & (error <= depth.threshold)) |
+                            ((facing_back < -1e-6f) & (error_back <= depth.threshold));
     const bool smooth =
         plain.curved | (plain.ng.x * nx + plain.ng.y * ny + plain.ng.z * nz >= cos_crease);
     const bool same_object = lanes.object[i] == plain.object;

@@ -18,6 +18,9 @@ OutlineTracer::OutlineTracer(const Scene& scene, const PinholeCamera& camera, bo
     // scenes built in code.
     settings_.probes = std::clamp(settings_.probes, 3, 64);
     settings_.rings = std::clamp(settings_.rings, 1, 64 / settings_.probes);
+    depth_.threshold = settings_.depth_threshold;
+    if (scene.camera.projection == Projection::orthographic)
+        depth_.per_distance = 0.0f, depth_.fixed = scene.camera.view_height;
     float max_width = 0.0f;
     for (const Object& object : scene.objects) {
         rules_.push_back(make_outline_rule(scene.styles[object.style].outline, scene.image.height,
@@ -65,7 +68,6 @@ void OutlineTracer::start_ring(int ring, std::uint32_t lanes, ProbeRings& rings)
 
 void OutlineTracer::fill_packet(int ring, int k, std::uint32_t lanes, ProbeRings& rings) const {
     const float radius = radius_ * float(ring + 1) / float(settings_.rings);
-    const glm::vec3 eye = camera_.origin();
     const glm::vec2 step = probe_steps_[std::size_t(k)];
     for (; lanes; lanes &= lanes - 1) {
         const int lane = std::countr_zero(lanes);
@@ -77,7 +79,7 @@ void OutlineTracer::fill_packet(int ring, int k, std::uint32_t lanes, ProbeRings
         const std::size_t probe = std::size_t(lane * count_ + ring * settings_.probes + k);
         rings.offsets[probe] = offset;
         const glm::vec2 at = rings.pixel_centre[i] + offset;
-        aim(rings.packet, lane, eye, camera_.direction(at.x, at.y));
+        aim(rings.packet, lane, camera_.origin(at.x, at.y), camera_.direction(at.x, at.y));
     }
 }
 
@@ -92,13 +94,14 @@ int last_point(int x, float radius) {
     return int(std::ceil((float(x) + 0.5f + radius) / OutlineTracer::kScreenSpacing));
 }
 
-/// plane_depth_error(a, b, eye) <= threshold, without its two divisions, on whose latency the
-/// screen's loop would wait for every pair of neighbours.
-bool predicts_depth(const ProbeSurface& a, const ProbeSurface& b, glm::vec3 eye, float threshold) {
+/// plane_depth_error(a, b, depth) <= depth.threshold, without its two divisions, on whose
+/// latency the screen's loop would wait for every pair of neighbours.
+bool predicts_depth(const ProbeSurface& a, const ProbeSurface& b, const DepthTolerance& depth) {
     const float facing = glm::dot(b.dir, a.ng);
-    const float along = glm::dot(a.position - eye, a.ng);
-    // |b.t - along / facing| / b.t <= threshold, both sides times b.t |facing| (facing < 0).
-    return (facing < -1e-6f) & (std::abs(b.t * facing - along) <= -threshold * b.t * facing);
+    const float along = glm::dot(a.position - b.origin, a.ng);
+    // |b.t - along / facing| / scale <= threshold, both sides times scale |facing| (facing < 0).
+    return (facing < -1e-6f) &
+           (std::abs(b.t * facing - along) <= -depth.threshold * depth.scale(b.t) * facing);
 }
 
 /// Whether any of bits `from` to `to` (inclusive) of a row of 64-bit words is set.
@@ -153,7 +156,6 @@ std::uint32_t OutlineTracer::near_lanes(ProbeRings& rings) const {
 }
 
 LaneMask OutlineTracer::fill_screen_packet(int first, ProbeRings& rings) const {
-    const glm::vec3 eye = camera_.origin();
     const int width = rings.screen_width, points = width * rings.screen_height;
     LaneMask mask{};
     // Lane 0's lattice point, then each next lane's one step on, wrapping at the row's end, with
@@ -168,7 +170,8 @@ LaneMask OutlineTracer::fill_screen_packet(int first, ProbeRings& rings) const {
         if (first + lane + 1 < points && ++i == width) i = 0, ++j;
     }
     for (int lane = 0; lane < kPacketSize; ++lane)
-        aim(rings.packet, lane, eye, camera_.direction(x[lane], y[lane]));
+        aim(rings.packet, lane, camera_.origin(x[lane], y[lane]),
+            camera_.direction(x[lane], y[lane]));
     return mask;
 }
 
@@ -181,14 +184,13 @@ void OutlineTracer::store_screen(int first, const LaneMask& mask, ProbeRings& ri
 }
 
 void OutlineTracer::mark_apart(ProbeRings& rings) const {
-    const glm::vec3 eye = camera_.origin();
-    const float threshold = 0.5f * settings_.depth_threshold;
+    DepthTolerance half = depth_;
+    half.threshold *= 0.5f;
     // Whether two screen rays might see a line between them, whoever would draw it.
     const auto apart = [&](const ProbeSurface& a, const ProbeSurface& b) {
         if (a.object != b.object || a.material != b.material) return true;
         if (a.object == kNoHit) return false;
-        if (!(predicts_depth(a, b, eye, threshold) || predicts_depth(b, a, eye, threshold)))
-            return true;
+        if (!(predicts_depth(a, b, half) || predicts_depth(b, a, half))) return true;
         return !a.curved && glm::dot(a.ng, b.ng) < rules_[a.object].screen_cos_crease;
     };
     const int width = rings.screen_width;
@@ -225,6 +227,7 @@ void OutlineTracer::store_hits(int ring, int k, std::uint32_t lanes, ProbeRings&
 
 void OutlineTracer::surface(const RayHitPacket& rays, int lane, ProbeSurface& s) const {
     const RayPacket& r = rays.ray;
+    s.origin = glm::vec3(r.org_x[lane], r.org_y[lane], r.org_z[lane]);
     s.dir = glm::vec3(r.dir_x[lane], r.dir_y[lane], r.dir_z[lane]);
     s.object = rays.geom_id[lane];
     if (s.object == kNoHit) {
@@ -232,7 +235,7 @@ void OutlineTracer::surface(const RayHitPacket& rays, int lane, ProbeSurface& s)
         return;
     }
     s.t = r.tfar[lane];
-    s.position = camera_.origin() + s.t * s.dir;
+    s.position = s.origin + s.t * s.dir;
     const Object& object = scene_.objects[s.object];
     s.material = material_index(object, rays.prim_id[lane]);
     s.curved = object.kind == ShapeKind::sphere;
@@ -245,11 +248,9 @@ std::uint32_t OutlineTracer::off_plain(const ProbeRings& rings, const OutlineLan
                                        std::uint32_t candidates) const {
     const ProbeSurface& plain = rings.plain;
     const float cos_crease = plain.object == kNoHit ? 1.0f : rules_[plain.object].cos_crease;
-    const glm::vec3 eye = camera_.origin();
     std::int32_t shares[kPacketSize];
     for (int i = 0; i < kPacketSize; ++i)
-        shares[i] =
-            shares_surface(plain, lanes, i, eye, settings_.depth_threshold, cos_crease) ? -1 : 0;
+        shares[i] = shares_surface(plain, lanes, i, depth_, cos_crease) ? -1 : 0;
     std::uint32_t off = 0;
     for (int i = 0; i < kPacketSize; ++i) off |= std::uint32_t(shares[i] == 0) << i;
     return off & candidates;
@@ -262,8 +263,7 @@ bool OutlineTracer::needs_rings(const ProbeRings& rings, int lane,
     const ProbeSurface& plain =
         rings.plain_block ? rings.plain
                           : rings.screen[std::size_t(rings.plain_point[std::size_t(lane)])];
-    return line_owner(plain, centre, rules_, camera_.origin(), settings_.depth_threshold).object !=
-           kNoHit;
+    return line_owner(plain, centre, rules_, depth_).object != kNoHit;
 }
 
 namespace {
@@ -278,7 +278,6 @@ glm::vec2 arc_middle(glm::vec2 a, glm::vec2 b, float radius) {
 
 std::uint32_t OutlineTracer::start_edges(ProbeRings& rings, std::uint32_t lanes,
                                          const ProbeSurface* centres, glm::vec2 offset) const {
-    const glm::vec3 eye = camera_.origin();
     std::uint32_t searching = 0;
     for (; lanes; lanes &= lanes - 1) {
         const int lane = std::countr_zero(lanes);
@@ -288,8 +287,8 @@ std::uint32_t OutlineTracer::start_edges(ProbeRings& rings, std::uint32_t lanes,
         LineOwner owner;
         std::uint64_t differing = 0;
         for (int i = 0; i < count_; ++i) {
-            const LineOwner found = line_owner(centres[lane], rings.hits[first + std::size_t(i)],
-                                               rules_, eye, settings_.depth_threshold);
+            const LineOwner found =
+                line_owner(centres[lane], rings.hits[first + std::size_t(i)], rules_, depth_);
             if (found.object == kNoHit) continue;
             differing |= std::uint64_t(1) << i;
             // Where lines of several objects meet, the nearest object's line wins.
@@ -414,14 +413,13 @@ std::uint32_t OutlineTracer::plan_round(ProbeRings& rings, std::uint32_t searchi
 }
 
 LaneMask OutlineTracer::fill_edge_packet(int first, ProbeRings& rings) const {
-    const glm::vec3 eye = camera_.origin();
     LaneMask mask{};
     for (int slot = 0; slot < kPacketSize && first + slot < rings.asks; ++slot) {
         const auto ask = std::size_t(first + slot);
         const int lane = rings.ask_lane[ask];
         const glm::vec2 at = rings.pixel_centre[std::size_t(lane)] +
                              rings.edges[std::size_t(lane)].at[rings.ask_index[ask]];
-        aim(rings.packet, slot, eye, camera_.direction(at.x, at.y));
+        aim(rings.packet, slot, camera_.origin(at.x, at.y), camera_.direction(at.x, at.y));
         mask.lane[slot] = -1;
     }
     return mask;
@@ -429,7 +427,6 @@ LaneMask OutlineTracer::fill_edge_packet(int first, ProbeRings& rings) const {
 
 void OutlineTracer::store_edge_hits(int first, const ProbeSurface* centres,
                                     ProbeRings& rings) const {
-    const glm::vec3 eye = camera_.origin();
     for (int slot = 0; slot < kPacketSize && first + slot < rings.asks; ++slot) {
         const auto ask = std::size_t(first + slot);
         const int lane = rings.ask_lane[ask];
@@ -437,8 +434,7 @@ void OutlineTracer::store_edge_hits(int first, const ProbeSurface* centres,
         surface(rings.packet, slot, probe);
         ++rings.rays;
         rings.edges[std::size_t(lane)].differs[rings.ask_index[ask]] =
-            line_owner(centres[lane], probe, rules_, eye, settings_.depth_threshold).object !=
-            kNoHit;
+            line_owner(centres[lane], probe, rules_, depth_).object != kNoHit;
     }
 }
 

@@ -232,6 +232,7 @@ class OutlineTracer {
     const Scene& scene_;
     const PinholeCamera& camera_;
     OutlineSettings settings_;
+    DepthTolerance depth_;           ///< settings_.depth_threshold, and what it is relative to
     std::vector<OutlineRule> rules_; ///< one per object
     float footprint_ = 1.0f;         ///< a sample's stratum width, pixels
     float radius_ = 0.0f;            ///< the outermost ring, pixels

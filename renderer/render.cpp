@@ -180,7 +180,8 @@ struct alignas(64) ShadingLanes {
 
 /// One worker's packets and per-lane state for a 4x4 block; reused across the blocks of a tile.
 struct Scratch {
-    /// `eye`: where every camera ray starts.
+    /// `eye`: where every camera ray of a perspective camera starts (an orthographic camera's
+    /// are set ray by ray).
     Scratch(std::size_t lights, glm::vec3 eye) : light(lights) {
         reset_lanes(rays);
         reset_lanes(shadow);
@@ -425,6 +426,7 @@ class FrameRenderer {
                                      scratch.material_id,
                                      {h.position[0], h.position[1], h.position[2]},
                                      {h.ng[0], h.ng[1], h.ng[2]},
+                                     {r.org_x, r.org_y, r.org_z},
                                      {r.dir_x, r.dir_y, r.dir_z},
                                      r.tfar};
             candidates = outlines_.off_plain(rings, lanes, without);
@@ -447,16 +449,21 @@ class FrameRenderer {
         const glm::ivec2 strata = strata_;
         const std::uint32_t seed = settings.seed;
         const bool jitter = settings.jitter;
+        const bool orthographic = camera_.orthographic();
         for (int lane = 0; lane < kPacketSize; ++lane) {
             const int x = bx + lane % kBlockSize, y = by + lane / kBlockSize;
             const PixelSample sample = sample_offset(strata, s, x, y, seed, jitter);
-            const glm::vec3 d =
-                camera_.direction(float(x) + sample.offset.x, float(y) + sample.offset.y);
+            const float at_x = float(x) + sample.offset.x, at_y = float(y) + sample.offset.y;
+            const glm::vec3 d = camera_.direction(at_x, at_y);
             // The footprint box is centred on the stratum, not on the jittered sample, so
             // that the boxes of a pixel tile it exactly.
             scratch.jitter_x[lane] = sample.jitter.x;
             scratch.jitter_y[lane] = sample.jitter.y;
-            aim_from_origin(scratch.rays, lane, d);
+            // A perspective camera's rays keep the eye Scratch gave them.
+            if (orthographic)
+                aim(scratch.rays, lane, camera_.origin(at_x, at_y), d);
+            else
+                aim_from_origin(scratch.rays, lane, d);
         }
         scratch.centre = stratum_centre(strata, s);
     }
@@ -483,6 +490,7 @@ class FrameRenderer {
         s.position = glm::vec3(h.position[0][lane], h.position[1][lane], h.position[2][lane]);
         s.ng = glm::vec3(h.ng[0][lane], h.ng[1][lane], h.ng[2][lane]);
         const RayPacket& r = scratch.rays.ray;
+        s.origin = glm::vec3(r.org_x[lane], r.org_y[lane], r.org_z[lane]);
         s.dir = glm::vec3(r.dir_x[lane], r.dir_y[lane], r.dir_z[lane]);
         s.t = r.tfar[lane];
         return s;
@@ -881,18 +889,26 @@ class FrameRenderer {
         //    wide, carried to the tangent plane (Igehy 1999), straight into the hatch's lanes.
         hatch::SampleLanes& in = out.hatch;
         const float strata_x = float(strata_.x), strata_y = float(strata_.y);
+        // An orthographic camera's rays move rather than turn from pixel to pixel; a
+        // perspective camera's origin steps are zero, and adding them changes no bit.
+        // Tricky: as plain arrays, since a loop that indexes a glm vector does not vectorise.
+        const glm::vec3 step_x = camera_.origin_step_x(), step_y = camera_.origin_step_y();
+        const float ox[3] = {step_x.x / strata_x, step_x.y / strata_x, step_x.z / strata_x};
+        const float oy[3] = {step_y.x / strata_y, step_y.y / strata_y, step_y.z / strata_y};
+        const float origin_pixel = glm::length(step_x);
         for (int i = 0; i < kPacketSize; ++i) {
             const float dx = r.dir_x[i], dy = r.dir_y[i], dz = r.dir_z[i], t = r.tfar[i];
             glm::vec3 ddx, ddy;
             camera_.direction_differentials({dx, dy, dz}, ddx, ddy);
-            out.pixel[i] = t * std::sqrt(ddx[0] * ddx[0] + ddx[1] * ddx[1] + ddx[2] * ddx[2]);
+            out.pixel[i] =
+                t * std::sqrt(ddx[0] * ddx[0] + ddx[1] * ddx[1] + ddx[2] * ddx[2]) + origin_pixel;
             const float nx = h.ng[0][i], ny = h.ng[1][i], nz = h.ng[2][i];
             const float cos_incidence = std::min(dx * nx + dy * ny + dz * nz, -1e-4f);
             const float d[3] = {dx, dy, dz};
             float px[3], py[3];
             for (int c = 0; c < 3; ++c) {
-                px[c] = t * (ddx[c] / strata_x);
-                py[c] = t * (ddy[c] / strata_y);
+                px[c] = t * (ddx[c] / strata_x) + ox[c];
+                py[c] = t * (ddy[c] / strata_y) + oy[c];
             }
             const float kx = (px[0] * nx + px[1] * ny + px[2] * nz) / cos_incidence;
             const float ky = (py[0] * nx + py[1] * ny + py[2] * nz) / cos_incidence;

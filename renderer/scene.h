@@ -15,12 +15,18 @@
 
 namespace inkgrid {
 
-/// A pinhole camera. Image right is forward x up; `fov_degrees` is the vertical field of view.
+enum class Projection { perspective, orthographic };
+
+/// A pinhole camera, or an orthographic one. Image right is forward x up.
 struct Camera {
     glm::vec3 position{0.0f, 1.0f, 4.0f};
     glm::vec3 look_at{0.0f, 0.5f, 0.0f};
     glm::vec3 up{0.0f, 1.0f, 0.0f};
-    float fov_degrees = 45.0f;
+    float fov_degrees = 45.0f; ///< perspective: the vertical field of view
+    Projection projection = Projection::perspective;
+    /// Orthographic: the height of the view, world units. Its rays leave the plane through
+    /// `position` square to the view, in parallel, so what lies behind that plane is not seen.
+    float view_height = 2.0f;
 };
 
 /// Output resolution and sampling.
@@ -103,8 +109,8 @@ struct OutlineSettings {
     int probes = 8; ///< probe rays per ring
     int rings = 1;  ///< rings of probes, evenly spaced out to the widest line's radius
     int refine = 6; /// bisection steps that place an edge between two probes more exactly
-    /// Two surfaces are one continuous surface when each one's tangent plane predicts the other's
-    /// depth to within this fraction.
+    /// Two surfaces are one continuous surface when either one's tangent plane predicts the
+    /// other's depth to within this fraction of its distance (orthographic: of the view's height).
     float depth_threshold = 0.02f;
     int reference_height = 0; ///< image height at which relative widths are pixels; 0: any
 };

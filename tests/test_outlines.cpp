@@ -574,24 +574,31 @@ TEST_CASE("a sample the packet test lets through is one line_owner finds no line
         r.cos_crease = std::cos(glm::radians(30.0f));
     }
     const glm::vec3 eye(0.0f);
-    const float threshold = 0.02f;
+    DepthTolerance threshold; // 0.02 of the distance (orthographic: of 3 units)
     std::uint32_t state = 5;
     const auto uniform = [&](float lo, float hi) {
         state = state * 1664525u + 1013904223u;
         return lo + (hi - lo) * float(state >> 8) * 0x1p-24f;
     };
+    // Rays from one eye, or (half the rounds) an orthographic camera's, parallel to +z from
+    // the plane z = 0.
+    bool orthographic = false;
     const auto surface = [&](std::uint32_t object, glm::vec3 point, glm::vec3 normal) {
         ProbeSurface s;
         s.object = object;
         s.curved = object == 0;
-        s.dir = glm::normalize(point - eye);
-        s.t = glm::length(point - eye);
+        s.origin = orthographic ? glm::vec3(point.x, point.y, 0.0f) : eye;
+        s.dir = orthographic ? glm::vec3(0.0f, 0.0f, 1.0f) : glm::normalize(point - eye);
+        s.t = glm::length(point - s.origin);
         s.position = point;
         s.ng = glm::dot(normal, s.dir) > 0.0f ? -normal : normal;
         return s;
     };
     int accepted = 0, compared = 0;
-    for (int round = 0; round < 4000; ++round) {
+    for (int round = 0; round < 8000; ++round) {
+        orthographic = round / 2 % 2 == 1;
+        threshold.per_distance = orthographic ? 0.0f : 1.0f;
+        threshold.fixed = orthographic ? 3.0f : 0.0f;
         // A plain surface, and a sample near it: same or other object and material, on the same
         // plane or off it, tilted a little or a lot, now and then the background.
         const glm::vec3 normal = glm::normalize(glm::vec3(uniform(-1, 1), uniform(-1, 1), 1.0f));
@@ -613,13 +620,14 @@ TEST_CASE("a sample the packet test lets through is one line_owner finds no line
                                  &lane.material,
                                  {&lane.position.x, &lane.position.y, &lane.position.z},
                                  {&lane.ng.x, &lane.ng.y, &lane.ng.z},
+                                 {&lane.origin.x, &lane.origin.y, &lane.origin.z},
                                  {&lane.dir.x, &lane.dir.y, &lane.dir.z},
                                  &lane.t};
         const float cos_crease = plain.object == kNoHit ? 1.0f : rules[plain.object].cos_crease;
-        const bool shares = shares_surface(plain, lanes, 0, eye, threshold, cos_crease);
+        const bool shares = shares_surface(plain, lanes, 0, threshold, cos_crease);
         INFO("round " << round);
         if (shares) {
-            CHECK(line_owner(plain, lane, rules, eye, threshold).object == kNoHit);
+            CHECK(line_owner(plain, lane, rules, threshold).object == kNoHit);
             ++accepted;
         }
         ++compared;
