@@ -84,6 +84,7 @@ struct RenderArgs {
     std::string smooth_angle; ///< degrees, empty: ModelView's default
     std::string format;       ///< of the image on standard output (-o -); empty: png
     bool no_floor = false;
+    bool orthographic = false;
     std::string texture_memory; ///< empty: limits::kDefaultTextureBudgetMB
 };
 
@@ -203,21 +204,24 @@ void check_outputs(const RenderArgs& args, const std::vector<AovOutput>& aovs) {
                            aovs);
 }
 
-/// The command line's --up, --view, --no-floor and --smooth-angle, which only a model file takes.
+/// The command line's --up, --view, --no-floor, --orthographic and --smooth-angle, which only a
+/// model file takes.
 ModelView model_view(const RenderArgs& args, bool model) {
     if (!model && !args.smooth_angle.empty())
         throw InputError("--smooth-angle", "",
                          "applies to a model file (.obj) only: in a scene, give the mesh a "
                          "\"smooth_angle\"");
-    if (!model && !(args.up.empty() && args.view.empty() && !args.no_floor))
+    if (!model && !(args.up.empty() && args.view.empty() && !args.no_floor && !args.orthographic))
         throw InputError(!args.up.empty()     ? "--up"
                          : !args.view.empty() ? "--view"
-                                              : "--no-floor",
+                         : args.no_floor      ? "--no-floor"
+                                              : "--orthographic",
                          "",
                          "applies to a model file (.obj) only: a scene places its own camera and "
                          "objects");
     ModelView view;
     view.floor = !args.no_floor;
+    view.orthographic = args.orthographic;
     if (!args.up.empty()) {
         view.up = args.up;
         if (const auto problem = model_view_problem(view))
@@ -543,6 +547,8 @@ int main(int argc, char** argv) {
                           "option out"));
     render_cmd->add_flag("--no-floor", args.no_floor,
                          "Draw a model alone on the background, without the floor under it");
+    render_cmd->add_flag("--orthographic", args.orthographic,
+                         "See a model with parallel rays, as in a technical drawing");
     render_cmd
         ->add_option(
             "--smooth-angle", args.smooth_angle,

@@ -127,6 +127,29 @@ void frame_model(Scene& scene, const ModelView& view) {
     camera.look_at = glm::vec3(centre);
     camera.position = glm::vec3(centre + towards_camera * distance);
     camera.up = glm::vec3(0.0f, 1.0f, 0.0f);
+    camera.projection = view.orthographic ? Projection::orthographic : Projection::perspective;
+    if (!view.orthographic) return;
+    // The same margins, in a view whose size does not change with distance: every corner
+    // within kFill of the frame's half height and half width.
+    double half_height = 0.0;
+    double front = 0.0;
+    for (int i = 0; i < 8; ++i) {
+        const glm::dvec3 corner(i & 1 ? box.high.x : box.low.x, i & 2 ? box.high.y : box.low.y,
+                                i & 4 ? box.high.z : box.low.z);
+        const glm::dvec3 q = corner - centre;
+        front = std::max(front, glm::dot(q, towards_camera));
+        half_height =
+            std::max({half_height, std::abs(glm::dot(q, up)) / kFill,
+                      std::abs(glm::dot(q, right)) / kFill * tan_half_height / tan_half_width});
+    }
+    camera.view_height = float(2.0 * half_height);
+    // The rays leave a plane in front of the model, and high enough that the frame's lower
+    // edge is above the floor (y = 0), which would otherwise cut it off below the horizon.
+    double back = front + 1.0;
+    if (view.floor && std::sin(elevation) > 1e-3)
+        back = std::max(back,
+                        (half_height * std::cos(elevation) - centre.y) / std::sin(elevation) + 1.0);
+    camera.position = glm::vec3(centre + towards_camera * back);
 }
 
 bool is_model_file(const std::filesystem::path& path) {

@@ -19,12 +19,14 @@ struct ModelView {
     /// up model) to the viewer's right (towards +x), and this many above it.
     double azimuth_degrees = 30.0, elevation_degrees = 20.0;
     /// Whether the model stands on a floor, which catches its shadow. Without one the model is
-    /// drawn on the scene's background alone (with --transparent: a cut-out), and may be seen
-    /// from below.
+    /// drawn on the scene's background alone (with --transparent: on a transparent one), and may be
+    /// seen from below.
     bool floor = true;
     /// Where the file gives no normals: facets meeting at more than this many degrees are shaded
     /// as a crease, gentler edges smooth (the mesh's `smooth_angle`, 0 to 180).
     double smooth_angle_degrees = kDefaultSmoothAngle;
+    /// Seen with parallel rays (an orthographic camera), as in a technical drawing.
+    bool orthographic = false;
 };
 
 /// What is wrong with a view (an unknown axis, an elevation outside -89 to 89 degrees or below 0

@@ -1,5 +1,6 @@
 // The camera's rays: a perspective camera's from one eye, an orthographic camera's in parallel
 // from a plane, and the views each makes.
+#include "io/model_scene.h"
 #include "renderer/camera.h"
 
 #include "render_helpers.h"
@@ -102,6 +103,69 @@ TEST_CASE("an orthographic view keeps an object's size at any distance, a perspe
     const int far_area =
         covered(*render_with(ball_from(6.0f, perspective), {Aov::object}).aov(Aov::object));
     CHECK(near_area > 3 * far_area);
+}
+
+TEST_CASE("a scene's camera: projection and the orthographic view's height", "[camera][scene]") {
+    const auto camera = [](const std::string& keys) {
+        return scene_from_json(R"({ "camera": { "position": [0, 0, 10], "look_at": [0, 0, 0], )" +
+                               keys + R"( }, "objects": [] })")
+            .camera;
+    };
+    CHECK(camera(R"("fov": 40)").projection == Projection::perspective);
+    const Camera framed = camera(R"("fov": 40, "projection": "orthographic")");
+    CHECK(framed.projection == Projection::orthographic);
+    // What the perspective camera frames at look_at, 10 units away.
+    CHECK(framed.view_height == Approx(2.0 * 10.0 * std::tan(20.0 * 3.14159265358979 / 180.0)));
+    CHECK(camera(R"("projection": "orthographic", "height": 3.5)").view_height == 3.5f);
+    const auto error = [&](const std::string& keys) {
+        try {
+            camera(keys);
+        } catch (const std::exception& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    CHECK_THAT(error(R"("projection": "fisheye")"),
+               Catch::Contains("/camera/projection: expected \"perspective\" or "
+                               "\"orthographic\", got \"fisheye\""));
+    CHECK_THAT(error(R"("projection": "orthographic", "height": 0)"),
+               Catch::Contains("/camera/height: expected a number from 1e-09 to 1e+15, got 0"));
+}
+
+TEST_CASE("a model seen orthographically is framed whole, and in front of its camera",
+          "[camera][model]") {
+    for (const bool floor : {true, false})
+        for (const auto& [azimuth, elevation] :
+             {std::pair{30.0, 20.0}, {45.0, 35.264}, {-120.0, 5.0}}) {
+            INFO("view " << azimuth << "," << elevation << (floor ? "" : " without the floor"));
+            ModelView view;
+            view.orthographic = true;
+            view.floor = floor;
+            view.azimuth_degrees = azimuth, view.elevation_degrees = elevation;
+            const Scene scene =
+                load_model_scene(std::string(INKGRID_SOURCE_DIR) + "/assets/models/bunny.obj", {},
+                                 view)
+                    .scene;
+            const Camera& c = scene.camera;
+            REQUIRE(c.projection == Projection::orthographic);
+            const glm::vec3 forward = glm::normalize(c.look_at - c.position);
+            const glm::vec3 right = glm::normalize(glm::cross(forward, c.up));
+            const glm::vec3 up = glm::cross(right, forward);
+            const float half_h = 0.5f * c.view_height;
+            const float half_w = half_h * float(scene.image.width) / float(scene.image.height);
+            float widest = 0.0f, tallest = 0.0f;
+            for (const glm::vec3& p : scene.objects.front().mesh.positions) {
+                const glm::vec3 q = p - c.position;
+                CHECK(glm::dot(q, forward) > 0.0f); // in front of the rays' plane
+                widest = std::max(widest, std::abs(glm::dot(q, right)) / half_w);
+                tallest = std::max(tallest, std::abs(glm::dot(q, up)) / half_h);
+            }
+            CHECK(widest <= 1.0f);
+            CHECK(tallest <= 1.0f);
+            CHECK(std::max(widest, tallest) > 0.5f); // and not lost in the middle
+            // The frame's lower edge is above the floor, which would cut it off.
+            if (floor) CHECK((c.position - half_h * up).y > 0.0f);
+        }
 }
 
 TEST_CASE("an orthographic view draws its outlines and hatching as a perspective one does",

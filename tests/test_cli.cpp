@@ -184,6 +184,7 @@ TEST_CASE("bad input: exit status 2, one line naming the file and the problem, n
          "nan.obj: line 3: vertex coordinate \"nan\" is not finite"},
         {"", "render --view 30,20", "--view: applies to a model file (.obj) only"},
         {"", "render --no-floor", "--no-floor: applies to a model file (.obj) only"},
+        {"", "render --orthographic", "--orthographic: applies to a model file (.obj) only"},
         {"", "render " + obj_bad.string() + " --view 30,-10",
          "--view: 30,-10: a negative elevation puts the camera under the floor"},
         {"", "render " + obj_bad.string() + " --view 30",

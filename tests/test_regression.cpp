@@ -167,3 +167,6 @@ TEST_CASE("regression: outlines", "[regression]") {
 TEST_CASE("regression: cutouts", "[regression]") {
     check_scene("cutouts");
 }
+TEST_CASE("regression: isometric", "[regression]") {
+    check_scene("isometric");
+}

@@ -154,6 +154,13 @@ section "Cut-outs" cutouts.png \
 Camera rays, shadow rays and outline probes all pass the holes, so the leaves and the bars are
 outlined along their own edges, and their shadows have the leaves' and the lattice's shapes." \
   "$(render cutouts)"
+section "Isometric" isometric.png \
+  "Three stepped blue blocks, an orange block, a red ball and a two-tone box on a square plate, seen isometrically with parallel edges" \
+  "An orthographic camera (\`"projection": "orthographic"\`, see [the camera](scene-format.md#camera))
+looking down the diagonal, as in a technical drawing's isometric view: parallel edges stay
+parallel, and the plate's far corner is drawn as large as its near one. The hatching, the
+shadows and the outlines are found as with a perspective camera." \
+  "$(render isometric)"
 section "The bunny in coloured light" bunny.png \
   "The Stanford bunny cross-hatched, with orange lines on its left and blue lines on its right" \
   "The Stanford bunny (\`../models/bunny.obj\`, scaled to about one unit) cross-hatched, under an
