@@ -59,9 +59,9 @@ std::optional<std::string> far_hatching_warning(const Scene& scene) {
         // look the same as whole ones, so the far end of a huge floor is no reason to warn.
         const float resolved = gap / pixel_angle;
         const float far =
-            orthographic ? (gap > pixel ? reach(object) : 0.0f)
-                         : std::min(reach(object),
-                                    largest_coordinate(scene.camera.position) + resolved);
+            orthographic
+                ? (gap > pixel ? reach(object) : 0.0f)
+                : std::min(reach(object), largest_coordinate(scene.camera.position) + resolved);
         const float step = float_step(far);
         if (!(step > gap / 8.0f)) continue;
         if (first) {
