@@ -97,8 +97,8 @@ class SceneReader {
         // By default an orthographic view frames what the perspective one shows at look_at.
         const double framed = 2.0 * double(glm::length(forward)) *
                               std::tan(0.5 * double(c.fov_degrees) * 3.14159265358979 / 180.0);
-        c.view_height = float(f.number("height", std::clamp(framed, 1e-9, limits::kMaxCoordinate), 1e-9,
-                                       limits::kMaxCoordinate));
+        c.view_height = float(f.number("height", std::clamp(framed, 1e-9, limits::kMaxCoordinate),
+                                       1e-9, limits::kMaxCoordinate));
         f.finish();
         if (!(glm::length(glm::cross(glm::normalize(forward), c.up)) > 1e-4f))
             f.fail("/camera/up", "must not be parallel to the view direction (or zero)");
