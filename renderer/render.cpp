@@ -449,21 +449,28 @@ class FrameRenderer {
         const glm::ivec2 strata = strata_;
         const std::uint32_t seed = settings.seed;
         const bool jitter = settings.jitter;
-        const bool orthographic = camera_.orthographic();
+        float at_x[kPacketSize], at_y[kPacketSize];
         for (int lane = 0; lane < kPacketSize; ++lane) {
             const int x = bx + lane % kBlockSize, y = by + lane / kBlockSize;
             const PixelSample sample = sample_offset(strata, s, x, y, seed, jitter);
-            const float at_x = float(x) + sample.offset.x, at_y = float(y) + sample.offset.y;
-            const glm::vec3 d = camera_.direction(at_x, at_y);
+            at_x[lane] = float(x) + sample.offset.x, at_y[lane] = float(y) + sample.offset.y;
+            const glm::vec3 d = camera_.direction(at_x[lane], at_y[lane]);
             // The footprint box is centred on the stratum, not on the jittered sample, so
             // that the boxes of a pixel tile it exactly.
             scratch.jitter_x[lane] = sample.jitter.x;
             scratch.jitter_y[lane] = sample.jitter.y;
-            // A perspective camera's rays keep the eye Scratch gave them.
-            if (orthographic)
-                aim(scratch.rays, lane, camera_.origin(at_x, at_y), d);
-            else
-                aim_from_origin(scratch.rays, lane, d);
+            aim_from_origin(scratch.rays, lane, d);
+        }
+        // A perspective camera's rays keep the eye Scratch gave them; an orthographic camera's
+        // start from points of its plane. Tricky: in a loop of its own, since a choice between
+        // the two in the loop above slowed the bunny's frame at 1 spp by a third (its ratio read
+        // 0.43 to 0.47 against 0.52 to 0.62 before, three runs alternating).
+        if (camera_.orthographic()) {
+            RayPacket& r = scratch.rays.ray;
+            for (int lane = 0; lane < kPacketSize; ++lane) {
+                const glm::vec3 o = camera_.origin(at_x[lane], at_y[lane]);
+                r.org_x[lane] = o.x, r.org_y[lane] = o.y, r.org_z[lane] = o.z;
+            }
         }
         scratch.centre = stratum_centre(strata, s);
     }
