@@ -7,7 +7,7 @@
 
 namespace inkgrid {
 
-PinholeCamera::PinholeCamera(const Camera& camera, int width, int height) {
+CameraRays::CameraRays(const Camera& camera, int width, int height) {
     const glm::vec3 forward = glm::normalize(camera.look_at - camera.position);
     const glm::vec3 right = glm::normalize(glm::cross(forward, camera.up));
     const glm::vec3 up = glm::cross(right, forward);

@@ -15,9 +15,9 @@ namespace inkgrid {
 /// points on the plane through its position. Both are one formula: the origin and the
 /// direction each change linearly across the image, with the steps of the one that does not
 /// change zero, so that neither costs a branch per ray.
-class PinholeCamera {
+class CameraRays {
   public:
-    PinholeCamera(const Camera& camera, int width, int height);
+    CameraRays(const Camera& camera, int width, int height);
 
     bool orthographic() const { return orthographic_; }
     /// Where every ray of a perspective camera starts; an orthographic one's ray through the

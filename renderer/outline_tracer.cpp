@@ -12,7 +12,7 @@
 
 namespace inkgrid {
 
-OutlineTracer::OutlineTracer(const Scene& scene, const PinholeCamera& camera, bool screen)
+OutlineTracer::OutlineTracer(const Scene& scene, const CameraRays& camera, bool screen)
     : scene_(scene), camera_(camera), settings_(scene.outline), screen_(screen) {
     // The loader keeps probes x rings within the 64 bits of a sample's mask; so does this, for
     // scenes built in code.

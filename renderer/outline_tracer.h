@@ -95,7 +95,7 @@ class OutlineTracer {
   public:
     /// Rules for every object of `scene`, for its image settings. Without `screen`, every block
     /// traces its rings (RenderOptions::outline_screen).
-    OutlineTracer(const Scene& scene, const PinholeCamera& camera, bool screen = true);
+    OutlineTracer(const Scene& scene, const CameraRays& camera, bool screen = true);
 
     /// False when no object draws any line: then nothing here needs to run.
     bool active() const { return active_; }
@@ -230,7 +230,7 @@ class OutlineTracer {
     void store_edge_hits(int first, const ProbeSurface* centres, ProbeRings& rings) const;
 
     const Scene& scene_;
-    const PinholeCamera& camera_;
+    const CameraRays& camera_;
     OutlineSettings settings_;
     DepthTolerance depth_;           ///< settings_.depth_threshold, and what it is relative to
     std::vector<OutlineRule> rules_; ///< one per object

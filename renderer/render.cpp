@@ -1122,7 +1122,7 @@ class FrameRenderer {
     const EmbreeScene& embree_;
     const TextureSampler& textures_;
     const RenderOptions& options_;
-    PinholeCamera camera_;
+    CameraRays camera_;
     int tile_; ///< pixels, a multiple of kBlockSize
     glm::ivec2 strata_;
     float sample_weight_; ///< 1 / spp: a pixel is the mean of its samples

@@ -51,7 +51,7 @@ int covered(const Image& objects) {
 } // namespace
 
 TEST_CASE("a perspective camera's rays all leave its eye, to the bit", "[camera]") {
-    const PinholeCamera camera(looking_down_z(Projection::perspective), 64, 48);
+    const CameraRays camera(looking_down_z(Projection::perspective), 64, 48);
     CHECK_FALSE(camera.orthographic());
     for (const glm::vec2 at : {glm::vec2(0, 0), glm::vec2(31.7f, 12.2f), glm::vec2(64, 48)}) {
         CHECK(camera.origin(at.x, at.y) == camera.origin());
@@ -64,7 +64,7 @@ TEST_CASE("a perspective camera's rays all leave its eye, to the bit", "[camera]
 
 TEST_CASE("an orthographic camera's rays run in parallel from the plane through its position",
           "[camera]") {
-    const PinholeCamera camera(looking_down_z(Projection::orthographic), 64, 48);
+    const CameraRays camera(looking_down_z(Projection::orthographic), 64, 48);
     CHECK(camera.orthographic());
     const float pixel = 4.0f / 48.0f; // the view's height over the image's
     for (const glm::vec2 at : {glm::vec2(0, 0), glm::vec2(31.7f, 12.2f), glm::vec2(64, 48)}) {
