@@ -1178,7 +1178,8 @@ PreparedScene::PreparedScene(const Scene& scene, int threads, MemoryBudget* memo
                                             memory, cancel, cutouts_.get());
     build_seconds_ =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    textures_ = std::make_unique<TextureSampler>(scene);
+    textures_ =
+        std::make_unique<TextureSampler>(scene, threads > 0 ? frame_thread_count(threads) : 0);
 }
 
 PreparedScene::~PreparedScene() = default;

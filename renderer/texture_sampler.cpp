@@ -17,6 +17,8 @@
 
 #include <OpenImageIO/imageio.h>
 #include <OpenImageIO/texture.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 namespace inkgrid {
 
@@ -211,21 +213,15 @@ struct TextureSampler::Impl {
     }
 };
 
-TextureSampler::TextureSampler(const Scene& scene) : impl_(std::make_unique<Impl>()) {
+TextureSampler::TextureSampler(const Scene& scene, int threads) : impl_(std::make_unique<Impl>()) {
     // A file is read by the reader its extension names, never by one that guesses (io/ sets the
     // same before checking the files; a scene built in code comes here directly).
     OIIO::attribute("try_all_readers", 0);
     for (const Texture& texture : scene.textures) {
         Impl::Entry entry{texture.filter, texture.path, nullptr, false, nullptr, nullptr};
-        if (texture.filter == TextureFilter::coverage) {
-            // A cut-out's mask, which Cutouts reads; no colour is looked up in it.
-        } else if (texture.filter == TextureFilter::sat) {
-            LinearRows rows(texture.path);
-            entry.sat = std::make_unique<SummedAreaTable>(rows);
-        } else if (texture.filter == TextureFilter::mipmap) {
-            LinearRows rows(texture.path);
-            entry.pyramid = std::make_unique<MipPyramid>(
-                rows.width(), rows.height(), [&](int y, glm::vec3* row) { rows.read(y, row); });
+        if (texture.filter == TextureFilter::coverage || texture.filter == TextureFilter::sat ||
+            texture.filter == TextureFilter::mipmap) {
+            // A cut-out's mask, which Cutouts reads, holds no colour; the others are read below.
         } else {
             if (!impl_->system) {
                 impl_->system = OIIO::TextureSystem::create(false);
@@ -251,6 +247,23 @@ TextureSampler::TextureSampler(const Scene& scene) : impl_(std::make_unique<Impl
         }
         impl_->entries.push_back(std::move(entry));
     }
+    // The files in memory are decoded and filtered each on a thread of its own, since a PNG
+    // decodes on one core: four 4096 x 4096 textures, MIP-mapped, load in about half the time
+    // on two. Their memory is no more than the texture budget charged, which counts every
+    // texture's peak as if it loaded alone.
+    const auto load = [&](std::size_t i) {
+        Impl::Entry& entry = impl_->entries[i];
+        if (entry.filter == TextureFilter::sat) {
+            LinearRows rows(entry.path);
+            entry.sat = std::make_unique<SummedAreaTable>(rows);
+        } else if (entry.filter == TextureFilter::mipmap) {
+            LinearRows rows(entry.path);
+            entry.pyramid = std::make_unique<MipPyramid>(
+                rows.width(), rows.height(), [&](int y, glm::vec3* row) { rows.read(y, row); });
+        }
+    };
+    tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
+    arena.execute([&] { tbb::parallel_for(std::size_t(0), impl_->entries.size(), load); });
 }
 
 TextureSampler::~TextureSampler() {

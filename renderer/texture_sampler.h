@@ -30,9 +30,10 @@ std::string texture_name_for_slot(const std::string& path, int slot);
 
 class TextureSampler {
   public:
-    /// Opens every texture of the scene. Throws std::runtime_error naming the file if one
-    /// cannot be read.
-    explicit TextureSampler(const Scene& scene);
+    /// Opens every texture of the scene, reading those it keeps in memory on up to `threads`
+    /// threads at once (0: all cores). Throws std::runtime_error naming the file if one cannot
+    /// be read.
+    explicit TextureSampler(const Scene& scene, int threads = 0);
     ~TextureSampler();
     TextureSampler(const TextureSampler&) = delete;
     TextureSampler& operator=(const TextureSampler&) = delete;

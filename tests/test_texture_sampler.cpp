@@ -166,3 +166,29 @@ TEST_CASE("texels decode to the sRGB curve's linear values for every kind of fil
             for (int k = 0; k < 3; ++k) CHECK(got[k] == Approx(c.expected[k]).epsilon(1e-3));
         }
 }
+
+TEST_CASE("textures read on several threads look up as on one, and a file that cannot be read "
+          "is named",
+          "[texture]") {
+    const test::ScratchDir dir("inkgrid-texture-threads");
+    write_flat<std::uint8_t>(dir.path() / "red.png", OIIO::TypeDesc::UINT8, {200, 10, 10});
+    write_flat<std::uint8_t>(dir.path() / "green.png", OIIO::TypeDesc::UINT8, {10, 200, 10});
+    Scene scene;
+    scene.textures = {{kWallpaper.string(), TextureFilter::mipmap},
+                      {(dir.path() / "red.png").string(), TextureFilter::sat},
+                      {(dir.path() / "green.png").string(), TextureFilter::mipmap},
+                      {kWallpaper.string(), TextureFilter::sat}};
+    const TextureSampler one(scene, 1), two(scene, 2);
+    const auto slot_one = one.make_thread_state(0), slot_two = two.make_thread_state(0);
+    for (int t = 0; t < 4; ++t)
+        for (int i = 0; i < 20; ++i) {
+            const glm::vec2 uv(0.05f * float(i), 0.9f - 0.04f * float(i));
+            const glm::vec2 dx(0.002f * float(i % 3), 0.0f), dy(0.0f, 0.003f);
+            CHECK(one.lookup(*slot_one, t, uv, dx, dy) == two.lookup(*slot_two, t, uv, dx, dy));
+        }
+    CHECK(one.lookup(*slot_one, 2, {0.5f, 0.5f}, {}, {}).g > 0.5f); // the green file's
+
+    scene.textures.insert(scene.textures.begin() + 1,
+                          {(dir.path() / "gone.png").string(), TextureFilter::mipmap});
+    CHECK_THROWS_WITH(TextureSampler(scene, 2), Catch::Contains("gone.png: cannot read texture"));
+}
