@@ -111,16 +111,21 @@ void frame_model(Scene& scene, const ModelView& view) {
         tan_half_height * double(scene.image.width) / double(scene.image.height);
     // Far enough that every corner of the box lies inside the frame with its margin: a corner q
     // (from the centre) seen from distance d lies at depth d - q.towards, and at q.up and
-    // q.right off the axis.
-    double distance = 0.0;
+    // q.right off the axis. An orthographic view, whose size does not change with distance,
+    // needs the same margins: every corner within kFill of its half height and half width.
+    double distance = 0.0, half_height = 0.0, front = 0.0;
     for (int i = 0; i < 8; ++i) {
         const glm::dvec3 corner(i & 1 ? box.high.x : box.low.x, i & 2 ? box.high.y : box.low.y,
                                 i & 4 ? box.high.z : box.low.z);
         const glm::dvec3 q = corner - centre;
         const double in_front = glm::dot(q, towards_camera);
-        distance =
-            std::max({distance, in_front + std::abs(glm::dot(q, up)) / (kFill * tan_half_height),
-                      in_front + std::abs(glm::dot(q, right)) / (kFill * tan_half_width)});
+        const double along_up = std::abs(glm::dot(q, up));
+        const double along_right = std::abs(glm::dot(q, right));
+        distance = std::max({distance, in_front + along_up / (kFill * tan_half_height),
+                             in_front + along_right / (kFill * tan_half_width)});
+        front = std::max(front, in_front);
+        half_height = std::max({half_height, along_up / kFill,
+                                along_right / kFill * tan_half_height / tan_half_width});
     }
     Camera& camera = scene.camera;
     camera.fov_degrees = kFovDegrees;
@@ -129,19 +134,6 @@ void frame_model(Scene& scene, const ModelView& view) {
     camera.up = glm::vec3(0.0f, 1.0f, 0.0f);
     camera.projection = view.orthographic ? Projection::orthographic : Projection::perspective;
     if (!view.orthographic) return;
-    // The same margins, in a view whose size does not change with distance: every corner
-    // within kFill of the frame's half height and half width.
-    double half_height = 0.0;
-    double front = 0.0;
-    for (int i = 0; i < 8; ++i) {
-        const glm::dvec3 corner(i & 1 ? box.high.x : box.low.x, i & 2 ? box.high.y : box.low.y,
-                                i & 4 ? box.high.z : box.low.z);
-        const glm::dvec3 q = corner - centre;
-        front = std::max(front, glm::dot(q, towards_camera));
-        half_height =
-            std::max({half_height, std::abs(glm::dot(q, up)) / kFill,
-                      std::abs(glm::dot(q, right)) / kFill * tan_half_height / tan_half_width});
-    }
     camera.view_height = float(2.0 * half_height);
     // The rays leave a plane in front of the model, and high enough that the frame's lower
     // edge is above the floor (y = 0), which would otherwise cut it off below the horizon.

@@ -111,8 +111,8 @@ std::optional<std::string> pixel_problem(OIIO::ImageInput& input, const OIIO::Im
 double texture_bytes(const OIIO::ImageSpec& spec, TextureFilter filter) {
     // In double: 200000 x 200000 x 4 x 4 does not fit in 32 bits, and must not wrap.
     const double w = spec.width, h = spec.height;
-    const double rows =
-        double(ImageRows::band_bytes_of(spec, ImageRows::texture_type(spec))) + w * 12.0;
+    const double band = double(ImageRows::band_bytes_of(spec, ImageRows::texture_type(spec)));
+    const double rows = band + w * 12.0; // the band, and a row converted to floats
     switch (filter) {
     case TextureFilter::mipmap:
         return MipPyramid::stored_bytes(spec.width, spec.height) +
@@ -120,8 +120,7 @@ double texture_bytes(const OIIO::ImageSpec& spec, TextureFilter filter) {
     case TextureFilter::sat:
         return (w + 1) * (h + 1) * 24 + rows;
     case TextureFilter::coverage: // CoverageMask::read(): a band, a code a texel
-        return CoverageMask::stored_bytes(spec.width, spec.height) +
-               double(ImageRows::band_bytes_of(spec, ImageRows::texture_type(spec)));
+        return CoverageMask::stored_bytes(spec.width, spec.height) + band;
     case TextureFilter::oiio:
         break;
     }

@@ -12,7 +12,6 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
-#include <vector>
 
 #include <embree3/rtcore.h>
 #include <glm/geometric.hpp>
@@ -41,12 +40,7 @@ struct EmbreeScene::Impl {
     const std::atomic<bool>* cancel = nullptr;
     std::atomic<std::uint64_t> refused{0}; ///< size of the allocation the budget refused
     PacketCall native = PacketCall::sixteen;
-    /// What the filter of a geometry with a cut-out needs to know: by geometry id.
-    struct CutoutFilter {
-        const Cutouts* cutouts;
-        std::size_t object;
-    };
-    std::vector<CutoutFilter> cutout_filters;
+    const Cutouts* cutouts = nullptr; ///< the filters' user data, when the scene has cut-outs
 
     /// Records the first error only: a C++ exception must never unwind through Embree's C frames.
     static void on_error(void* user, RTCError code, const char* message) noexcept {
@@ -169,22 +163,23 @@ struct EmbreeScene::Impl {
     /// Rejects the hits that fall in a cut-out's holes, for camera rays, shadow rays and probes
     /// alike. Embree calls it for every candidate hit on the geometry, with packets of up to 16.
     static void cutout_filter(const RTCFilterFunctionNArguments* args) noexcept {
-        const auto* filter = static_cast<const CutoutFilter*>(args->geometryUserPtr);
+        const auto* cutouts = static_cast<const Cutouts*>(args->geometryUserPtr);
         const unsigned n = args->N;
+        RTCHitN* hit = args->hit;
         for (unsigned i = 0; i < n; ++i) {
             if (args->valid[i] != -1) continue;
-            const glm::vec3 ng(RTCHitN_Ng_x(args->hit, n, i), RTCHitN_Ng_y(args->hit, n, i),
-                               RTCHitN_Ng_z(args->hit, n, i));
-            if (!filter->cutouts->covers(filter->object, RTCHitN_primID(args->hit, n, i),
-                                         RTCHitN_u(args->hit, n, i), RTCHitN_v(args->hit, n, i),
-                                         ng))
+            const glm::vec3 ng(RTCHitN_Ng_x(hit, n, i), RTCHitN_Ng_y(hit, n, i),
+                               RTCHitN_Ng_z(hit, n, i));
+            // Geometry id g is object g.
+            if (!cutouts->covers(RTCHitN_geomID(hit, n, i), RTCHitN_primID(hit, n, i),
+                                 RTCHitN_u(hit, n, i), RTCHitN_v(hit, n, i), ng))
                 args->valid[i] = 0;
         }
     }
 
     void attach(RTCGeometry geom, unsigned geom_id) {
-        if (geom_id < cutout_filters.size() && cutout_filters[geom_id].cutouts) {
-            rtcSetGeometryUserData(geom, &cutout_filters[geom_id]);
+        if (cutouts && cutouts->on_object(geom_id)) {
+            rtcSetGeometryUserData(geom, const_cast<Cutouts*>(cutouts));
             rtcSetGeometryIntersectFilterFunction(geom, &cutout_filter);
             rtcSetGeometryOccludedFilterFunction(geom, &cutout_filter);
         }
@@ -228,11 +223,7 @@ EmbreeScene::EmbreeScene(const Scene& scene, int threads, MemoryBudget* budget,
     // Large meshes also get compact leaves (indices instead of vertex copies): less memory per
     // triangle for a few percent of tracing speed.
     if (large) rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_COMPACT);
-    if (cutouts) {
-        impl_->cutout_filters.assign(scene.objects.size(), {nullptr, 0});
-        for (std::size_t i = 0; i < scene.objects.size(); ++i)
-            if (cutouts->on_object(i)) impl_->cutout_filters[i] = {cutouts, i};
-    }
+    impl_->cutouts = cutouts;
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
         const Object& object = scene.objects[i];
         if (object.kind == ShapeKind::sphere)

@@ -1173,13 +1173,12 @@ PreparedScene::PreparedScene(const Scene& scene, int threads, MemoryBudget* memo
     const bool any_cutout = std::any_of(scene.materials.begin(), scene.materials.end(),
                                         [](const Material& m) { return m.cutout != kNoTexture; });
     if (any_cutout) cutouts_ = std::make_unique<Cutouts>(scene);
+    const int build_threads = threads > 0 ? frame_thread_count(threads) : 0;
     const auto start = std::chrono::steady_clock::now();
-    embree_ = std::make_unique<EmbreeScene>(scene, threads > 0 ? frame_thread_count(threads) : 0,
-                                            memory, cancel, cutouts_.get());
+    embree_ = std::make_unique<EmbreeScene>(scene, build_threads, memory, cancel, cutouts_.get());
     build_seconds_ =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    textures_ =
-        std::make_unique<TextureSampler>(scene, threads > 0 ? frame_thread_count(threads) : 0);
+    textures_ = std::make_unique<TextureSampler>(scene, build_threads);
 }
 
 PreparedScene::~PreparedScene() = default;
