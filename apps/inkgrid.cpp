@@ -612,6 +612,9 @@ int main(int argc, char** argv) {
     } catch (const InputError& e) {
         std::fprintf(stderr, "inkgrid: %s\n", e.what());
         return kExitBadInput;
+    } catch (const TextureFileError& e) {
+        std::fprintf(stderr, "inkgrid: %s\n", printable(e.what()).c_str());
+        return kExitBadInput;
     } catch (const MemoryLimitError& e) {
         std::fprintf(stderr, "inkgrid: out of memory: %s: %s\n", e.what(),
                      e.by_system() ? system_memory_advice(!args.max_memory.empty()).c_str()

@@ -7,6 +7,7 @@
 #include "io/input_error.h"
 #include "io/obj_loader.h"
 #include "io/output_file.h"
+#include "io/printable_text.h"
 #include "io/scene_loader.h"
 #include "renderer/render.h"
 
@@ -152,6 +153,7 @@ Result run(const Workload& w, int threads, int warmup, int frames) {
     reset_peak_memory();
     start = clock_type::now();
     const PreparedScene embree(scene, threads);
+    r.load_s += embree.texture_seconds(); // reading the textures is part of loading the scene
     r.build_s = embree.build_seconds();
     r.width = scene.image.width, r.height = scene.image.height, r.spp = scene.image.spp;
     r.triangles = triangle_count(scene);
@@ -648,14 +650,19 @@ int main(int argc, char** argv) {
                      {"bunny 1spp", bunny_scene(512, 512, 1)},
                      {"mesh 82k (obj)", mesh_from_obj(6, "sphere-82k.obj")}};
     // A user's own scenes, each a row named by its file's name; no sweeps or method rows among
-    // them. A scene that does not load is refused before anything is measured.
+    // them. A scene that does not load, or whose textures turn out unreadable as they are
+    // decoded, is refused before anything is measured.
     if (!scene_files.empty()) {
         workloads.clear();
         for (const std::string& file : scene_files) {
             try {
-                (void)load_scene(file);
+                const Scene scene = load_scene(file).scene;
+                const PreparedScene prepared(scene, threads);
             } catch (const InputError& e) {
                 std::fprintf(stderr, "inkgrid-bench: %s\n", e.what());
+                return kExitBadInput;
+            } catch (const TextureFileError& e) {
+                std::fprintf(stderr, "inkgrid-bench: %s\n", printable(e.what()).c_str());
                 return kExitBadInput;
             }
             workloads.push_back({std::filesystem::path(file).filename().string(),

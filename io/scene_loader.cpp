@@ -212,7 +212,7 @@ class SceneReader {
                                                           : "; drawn in magenta"));
             return kNoTexture;
         }
-        scene_.textures.push_back({path, filter});
+        scene_.textures.push_back({path, filter, owner});
         return std::int32_t(scene_.textures.size() - 1);
     }
 

@@ -5,16 +5,13 @@
 #include "renderer/coverage_mask.h"
 #include "renderer/image_rows.h"
 #include "renderer/mip_pyramid.h"
+#include "renderer/stderr_silenced.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdio>
 #include <mutex>
 #include <vector>
-
-#include <fcntl.h>
-#include <unistd.h>
 
 #include <OpenImageIO/imageio.h>
 
@@ -43,66 +40,13 @@ std::string last_line(std::string text) {
     return newline == std::string::npos ? text : text.substr(newline + 1);
 }
 
-/// Keeps libpng quiet while it lives: OpenImageIO 2.4 leaves libpng's default error handler,
-/// which prints "libpng error: ..." on stderr besides the message OpenImageIO returns, and an
-/// error must stay one line. Only for the main thread's checks before rendering, when nothing
-/// else writes to stderr.
-class StderrSilenced {
-  public:
-    StderrSilenced() {
-        std::fflush(stderr);
-        saved_ = ::dup(STDERR_FILENO);
-        const int null = ::open("/dev/null", O_WRONLY);
-        if (saved_ >= 0 && null >= 0) ::dup2(null, STDERR_FILENO);
-        if (null >= 0) ::close(null);
-    }
-    ~StderrSilenced() {
-        std::fflush(stderr);
-        if (saved_ >= 0) {
-            ::dup2(saved_, STDERR_FILENO);
-            ::close(saved_);
-        }
-    }
-    StderrSilenced(const StderrSilenced&) = delete;
-    StderrSilenced& operator=(const StderrSilenced&) = delete;
-
-  private:
-    int saved_ = -1;
-};
-
 /// Decodes every pixel of the open image, a band of rows at a time (so the check needs little
 /// memory), and returns what is wrong: a truncated or corrupt file fails here, before the render
-/// rather than as black texels during it, and so do texels that are not finite.
+/// rather than as black texels during it, and so do texels that are not finite (ImageRows).
 std::optional<std::string> pixel_problem(OIIO::ImageInput& input, const OIIO::ImageSpec& spec) {
-    // An 8-bit file's codes are all colours: it is decoded as they are, without a conversion to
-    // floats that no value could fail.
-    const OIIO::TypeDesc type = ImageRows::texture_type(spec);
-    const bool codes = type == OIIO::TypeDesc::UINT8;
-    ImageRows rows(input, type);
-    const std::size_t row_floats = std::size_t(spec.width) * std::size_t(spec.nchannels);
-    for (int y = 0; y < spec.height; ++y) {
-        const void* row = rows.row(y);
-        if (!row) return "cannot decode the pixels: " + last_line(rows.error());
-        if (codes) continue;
-        const auto* texels = static_cast<const float*>(row);
-        for (std::size_t i = 0; i < row_floats; ++i) {
-            const float t = texels[i];
-            if (!std::isfinite(t)) return "texel values must be finite";
-            if (t < 0.0f) {
-                // A colour below black has no meaning to the shading (a float file can hold one).
-                char where[96];
-                std::snprintf(where, sizeof where, "%g at pixel (%zu, %d)", double(t),
-                              i / std::size_t(spec.nchannels), y);
-                return std::string("texel values must not be negative (the first: ") + where +
-                       "); clamp them, for example: oiiotool IN --clamp:min=0 -o OUT";
-            }
-        }
-    }
-    // libjpeg takes a file cut short for a warning: it fills the missing rows with grey and
-    // reports success, and only OpenImageIO's message tells.
-    const std::string message = input.geterror();
-    if (message.find("Premature end") != std::string::npos)
-        return "cannot decode the pixels: the file is cut short (" + last_line(message) + ")";
+    ImageRows rows(input, ImageRows::texture_type(spec));
+    for (int y = 0; y < spec.height; ++y)
+        if (!rows.row(y)) return rows.problem();
     return std::nullopt;
 }
 
@@ -210,7 +154,10 @@ std::optional<TextureProblem> texture_file_problem(const std::filesystem::path& 
         return TextureProblem{false, "tiles of " + std::to_string(spec.tile_width) + " x " +
                                          std::to_string(spec.tile_height) +
                                          " pixels are larger than the image and the budget"};
-    if (auto problem = pixel_problem(*input, spec)) return TextureProblem{false, *problem};
+    // A file the renderer decodes whole before the render is checked then, so that it is
+    // decoded once (TextureFileError); the TextureSystem's tiles are read during the render.
+    if (!decoded_before_render(filter))
+        if (auto problem = pixel_problem(*input, spec)) return TextureProblem{false, *problem};
     budget.used_bytes += bytes;
     return std::nullopt;
 }

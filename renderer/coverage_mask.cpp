@@ -1,6 +1,7 @@
 #include "renderer/coverage_mask.h"
 
 #include "renderer/image_rows.h"
+#include "renderer/texture_error.h"
 
 #include <algorithm>
 #include <cmath>
@@ -70,10 +71,10 @@ CoverageMask::CoverageMask(int width, int height, std::vector<std::uint8_t> code
     inverse_width_ = 1.0f / float(width), inverse_height_ = 1.0f / float(height);
 }
 
-CoverageMask CoverageMask::read(const std::string& path) {
+CoverageMask CoverageMask::read(const Texture& texture) {
     const OIIO::ImageSpec config = ImageRows::open_config();
-    auto input = OIIO::ImageInput::open(path, &config);
-    if (!input) throw std::runtime_error(path + ": cannot read cut-out: " + OIIO::geterror());
+    auto input = OIIO::ImageInput::open(texture.path, &config);
+    if (!input) throw TextureFileError(texture, "cannot open it: " + OIIO::geterror());
     const OIIO::ImageSpec& spec = input->spec();
     const OIIO::TypeDesc type = ImageRows::texture_type(spec);
     ImageRows rows(*input, type);
@@ -83,7 +84,7 @@ CoverageMask CoverageMask::read(const std::string& path) {
     std::vector<std::uint8_t> codes(width * std::size_t(spec.height));
     for (int y = 0; y < spec.height; ++y) {
         const void* row = rows.row(y);
-        if (!row) throw std::runtime_error(path + ": cannot read cut-out: " + rows.error());
+        if (!row) throw TextureFileError(texture, rows.problem());
         std::uint8_t* out = codes.data() + std::size_t(y) * width;
         for (std::size_t x = 0; x < width; ++x) {
             const std::size_t first = x * std::size_t(channels);

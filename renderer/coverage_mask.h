@@ -1,8 +1,9 @@
 // A cut-out's coverage: where a texture says its surface is there.
 #pragma once
 
+#include "renderer/scene.h"
+
 #include <cstdint>
-#include <string>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -19,10 +20,10 @@ class CoverageMask {
     /// first. Throws std::invalid_argument unless there are width x height of them, both > 0.
     CoverageMask(int width, int height, std::vector<std::uint8_t> codes);
 
-    /// Reads `path`'s coverage: its alpha channel, or where it has none (a grey or colour mask)
-    /// the mean of its channels, as they are stored (an sRGB grey of 128 is 0.5). Throws
-    /// std::runtime_error naming the file when it cannot be read.
-    static CoverageMask read(const std::string& path);
+    /// Reads the coverage of `texture`'s file: its alpha channel, or where it has none (a grey or
+    /// colour mask) the mean of its channels, as they are stored (an sRGB grey of 128 is 0.5).
+    /// Throws TextureFileError when the file cannot be read or holds texels no texture may.
+    static CoverageMask read(const Texture& texture);
 
     /// The coverage at (u, v), from 0 to 1: (0, 0) is the image's bottom left corner, and the
     /// image repeats in both directions.

@@ -1,7 +1,9 @@
 #include "renderer/cutouts.h"
 
+#include "renderer/parallel_each.h"
 #include "renderer/surface_hit.h"
 
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -10,13 +12,20 @@
 
 namespace inkgrid {
 
-Cutouts::Cutouts(const Scene& scene) : scene_(scene) {
+Cutouts::Cutouts(const Scene& scene, int threads) : scene_(scene) {
     std::vector<int> mask_of_texture(scene.textures.size(), -1);
+    std::vector<std::size_t> mask_textures;
     for (std::size_t t = 0; t < scene.textures.size(); ++t) {
         if (scene.textures[t].filter != TextureFilter::coverage) continue;
-        mask_of_texture[t] = int(masks_.size());
-        masks_.push_back(CoverageMask::read(scene.textures[t].path));
+        mask_of_texture[t] = int(mask_textures.size());
+        mask_textures.push_back(t);
     }
+    // Each file decodes on one core.
+    std::vector<std::optional<CoverageMask>> read(mask_textures.size());
+    parallel_each(read.size(), threads, [&](std::size_t i) {
+        read[i] = CoverageMask::read(scene.textures[mask_textures[i]]);
+    });
+    for (std::optional<CoverageMask>& mask : read) masks_.push_back(std::move(*mask));
     // Tricky: the pointers into masks_ are taken only now that it no longer grows.
     materials_.resize(scene.materials.size());
     for (std::size_t m = 0; m < scene.materials.size(); ++m) {

@@ -15,10 +15,11 @@ namespace inkgrid {
 /// filter functions ask of every hit on an object with one (EmbreeScene).
 class Cutouts {
   public:
-    /// Reads every TextureFilter::coverage texture of `scene`, which must outlive this. Throws
-    /// std::runtime_error naming a file that cannot be read, std::invalid_argument for a
-    /// material whose cut-out is not such a texture.
-    explicit Cutouts(const Scene& scene);
+    /// Reads every TextureFilter::coverage texture of `scene`, which must outlive this, on up to
+    /// `threads` threads at once (0: all cores). Throws TextureFileError for a file that cannot
+    /// be read (the first in the scene's order), std::invalid_argument for a material whose
+    /// cut-out is not such a texture.
+    explicit Cutouts(const Scene& scene, int threads = 0);
 
     /// Whether any material object `object` is drawn in has a cut-out. Only such objects get a
     /// filter: the others' hits cost nothing more.

@@ -1,5 +1,5 @@
-// An open image file's rows, decoded a band at a time in the order they come, so that reading a
-// large texture never holds the whole file's pixels at once.
+// An open texture file's rows, decoded a band at a time in the order they come, so that reading a
+// large texture never holds the whole file's pixels at once, and checked as they are decoded.
 #pragma once
 
 #include <cstddef>
@@ -21,11 +21,14 @@ class ImageRows {
 
     /// Row `y` (0 is the top of the data window), its pixels' channels interleaved; valid until
     /// the next call. Rows must be asked for in order (the same row again is free). Null when
-    /// the file cannot be decoded there: error() then says why.
+    /// the band holding it cannot be decoded or holds a texel no texture may have (not finite,
+    /// or below zero: no colour is darker than black), and for every row after: problem() then
+    /// says why.
     const void* row(int y);
 
-    /// OpenImageIO's message for the read that failed, or empty.
-    const std::string& error() const { return error_; }
+    /// What is wrong with the file, as the end of a one-line message ("cannot decode the
+    /// pixels: ...", "texel values must be finite", ...), or empty.
+    const std::string& problem() const { return problem_; }
 
     /// The type a texture's rows are read as: an 8-bit file's own codes, which every value of is
     /// a colour and which decode through a table of 256; any other file's values as floats.
@@ -57,7 +60,10 @@ class ImageRows {
     int band_rows_ = 1;
     int band_begin_ = 0, band_end_ = 0; ///< the rows in `band_`, from the top of the data window
     std::unique_ptr<unsigned char[]> band_;
-    std::string error_;
+    std::string problem_;
+
+    bool read_band();
+    std::string band_problem() const;
 };
 
 } // namespace inkgrid

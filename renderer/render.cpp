@@ -7,6 +7,7 @@
 #include "renderer/memory_budget.h"
 #include "renderer/outline_tracer.h"
 #include "renderer/sampling.h"
+#include "renderer/stderr_silenced.h"
 #include "renderer/surface_hit.h"
 #include "renderer/texture_sampler.h"
 #include "renderer/unit_pow.h"
@@ -1169,16 +1170,27 @@ PreparedScene::PreparedScene(const Scene& scene, int threads, MemoryBudget* memo
             throw MemoryLimitError("the BVH of " + std::to_string(triangles) + " triangles",
                                    estimate, memory->used(), memory->limit());
     }
-    // The cut-outs' masks are read before the BVH build, whose time is Embree's alone.
+    // The textures are read before the BVH build, whose time is Embree's alone, and so that a
+    // file found wrong as it decodes is reported without waiting for the build.
+    const int build_threads = threads > 0 ? frame_thread_count(threads) : 0;
     const bool any_cutout = std::any_of(scene.materials.begin(), scene.materials.end(),
                                         [](const Material& m) { return m.cutout != kNoTexture; });
-    if (any_cutout) cutouts_ = std::make_unique<Cutouts>(scene);
-    const int build_threads = threads > 0 ? frame_thread_count(threads) : 0;
-    const auto start = std::chrono::steady_clock::now();
+    using clock = std::chrono::steady_clock;
+    const auto seconds_since = [](clock::time_point t) {
+        return std::chrono::duration<double>(clock::now() - t).count();
+    };
+    const auto reading = clock::now();
+    {
+        // A file that fails to decode is reported by TextureFileError, in one line.
+        const StderrSilenced quiet;
+        if (any_cutout) cutouts_ = std::make_unique<Cutouts>(scene, build_threads);
+        textures_ = std::make_unique<TextureSampler>(scene, build_threads);
+    }
+    texture_seconds_ = seconds_since(reading);
+    if (cancel && cancel->load()) throw RenderCancelled();
+    const auto building = clock::now();
     embree_ = std::make_unique<EmbreeScene>(scene, build_threads, memory, cancel, cutouts_.get());
-    build_seconds_ =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    textures_ = std::make_unique<TextureSampler>(scene, build_threads);
+    build_seconds_ = seconds_since(building);
 }
 
 PreparedScene::~PreparedScene() = default;

@@ -5,6 +5,7 @@
 #include "renderer/image.h"
 #include "renderer/packet.h"
 #include "renderer/scene.h"
+#include "renderer/texture_error.h"
 
 #include <atomic>
 #include <cstdint>
@@ -92,8 +93,9 @@ int default_thread_count();
 int frame_thread_count(int requested);
 
 /// Renders `scene` at scene.image's resolution and sampling. The result depends only on the
-/// scene (including its seed), never on the thread count or tiling. Throws std::runtime_error
-/// when Embree rejects the scene, MemoryLimitError beyond options.memory and RenderCancelled
+/// scene (including its seed), never on the thread count or tiling. Throws TextureFileError
+/// for a texture that cannot be read, std::runtime_error when Embree rejects the scene,
+/// MemoryLimitError beyond options.memory and RenderCancelled
 /// when cancelled before the frame starts.
 RenderResult render(const Scene& scene, const RenderOptions& options = {});
 
@@ -105,8 +107,10 @@ class TextureSampler;
 /// masks and the opened textures. It refers to the scene, which must outlive it.
 class PreparedScene {
   public:
-    /// Builds the BVH with up to `threads` threads (0: all) and reads the textures. Throws
-    /// std::runtime_error when Embree or a texture fails. With a `memory` budget, refuses early
+    /// Reads the textures, then builds the BVH, with up to `threads` threads (0: all). Throws
+    /// TextureFileError for a texture file that cannot be read or holds a texel no texture may
+    /// (bad input, as the loader's errors are), std::runtime_error when Embree or OpenImageIO
+    /// fails otherwise. With a `memory` budget, refuses early
     /// (MemoryLimitError) a scene whose BVH cannot fit, then counts Embree's allocations; a set
     /// `*cancel` stops the build (RenderCancelled).
     explicit PreparedScene(const Scene& scene, int threads = 0, MemoryBudget* memory = nullptr,
@@ -117,7 +121,9 @@ class PreparedScene {
 
     const EmbreeScene& embree() const { return *embree_; }
     const TextureSampler& textures() const { return *textures_; }
-    double build_seconds() const { return build_seconds_; }
+    double build_seconds() const { return build_seconds_; } ///< the BVH's
+    /// Reading the textures that are kept in memory, and opening the others.
+    double texture_seconds() const { return texture_seconds_; }
     /// What PacketCall::native traces with on this CPU.
     PacketCall native_packet_call() const;
 
@@ -125,7 +131,7 @@ class PreparedScene {
     std::unique_ptr<Cutouts> cutouts_; ///< before embree_, whose filters use it
     std::unique_ptr<EmbreeScene> embree_;
     std::unique_ptr<TextureSampler> textures_;
-    double build_seconds_ = 0;
+    double build_seconds_ = 0, texture_seconds_ = 0;
 };
 
 /// Renders a frame of `scene` with its prepared state (build_seconds in the result is 0).

@@ -62,7 +62,18 @@ enum class TextureFilter {
 struct Texture {
     std::string path;
     TextureFilter filter = TextureFilter::mipmap;
+    /// Who asked for it, for messages ("scene.json: /materials/wood/diffuse_texture: material
+    /// \"wood\""); empty for a scene built in code. Tricky: the `{}` lets {path, filter} make a
+    /// Texture without GCC's missing-initializer warning.
+    std::string source{};
 };
+
+/// Whether the renderer decodes every texel of a texture with `filter` before the render
+/// (MipPyramid, the summed-area table, CoverageMask), finding any undecodable or invalid texel
+/// as it does (TextureFileError); OpenImageIO's TextureSystem reads tiles as the render asks.
+constexpr bool decoded_before_render(TextureFilter filter) {
+    return filter != TextureFilter::oiio;
+}
 
 inline constexpr std::int32_t kNoTexture = -1;
 

@@ -2,7 +2,9 @@
 
 #include "renderer/image_rows.h"
 #include "renderer/mip_pyramid.h"
+#include "renderer/parallel_each.h"
 #include "renderer/srgb_curve.h"
+#include "renderer/texture_error.h"
 
 #include <algorithm>
 #include <array>
@@ -11,14 +13,11 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <OpenImageIO/imageio.h>
 #include <OpenImageIO/texture.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 namespace inkgrid {
 
@@ -61,10 +60,10 @@ glm::vec3 texel_rgb(const T* pixels, int channels, std::size_t i, Value&& value)
 /// three channels), so that the whole file is never held decoded.
 class LinearRows {
   public:
-    explicit LinearRows(const std::string& path) : path_(path) {
+    explicit LinearRows(const Texture& texture) : texture_(texture) {
         const OIIO::ImageSpec config = ImageRows::open_config();
-        input_ = OIIO::ImageInput::open(path, &config);
-        if (!input_) throw std::runtime_error(path + ": cannot read texture: " + OIIO::geterror());
+        input_ = OIIO::ImageInput::open(texture.path, &config);
+        if (!input_) throw TextureFileError(texture, "cannot open it: " + OIIO::geterror());
         const OIIO::ImageSpec& spec = input_->spec();
         srgb_ = is_srgb(spec);
         // The usual texture, 8 bits a channel, is read as its bytes, each decoded once per code
@@ -78,10 +77,10 @@ class LinearRows {
     int width() const { return input_->spec().width; }
     int height() const { return input_->spec().height; }
 
-    /// Row y (0 at the top) into `row`; rows in order. Throws std::runtime_error naming the file.
+    /// Row y (0 at the top) into `row`; rows in order. Throws TextureFileError.
     void read(int y, glm::vec3* row) {
         const void* pixels = rows_->row(y);
-        if (!pixels) throw std::runtime_error(path_ + ": cannot read texture: " + rows_->error());
+        if (!pixels) throw TextureFileError(texture_, rows_->problem());
         const int channels = input_->spec().nchannels;
         const std::size_t count = std::size_t(width());
         if (bytes_) {
@@ -99,7 +98,7 @@ class LinearRows {
     }
 
   private:
-    std::string path_;
+    const Texture& texture_;
     std::unique_ptr<OIIO::ImageInput> input_;
     bool srgb_ = false, bytes_ = false;
     std::array<float, 256> code_values_{};
@@ -241,8 +240,7 @@ TextureSampler::TextureSampler(const Scene& scene, int threads) : impl_(std::mak
             entry.handle = impl_->system->get_texture_handle(name);
             OIIO::ImageSpec spec;
             if (!entry.handle || !impl_->system->get_imagespec(name, 0, spec))
-                throw std::runtime_error(texture.path +
-                                         ": cannot read texture: " + impl_->system->geterror());
+                throw TextureFileError(texture, "cannot open it: " + impl_->system->geterror());
             entry.srgb = is_srgb(spec);
         }
         impl_->entries.push_back(std::move(entry));
@@ -251,19 +249,17 @@ TextureSampler::TextureSampler(const Scene& scene, int threads) : impl_(std::mak
     // decodes on one core: four 4096 x 4096 textures, MIP-mapped, load in about half the time
     // on two. Their memory is no more than the texture budget charged, which counts every
     // texture's peak as if it loaded alone.
-    const auto load = [&](std::size_t i) {
+    parallel_each(impl_->entries.size(), threads, [&](std::size_t i) {
         Impl::Entry& entry = impl_->entries[i];
         if (entry.filter == TextureFilter::sat) {
-            LinearRows rows(entry.path);
+            LinearRows rows(scene.textures[i]);
             entry.sat = std::make_unique<SummedAreaTable>(rows);
         } else if (entry.filter == TextureFilter::mipmap) {
-            LinearRows rows(entry.path);
+            LinearRows rows(scene.textures[i]);
             entry.pyramid = std::make_unique<MipPyramid>(
                 rows.width(), rows.height(), [&](int y, glm::vec3* row) { rows.read(y, row); });
         }
-    };
-    tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
-    arena.execute([&] { tbb::parallel_for(std::size_t(0), impl_->entries.size(), load); });
+    });
 }
 
 TextureSampler::~TextureSampler() {

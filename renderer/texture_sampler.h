@@ -31,8 +31,8 @@ std::string texture_name_for_slot(const std::string& path, int slot);
 class TextureSampler {
   public:
     /// Opens every texture of the scene, reading those it keeps in memory on up to `threads`
-    /// threads at once (0: all cores). Throws std::runtime_error naming the file if one cannot
-    /// be read.
+    /// threads at once (0: all cores). Throws TextureFileError for a file that cannot be read or
+    /// holds a texel no texture may (the first in the scene's order).
     explicit TextureSampler(const Scene& scene, int threads = 0);
     ~TextureSampler();
     TextureSampler(const TextureSampler&) = delete;

@@ -143,6 +143,18 @@ TEST_CASE("bench: a --scene that does not load is refused before measuring", "[b
     CHECK_THAT(bad.err, Contains(broken.string() + ": line "));
     CHECK_THAT(bad.err, Contains("malformed JSON"));
     CHECK_THAT(bad.err, !Contains("workload"));
+    // A texture found cut short as it is decoded, in the second of two scenes: the first is not
+    // measured either.
+    const std::filesystem::path source = INKGRID_SOURCE_DIR;
+    const auto truncated = source / "tests/bad/tex-truncated-sat.json";
+    const auto good = source / "assets/scenes/suzanne.json";
+    const auto texture =
+        bench("--scene '" + good.string() + "' --scene '" + truncated.string() + "'", 20);
+    CHECK(texture.status == 2);
+    CHECK_THAT(texture.err, Contains(truncated.string() +
+                                     ": /materials/m/diffuse_texture: material \"m\": texture ") &&
+                                Contains("truncated.png: cannot decode the pixels"));
+    CHECK_THAT(texture.err, !Contains("suzanne") && !Contains("ratio"));
     // With --quick too; nor does a bad option pass.
     const auto quick = bench("--quick --scene '" + broken.string() + "'", 20);
     CHECK(quick.status == 2);

@@ -3,6 +3,7 @@
 // on a surface (scale and offset).
 #include "renderer/coverage_mask.h"
 #include "renderer/embree_scene.h"
+#include "renderer/texture_error.h"
 
 #include "render_helpers.h"
 #include "scratch_dir.h"
@@ -91,6 +92,11 @@ bool sees_wall(const Image& objects, float x, float y) {
     return seen[0] == wall[0] && seen[1] == wall[1] && seen[2] == wall[2];
 }
 
+/// The mask of the file at `path`, read as a cut-out of no scene file.
+CoverageMask read_mask(const std::string& path) {
+    return CoverageMask::read({path, TextureFilter::coverage});
+}
+
 } // namespace
 
 TEST_CASE("a coverage mask is bilinear between texel centres, repeating, v up", "[cutout]") {
@@ -116,22 +122,22 @@ TEST_CASE("a mask file's coverage is its alpha channel, else the mean of its cha
           "[cutout]") {
     const ScratchDir dir("inkgrid-cutout-files");
     // 2 x 1 pixels: RGBA takes the alpha, whatever the colour.
-    const CoverageMask rgba = CoverageMask::read(
+    const CoverageMask rgba = read_mask(
         write_codes(dir.path() / "rgba.png", 2, 1, 4, {255, 255, 255, 0, 0, 0, 0, 255}).string());
     CHECK(rgba.at({0.25f, 0.5f}) == 0.0f);
     CHECK(rgba.at({0.75f, 0.5f}) == 1.0f);
     // Grey with alpha: the alpha.
-    const CoverageMask grey_alpha = CoverageMask::read(
-        write_codes(dir.path() / "ga.png", 2, 1, 2, {255, 102, 0, 255}).string());
+    const CoverageMask grey_alpha =
+        read_mask(write_codes(dir.path() / "ga.png", 2, 1, 2, {255, 102, 0, 255}).string());
     CHECK(grey_alpha.at({0.25f, 0.5f}) == Approx(0.4f));
     CHECK(grey_alpha.at({0.75f, 0.5f}) == 1.0f);
     // Grey: its codes as they are, not decoded from sRGB.
     const CoverageMask grey =
-        CoverageMask::read(write_codes(dir.path() / "grey.png", 2, 1, 1, {128, 51}).string());
+        read_mask(write_codes(dir.path() / "grey.png", 2, 1, 1, {128, 51}).string());
     CHECK(grey.at({0.25f, 0.5f}) == Approx(128.0f / 255.0f));
     CHECK(grey.at({0.75f, 0.5f}) == Approx(0.2f));
     // RGB: the mean of the three, rounded.
-    const CoverageMask rgb = CoverageMask::read(
+    const CoverageMask rgb = read_mask(
         write_codes(dir.path() / "rgb.png", 2, 1, 3, {255, 0, 0, 255, 255, 254}).string());
     CHECK(rgb.at({0.25f, 0.5f}) == Approx(85.0f / 255.0f));
     CHECK(rgb.at({0.75f, 0.5f}) == 1.0f);
@@ -146,11 +152,13 @@ TEST_CASE("a mask file's coverage is its alpha channel, else the mean of its cha
         REQUIRE(out->write_image(OIIO::TypeDesc::FLOAT, pixels));
         REQUIRE(out->close());
     }
-    const CoverageMask floats = CoverageMask::read(exr.string());
+    const CoverageMask floats = read_mask(exr.string());
     CHECK(floats.at({0.25f, 0.5f}) == Approx(64.0f / 255.0f));
     CHECK(floats.at({0.75f, 0.5f}) == 1.0f);
-    CHECK_THROWS_WITH(CoverageMask::read((dir.path() / "none.png").string()),
-                      Catch::Contains("none.png: cannot read cut-out"));
+    CHECK_THROWS_AS(read_mask((dir.path() / "none.png").string()), TextureFileError);
+    CHECK_THROWS_WITH(
+        read_mask((dir.path() / "none.png").string()),
+        Catch::StartsWith("texture " + (dir.path() / "none.png").string() + ": cannot open it: "));
 }
 
 TEST_CASE("camera rays and shadow rays pass a cut-out's holes, and only those",

@@ -76,9 +76,35 @@ TEST_CASE("rows read a band at a time are the image's, scanline or tiled", "[tex
             // Rows come in order: one already passed is refused, not read wrong.
             if (band_rows < std::size_t(kHeight)) {
                 CHECK(rows.row(0) == nullptr);
-                CHECK(rows.error() == "rows asked for out of order");
+                CHECK(rows.problem() == "rows asked for out of order");
             }
         }
+}
+
+TEST_CASE("rows are checked as they are decoded: a texel no texture may have is named where it "
+          "is, and the rows before it read",
+          "[texture]") {
+    const test::ScratchDir dir("inkgrid-image-rows-check");
+    const auto path = dir.path() / "bad.exr";
+    std::vector<float> texels(std::size_t(kWidth) * kHeight * 3, 0.5f);
+    texels[(std::size_t(41) * kWidth + 7) * 3 + 2] = -2.0f; // pixel (7, 41), blue
+    {
+        auto out = OIIO::ImageOutput::create(path.string());
+        REQUIRE(out);
+        REQUIRE(
+            out->open(path.string(), OIIO::ImageSpec(kWidth, kHeight, 3, OIIO::TypeDesc::FLOAT)));
+        REQUIRE(out->write_image(OIIO::TypeDesc::FLOAT, texels.data()));
+        REQUIRE(out->close());
+    }
+    auto input = OIIO::ImageInput::open(path.string());
+    REQUIRE(input);
+    // Bands of 10 rows: the texel is in the fifth.
+    ImageRows rows(*input, OIIO::TypeDesc::FLOAT, std::size_t(kWidth) * 3 * sizeof(float) * 10);
+    for (int y = 0; y < 40; ++y) REQUIRE(rows.row(y));
+    CHECK(rows.row(40) == nullptr);
+    CHECK(rows.problem() == "texel values must not be negative (the first: -2 at pixel (7, 41)); "
+                            "clamp them, for example: oiiotool IN --clamp:min=0 -o OUT");
+    CHECK(rows.row(49) == nullptr); // and nothing after it
 }
 
 TEST_CASE("a tiled texture looks up as the same image in scanlines does", "[texture]") {

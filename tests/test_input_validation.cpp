@@ -8,9 +8,12 @@
 #include "io/printable_text.h"
 #include "io/scene_loader.h"
 #include "io/texture_file.h"
+#include "renderer/coverage_mask.h"
 #include "renderer/embree_scene.h"
 #include "renderer/mip_pyramid.h"
 #include "renderer/render.h"
+#include "renderer/texture_error.h"
+#include "renderer/texture_sampler.h"
 
 #include <filesystem>
 #include <fstream>
@@ -23,6 +26,7 @@
 
 using namespace inkgrid;
 using Catch::Matchers::Contains;
+using Catch::Matchers::StartsWith;
 
 namespace {
 
@@ -39,6 +43,41 @@ std::string obj_error(const std::string& obj_text) {
 }
 
 constexpr const char* kTriangle = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+
+/// What decoding the file at `path` as a texture with `filter` before a render reports: the
+/// message of its TextureFileError, or "(no error)".
+std::string decode_error(const std::filesystem::path& path, TextureFilter filter) {
+    const Texture texture{path.string(), filter, "bad.json: /materials/m: material \"m\""};
+    try {
+        if (filter == TextureFilter::coverage) {
+            (void)CoverageMask::read(texture);
+        } else {
+            Scene scene;
+            scene.textures = {texture};
+            const TextureSampler sampler(scene);
+        }
+    } catch (const TextureFileError& e) {
+        return e.what();
+    }
+    return "(no error)";
+}
+
+/// The problem the file at `path` has, found once whatever the filter: by the check at load for
+/// the TextureSystem, which reads the file as the render asks, and else as the renderer decodes
+/// it before the render, with the same words. Empty if none is found.
+std::string problem_found_once(const std::filesystem::path& path) {
+    TextureBudget budget{64, 0.0};
+    const auto at_load = texture_file_problem(path, TextureFilter::oiio, budget);
+    if (!at_load) return {};
+    for (TextureFilter filter :
+         {TextureFilter::mipmap, TextureFilter::sat, TextureFilter::coverage}) {
+        INFO("filter " << int(filter));
+        CHECK_FALSE(texture_file_problem(path, filter, budget)); // the header is fine
+        CHECK(decode_error(path, filter) == "bad.json: /materials/m: material \"m\": texture " +
+                                                path.string() + ": " + at_load->what);
+    }
+    return at_load->what;
+}
 
 } // namespace
 
@@ -303,12 +342,13 @@ TEST_CASE("textures: format list, budget from the header, missing ones magenta o
         noise.pixels[i] = float((i * 2654435761u) % 1000) / 1000.0f;
     const auto jpeg = kScratch.path() / "cut.jpg";
     write_image(jpeg, noise, ImageKind::color);
-    CHECK_FALSE(texture_file_problem(jpeg, TextureFilter::mipmap, budget));
+    CHECK(problem_found_once(jpeg).empty());
+    for (TextureFilter filter : {TextureFilter::mipmap, TextureFilter::coverage})
+        CHECK(decode_error(jpeg, filter) == "(no error)");
     std::filesystem::resize_file(jpeg, std::filesystem::file_size(jpeg) / 2);
-    const auto cut = texture_file_problem(jpeg, TextureFilter::mipmap, budget);
-    REQUIRE(cut);
-    CHECK_THAT(cut->what, Contains("cannot decode the pixels: the file is cut short") &&
-                              Contains("Premature end of JPEG file"));
+    CHECK_THAT(problem_found_once(jpeg),
+               StartsWith("cannot decode the pixels: the file is cut short") &&
+                   Contains("Premature end of JPEG file"));
 
     // The budget is for the scene's textures together: 2 MB holds one 288 x 288 RGB texture (its
     // MIP levels, 871 KB; two of them in float while they are built, 304 KB; the file's bytes,
@@ -345,23 +385,19 @@ TEST_CASE("textures: format list, budget from the header, missing ones magenta o
     CHECK(m.diffuse_texture == kNoTexture);
     CHECK(m.diffuse == glm::vec3(1, 0, 1));
     CHECK(loaded.scene.textures.empty());
-    // Every texel is decoded at load: one that is not finite is an error, as are channels the
-    // renderer cannot use.
+    // Every texel is decoded before the render: one that is not finite is an error, as are
+    // channels the renderer cannot use.
     Image hdr(2, 2, 3);
     hdr.pixels[4] = std::numeric_limits<float>::quiet_NaN();
     write_image(kScratch.path() / "nan.exr", hdr, ImageKind::data);
-    TextureBudget fresh{64, 0.0};
-    const auto nan = texture_file_problem(kScratch.path() / "nan.exr", TextureFilter::sat, fresh);
-    REQUIRE(nan);
-    CHECK(nan->what == "texel values must be finite");
+    CHECK(problem_found_once(kScratch.path() / "nan.exr") == "texel values must be finite");
     Image below(3, 2, 3);
     below.pixels[3 * 4 + 1] = -0.25f; // pixel (1, 1), green
     write_image(kScratch.path() / "below.exr", below, ImageKind::data);
-    const auto negative =
-        texture_file_problem(kScratch.path() / "below.exr", TextureFilter::sat, fresh);
-    REQUIRE(negative);
-    CHECK(negative->what == "texel values must not be negative (the first: -0.25 at pixel (1, 1)); "
-                            "clamp them, for example: oiiotool IN --clamp:min=0 -o OUT");
+    CHECK(problem_found_once(kScratch.path() / "below.exr") ==
+          "texel values must not be negative (the first: -0.25 at pixel (1, 1)); clamp them, for "
+          "example: oiiotool IN --clamp:min=0 -o OUT");
+    TextureBudget fresh{64, 0.0};
     write_image(kScratch.path() / "six.exr", Image(2, 2, 6), ImageKind::data);
     const auto six = texture_file_problem(kScratch.path() / "six.exr", TextureFilter::sat, fresh);
     REQUIRE(six);

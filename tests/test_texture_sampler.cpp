@@ -1,5 +1,6 @@
 // TextureSampler's worker slots: each reads OpenImageIO's textures through a file record of its
 // own, and every slot looks a texture up exactly alike.
+#include "renderer/texture_error.h"
 #include "renderer/texture_sampler.h"
 
 #include "scratch_dir.h"
@@ -167,8 +168,8 @@ TEST_CASE("texels decode to the sRGB curve's linear values for every kind of fil
         }
 }
 
-TEST_CASE("textures read on several threads look up as on one, and a file that cannot be read "
-          "is named",
+TEST_CASE("textures read on several threads look up as on one, and the first file that cannot "
+          "be read is named",
           "[texture]") {
     const test::ScratchDir dir("inkgrid-texture-threads");
     write_flat<std::uint8_t>(dir.path() / "red.png", OIIO::TypeDesc::UINT8, {200, 10, 10});
@@ -190,5 +191,12 @@ TEST_CASE("textures read on several threads look up as on one, and a file that c
 
     scene.textures.insert(scene.textures.begin() + 1,
                           {(dir.path() / "gone.png").string(), TextureFilter::mipmap});
-    CHECK_THROWS_WITH(TextureSampler(scene, 2), Catch::Contains("gone.png: cannot read texture"));
+    CHECK_THROWS_AS(TextureSampler(scene, 2), TextureFileError);
+    // With a second bad file after it, the first in the scene's order is named, whichever
+    // thread finds its own first.
+    scene.textures.push_back({(dir.path() / "gone-too.png").string(), TextureFilter::sat});
+    for (int threads : {1, 2})
+        CHECK_THROWS_WITH(TextureSampler(scene, threads),
+                          Catch::StartsWith("texture " + (dir.path() / "gone.png").string() +
+                                            ": cannot open it: "));
 }
