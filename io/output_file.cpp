@@ -143,11 +143,24 @@ void check_writable_file(const std::filesystem::path& given) {
                              folder.string() + " lets only a file's owner replace it");
 }
 
-std::filesystem::path temporary_beside(const std::filesystem::path& path) {
+namespace {
+
+/// ".NAME.SUFFIXPID" beside `path`.
+std::filesystem::path hidden_beside(const std::filesystem::path& path, const char* suffix) {
     // Built with append: GCC 12 warns falsely (-Wrestrict) on "." + std::string.
     std::string name(".");
-    name.append(path.filename().string()).append(".tmp").append(std::to_string(::getpid()));
+    name.append(path.filename().string()).append(suffix).append(std::to_string(::getpid()));
     return path.parent_path() / name;
+}
+
+} // namespace
+
+std::filesystem::path temporary_beside(const std::filesystem::path& path) {
+    return hidden_beside(path, ".tmp");
+}
+
+std::filesystem::path kept_beside(const std::filesystem::path& path) {
+    return hidden_beside(path, ".old");
 }
 
 FileBatch::~FileBatch() {
@@ -178,13 +191,15 @@ void FileBatch::add(
         discard();
         throw WriteError(path, error);
     }
-    entries_.push_back({path, target, temporary});
+    entries_.push_back({path, target, temporary, kept_beside(target)});
 }
 
 void FileBatch::commit() {
     // Each file is swapped with what was at its path (RENAME_EXCHANGE), so that until all are in
     // place the files they replace are still there, under the temporary names, to be put back.
-    enum class Done { swapped, created, replaced };
+    // A file system that cannot swap (NFS, FAT, many FUSE ones) gets a hard link to the file a
+    // move replaces instead, under a second hidden name, made before the move.
+    enum class Done { swapped, created, kept, replaced };
     std::vector<Done> done;
     const auto undo = [&] {
         for (std::size_t i = done.size(); i-- > 0;) {
@@ -194,7 +209,9 @@ void FileBatch::commit() {
                             RENAME_EXCHANGE);
             else if (done[i] == Done::created)
                 ::unlink(e.target.c_str());
-            // Done::replaced: the file system cannot swap, and the old file is gone.
+            else if (done[i] == Done::kept && ::rename(e.kept.c_str(), e.target.c_str()) == 0)
+                forget_pending(e.kept);
+            // Done::replaced: no hard link could be made, and the old file is gone.
         }
     };
     for (const Entry& e : entries_) {
@@ -203,15 +220,26 @@ void FileBatch::commit() {
         int error = 0;
         if (exists && S_ISDIR(there.st_mode)) {
             error = EISDIR;
-        } else if (exists && ::renameat2(AT_FDCWD, e.temporary.c_str(), AT_FDCWD, e.target.c_str(),
-                                         RENAME_EXCHANGE) == 0) {
+        } else if (exists && swap_ == Swap::where_possible &&
+                   ::renameat2(AT_FDCWD, e.temporary.c_str(), AT_FDCWD, e.target.c_str(),
+                               RENAME_EXCHANGE) == 0) {
             done.push_back(Done::swapped);
-        } else if (exists && errno != EINVAL && errno != ENOSYS && errno != ENOENT) {
+        } else if (exists && swap_ == Swap::where_possible && errno != EINVAL && errno != ENOSYS &&
+                   errno != ENOENT) {
             error = errno;
-        } else if (::rename(e.temporary.c_str(), e.target.c_str()) == 0) {
-            done.push_back(exists ? Done::replaced : Done::created);
         } else {
-            error = errno;
+            bool kept = false;
+            if (exists) {
+                note_pending(e.kept);
+                kept = ::link(e.target.c_str(), e.kept.c_str()) == 0;
+                if (!kept) forget_pending(e.kept);
+            }
+            if (::rename(e.temporary.c_str(), e.target.c_str()) == 0) {
+                done.push_back(!exists ? Done::created : kept ? Done::kept : Done::replaced);
+            } else {
+                error = errno;
+                if (kept) remove_temporary(e.kept);
+            }
         }
         if (error) {
             undo();
@@ -220,12 +248,15 @@ void FileBatch::commit() {
             throw WriteError(failed, reason_of(error));
         }
     }
-    // What was replaced is now under the temporary names.
-    for (std::size_t i = 0; i < entries_.size(); ++i)
+    // What was replaced is now under the temporary names, or the kept ones.
+    for (std::size_t i = 0; i < entries_.size(); ++i) {
+        const Entry& e = entries_[i];
         if (done[i] == Done::swapped)
-            remove_temporary(entries_[i].temporary);
+            remove_temporary(e.temporary);
         else
-            forget_pending(entries_[i].temporary);
+            forget_pending(e.temporary);
+        if (done[i] == Done::kept) remove_temporary(e.kept);
+    }
     entries_.clear();
 }
 

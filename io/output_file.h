@@ -40,14 +40,28 @@ void check_writable_file(const std::filesystem::path& path);
 /// rename stays on one file system), and distinct per process.
 std::filesystem::path temporary_beside(const std::filesystem::path& path);
 
+/// The name, as hidden and beside it, that FileBatch keeps the file at `path` under while it
+/// replaces it on a file system that cannot swap two files.
+std::filesystem::path kept_beside(const std::filesystem::path& path);
+
 /// Files that replace what is at their paths together: add() writes each one's bytes to its
 /// temporary file, commit() moves them all into place. If any write or move fails, what was at
-/// every path is left as it was (a file replaced before the failure is put back), no temporary
-/// file remains, and WriteError names the file that failed. A path that is a symbolic link has
+/// every path is left as it was (a file replaced before the failure is put back, unless the
+/// file system can neither swap two files nor make a hard link), no temporary file remains, and
+/// WriteError names the file that failed. A path that is a symbolic link has
 /// the file it leads to replaced (link_target()).
 class FileBatch {
   public:
-    FileBatch() = default;
+    /// How commit() replaces an existing file.
+    enum class Swap {
+        /// Swapped with the new one (RENAME_EXCHANGE) where the file system can, which leaves
+        /// the old file under the temporary name until every file is in place; elsewhere kept
+        /// under a hard link (kept_beside()) and renamed over.
+        where_possible,
+        /// Always as where the file system cannot swap: for tests of that path.
+        never,
+    };
+    explicit FileBatch(Swap swap = Swap::where_possible) : swap_(swap) {}
     FileBatch(const FileBatch&) = delete;
     FileBatch& operator=(const FileBatch&) = delete;
     /// Removes the temporary files of a batch that was not committed.
@@ -65,8 +79,10 @@ class FileBatch {
         std::filesystem::path path;      ///< as given, for messages
         std::filesystem::path target;    ///< what is replaced: link_target(path)
         std::filesystem::path temporary; ///< beside the target
+        std::filesystem::path kept;      ///< the replaced file's hard link, where it cannot swap
     };
     void discard() noexcept;
+    Swap swap_;
     std::vector<Entry> entries_;
 };
 

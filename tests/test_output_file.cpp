@@ -31,8 +31,10 @@ std::string read_all(const std::filesystem::path& path) {
 
 /// No temporary file is left in the scratch folder.
 void check_no_temporary() {
-    for (const auto& entry : std::filesystem::directory_iterator(scratch.path()))
+    for (const auto& entry : std::filesystem::directory_iterator(scratch.path())) {
         CHECK_THAT(entry.path().filename().string(), !Contains(".tmp"));
+        CHECK_THAT(entry.path().filename().string(), !Contains(".old"));
+    }
 }
 } // namespace
 
@@ -136,11 +138,13 @@ TEST_CASE("another user's link in a shared folder is not followed", "[output][er
 }
 
 TEST_CASE("files written together replace what was there all together", "[output]") {
+    const FileBatch::Swap swap = GENERATE(FileBatch::Swap::where_possible, FileBatch::Swap::never);
+    INFO("swap " << int(swap));
     const auto a = scratch.path() / "together-a.txt", b = scratch.path() / "together-b.txt";
     std::filesystem::remove(b);
     write_text_file(a, "old a");
     {
-        FileBatch batch;
+        FileBatch batch(swap);
         batch.add(a, std::span(reinterpret_cast<const unsigned char*>("new a"), 5));
         batch.add(b, std::span(reinterpret_cast<const unsigned char*>("new b"), 5));
         CHECK(read_all(a) == "old a"); // nothing moves before commit()
@@ -154,12 +158,18 @@ TEST_CASE("files written together replace what was there all together", "[output
 
 TEST_CASE("a batch whose last file cannot be moved into place puts the first back",
           "[output][error]") {
+    const FileBatch::Swap swap = GENERATE(FileBatch::Swap::where_possible, FileBatch::Swap::never);
+    INFO("swap " << int(swap));
     const auto a = scratch.path() / "undo-a.txt", b = scratch.path() / "undo-b.txt",
                c = scratch.path() / "undo-c.txt";
     std::filesystem::remove_all(b);
     std::filesystem::remove(c);
     write_text_file(a, "old a");
-    FileBatch batch;
+    // The old file itself comes back, not a copy: a hard link to it elsewhere still shares it.
+    const auto other_name = scratch.path() / "undo-a-link.txt";
+    std::filesystem::remove(other_name);
+    std::filesystem::create_hard_link(a, other_name);
+    FileBatch batch(swap);
     batch.add(a, std::span(reinterpret_cast<const unsigned char*>("new a"), 5));
     batch.add(c, std::span(reinterpret_cast<const unsigned char*>("new c"), 5));
     batch.add(b, std::span(reinterpret_cast<const unsigned char*>("new b"), 5));
@@ -168,10 +178,12 @@ TEST_CASE("a batch whose last file cannot be moved into place puts the first bac
     CHECK_THAT(test::input_error_of([&] { batch.commit(); }),
                Contains(b.string() + ": cannot write: Is a directory"));
     CHECK(read_all(a) == "old a");
+    CHECK(std::filesystem::equivalent(a, other_name));
     CHECK_FALSE(std::filesystem::exists(c));
     CHECK(std::filesystem::is_directory(b / "inside"));
     check_no_temporary();
     std::filesystem::remove_all(b);
+    std::filesystem::remove(other_name);
 }
 
 TEST_CASE("the temporary files of a batch in progress can be removed from a signal handler",
