@@ -30,6 +30,8 @@
 #include <new>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <system_error>
 #include <vector>
 
 #include <fcntl.h>
@@ -60,6 +62,16 @@ std::string system_memory_advice(bool budget_given) {
            (budget_given ? ", or leave --max-memory at its default so that inkgrid refuses "
                            "before allocating"
                          : "");
+}
+
+/// Whether `e` says the system refused to start a thread, as it does when a tight ulimit -v
+/// leaves no room for the thread's stack: std::thread's EAGAIN, or TBB's message for a worker.
+/// Tricky: TBB throws a plain std::runtime_error, known only by its text (which Embree quotes
+/// in its own when a build fails so).
+bool is_thread_refused(const std::exception& e) {
+    if (const auto* system = dynamic_cast<const std::system_error*>(&e))
+        return system->code() == std::errc::resource_unavailable_try_again;
+    return std::string_view(e.what()).find("pthread_create has failed") != std::string_view::npos;
 }
 
 /// The signal that stopped a render: the conventional exit status 128 + signal.
@@ -625,6 +637,11 @@ int main(int argc, char** argv) {
                      system_memory_advice(!args.max_memory.empty()).c_str());
         return kExitOutOfMemory;
     } catch (const std::exception& e) {
+        if (is_thread_refused(e)) {
+            std::fprintf(stderr, "inkgrid: out of memory: the system refused a thread (%s): %s\n",
+                         e.what(), system_memory_advice(!args.max_memory.empty()).c_str());
+            return kExitOutOfMemory;
+        }
         std::fprintf(stderr, "inkgrid: error: %s\n", e.what());
         return kExitFailure;
     }

@@ -15,6 +15,8 @@
 
 #include <embree3/rtcore.h>
 #include <glm/geometric.hpp>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 namespace inkgrid {
 
@@ -192,8 +194,11 @@ struct EmbreeScene::Impl {
 EmbreeScene::EmbreeScene(const Scene& scene, int threads, MemoryBudget* budget,
                          const std::atomic<bool>* cancel, const Cutouts* cutouts)
     : impl_(std::make_unique<Impl>()) {
-    const std::string config = threads > 0 ? "threads=" + std::to_string(threads) : "";
-    impl_->device = rtcNewDevice(config.c_str());
+    // Tricky: the build's threads are limited by the arena it runs in (below), not by Embree's
+    // "threads=N", which sets a process-wide TBB limit and lifts it when the device is released:
+    // TBB then starts its workers inside rtcReleaseDevice(), and a system that refuses them
+    // (a tight ulimit -v) ended the process there, in a destructor, after the render.
+    impl_->device = rtcNewDevice(nullptr);
     if (!impl_->device) {
         // Under an address-space limit (ulimit -v) this is where memory first runs out.
         if (rtcGetDeviceError(nullptr) == RTC_ERROR_OUT_OF_MEMORY)
@@ -231,7 +236,15 @@ EmbreeScene::EmbreeScene(const Scene& scene, int threads, MemoryBudget* budget,
         else
             impl_->add_mesh(object.mesh, unsigned(i));
     }
-    rtcCommitScene(impl_->scene);
+    tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
+    arena.execute([&] {
+        // Tricky: TBB's workers are started by a loop of ours first. A worker the system refuses
+        // (a tight ulimit -v) then fails here, and the error unwinds; inside Embree's build the
+        // same failure left its clean-up waiting for the worker for ever.
+        tbb::parallel_for(
+            0, arena.max_concurrency(), [](int) {}, tbb::simple_partitioner());
+        rtcCommitScene(impl_->scene);
+    });
     impl_->throw_if_failed("building the scene");
 }
 

@@ -26,13 +26,18 @@ target_compile_definitions(test_render PRIVATE INKGRID_BINARY_DIR="${CMAKE_CURRE
 target_compile_definitions(test_render PRIVATE INKGRID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 catch_discover_tests(test_render)
 
+# Preloaded into inkgrid by a test, to have the system refuse its threads.
+add_library(refuse_threads MODULE refuse_threads.cpp)
+target_link_libraries(refuse_threads PRIVATE ${CMAKE_DL_LIBS} inkgrid_warnings)
+
 # The command line as a user runs it: exit codes, messages, files written or not.
 add_executable(test_cli test_cli.cpp test_cli_runtime.cpp test_bad_inputs.cpp test_bench_cli.cpp)
 target_link_libraries(test_cli PRIVATE OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json
                                        test_main inkgrid_warnings)
 target_compile_definitions(test_cli PRIVATE INKGRID_EXE="$<TARGET_FILE:inkgrid>"
                                             INKGRID_BENCH_EXE="$<TARGET_FILE:inkgrid-bench>"
+                                            INKGRID_REFUSE_THREADS="$<TARGET_FILE:refuse_threads>"
                                             INKGRID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(test_cli inkgrid inkgrid-bench)
+add_dependencies(test_cli inkgrid inkgrid-bench refuse_threads)
 # Every run has its own 60 s timeout; this one is the whole corpus, should the binary hang.
 catch_discover_tests(test_cli PROPERTIES TIMEOUT 300)

@@ -18,6 +18,7 @@
 #include <catch2/catch.hpp>
 
 using Catch::Matchers::Contains;
+using Catch::Matchers::StartsWith;
 
 extern char** environ;
 
@@ -260,4 +261,47 @@ TEST_CASE("under ulimit -v a render too large fails with the memory message, not
     }
     CHECK(memory_messages >= 4);
     CHECK(files_in(dir) == 0);
+}
+
+TEST_CASE("a thread the system refuses ends the run with the memory message, not a crash",
+          "[cli][memory]") {
+    if (kAddressSanitizer) {
+        WARN("skipped under AddressSanitizer, whose runtime must be the first library loaded");
+        return;
+    }
+    const auto dir = fresh_dir("threads-refused");
+    const auto out = dir / "out.png";
+    // tests/refuse_threads.cpp: every thread started after main begins is refused (EAGAIN), as
+    // under a ulimit -v that leaves no room for a thread's stack.
+    const auto refused = [&](const std::string& args, const char* allowed = "0") {
+        return run_program({"/bin/sh", "-c",
+                            std::string("INKGRID_TEST_THREADS_AFTER_MAIN=") + allowed +
+                                " LD_PRELOAD='" + INKGRID_REFUSE_THREADS + "' exec " + kExe + " " +
+                                args + " -o " + out.string()},
+                           dir);
+    };
+    // The render's worker (TBB's), the progress line's thread, the chart's BVH build's worker.
+    for (const char* args : {"render -q", "render", "patterns -q"}) {
+        const auto [status, log] = refused(args);
+        INFO(args << ": status " << status << "\n" << log);
+        REQUIRE(WIFEXITED(status));
+        CHECK(WEXITSTATUS(status) == 3);
+        CHECK_THAT(log, StartsWith("inkgrid: out of memory: the system refused a thread (") &&
+                            Contains("raise ulimit -v"));
+        CHECK(std::count(log.begin(), log.end(), '\n') == 1);
+        CHECK(files_in(dir) == 0);
+    }
+    // One thread needs no other: the render is drawn, and the BVH's release at its end starts
+    // none either (Embree's "threads=1" made TBB start its workers there, in a destructor).
+    const auto [one, one_log] = refused("render -q --threads 1");
+    INFO(one_log);
+    REQUIRE(WIFEXITED(one));
+    CHECK(WEXITSTATUS(one) == 0);
+    CHECK(std::filesystem::exists(out));
+    // And the library refuses nothing it is told to allow: two threads render.
+    std::filesystem::remove(out);
+    const auto [two, two_log] = refused("render -q", "1000");
+    INFO(two_log);
+    CHECK(WEXITSTATUS(two) == 0);
+    CHECK_THAT(two_log, Contains("2 threads"));
 }

@@ -65,14 +65,18 @@ TEST_CASE("a frame runs on no more threads than TBB runs at once, and says how m
     CHECK(one.stats.threads == 1);
     CHECK(many.stats.threads == most);
     CHECK(identical(one.beauty, many.beauty));
-    // Embree limits TBB to a BVH's threads while that scene lives: the frame says so too.
+    // A BVH built on one thread leaves TBB's limit as it was (the build runs in an arena of its
+    // own, where Embree's "threads=1" would lower the limit while the scene lives): its frames
+    // run on every thread unless told otherwise, and draw the same image.
     {
         const PreparedScene single(scene, 1);
-        CHECK(default_thread_count() == 1);
-        CHECK(render(scene, single, RenderOptions{}).stats.threads == 1);
+        CHECK(default_thread_count() == most);
+        const RenderResult frame = render(scene, single, RenderOptions{});
+        CHECK(frame.stats.threads == most);
+        CHECK(identical(frame.beauty, one.beauty));
     }
     // A program that raises TBB's limit gets the threads it asks for, and the same image (with
-    // a BVH built on Embree's default threads, which does not lower the limit again).
+    // a BVH built on all of them).
     const tbb::global_control raised(tbb::global_control::max_allowed_parallelism,
                                      std::size_t(most + 3));
     CHECK(default_thread_count() == most);
