@@ -52,7 +52,8 @@ const void* ImageRows::row(int y) {
         // Bands start at multiples of their height, which is whole tile rows.
         band_begin_ = y / band_rows_ * band_rows_;
         band_end_ = std::min(band_begin_ + band_rows_, spec_.height);
-        if (!read_band() || !(problem_ = band_problem()).empty()) {
+        if (read_band()) problem_ = band_problem();
+        if (!problem_.empty()) {
             band_end_ = band_begin_; // nothing valid held
             return nullptr;
         }
