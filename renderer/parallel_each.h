@@ -16,6 +16,7 @@ namespace inkgrid {
 /// the same files give the same message however the items fall on the threads.
 template <class Body>
 void parallel_each(std::size_t count, int threads, Body&& body) {
+    if (count == 0) return; // no arena, so no thread started, for a scene without such files
     std::vector<std::exception_ptr> failed(count);
     tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
     arena.execute([&] {
