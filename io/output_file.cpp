@@ -60,6 +60,14 @@ void remove_temporary(const std::filesystem::path& temporary) noexcept {
     forget_pending(temporary);
 }
 
+/// ".NAME.SUFFIXPID" beside `path`.
+std::filesystem::path hidden_beside(const std::filesystem::path& path, const char* suffix) {
+    // Built with append: GCC 12 warns falsely (-Wrestrict) on "." + std::string.
+    std::string name(".");
+    name.append(path.filename().string()).append(suffix).append(std::to_string(::getpid()));
+    return path.parent_path() / name;
+}
+
 /// Writes all of `bytes` to `fd`, through short writes and interruptions; 0 or errno.
 int write_all_bytes(int fd, std::span<const unsigned char> bytes) {
     for (std::size_t done = 0; done < bytes.size();) {
@@ -143,24 +151,8 @@ void check_writable_file(const std::filesystem::path& given) {
                              folder.string() + " lets only a file's owner replace it");
 }
 
-namespace {
-
-/// ".NAME.SUFFIXPID" beside `path`.
-std::filesystem::path hidden_beside(const std::filesystem::path& path, const char* suffix) {
-    // Built with append: GCC 12 warns falsely (-Wrestrict) on "." + std::string.
-    std::string name(".");
-    name.append(path.filename().string()).append(suffix).append(std::to_string(::getpid()));
-    return path.parent_path() / name;
-}
-
-} // namespace
-
 std::filesystem::path temporary_beside(const std::filesystem::path& path) {
     return hidden_beside(path, ".tmp");
-}
-
-std::filesystem::path kept_beside(const std::filesystem::path& path) {
-    return hidden_beside(path, ".old");
 }
 
 FileBatch::~FileBatch() {
@@ -191,7 +183,8 @@ void FileBatch::add(
         discard();
         throw WriteError(path, error);
     }
-    entries_.push_back({path, target, temporary, kept_beside(target)});
+    // Where the file system cannot swap, the file replaced is kept under this name meanwhile.
+    entries_.push_back({path, target, temporary, hidden_beside(target, ".old")});
 }
 
 void FileBatch::commit() {

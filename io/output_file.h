@@ -40,10 +40,6 @@ void check_writable_file(const std::filesystem::path& path);
 /// rename stays on one file system), and distinct per process.
 std::filesystem::path temporary_beside(const std::filesystem::path& path);
 
-/// The name, as hidden and beside it, that FileBatch keeps the file at `path` under while it
-/// replaces it on a file system that cannot swap two files.
-std::filesystem::path kept_beside(const std::filesystem::path& path);
-
 /// Files that replace what is at their paths together: add() writes each one's bytes to its
 /// temporary file, commit() moves them all into place. If any write or move fails, what was at
 /// every path is left as it was (a file replaced before the failure is put back, unless the
@@ -56,7 +52,7 @@ class FileBatch {
     enum class Swap {
         /// Swapped with the new one (RENAME_EXCHANGE) where the file system can, which leaves
         /// the old file under the temporary name until every file is in place; elsewhere kept
-        /// under a hard link (kept_beside()) and renamed over.
+        /// under a hard link beside it (".NAME.oldPID") and renamed over.
         where_possible,
         /// Always as where the file system cannot swap: for tests of that path.
         never,

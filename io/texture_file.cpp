@@ -34,12 +34,6 @@ constexpr std::array kTextureFormats = {
     TextureFormat{".exr", "openexr"},
 };
 
-std::string last_line(std::string text) {
-    while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
-    const std::size_t newline = text.rfind('\n');
-    return newline == std::string::npos ? text : text.substr(newline + 1);
-}
-
 /// Decodes every pixel of the open image, a band of rows at a time (so the check needs little
 /// memory), and returns what is wrong: a truncated or corrupt file fails here, before the render
 /// rather than as black texels during it, and so do texels that are not finite (ImageRows).
@@ -115,7 +109,7 @@ std::optional<TextureProblem> texture_file_problem(const std::filesystem::path& 
         const std::string error = input ? input->geterror() : OIIO::geterror();
         OIIO::geterror(); // leave no pending message for later calls
         return TextureProblem{false, "not a readable " + std::string(format->reader) + " image" +
-                                         (error.empty() ? "" : ": " + last_line(error))};
+                                         (error.empty() ? "" : ": " + last_message_line(error))};
     }
 
     if (spec.width <= 0 || spec.height <= 0 || spec.depth <= 0)

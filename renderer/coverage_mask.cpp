@@ -72,9 +72,7 @@ CoverageMask::CoverageMask(int width, int height, std::vector<std::uint8_t> code
 }
 
 CoverageMask CoverageMask::read(const Texture& texture) {
-    const OIIO::ImageSpec config = ImageRows::open_config();
-    auto input = OIIO::ImageInput::open(texture.path, &config);
-    if (!input) throw TextureFileError(texture, "cannot open it: " + OIIO::geterror());
+    const auto input = ImageRows::open(texture);
     const OIIO::ImageSpec& spec = input->spec();
     const OIIO::TypeDesc type = ImageRows::texture_type(spec);
     ImageRows rows(*input, type);

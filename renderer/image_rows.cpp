@@ -1,5 +1,7 @@
 #include "renderer/image_rows.h"
 
+#include "renderer/texture_error.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -21,13 +23,20 @@ int rows_per_band(const OIIO::ImageSpec& spec, std::size_t row_bytes, std::size_
     return int(std::min(whole, std::size_t(std::max(1, spec.height))));
 }
 
-std::string last_line(std::string text) {
+} // namespace
+
+std::string last_message_line(std::string text) {
     while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
     const std::size_t newline = text.rfind('\n');
     return newline == std::string::npos ? text : text.substr(newline + 1);
 }
 
-} // namespace
+std::unique_ptr<OIIO::ImageInput> ImageRows::open(const Texture& texture) {
+    const OIIO::ImageSpec config = open_config();
+    auto input = OIIO::ImageInput::open(texture.path, &config);
+    if (!input) throw TextureFileError(texture, "cannot open it: " + OIIO::geterror());
+    return input;
+}
 
 ImageRows::ImageRows(OIIO::ImageInput& input, OIIO::TypeDesc type, std::size_t band_bytes)
     : input_(input), spec_(input.spec()), type_(type) {
@@ -73,14 +82,14 @@ bool ImageRows::read_band() {
     if (!read) {
         const std::string message = input_.geterror();
         problem_ = "cannot decode the pixels: " +
-                   (message.empty() ? "the file could not be decoded" : last_line(message));
+                   (message.empty() ? "the file could not be decoded" : last_message_line(message));
     } else if (band_end_ == spec_.height) {
         // libjpeg takes a file cut short for a warning: it fills the missing rows with grey and
         // reports success, and only OpenImageIO's message tells.
         const std::string message = input_.geterror();
         if (message.find("Premature end") != std::string::npos)
-            problem_ =
-                "cannot decode the pixels: the file is cut short (" + last_line(message) + ")";
+            problem_ = "cannot decode the pixels: the file is cut short (" +
+                       last_message_line(message) + ")";
     }
     return problem_.empty();
 }

@@ -2,6 +2,8 @@
 // large texture never holds the whole file's pixels at once, and checked as they are decoded.
 #pragma once
 
+#include "renderer/scene.h"
+
 #include <cstddef>
 #include <memory>
 #include <string>
@@ -9,6 +11,9 @@
 #include <OpenImageIO/imageio.h>
 
 namespace inkgrid {
+
+/// The last line of OpenImageIO's message `text`, its most specific, for a one-line error.
+std::string last_message_line(std::string text);
 
 class ImageRows {
   public:
@@ -46,6 +51,10 @@ class ImageRows {
         config.attribute("oiio:UnassociatedAlpha", 1);
         return config;
     }
+
+    /// `texture`'s file opened with open_config() by the reader its extension names. Throws
+    /// TextureFileError when it cannot be opened.
+    static std::unique_ptr<OIIO_NAMESPACE::ImageInput> open(const Texture& texture);
 
     /// The memory a reader of `spec`'s image as `type` holds: one band.
     static std::size_t band_bytes_of(const OIIO_NAMESPACE::ImageSpec& spec,

@@ -1147,6 +1147,12 @@ int tbb_thread_limit() {
     return int(std::min<std::size_t>(limit, std::size_t(std::numeric_limits<int>::max())));
 }
 
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+    return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
 } // namespace
 
 int default_thread_count() {
@@ -1175,11 +1181,7 @@ PreparedScene::PreparedScene(const Scene& scene, int threads, MemoryBudget* memo
     const int build_threads = threads > 0 ? frame_thread_count(threads) : 0;
     const bool any_cutout = std::any_of(scene.materials.begin(), scene.materials.end(),
                                         [](const Material& m) { return m.cutout != kNoTexture; });
-    using clock = std::chrono::steady_clock;
-    const auto seconds_since = [](clock::time_point t) {
-        return std::chrono::duration<double>(clock::now() - t).count();
-    };
-    const auto reading = clock::now();
+    const auto reading = Clock::now();
     {
         // A file that fails to decode is reported by TextureFileError, in one line.
         const StderrSilenced quiet;
@@ -1188,7 +1190,7 @@ PreparedScene::PreparedScene(const Scene& scene, int threads, MemoryBudget* memo
     }
     texture_seconds_ = seconds_since(reading);
     if (cancel && cancel->load()) throw RenderCancelled();
-    const auto building = clock::now();
+    const auto building = Clock::now();
     embree_ = std::make_unique<EmbreeScene>(scene, build_threads, memory, cancel, cutouts_.get());
     build_seconds_ = seconds_since(building);
 }
@@ -1208,9 +1210,7 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
 
 RenderResult render(const Scene& scene, const PreparedScene& prepared, const RenderOptions& options,
                     RenderResult reuse) {
-    using clock = std::chrono::steady_clock;
-    const auto seconds = [](clock::duration d) { return std::chrono::duration<double>(d).count(); };
-    const auto built = clock::now();
+    const auto built = Clock::now();
 
     const TextureSampler& textures = prepared.textures();
     FrameRenderer frame(scene, prepared.embree(), textures, options, std::move(reuse));
@@ -1255,7 +1255,7 @@ RenderResult render(const Scene& scene, const PreparedScene& prepared, const Ren
 
     RenderResult result = frame.take_result();
     result.complete = !incomplete;
-    result.stats.render_seconds = seconds(clock::now() - built);
+    result.stats.render_seconds = seconds_since(built);
     result.stats.dropped_triangles = prepared.embree().dropped_triangles();
     result.stats.threads = threads;
     std::uint64_t traced = 0;

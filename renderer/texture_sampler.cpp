@@ -60,10 +60,8 @@ glm::vec3 texel_rgb(const T* pixels, int channels, std::size_t i, Value&& value)
 /// three channels), so that the whole file is never held decoded.
 class LinearRows {
   public:
-    explicit LinearRows(const Texture& texture) : texture_(texture) {
-        const OIIO::ImageSpec config = ImageRows::open_config();
-        input_ = OIIO::ImageInput::open(texture.path, &config);
-        if (!input_) throw TextureFileError(texture, "cannot open it: " + OIIO::geterror());
+    explicit LinearRows(const Texture& texture)
+        : texture_(texture), input_(ImageRows::open(texture)) {
         const OIIO::ImageSpec& spec = input_->spec();
         srgb_ = is_srgb(spec);
         // The usual texture, 8 bits a channel, is read as its bytes, each decoded once per code
@@ -218,10 +216,9 @@ TextureSampler::TextureSampler(const Scene& scene, int threads) : impl_(std::mak
     OIIO::attribute("try_all_readers", 0);
     for (const Texture& texture : scene.textures) {
         Impl::Entry entry{texture.filter, texture.path, nullptr, false, nullptr, nullptr};
-        if (texture.filter == TextureFilter::coverage || texture.filter == TextureFilter::sat ||
-            texture.filter == TextureFilter::mipmap) {
-            // A cut-out's mask, which Cutouts reads, holds no colour; the others are read below.
-        } else {
+        // The files kept in memory are read below; a cut-out's mask, which Cutouts reads, holds
+        // no colour.
+        if (texture.filter == TextureFilter::oiio) {
             if (!impl_->system) {
                 impl_->system = OIIO::TextureSystem::create(false);
                 impl_->system->attribute("automip", 1);     // MIP levels in memory for plain images
@@ -251,14 +248,13 @@ TextureSampler::TextureSampler(const Scene& scene, int threads) : impl_(std::mak
     // texture's peak as if it loaded alone.
     parallel_each(impl_->entries.size(), threads, [&](std::size_t i) {
         Impl::Entry& entry = impl_->entries[i];
-        if (entry.filter == TextureFilter::sat) {
-            LinearRows rows(scene.textures[i]);
+        if (entry.filter != TextureFilter::sat && entry.filter != TextureFilter::mipmap) return;
+        LinearRows rows(scene.textures[i]);
+        if (entry.filter == TextureFilter::sat)
             entry.sat = std::make_unique<SummedAreaTable>(rows);
-        } else if (entry.filter == TextureFilter::mipmap) {
-            LinearRows rows(scene.textures[i]);
+        else
             entry.pyramid = std::make_unique<MipPyramid>(
                 rows.width(), rows.height(), [&](int y, glm::vec3* row) { rows.read(y, row); });
-        }
     });
 }
 
