@@ -129,11 +129,23 @@ std::string JsonFields::string(std::string_view key, const std::string& fallback
 }
 
 void JsonFields::require(std::string_view key) const {
-    if (has(key)) return;
-    std::string problem = "missing required field " + quote(std::string(key));
+    require_one_of({key});
+}
+
+void JsonFields::require_one_of(std::initializer_list<std::string_view> keys) const {
+    std::string names;
+    for (const std::string_view key : keys) {
+        if (has(key)) return;
+        names += (names.empty() ? "" : " or ") + quote(std::string(key));
+    }
+    std::string problem = "missing required field " + names;
     for (const auto& [other, member] : value_.items())
-        if (!read_.contains(other) && edit_distance(other, key) <= 2)
-            problem += " (unknown key " + quote(other) + " is a typo for it?)";
+        for (const std::string_view key : keys)
+            if (!read_.contains(other) && edit_distance(other, key) <= 2) {
+                problem += " (unknown key " + quote(other) + " is a typo for " +
+                           (keys.size() > 1 ? quote(std::string(key)) : "it") + "?)";
+                break;
+            }
     fail(pointer_, problem);
 }
 

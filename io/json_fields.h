@@ -48,6 +48,8 @@ class JsonFields {
 
     /// Throws unless `key` is present, suggesting a misspelt key if there is one.
     void require(std::string_view key) const;
+    /// Throws unless one of `keys` is present, suggesting misspelt keys as require() does.
+    void require_one_of(std::initializer_list<std::string_view> keys) const;
 
     /// Throws at once for a member not in `keys` (so that a typo is reported before any error
     /// further down).

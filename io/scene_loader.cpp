@@ -277,13 +277,16 @@ class SceneReader {
                 light.position = f.required_vec3("position");
             } else if (type == "directional") {
                 light.type = LightType::directional;
-                light.direction = f.required_vec3("direction");
-                if (!(glm::length(light.direction) > 0.0f))
-                    f.fail(f.pointer_to("direction"), "must not be zero");
-                light.direction = glm::normalize(light.direction);
+                light.direction = light_direction(f);
+            } else if (type == "spot") {
+                light.type = LightType::spot;
+                light.position = f.required_vec3("position");
+                light.direction = spot_direction(f, light.position);
+                light.spot_angle = float(f.number("angle", light.spot_angle, 1.0, 179.0));
+                light.spot_blend = float(f.number("blend", light.spot_blend, 0.0, 1.0));
             } else {
-                f.fail(f.pointer_to("type"),
-                       "unknown light type " + quote(type) + " (expected point or directional)");
+                f.fail(f.pointer_to("type"), "unknown light type " + quote(type) +
+                                                 " (expected point, directional or spot)");
             }
             const glm::vec3 color = f.color("color", glm::vec3(1.0f));
             const float intensity = float(f.number("intensity", 1.0, 0.0, 1e6));
@@ -291,6 +294,27 @@ class SceneReader {
             f.finish();
             scene_.lights.push_back(light);
         }
+    }
+
+    /// A light's "direction": a vector, not zero, normalised.
+    static glm::vec3 light_direction(JsonFields& f) {
+        const glm::vec3 direction = f.required_vec3("direction");
+        if (!(glm::length(direction) > 0.0f)) f.fail(f.pointer_to("direction"), "must not be zero");
+        return glm::normalize(direction);
+    }
+
+    /// Where a spot light at `position` points: its "direction", or towards its "look_at".
+    static glm::vec3 spot_direction(JsonFields& f, glm::vec3 position) {
+        if (f.has("direction") && f.has("look_at"))
+            f.fail(f.pointer_to("look_at"), "give \"direction\" or \"look_at\", not both");
+        if (!f.has("look_at")) {
+            if (!f.has("direction")) f.require_one_of({"direction", "look_at"});
+            return light_direction(f);
+        }
+        const glm::vec3 forward = f.vec3("look_at", position) - position;
+        if (!(glm::length(forward) > 1e-6f))
+            f.fail(f.pointer_to("look_at"), "must differ from position");
+        return glm::normalize(forward);
     }
 
     /// Without "lights": one white point light above and to the right of the camera.

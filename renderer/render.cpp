@@ -7,6 +7,7 @@
 #include "renderer/memory_budget.h"
 #include "renderer/outline_tracer.h"
 #include "renderer/sampling.h"
+#include "renderer/spot_light.h"
 #include "renderer/stderr_silenced.h"
 #include "renderer/surface_hit.h"
 #include "renderer/texture_sampler.h"
@@ -165,6 +166,7 @@ struct GeometryView {
 struct alignas(64) LightLanes {
     LaneFloats cosine;      ///< N.L, 0 when unlit or in shadow
     LaneFloats to_light[3]; ///< unit direction towards the light
+    LaneFloats spot;        ///< spot lights: the fraction of the light its cone lets through
 };
 
 /// The shading of one sample per lane, computed a packet at a time.
@@ -229,6 +231,8 @@ class FrameRenderer {
           tile_(tile_side(scene.image, options)), strata_(stratum_grid(scene.image.spp)),
           sample_weight_(1.0f / float(scene.image.spp)),
           outlines_(scene, camera_, options.outline_screen) {
+        for (const Light& light : scene.lights)
+            spots_.push_back(light.type == LightType::spot ? SpotCone::of(light) : SpotCone{});
         for (std::size_t i = 0; i < scene.objects.size(); ++i) {
             const Object& object = scene.objects[i];
             const Style& style = scene.styles[object.style];
@@ -733,12 +737,15 @@ class FrameRenderer {
         embree_.intersect(active, rays, true, options_.packet_call);
     }
 
-    /// Shadow rays of every lane towards a point light at `light` (kPoint) or along the unit
-    /// direction `light`, and each lane's unshadowed lighting. Every lane is computed and the
-    /// unlit ones masked, so that the loop vectorises.
-    template <bool kPoint>
-    static void shadow_rays(const LaneHits& h, glm::vec3 light, RayPacket& shadow, LightLanes& out,
-                            LaneMask& active, LaneFloats& lift) {
+    /// Shadow rays of every lane towards a point or spot light at `light`, or along the unit
+    /// direction `light` (kType directional), and each lane's unshadowed lighting; a spot light
+    /// lights only the lanes in its `cone`. Every lane is computed and the unlit ones masked, so
+    /// that the loop vectorises.
+    template <LightType kType>
+    static void shadow_rays(const LaneHits& h, glm::vec3 light, const SpotCone& cone,
+                            RayPacket& shadow, LightLanes& out, LaneMask& active,
+                            LaneFloats& lift) {
+        constexpr bool kPoint = kType != LightType::directional;
         for (int i = 0; i < kPacketSize; ++i) {
             float tx = light.x, ty = light.y, tz = light.z, tfar = kInfinity;
             if constexpr (kPoint) {
@@ -757,8 +764,13 @@ class FrameRenderer {
             const float k = h.lift_scale[i];
             // Tricky: & rather than &&, and the offsets computed before they are selected: GCC
             // vectorises neither a short-circuit nor a select with a computation in one arm.
-            const bool lit =
-                (h.valid.lane[i] != 0) & ((facing > 0.0f) | (k > 0.0f)) & (cosine > 0.0f);
+            bool lit = (h.valid.lane[i] != 0) & ((facing > 0.0f) | (k > 0.0f)) & (cosine > 0.0f);
+            if constexpr (kType == LightType::spot) {
+                const float along = -(tx * cone.axis.x + ty * cone.axis.y + tz * cone.axis.z);
+                const float spot = spot_factor(cone, along);
+                lit &= spot > 0.0f; // outside the cone: no shadow ray
+                out.spot[i] = lit ? spot : 0.0f;
+            }
             out.cosine[i] = lit ? cosine : 0.0f;
             active.lane[i] = lit ? -1 : 0;
             // How far towards the curved surface: fully where Ng.L + N.L is at most the
@@ -785,12 +797,22 @@ class FrameRenderer {
         const Light& light = scene_.lights[l];
         LaneMask active{};
         // The light's kind is a template argument, so that the lane loop has no branch left.
-        if (light.type == LightType::point)
-            shadow_rays<true>(scratch.lanes, light.position, shadow, out, active,
-                              scratch.lift_amount);
-        else
-            shadow_rays<false>(scratch.lanes, -glm::normalize(light.direction), shadow, out, active,
-                               scratch.lift_amount);
+        const SpotCone& cone = spots_[l];
+        LaneFloats& lift = scratch.lift_amount;
+        switch (light.type) {
+        case LightType::point:
+            shadow_rays<LightType::point>(scratch.lanes, light.position, cone, shadow, out, active,
+                                          lift);
+            break;
+        case LightType::spot:
+            shadow_rays<LightType::spot>(scratch.lanes, light.position, cone, shadow, out, active,
+                                         lift);
+            break;
+        case LightType::directional:
+            shadow_rays<LightType::directional>(scratch.lanes, -glm::normalize(light.direction),
+                                                cone, shadow, out, active, lift);
+            break;
+        }
         std::int64_t count = 0;
         for (int i = 0; i < kPacketSize; ++i) count += active.lane[i] != 0;
         scratch.shadow_rays += count;
@@ -997,13 +1019,22 @@ class FrameRenderer {
                 }
             }
             const glm::vec3 color = scene_.lights[l].color;
-            for (int i = 0; i < kPacketSize; ++i)
-                for (int c = 0; c < 3; ++c) {
-                    const float added =
-                        (out.kd[c][i] * light.cosine[i] + out.ks[c][i] * out.specular[i]) *
-                        color[c];
-                    out.lit[c][i] += added; // 0 where unlit: the cosine and the specular are 0
-                }
+            // A spot light's cone scales what it adds; as a template argument, so that the other
+            // lights' loop has nothing more to do.
+            const auto add_light = [&]<bool kSpot>() {
+                for (int i = 0; i < kPacketSize; ++i)
+                    for (int c = 0; c < 3; ++c) {
+                        float added =
+                            (out.kd[c][i] * light.cosine[i] + out.ks[c][i] * out.specular[i]) *
+                            color[c];
+                        if constexpr (kSpot) added *= light.spot[i];
+                        out.lit[c][i] += added; // 0 where unlit: the cosine and specular are 0
+                    }
+            };
+            if (scene_.lights[l].type == LightType::spot)
+                add_light.template operator()<true>();
+            else
+                add_light.template operator()<false>();
         }
 
         // 4. The hatch grid, once for each object the packet sees (usually one).
@@ -1129,6 +1160,7 @@ class FrameRenderer {
     float sample_weight_; ///< 1 / spp: a pixel is the mean of its samples
     std::vector<ObjectShading> objects_;
     std::vector<GeometryView> geometry_; ///< per object, as Embree numbers its geometries
+    std::vector<SpotCone> spots_;        ///< per light: a spot light's cone, else unused
     OutlineTracer outlines_;
     MemoryReservation frame_memory_; ///< held while the frame renders
     Image beauty_;

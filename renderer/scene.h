@@ -38,14 +38,19 @@ struct ImageSettings {
     bool jitter = true;     ///< false puts every sample at the centre of its stratum
 };
 
-enum class LightType { point, directional };
+enum class LightType { point, directional, spot };
 
-/// A light without falloff, as in the classic Phong model.
+/// A light without falloff with distance, as in the classic Phong model. A spot light is a point
+/// light whose light fills a cone (SpotCone).
 struct Light {
     LightType type = LightType::point;
-    glm::vec3 position{0.0f};               ///< point lights, world space
-    glm::vec3 direction{0.0f, -1.0f, 0.0f}; ///< directional lights: where the light travels
+    glm::vec3 position{0.0f};               ///< point and spot lights, world space
+    glm::vec3 direction{0.0f, -1.0f, 0.0f}; ///< directional and spot lights: unit, where it travels
     glm::vec3 color{1.0f};                  ///< linear RGB, already multiplied by intensity
+    float spot_angle = 45.0f; ///< spot lights: the cone's full opening, degrees, 1 to 179
+    /// Spot lights: the part of the cone, from its edge towards its axis (in cosine, as Blender's
+    /// spot blend), over which the light fades in; 0 is a hard edge.
+    float spot_blend = 0.15f;
 };
 
 /// How a texture is filtered over a sample's footprint.

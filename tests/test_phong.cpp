@@ -1,6 +1,8 @@
-// Closed-form Phong: the lit colour of spheres under a point light, against the formula
-// evaluated independently in double precision.
+// Closed-form Phong: the lit colour of spheres under a point light, and of a plane under a spot
+// light, against the formula evaluated independently in double precision.
 #include "render_helpers.h"
+
+#include "renderer/spot_light.h"
 
 #include <cmath>
 
@@ -70,6 +72,18 @@ dvec3 closed_form_phong(dvec3 n, dvec3 v, dvec3 l, dvec3 kd, dvec3 ks, double sh
         colour += (kd * nl + ks * std::pow(std::max(0.0, glm::dot(r, v)), shininess)) * kLightColor;
     }
     return colour;
+}
+
+/// The fraction of a spot light of full opening `angle_degrees` that reaches a point whose
+/// direction from the light has cosine `along` with its axis: none beyond the edge, all from
+/// `blend` of the way (in cosine) from the edge to the axis, a smoothstep between.
+double closed_form_spot(double along, double angle_degrees, double blend) {
+    const double cos_edge = std::cos(0.5 * angle_degrees * M_PI / 180.0);
+    const double soft = (1.0 - cos_edge) * blend;
+    if (along <= cos_edge) return 0.0;
+    if (along >= cos_edge + soft) return 1.0;
+    const double t = (along - cos_edge) / soft;
+    return t * t * (3.0 - 2.0 * t);
 }
 
 /// The largest difference over the channels of pixel (x, y) from `expected`.
@@ -179,4 +193,144 @@ TEST_CASE("Phong of a matte and a shiny sphere matches the closed form, in packe
     CHECK(checked[1] > 150);
     CHECK(mixed_blocks >= 3);
     CHECK(worst < 1e-5);
+}
+
+TEST_CASE("spot_factor: none on and beyond the cone's edge, all inside its soft edge, a "
+          "smoothstep between",
+          "[phong][spot]") {
+    Light light;
+    light.type = LightType::spot;
+    light.direction = {0.0f, 0.0f, -3.0f}; // normalised by the cone
+    light.spot_angle = 60.0f, light.spot_blend = 0.5f;
+    const SpotCone cone = SpotCone::of(light);
+    CHECK(cone.axis == glm::vec3(0, 0, -1));
+    const float edge = std::cos(glm::radians(30.0f)), full = edge + (1.0f - edge) * 0.5f;
+    CHECK(cone.cos_edge == edge);
+    CHECK(spot_factor(cone, -1.0f) == 0.0f);
+    CHECK(spot_factor(cone, edge - 1e-3f) == 0.0f);
+    CHECK(spot_factor(cone, edge) == 0.0f);
+    CHECK(spot_factor(cone, 0.5f * (edge + full)) == Approx(0.5f).margin(1e-5));
+    CHECK(spot_factor(cone, full + 1e-5f) == 1.0f);
+    CHECK(spot_factor(cone, 1.0f) == 1.0f);
+    float before = 0.0f;
+    for (int i = 0; i <= 1000; ++i) {
+        const float along = edge + (full - edge) * float(i) / 1000.0f;
+        const float f = spot_factor(cone, along);
+        INFO("cosine " << along);
+        CHECK(f >= before);
+        CHECK(f == Approx(closed_form_spot(along, 60.0, 0.5)).margin(1e-5));
+        before = f;
+    }
+    // A hard edge: everything past it is full light.
+    light.spot_blend = 0.0f;
+    const SpotCone hard = SpotCone::of(light);
+    CHECK(spot_factor(hard, edge) == 0.0f);
+    CHECK(spot_factor(hard, std::nextafter(edge, 2.0f)) == 1.0f);
+    CHECK(spot_factor(hard, 1.0f) == 1.0f);
+}
+
+TEST_CASE("a spot light's pool on a plane, across its soft edge, matches the closed form to 2e-5",
+          "[phong][spot][render]") {
+    const dvec3 light(0.4, 0.3, 2.0), axis = glm::normalize(-light);
+    const double angle = 50.0, blend = 0.5;
+    const Scene scene = phong_scene(
+        R"([ { "type": "spot", "position": [0.4, 0.3, 2], "look_at": [0, 0, 0], "angle": 50, "blend": 0.5, "color": [1, 0.9, 0.8] } ])",
+        R"({ "m": { "diffuse": [0.7, 0.5, 0.3], "specular": [0.4, 0.4, 0.4], "shininess": 12 } })",
+        R"([ { "type": "plane", "normal": [0, 0, 1], "size": [10, 10], "material": "m", "style": { "pattern": "phong" } } ])");
+    const RenderResult result = render_with(scene, {Aov::phong});
+    const Image& phong = *result.aov(Aov::phong);
+
+    const dvec3 kd(0.7, 0.5, 0.3), ks(0.4), n(0, 0, 1);
+    int dark = 0, soft = 0, full = 0;
+    double worst = 0;
+    for (int y = 0; y < kSize; ++y)
+        for (int x = 0; x < kSize; ++x) {
+            const dvec3 d = camera_ray(x, y);
+            const dvec3 p = kEye - (kEye.z / d.z) * d;
+            const dvec3 l = glm::normalize(light - p);
+            const double spot = closed_form_spot(glm::dot(-l, axis), angle, blend);
+            dark += spot == 0.0, soft += spot > 0.0 && spot < 1.0, full += spot == 1.0;
+            // The cone scales the light's diffuse and specular terms, not the ambient.
+            const dvec3 ambient = kAmbient * kd;
+            const dvec3 expected =
+                ambient + spot * (closed_form_phong(n, -d, l, kd, ks, 12.0, false) - ambient);
+            worst = std::max(worst, pixel_error(phong, x, y, expected));
+        }
+    INFO("largest error " << worst << "; pixels dark " << dark << ", in the soft edge " << soft
+                          << ", in full light " << full);
+    CHECK(dark > 300);
+    CHECK(soft > 150);
+    CHECK(full > 150);
+    CHECK(worst < 2e-5);
+}
+
+TEST_CASE("within its full cone a spot light is a point light, and beyond its edge no light, bit "
+          "for bit, hatched and shadowed; it traces no shadow ray beyond its edge",
+          "[phong][spot][render]") {
+    // A ball on a floor, cross-hatched, its shadow inside the cone; one sample at each pixel's
+    // centre, so that a pixel is inside or outside the cone as its centre is.
+    const std::string scene_json = R"({
+      "camera": { "position": [0, 2.5, 6], "look_at": [0, 0.5, 0], "up": [0, 1, 0], "fov": 40 },
+      "image": { "width": 64, "height": 48, "spp": 1, "jitter": false },
+      "ambient": [0.1, 0.1, 0.1],
+      "lights": LIGHTS,
+      "objects": [
+        { "type": "plane", "normal": [0, 1, 0], "size": [30, 30] },
+        { "type": "sphere", "center": [0, 0.8, 0], "radius": 0.8 }
+      ]
+    })";
+    const auto render_lit = [&](const std::string& lights) {
+        std::string json = scene_json;
+        json.replace(json.find("LIGHTS"), 6, lights);
+        return render_with(scene_from_json(json), {Aov::depth});
+    };
+    const RenderResult spot = render_lit(
+        R"([ { "type": "spot", "position": [1.5, 5, 2], "look_at": [0, 0, 0], "angle": 40, "blend": 0.3 } ])");
+    const RenderResult point = render_lit(R"([ { "type": "point", "position": [1.5, 5, 2] } ])");
+    const RenderResult none = render_lit("[]");
+
+    const dvec3 eye(0, 2.5, 6), light(1.5, 5, 2), axis = glm::normalize(-light);
+    const double cos_edge = std::cos(20.0 * M_PI / 180.0);
+    const double cos_full = cos_edge + (1.0 - cos_edge) * 0.3;
+    const Image& depth = *spot.aov(Aov::depth);
+    int inside = 0, outside = 0, edge = 0, inside_lit = 0, inside_shadowed = 0;
+    bool same_inside = true, same_outside = true;
+    for (int y = 0; y < 48; ++y)
+        for (int x = 0; x < 64; ++x) {
+            const dvec3 d =
+                pixel_direction(eye, dvec3(0, 0.5, 0), dvec3(0, 1, 0), 40.0, 64, 48, x, y);
+            const dvec3 p = eye + double(depth.at(x, y)[0]) * d;
+            const double along = glm::dot(glm::normalize(p - light), axis);
+            const float* s = spot.beauty.at(x, y);
+            const auto same = [&](const Image& other) {
+                const float* o = other.at(x, y);
+                return s[0] == o[0] && s[1] == o[1] && s[2] == o[2];
+            };
+            if (along > cos_full + 1e-4) {
+                ++inside;
+                same_inside &= same(point.beauty);
+                // Lit, or in the ball's shadow: the point light's picture differs from no light's
+                // where the light reaches.
+                (same(none.beauty) ? inside_shadowed : inside_lit)++;
+            } else if (along < cos_edge - 1e-4) {
+                ++outside;
+                same_outside &= same(none.beauty);
+            } else {
+                ++edge;
+            }
+        }
+    INFO("pixels inside the full cone " << inside << " (" << inside_lit << " lit, "
+                                        << inside_shadowed << " in shadow or facing away), outside "
+                                        << outside << ", on the edge " << edge);
+    CHECK(inside > 400);
+    CHECK(inside_lit > 300);
+    CHECK(inside_shadowed > 20);
+    CHECK(outside > 800);
+    CHECK(same_inside);
+    CHECK(same_outside);
+    // Every shadow ray starts inside the cone: at most one a pixel not beyond its edge, and
+    // fewer than the point light's, which starts them everywhere it faces.
+    CHECK(spot.stats.shadow_rays > 0);
+    CHECK(spot.stats.shadow_rays <= inside + edge);
+    CHECK(spot.stats.shadow_rays < point.stats.shadow_rays);
 }

@@ -126,10 +126,69 @@ TEST_CASE("wrong types and values name the JSON pointer", "[scene][error]") {
                Contains("/objects/0/style: no style named \"ink\""));
     CHECK_THAT(error_of(R"({"objects": [{"type": "sphere", "style": {"pattern": "0101"}}]})"),
                Contains("/objects/0/style/pattern: \"0101\" is not a pattern"));
-    CHECK_THAT(error_of(R"({"objects": [], "lights": [{"type": "spot", "position": [0,0,0]}]})"),
-               Contains("/lights/0/type: unknown light type"));
+    CHECK_THAT(error_of(R"({"objects": [], "lights": [{"type": "area", "position": [0,0,0]}]})"),
+               Contains("/lights/0/type: unknown light type \"area\" (expected point, "
+                        "directional or spot)"));
     CHECK_THAT(error_of(R"({"objects": [], "lights": [{"type": "point"}]})"),
                Contains("/lights/0: missing required field \"position\""));
+}
+
+TEST_CASE("spot lights: aimed by direction or look_at, with a cone of 1 to 179 degrees",
+          "[scene][light]") {
+    const auto lights_of = [](const std::string& lights) {
+        return parse_scene(R"({"objects": [], "lights": [)" + lights + "]}", "spot.json", kScenes)
+            .scene.lights;
+    };
+    const std::vector<Light> aimed = lights_of(
+        R"({"type": "spot", "position": [1, 4, 2], "look_at": [1, 0, -1], "angle": 30, "blend": 0.4},
+           {"type": "spot", "position": [0, 3, 0], "direction": [0, -2, 0], "color": [1, 0.5, 0.25], "intensity": 2})");
+    REQUIRE(aimed.size() == 2);
+    CHECK(aimed[0].type == LightType::spot);
+    CHECK(aimed[0].position == glm::vec3(1, 4, 2));
+    CHECK(aimed[0].direction.x == 0.0f);
+    CHECK(aimed[0].direction.y == Approx(-0.8f));
+    CHECK(aimed[0].direction.z == Approx(-0.6f));
+    CHECK(aimed[0].spot_angle == 30.0f);
+    CHECK(aimed[0].spot_blend == 0.4f);
+    // The defaults, and the direction normalised.
+    CHECK(aimed[1].direction == glm::vec3(0, -1, 0));
+    CHECK(aimed[1].spot_angle == 45.0f);
+    CHECK(aimed[1].spot_blend == 0.15f);
+    CHECK(aimed[1].color == glm::vec3(2, 1, 0.5));
+
+    const auto error = [](const std::string& light) {
+        return error_of(R"({"objects": [], "lights": [)" + light + "]}");
+    };
+    CHECK_THAT(error(R"({"type": "spot", "direction": [0, -1, 0]})"),
+               Contains("bad.json: /lights/0: missing required field \"position\""));
+    CHECK_THAT(error(R"({"type": "spot", "position": [0, 3, 0]})"),
+               Contains("bad.json: /lights/0: missing required field \"direction\" or "
+                        "\"look_at\""));
+    CHECK_THAT(error(R"({"type": "spot", "position": [0, 3, 0], "lookat": [0, 0, 0]})"),
+               Contains("/lights/0: missing required field \"direction\" or \"look_at\" "
+                        "(unknown key \"lookat\" is a typo for \"look_at\"?)"));
+    CHECK_THAT(
+        error(
+            R"({"type": "spot", "position": [0, 3, 0], "direction": [0, -1, 0], "look_at": [0, 0, 0]})"),
+        Contains("/lights/0/look_at: give \"direction\" or \"look_at\", not both"));
+    CHECK_THAT(error(R"({"type": "spot", "position": [0, 3, 0], "look_at": [0, 3, 0]})"),
+               Contains("/lights/0/look_at: must differ from position"));
+    CHECK_THAT(error(R"({"type": "spot", "position": [0, 3, 0], "direction": [0, 0, 0]})"),
+               Contains("/lights/0/direction: must not be zero"));
+    CHECK_THAT(
+        error(R"({"type": "spot", "position": [0, 3, 0], "direction": [0, -1, 0], "angle": 180})"),
+        Contains("/lights/0/angle: expected a number from 1 to 179, got 180"));
+    CHECK_THAT(
+        error(R"({"type": "spot", "position": [0, 3, 0], "direction": [0, -1, 0], "angle": 0.5})"),
+        Contains("/lights/0/angle: expected a number from 1 to 179, got 0.5"));
+    CHECK_THAT(
+        error(R"({"type": "spot", "position": [0, 3, 0], "direction": [0, -1, 0], "blend": -0.1})"),
+        Contains("/lights/0/blend: expected a number from 0 to 1, got -0.1"));
+    // The cone's keys belong to spot lights alone.
+    CHECK_THAT(error(R"({"type": "point", "position": [0, 3, 0], "angle": 30})"),
+               Contains("/lights/0/angle: unknown key \"angle\""));
+    CHECK_THAT(error(R"({"type": "directional", "direction": [0, -1, 0], "look_at": [0, 0, 0]})"),
+               Contains("/lights/0/look_at: unknown key \"look_at\""));
 }
 
 TEST_CASE("zero, negative and absurd sizes are rejected", "[scene][error]") {

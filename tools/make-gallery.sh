@@ -8,7 +8,7 @@
 # Run from anywhere; needs a configured build tree (BUILD_DIR, default: build) and oiiotool
 # (Debian: openimageio-tools). It builds the CLI first. Scenes render at the size and sample
 # count their files give (640x480, 4 spp). docs/images/kitchen.png (the README's picture) and
-# tone-curve.png are not made here. The total size of docs/images is checked against 3 MB.
+# tone-curve.png are not made here. The total size of docs/images is checked against 3.5 MB.
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -161,6 +161,14 @@ looking down the diagonal, as in a technical drawing's isometric view: parallel 
 parallel, and the plate's far corner is drawn as large as its near one. The hatching, the
 shadows and the outlines are found as with a perspective camera." \
   "$(render isometric)"
+section "Spot lights" spotlight.png \
+  "Suzanne on a plinth under two spot lights: a soft-edged pool of light on the floor, and on the wall a hard-edged circle holding her shadow, the darkness around both cross-hatched" \
+  "Two spot lights (\`"type": "spot"\`, see [the lights](scene-format.md#lights)) and little
+ambient light: the key light's cone of 34 degrees fades over its outer part (\`blend\` 0.45), so
+the hatching thickens smoothly at the edge of its pool on the floor; the blue light's cone of 26
+degrees has a hard edge (\`blend\` 0) and throws Suzanne's shadow inside its circle on the wall.
+Outside both cones only the ambient light is left, and the hatching is at its darkest." \
+  "$(render spotlight)"
 section "The bunny in coloured light" bunny.png \
   "The Stanford bunny cross-hatched, with orange lines on its left and blue lines on its right" \
   "The Stanford bunny (\`../models/bunny.obj\`, scaled to about one unit) cross-hatched, under an
@@ -229,8 +237,8 @@ for f in "$images"/*.png; do
   printf '%-40s %8d bytes\n' "$f" "$size"
 done
 printf '%-40s %8d bytes\n' "total of $images" "$total"
-if ((total > 3 * 1024 * 1024)); then
-  echo "make-gallery: $images is over 3 MB" >&2
+if ((total > 7 * 512 * 1024)); then
+  echo "make-gallery: $images is over 3.5 MB" >&2
   exit 1
 fi
 echo "make-gallery: wrote docs/gallery.md" >&2
