@@ -262,7 +262,7 @@ std::string check_mtl(const std::string& file, std::string_view text) {
             continue;
         }
         const bool colour = keyword == "Kd" || keyword == "Ks";
-        if (!colour && keyword != "Ns") {
+        if (!colour && keyword != "Ns" && keyword != "d" && keyword != "Tr") {
             out += whole;
             continue;
         }

@@ -8,7 +8,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <exception>
 #include <istream>
 #include <map>
@@ -128,11 +127,16 @@ Material to_material(const tinyobj::material_t& m, const std::string& file) {
     check("Kd", m.diffuse, 3);
     check("Ks", m.specular, 3);
     check("Ns", &m.shininess, 1);
+    // tinyobjloader gives a Tr as 1 - Tr.
+    if (!(m.dissolve >= 0 && m.dissolve <= 1))
+        throw InputError(file, "",
+                         "material " + quote(m.name) + ": d (or 1 - Tr) must be from 0 to 1");
     Material out;
     out.name = m.name;
     out.diffuse = glm::vec3(m.diffuse[0], m.diffuse[1], m.diffuse[2]);
     out.specular = glm::vec3(m.specular[0], m.specular[1], m.specular[2]);
     out.shininess = m.shininess > 0 ? float(m.shininess) : 32.0f;
+    out.opacity = float(m.dissolve);
     if (!m.diffuse_texname.empty()) {
         // `map_Kd -s u v -o u v`: the texture repeats u times across and v times up, then
         // moves, as a scene texture's "scale" and "offset" do (and as other OBJ readers take
@@ -477,14 +481,10 @@ ObjMesh load_obj(const std::filesystem::path& path, const ObjOptions& options) {
                           " is ignored: a cut-out reads the alpha channel, else the mean of "
                           "the channels"));
         out.material_files.push_back({find(m.diffuse_texname), find(m.alpha_texname)});
-        // A glass's d 0.3 would otherwise be drawn opaque without a word.
-        if (m.dissolve < 1 && m.dissolve >= 0) {
-            char value[32];
-            std::snprintf(value, sizeof value, "%g", double(m.dissolve));
-            out.warnings.push_back(printable(material + "d " + value +
-                                             " (partly transparent) is drawn opaque; only "
-                                             "map_d cuts holes"));
-        }
+        // Some exporters write Tr 1 for an opaque material: a material that vanishes says so.
+        if (m.dissolve == 0)
+            out.warnings.push_back(printable(material + "d 0 (or Tr 1) is fully transparent: "
+                                                        "the material is not drawn"));
     }
     if (!out.materials.empty()) {
         const std::uint32_t fallback_material = std::uint32_t(out.materials.size());

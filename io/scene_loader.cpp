@@ -134,6 +134,7 @@ class SceneReader {
         if (const Json* t = f.get("diffuse_texture"))
             read_texture(*t, f.pointer_to("diffuse_texture"), m);
         if (const Json* c = f.get("cutout")) read_cutout(*c, f.pointer_to("cutout"), m);
+        m.opacity = float(f.number("opacity", m.opacity, 0.0, 1.0));
         f.finish();
         return m;
     }

@@ -1,8 +1,10 @@
 #include "renderer/cutouts.h"
 
+#include "renderer/opacity.h"
 #include "renderer/parallel_each.h"
 #include "renderer/surface_hit.h"
 
+#include <algorithm>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -11,6 +13,12 @@
 #include <glm/mat3x3.hpp>
 
 namespace inkgrid {
+
+bool Cutouts::needed(const Scene& scene) {
+    return std::any_of(scene.materials.begin(), scene.materials.end(), [](const Material& m) {
+        return m.cutout != kNoTexture || m.opacity < 1.0f;
+    });
+}
 
 Cutouts::Cutouts(const Scene& scene, int threads) : scene_(scene) {
     std::vector<int> mask_of_texture(scene.textures.size(), -1);
@@ -30,33 +38,41 @@ Cutouts::Cutouts(const Scene& scene, int threads) : scene_(scene) {
     materials_.resize(scene.materials.size());
     for (std::size_t m = 0; m < scene.materials.size(); ++m) {
         const Material& material = scene.materials[m];
+        materials_[m].opacity = material.opacity;
         if (material.cutout == kNoTexture) continue;
         const auto t = std::size_t(material.cutout);
         if (material.cutout < 0 || t >= scene.textures.size() || mask_of_texture[t] < 0)
             throw std::invalid_argument("material \"" + material.name +
                                         "\": its cut-out is not a coverage texture");
         materials_[m] = {&masks_[std::size_t(mask_of_texture[t])], material.cutout_scale,
-                         material.cutout_offset, material.cutout_threshold};
+                         material.cutout_offset, material.cutout_threshold, material.opacity};
     }
     on_object_.resize(scene.objects.size());
     for (std::size_t o = 0; o < scene.objects.size(); ++o) {
         const Object& object = scene.objects[o];
-        bool any = materials_[object.material].mask != nullptr;
+        const auto filtered = [&](std::uint32_t m) {
+            return materials_[m].mask != nullptr || materials_[m].opacity < 1.0f;
+        };
+        bool any = filtered(object.material);
         if (object.kind == ShapeKind::mesh)
-            for (const std::uint32_t m : object.mesh.materials)
-                any |= materials_[m].mask != nullptr;
+            for (const std::uint32_t m : object.mesh.materials) any |= filtered(m);
         on_object_[o] = any;
     }
 }
 
-bool Cutouts::covers(std::size_t object_index, unsigned prim, float u, float v,
-                     glm::vec3 ng) const noexcept {
+bool Cutouts::covers(std::size_t object_index, unsigned prim, float u, float v, glm::vec3 ng,
+                     glm::vec3 dir, std::uint32_t ray_id, bool& met_partial) const noexcept {
     const Object& object = scene_.objects[object_index];
     const Mesh& mesh = object.mesh;
     const bool sphere = object.kind == ShapeKind::sphere;
     const std::uint32_t material =
         sphere || mesh.materials.empty() ? object.material : mesh.materials[prim];
     const MaterialCutout& cutout = materials_[material];
+    if (cutout.opacity < 1.0f) {
+        met_partial = true;
+        const bool front = glm::dot(ng, dir) < 0.0f;
+        if (!stops_at(ray_id, cutout.opacity, std::uint32_t(object_index), front)) return false;
+    }
     if (!cutout.mask) return true;
     // As the shading finds the texture coordinates (render.cpp): a mesh without them reads the
     // corner texel, neither scaled nor offset.

@@ -31,6 +31,24 @@ static_assert(offsetof(RayHitPacket, inst_id) == offsetof(RTCRayHit16, hit.instI
 static_assert(RTC_MAX_INSTANCE_LEVEL_COUNT == 1);
 static_assert(kNoHit == RTC_INVALID_GEOMETRY_ID);
 
+namespace {
+
+/// Every context this file hands Embree: Embree's own, and what the filters report back.
+struct TraceContext {
+    RTCIntersectContext embree; ///< first, so that the filters' context pointer is this
+    bool met_partial = false;   ///< a ray met a partly transparent surface
+};
+
+TraceContext make_context(bool coherent) {
+    TraceContext context;
+    rtcInitIntersectContext(&context.embree);
+    context.embree.flags =
+        coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+    return context;
+}
+
+} // namespace
+
 struct EmbreeScene::Impl {
     RTCDevice device = nullptr;
     RTCScene scene = nullptr;
@@ -163,18 +181,24 @@ struct EmbreeScene::Impl {
     }
 
     /// Rejects the hits that fall in a cut-out's holes, for camera rays, shadow rays and probes
-    /// alike. Embree calls it for every candidate hit on the geometry, with packets of up to 16.
+    /// alike, and those that a ray passes on a partly transparent surface. Embree calls it for
+    /// every candidate hit on the geometry, with packets of up to 16.
     static void cutout_filter(const RTCFilterFunctionNArguments* args) noexcept {
         const auto* cutouts = static_cast<const Cutouts*>(args->geometryUserPtr);
+        auto* context = reinterpret_cast<TraceContext*>(args->context);
         const unsigned n = args->N;
         RTCHitN* hit = args->hit;
+        RTCRayN* ray = args->ray;
         for (unsigned i = 0; i < n; ++i) {
             if (args->valid[i] != -1) continue;
             const glm::vec3 ng(RTCHitN_Ng_x(hit, n, i), RTCHitN_Ng_y(hit, n, i),
                                RTCHitN_Ng_z(hit, n, i));
+            const glm::vec3 dir(RTCRayN_dir_x(ray, n, i), RTCRayN_dir_y(ray, n, i),
+                                RTCRayN_dir_z(ray, n, i));
             // Geometry id g is object g.
             if (!cutouts->covers(RTCHitN_geomID(hit, n, i), RTCHitN_primID(hit, n, i),
-                                 RTCHitN_u(hit, n, i), RTCHitN_v(hit, n, i), ng))
+                                 RTCHitN_u(hit, n, i), RTCHitN_v(hit, n, i), ng, dir,
+                                 RTCRayN_id(ray, n, i), context->met_partial))
                 args->valid[i] = 0;
         }
     }
@@ -273,14 +297,6 @@ RTCRay lane_ray(const RayPacket& p, int i) {
     return r;
 }
 
-RTCIntersectContext make_context(bool coherent) {
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
-    context.flags =
-        coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-    return context;
-}
-
 /// Traces a 16-lane packet as its two 8-lane halves (lanes 0-7, then 8-15), skipping a half with
 /// no active lane: copies each half's rows into a `Packet8`, runs `trace8(valid, packet8)` on it
 /// and copies back only the rows Embree writes: tfar, and the hit of a closest-hit packet (9 of
@@ -315,54 +331,59 @@ void trace_halves(const LaneMask& active, Packet16& rays, Trace8&& trace8) {
 } // namespace
 
 void EmbreeScene::intersect(const LaneMask& active, RayHitPacket& rays, bool coherent,
-                            PacketCall call) const {
-    if (call == PacketCall::single) return intersect_each(active, rays);
-    RTCIntersectContext context = make_context(coherent);
+                            PacketCall call, bool* met_partial) const {
+    if (call == PacketCall::single) return intersect_each(active, rays, met_partial);
+    TraceContext context = make_context(coherent);
     if (call == PacketCall::native) call = impl_->native;
-    if (call == PacketCall::sixteen)
-        return rtcIntersect16(active.lane, impl_->scene, &context,
-                              reinterpret_cast<RTCRayHit16*>(&rays));
-    trace_halves<RTCRayHit8>(active, rays, [&](const int* valid, RTCRayHit8& packet) {
-        rtcIntersect8(valid, impl_->scene, &context, &packet);
-    });
+    if (call == PacketCall::sixteen) {
+        rtcIntersect16(active.lane, impl_->scene, &context.embree,
+                       reinterpret_cast<RTCRayHit16*>(&rays));
+    } else {
+        trace_halves<RTCRayHit8>(active, rays, [&](const int* valid, RTCRayHit8& packet) {
+            rtcIntersect8(valid, impl_->scene, &context.embree, &packet);
+        });
+    }
+    if (met_partial) *met_partial = context.met_partial;
 }
 
 void EmbreeScene::occluded(const LaneMask& active, RayPacket& rays, bool coherent,
                            PacketCall call) const {
     if (call == PacketCall::single) return occluded_each(active, rays);
-    RTCIntersectContext context = make_context(coherent);
+    TraceContext context = make_context(coherent);
     if (call == PacketCall::native) call = impl_->native;
     if (call == PacketCall::sixteen)
-        return rtcOccluded16(active.lane, impl_->scene, &context,
+        return rtcOccluded16(active.lane, impl_->scene, &context.embree,
                              reinterpret_cast<RTCRay16*>(&rays));
     trace_halves<RTCRay8>(active, rays, [&](const int* valid, RTCRay8& packet) {
-        rtcOccluded8(valid, impl_->scene, &context, &packet);
+        rtcOccluded8(valid, impl_->scene, &context.embree, &packet);
     });
 }
 
-void EmbreeScene::intersect_each(const LaneMask& active, RayHitPacket& rays) const {
-    RTCIntersectContext context = make_context(false);
+void EmbreeScene::intersect_each(const LaneMask& active, RayHitPacket& rays,
+                                 bool* met_partial) const {
+    TraceContext context = make_context(false);
     for (int i = 0; i < kPacketSize; ++i) {
         if (!active.lane[i]) continue;
         RTCRayHit hit;
         hit.ray = lane_ray(rays.ray, i);
         hit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
         hit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-        rtcIntersect1(impl_->scene, &context, &hit);
+        rtcIntersect1(impl_->scene, &context.embree, &hit);
         rays.ray.tfar[i] = hit.ray.tfar;
         rays.ng_x[i] = hit.hit.Ng_x, rays.ng_y[i] = hit.hit.Ng_y, rays.ng_z[i] = hit.hit.Ng_z;
         rays.u[i] = hit.hit.u, rays.v[i] = hit.hit.v;
         rays.prim_id[i] = hit.hit.primID, rays.geom_id[i] = hit.hit.geomID;
         rays.inst_id[i] = hit.hit.instID[0];
     }
+    if (met_partial) *met_partial = context.met_partial;
 }
 
 void EmbreeScene::occluded_each(const LaneMask& active, RayPacket& rays) const {
-    RTCIntersectContext context = make_context(false);
+    TraceContext context = make_context(false);
     for (int i = 0; i < kPacketSize; ++i) {
         if (!active.lane[i]) continue;
         RTCRay ray = lane_ray(rays, i);
-        rtcOccluded1(impl_->scene, &context, &ray);
+        rtcOccluded1(impl_->scene, &context.embree, &ray);
         rays.tfar[i] = ray.tfar;
     }
 }

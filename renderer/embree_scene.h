@@ -26,7 +26,8 @@ class EmbreeScene {
     /// std::runtime_error with Embree's message when Embree refuses the scene. With a `budget`,
     /// Embree's allocations are counted against it and refused beyond it (MemoryLimitError);
     /// setting `*cancel` stops the build (RenderCancelled). With `cutouts` (which must outlive
-    /// this), every ray passes the holes in the objects that have them.
+    /// this), every ray passes the holes in the objects that have them, and passes or stops at
+    /// their partly transparent surfaces as the ray's id says (renderer/opacity.h).
     explicit EmbreeScene(const Scene& scene, int threads = 0, MemoryBudget* budget = nullptr,
                          const std::atomic<bool>* cancel = nullptr,
                          const Cutouts* cutouts = nullptr);
@@ -38,9 +39,11 @@ class EmbreeScene {
     /// zero area in float precision): the caller reports them.
     std::size_t dropped_triangles() const;
 
-    /// Closest hits for the active lanes; `coherent` hints that the rays are neighbours.
+    /// Closest hits for the active lanes; `coherent` hints that the rays are neighbours. With
+    /// `met_partial`, sets it to whether any ray met a partly transparent surface (stopping
+    /// there or passing it).
     void intersect(const LaneMask& active, RayHitPacket& rays, bool coherent = true,
-                   PacketCall call = PacketCall::native) const;
+                   PacketCall call = PacketCall::native, bool* met_partial = nullptr) const;
     /// Occlusion for the active lanes: occluded lanes get tfar = -infinity.
     void occluded(const LaneMask& active, RayPacket& rays, bool coherent = true,
                   PacketCall call = PacketCall::native) const;
@@ -48,7 +51,8 @@ class EmbreeScene {
     PacketCall native_call() const;
 
     /// The same, one ray at a time (rtcIntersect1 / rtcOccluded1), for comparison.
-    void intersect_each(const LaneMask& active, RayHitPacket& rays) const;
+    void intersect_each(const LaneMask& active, RayHitPacket& rays,
+                        bool* met_partial = nullptr) const;
     void occluded_each(const LaneMask& active, RayPacket& rays) const;
 
   private:

@@ -185,6 +185,11 @@ class OutlineTracer {
     /// between two neighbouring points around it.
     static constexpr float kScreenSpacing = 1.25f;
 
+    /// What a lane of a traced packet found, written into `s` field by field: building it
+    /// whole and copying it in stalls on the copy's wide loads of the narrow stores (1 to 1.5 %
+    /// of the kitchen's frame in the bench).
+    void surface(const RayHitPacket& rays, int lane, ProbeSurface& s) const;
+
   private:
     /// Lattice points, as indices into the tile's screen.
     struct ScreenRange {
@@ -200,10 +205,6 @@ class OutlineTracer {
     void lay_screen(int x0, int y0, int x1, int y1, ProbeRings& rings) const;
     /// Fills ProbeRings::apart_left and apart_up from the traced screen.
     void mark_apart(ProbeRings& rings) const;
-    /// What a lane of a traced packet found, written into `s` field by field: building it
-    /// whole and copying it in stalls on the copy's wide loads of the narrow stores (1 to 1.5 %
-    /// of the kitchen's frame in the bench).
-    void surface(const RayHitPacket& rays, int lane, ProbeSurface& s) const;
     /// Each lane of `lanes`: its pixel centre, and the turn and first probe of its ring `ring`.
     void start_ring(int ring, std::uint32_t lanes, ProbeRings& rings) const;
     /// Aims the lanes of `lanes` at their probe k of the ring start_ring() started.

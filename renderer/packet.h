@@ -3,6 +3,8 @@
 // calls copy each half.
 #pragma once
 
+#include "renderer/opacity.h"
+
 #include <cstdint>
 #include <limits>
 
@@ -49,12 +51,12 @@ struct alignas(64) LaneMask {
 };
 
 /// Sets the fields of lane `lane` that tracing reads but never writes: tnear and time 0, every
-/// mask bit, the lane's id, no flags.
+/// mask bit, no opacity threshold (kNoThreshold), no flags.
 inline void reset_lane(RayPacket& rays, int lane) {
     rays.tnear[lane] = 0.0f;
     rays.time[lane] = 0.0f;
     rays.mask[lane] = 0xffffffffu;
-    rays.id[lane] = std::uint32_t(lane);
+    rays.id[lane] = kNoThreshold;
     rays.flags[lane] = 0;
 }
 

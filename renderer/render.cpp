@@ -210,6 +210,9 @@ struct Scratch {
     TextureLanes uv{};                 ///< the textured lanes' footprints in texture coordinates
     std::uint64_t trace_ticks = 0;     ///< time inside Embree calls, counted when not shading
     LaneFloats jitter_x{}, jitter_y{}; ///< sample offset from its stratum's centre, in strata
+    /// Each camera ray's opacity threshold (sample_threshold()), when the scene has partly
+    /// transparent surfaces.
+    LaneFloats threshold{};
     /// The centre of the samples' stratum, from their pixel's centre: outline coverage is that of
     /// the stratum's box, so that the boxes of a pixel tile it.
     glm::vec2 centre{0.0f};
@@ -233,6 +236,8 @@ class FrameRenderer {
           outlines_(scene, camera_, options.outline_screen) {
         for (const Light& light : scene.lights)
             spots_.push_back(light.type == LightType::spot ? SpotCone::of(light) : SpotCone{});
+        partial_ = std::any_of(scene.materials.begin(), scene.materials.end(),
+                               [](const Material& m) { return m.opacity < 1.0f; });
         for (std::size_t i = 0; i < scene.objects.size(); ++i) {
             const Object& object = scene.objects[i];
             const Style& style = scene.styles[object.style];
@@ -342,7 +347,11 @@ class FrameRenderer {
             // 1. One primary ray per pixel of the 4x4 block, all for sample s.
             camera_rays(scratch, bx, by, s);
             scratch.primary_rays += count;
-            traced(scratch, [&] { intersect(active, scratch.rays); });
+            bool met_partial = false;
+            traced(scratch, [&] {
+                embree_.intersect(active, scratch.rays, true, options_.packet_call,
+                                  partial_ ? &met_partial : nullptr);
+            });
 
             // 2. Surface points of the hits, and shadow rays towards every light.
             scratch.textured = scratch.textured_spheres = 0;
@@ -369,10 +378,15 @@ class FrameRenderer {
             }
 
             // 3. The samples' outlines, with the rays that place their edges. The unshaded frame
-            //    finds them too, so that it traces every ray a shaded frame traces.
-            const bool outlined = outlines_.active() && rings_needed(scratch, inside_lanes);
+            //    finds them too, so that it traces every ray a shaded frame traces. Where a
+            //    sample met a partly transparent surface, what it saw may not be what the probes
+            //    see: the outlines then compare what a probe would see along its ray.
+            const bool viewed = met_partial && outlines_.active();
+            if (viewed) view_as_probes(scratch, active);
+            const bool outlined = outlines_.active() && rings_needed(scratch, inside_lanes, viewed);
             if (outlined) {
-                for (std::uint32_t l = inside_lanes & scratch.rings.ringed; l; l &= l - 1)
+                for (std::uint32_t l = inside_lanes & scratch.rings.ringed; l && !viewed;
+                     l &= l - 1)
                     scratch.surfaces[std::size_t(std::countr_zero(l))] =
                         probe_surface(scratch, std::countr_zero(l));
                 outlines_.sample_packet(scratch.rings, inside_lanes, scratch.surfaces.data(),
@@ -417,12 +431,13 @@ class FrameRenderer {
     /// where needed: the lanes near a line have them from the block's start, and when a sample
     /// sees something other than what the screen saw around its pixel, every lane of the block
     /// gets them. If none has, no sample of the packet is near a line.
-    bool rings_needed(Scratch& scratch, std::uint32_t inside_lanes) const {
+    /// `viewed`: scratch.surfaces holds what each lane's probe would see (view_as_probes()).
+    bool rings_needed(Scratch& scratch, std::uint32_t inside_lanes, bool viewed) const {
         ProbeRings& rings = scratch.rings;
         const std::uint32_t without = inside_lanes & ~rings.ringed;
         if (!without) return rings.ringed != 0;
         std::uint32_t candidates = without;
-        if (rings.plain_block) {
+        if (rings.plain_block && !viewed) {
             // One surface around the whole block: one vector test finds the lanes that see
             // something else.
             const RayPacket& r = scratch.rays.ray;
@@ -438,7 +453,9 @@ class FrameRenderer {
         }
         for (std::uint32_t off = candidates; off; off &= off - 1) {
             const int lane = std::countr_zero(off);
-            if (outlines_.needs_rings(rings, lane, probe_surface(scratch, lane))) {
+            const ProbeSurface centre =
+                viewed ? scratch.surfaces[std::size_t(lane)] : probe_surface(scratch, lane);
+            if (outlines_.needs_rings(rings, lane, centre)) {
                 // What the screen passed over is thin, and its line reaches the pixels beside
                 // it, whose samples see the surface around it.
                 outlines_.trace_rings(rings, without, probe_tracer(scratch));
@@ -478,6 +495,30 @@ class FrameRenderer {
             }
         }
         scratch.centre = stratum_centre(strata, s);
+        if (partial_)
+            for (int lane = 0; lane < kPacketSize; ++lane) {
+                const int x = bx + lane % kBlockSize, y = by + lane / kBlockSize;
+                scratch.threshold[lane] = sample_threshold(x, y, s, settings.spp);
+                scratch.rays.ray.id[lane] = threshold_id(scratch.threshold[lane]);
+            }
+    }
+
+    /// Traces the camera rays of the packet again, as outline probes see the scene (a partly
+    /// transparent surface there when more than half opaque), into scratch.surfaces: the
+    /// surface the outlines compare with the probes, which would otherwise see a line wherever
+    /// a sample passed a surface that they stop at, or stopped where they pass.
+    void view_as_probes(Scratch& scratch, const LaneMask& active) const {
+        ProbeRings& rings = scratch.rings;
+        RayHitPacket& view = rings.packet; // free between the outline tracer's own rays
+        const RayPacket& r = scratch.rays.ray;
+        for (int lane = 0; lane < kPacketSize; ++lane)
+            set_ray(view, lane, {r.org_x[lane], r.org_y[lane], r.org_z[lane]},
+                    {r.dir_x[lane], r.dir_y[lane], r.dir_z[lane]});
+        traced(scratch, [&] { intersect(active, view); });
+        for (int lane = 0; lane < kPacketSize; ++lane) {
+            rings.rays += active.lane[lane] != 0;
+            outlines_.surface(view, lane, scratch.surfaces[std::size_t(lane)]);
+        }
     }
 
     /// Runs an Embree call; when the frame times them (times_trace()), its time counts towards
@@ -817,6 +858,9 @@ class FrameRenderer {
         for (int i = 0; i < kPacketSize; ++i) count += active.lane[i] != 0;
         scratch.shadow_rays += count;
         if (count == 0) return;
+        if (partial_)
+            for (int i = 0; i < kPacketSize; ++i)
+                shadow.id[i] = threshold_id(shadow_threshold(scratch.threshold[i], l));
         LaneFloats segment;
         std::memcpy(segment, shadow.tfar, sizeof segment);
         traced(scratch, [&] { embree_.occluded(active, shadow, true, options_.packet_call); });
@@ -1161,6 +1205,7 @@ class FrameRenderer {
     std::vector<ObjectShading> objects_;
     std::vector<GeometryView> geometry_; ///< per object, as Embree numbers its geometries
     std::vector<SpotCone> spots_;        ///< per light: a spot light's cone, else unused
+    bool partial_ = false;               ///< whether any material is partly transparent
     OutlineTracer outlines_;
     MemoryReservation frame_memory_; ///< held while the frame renders
     Image beauty_;
@@ -1211,13 +1256,11 @@ PreparedScene::PreparedScene(const Scene& scene, int threads, MemoryBudget* memo
     // The textures are read before the BVH build, whose time is Embree's alone, and so that a
     // file found wrong as it decodes is reported without waiting for the build.
     const int build_threads = threads > 0 ? frame_thread_count(threads) : 0;
-    const bool any_cutout = std::any_of(scene.materials.begin(), scene.materials.end(),
-                                        [](const Material& m) { return m.cutout != kNoTexture; });
     const auto reading = Clock::now();
     {
         // A file that fails to decode is reported by TextureFileError, in one line.
         const StderrSilenced quiet;
-        if (any_cutout) cutouts_ = std::make_unique<Cutouts>(scene, build_threads);
+        if (Cutouts::needed(scene)) cutouts_ = std::make_unique<Cutouts>(scene, build_threads);
         textures_ = std::make_unique<TextureSampler>(scene, build_threads);
     }
     texture_seconds_ = seconds_since(reading);

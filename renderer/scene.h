@@ -99,6 +99,9 @@ struct Material {
     float cutout_threshold = 0.5f;
     glm::vec2 cutout_scale{1.0f};  ///< the cut-out's repeats per unit of (u, v)
     glm::vec2 cutout_offset{0.0f}; ///< added after cutout_scale
+    /// 1 is opaque. Below it, each camera sample and shadow ray stops at the surface with this
+    /// chance (renderer/opacity.h), and outline probes when it is more than 0.5; 0 is invisible.
+    float opacity = 1.0f;
 };
 
 /// Ink lines drawn where the image changes from one surface to another (feature lines found by

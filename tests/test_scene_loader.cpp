@@ -191,6 +191,22 @@ TEST_CASE("spot lights: aimed by direction or look_at, with a cone of 1 to 179 d
                Contains("/lights/0/look_at: unknown key \"look_at\""));
 }
 
+TEST_CASE("opacity: a JSON material's, from 0 to 1, opaque unless given", "[scene][opacity]") {
+    const Scene s = parse_scene(R"({"materials": {"glass": {"opacity": 0.3}, "wall": {}},
+                                    "objects": [{"type": "sphere", "material": "glass"},
+                                                {"type": "sphere", "material": "wall"}]})",
+                                "glass.json", kScenes)
+                        .scene;
+    CHECK(s.materials[s.objects[0].material].opacity == 0.3f);
+    CHECK(s.materials[s.objects[1].material].opacity == 1.0f);
+    CHECK_THAT(error_of(R"({"materials": {"m": {"opacity": 1.2}}, "objects": []})"),
+               Contains("bad.json: /materials/m/opacity: expected a number from 0 to 1, got 1.2"));
+    CHECK_THAT(error_of(R"({"materials": {"m": {"opacity": -0.1}}, "objects": []})"),
+               Contains("/materials/m/opacity: expected a number from 0 to 1, got -0.1"));
+    CHECK_THAT(error_of(R"({"materials": {"m": {"opacity": "half"}}, "objects": []})"),
+               Contains("/materials/m/opacity: expected a number"));
+}
+
 TEST_CASE("zero, negative and absurd sizes are rejected", "[scene][error]") {
     CHECK_THAT(error_of(R"({"objects": [{"type": "sphere", "radius": 0}]})"),
                Contains("/objects/0/radius: must be > 0"));
@@ -563,12 +579,30 @@ TEST_CASE("cut-outs: a JSON material's cutout and an MTL's map_d", "[scene][cuto
     CHECK_THAT(channel.warnings[0],
                Contains("material \"a\": map_d -imfchan r is ignored: a cut-out reads the alpha "
                         "channel, else the mean of the channels"));
+    // Partly transparent: d, or Tr as 1 - d; d 0 vanishes with a word, since some exporters
+    // write Tr 1 for opaque.
+    const auto opacity_of = [](const LoadedScene& loaded) {
+        return loaded.scene.materials[loaded.scene.objects[0].mesh.materials[0]].opacity;
+    };
     const LoadedScene glass = mtl("d 0.25\n");
-    REQUIRE(glass.warnings.size() == 1);
-    CHECK_THAT(glass.warnings[0],
-               Contains("leaf.obj: material \"a\": d 0.25 (partly transparent) is drawn opaque; "
-                        "only map_d cuts holes"));
-    CHECK(mtl("d 1\n").warnings.empty());
+    CHECK(glass.warnings.empty());
+    CHECK(opacity_of(glass) == 0.25f);
+    CHECK(opacity_of(mtl("Tr 0.75\n")) == 0.25f);
+    CHECK(opacity_of(mtl("d 1\n")) == 1.0f);
+    CHECK(opacity_of(mtl("")) == 1.0f);
+    const LoadedScene gone = mtl("d 0\n");
+    REQUIRE(gone.warnings.size() == 1);
+    CHECK_THAT(gone.warnings[0], Contains("leaf.obj: material \"a\": d 0 (or Tr 1) is fully "
+                                          "transparent: the material is not drawn"));
+    CHECK(opacity_of(gone) == 0.0f);
+    CHECK_THAT(inkgrid::test::input_error_of([&] { mtl("d 1.5\n"); }),
+               Contains("leaf.obj: material \"a\": d (or 1 - Tr) must be from 0 to 1"));
+    CHECK_THAT(inkgrid::test::input_error_of([&] { mtl("Tr 2\n"); }),
+               Contains("material \"a\": d (or 1 - Tr) must be from 0 to 1"));
+    CHECK_THAT(inkgrid::test::input_error_of([&] { mtl("d half\n"); }),
+               Contains("leaf.mtl: line 3: d \"half\" is not a finite number"));
+    CHECK_THAT(inkgrid::test::input_error_of([&] { mtl("d 0.5 0.5\n"); }),
+               Contains("leaf.mtl: line 3: d needs one number"));
     CHECK_THAT(inkgrid::test::input_error_of([&] { mtl("map_d gone.png\n"); }),
                Contains("leaf.obj: material \"a\"") && Contains("gone.png: no such file"));
     CHECK_THAT(inkgrid::test::input_error_of([&] { mtl("map_d -s 0 leaf.png\n"); }),

@@ -8,7 +8,7 @@
 # Run from anywhere; needs a configured build tree (BUILD_DIR, default: build) and oiiotool
 # (Debian: openimageio-tools). It builds the CLI first. Scenes render at the size and sample
 # count their files give (640x480, 4 spp). docs/images/kitchen.png (the README's picture) and
-# tone-curve.png are not made here. The total size of docs/images is checked against 3.5 MB.
+# tone-curve.png are not made here. The total size of docs/images is checked against 4 MB.
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -169,6 +169,15 @@ the hatching thickens smoothly at the edge of its pool on the floor; the blue li
 degrees has a hard edge (\`blend\` 0) and throws Suzanne's shadow inside its circle on the wall.
 Outside both cones only the ambient light is left, and the hatching is at its darkest." \
   "$(render spotlight)"
+section "Glass" glass.png \
+  "A red ball seen through a light blue glass box, which draws no outline of its own, and another through an outlined yellow pane, both casting light shadows" \
+  "Two partly transparent materials (\`opacity\`, see [the format](scene-format.md#partly-transparent-surfaces)):
+a light blue glass box (0.35) and a yellow pane (0.7). Each pixel's samples stop at a surface in
+the proportion of its opacity, and pass it otherwise, so the balls behind show through, blended;
+the shadows are as light as the surfaces are clear. The outlines take a surface more than half
+opaque as there: the pane is outlined and hides the ball's outline behind it, while the glass
+draws no line of its own and shows the ball's." \
+  "$(render glass)"
 section "The bunny in coloured light" bunny.png \
   "The Stanford bunny cross-hatched, with orange lines on its left and blue lines on its right" \
   "The Stanford bunny (\`../models/bunny.obj\`, scaled to about one unit) cross-hatched, under an
@@ -237,8 +246,8 @@ for f in "$images"/*.png; do
   printf '%-40s %8d bytes\n' "$f" "$size"
 done
 printf '%-40s %8d bytes\n' "total of $images" "$total"
-if ((total > 7 * 512 * 1024)); then
-  echo "make-gallery: $images is over 3.5 MB" >&2
+if ((total > 4 * 1024 * 1024)); then
+  echo "make-gallery: $images is over 4 MB" >&2
   exit 1
 fi
 echo "make-gallery: wrote docs/gallery.md" >&2
