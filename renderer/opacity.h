@@ -6,6 +6,7 @@
 
 #include "renderer/sampling.h"
 
+#include <cstddef>
 #include <cstdint>
 
 namespace inkgrid {

@@ -385,10 +385,10 @@ class FrameRenderer {
             if (viewed) view_as_probes(scratch, active);
             const bool outlined = outlines_.active() && rings_needed(scratch, inside_lanes, viewed);
             if (outlined) {
-                for (std::uint32_t l = inside_lanes & scratch.rings.ringed; l && !viewed;
-                     l &= l - 1)
-                    scratch.surfaces[std::size_t(std::countr_zero(l))] =
-                        probe_surface(scratch, std::countr_zero(l));
+                if (!viewed)
+                    for (std::uint32_t l = inside_lanes & scratch.rings.ringed; l; l &= l - 1)
+                        scratch.surfaces[std::size_t(std::countr_zero(l))] =
+                            probe_surface(scratch, std::countr_zero(l));
                 outlines_.sample_packet(scratch.rings, inside_lanes, scratch.surfaces.data(),
                                         scratch.centre, probe_tracer(scratch));
             }
