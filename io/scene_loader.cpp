@@ -167,9 +167,9 @@ class SceneReader {
         if (m.diffuse_texture == kNoTexture) m.diffuse = kMissingTextureColor;
     }
 
-    /// "cutout": "file.png" or {"file": ..., "threshold": 0.5, "scale": [su, sv], "offset":
-    /// [ou, ov]}; the scale and offset default to the diffuse texture's, so that one image can
-    /// be both.
+    /// "cutout": "file.png" or {"file": ..., "threshold": 0.5 or "soft": true, "scale": [su,
+    /// sv], "offset": [ou, ov]}; the scale and offset default to the diffuse texture's, so that
+    /// one image can be both.
     void read_cutout(const Json& value, const std::string& pointer, Material& m) {
         std::string file;
         m.cutout_scale = m.uv_scale;
@@ -178,6 +178,9 @@ class SceneReader {
             file = value.get<std::string>();
         } else {
             JsonFields f(value, pointer, file_);
+            m.cutout_soft = f.boolean("soft", false);
+            if (m.cutout_soft && f.has("threshold"))
+                f.fail(f.pointer_to("threshold"), "a soft cut-out has no threshold");
             m.cutout_threshold = float(f.number("threshold", m.cutout_threshold, 0.0, 1.0));
             m.cutout_scale = f.positive_vec2("scale", m.cutout_scale);
             m.cutout_offset = f.vec2("offset", m.cutout_offset);

@@ -44,8 +44,12 @@ Cutouts::Cutouts(const Scene& scene, int threads) : scene_(scene) {
         if (material.cutout < 0 || t >= scene.textures.size() || mask_of_texture[t] < 0)
             throw std::invalid_argument("material \"" + material.name +
                                         "\": its cut-out is not a coverage texture");
-        materials_[m] = {&masks_[std::size_t(mask_of_texture[t])], material.cutout_scale,
-                         material.cutout_offset, material.cutout_threshold, material.opacity};
+        materials_[m] = {&masks_[std::size_t(mask_of_texture[t])],
+                         material.cutout_scale,
+                         material.cutout_offset,
+                         material.cutout_threshold,
+                         material.opacity,
+                         material.cutout_soft};
     }
     on_object_.resize(scene.objects.size());
     for (std::size_t o = 0; o < scene.objects.size(); ++o) {
@@ -68,16 +72,28 @@ bool Cutouts::covers(std::size_t object_index, unsigned prim, float u, float v, 
     const std::uint32_t material =
         sphere || mesh.materials.empty() ? object.material : mesh.materials[prim];
     const MaterialCutout& cutout = materials_[material];
-    if (cutout.opacity < 1.0f) {
-        met_partial = true;
-        const bool front = glm::dot(ng, dir) < 0.0f;
-        if (!stops_at(ray_id, cutout.opacity, std::uint32_t(object_index), front)) return false;
+    float chance = cutout.opacity; // of stopping here
+    if (cutout.mask) {
+        const float coverage = coverage_at(object, prim, u, v, ng, cutout);
+        if (cutout.soft)
+            chance *= coverage;
+        else if (!(coverage >= cutout.threshold))
+            return false;
     }
-    if (!cutout.mask) return true;
+    if (chance >= 1.0f) return true;
+    met_partial = true;
+    // One test of the product, not one a factor: with one threshold, two tests would stop in
+    // the proportion of the smaller factor.
+    return stops_at(ray_id, chance, std::uint32_t(object_index), glm::dot(ng, dir) < 0.0f);
+}
+
+float Cutouts::coverage_at(const Object& object, unsigned prim, float u, float v, glm::vec3 ng,
+                           const MaterialCutout& cutout) const noexcept {
+    const Mesh& mesh = object.mesh;
     // As the shading finds the texture coordinates (render.cpp): a mesh without them reads the
     // corner texel, neither scaled nor offset.
     glm::vec2 uv(0.0f);
-    if (sphere) {
+    if (object.kind == ShapeKind::sphere) {
         uv = sphere_uv(glm::transpose(object.rotation) * glm::normalize(ng)) * cutout.scale +
              cutout.offset;
     } else if (!mesh.uvs.empty()) {
@@ -87,7 +103,7 @@ bool Cutouts::covers(std::size_t object_index, unsigned prim, float u, float v, 
                         cutout.scale[c] +
                     cutout.offset[c];
     }
-    return cutout.mask->at(uv) >= cutout.threshold;
+    return cutout.mask->at(uv);
 }
 
 } // namespace inkgrid

@@ -34,9 +34,9 @@ class Cutouts {
     /// Whether a hit on object `object` is on its surface rather than in a hole: on triangle
     /// `prim` of a mesh at barycentrics (u, v), or on a sphere, with geometric normal `ng` (any
     /// length). A lane without texture coordinates reads the mask's corner texel, as a texture
-    /// does. On a partly transparent material, also whether the ray (its id `ray_id` and
-    /// direction `dir`) stops there (stops_at()); `met_partial` is then set. Never throws: it
-    /// runs inside Embree.
+    /// does. On a partly transparent material or a soft cut-out's partial coverage, whether the
+    /// ray (its id `ray_id` and direction `dir`) stops there (stops_at()); `met_partial` is
+    /// then set. Never throws: it runs inside Embree.
     bool covers(std::size_t object, unsigned prim, float u, float v, glm::vec3 ng, glm::vec3 dir,
                 std::uint32_t ray_id, bool& met_partial) const noexcept;
 
@@ -46,7 +46,12 @@ class Cutouts {
         glm::vec2 scale{1.0f}, offset{0.0f};
         float threshold = 0.5f;
         float opacity = 1.0f;
+        bool soft = false; ///< the coverage multiplies the opacity (Material::cutout_soft)
     };
+    /// The coverage of `cutout`'s mask at a hit, as covers() takes it.
+    float coverage_at(const Object& object, unsigned prim, float u, float v, glm::vec3 ng,
+                      const MaterialCutout& cutout) const noexcept;
+
     const Scene& scene_;
     std::vector<CoverageMask> masks_;       ///< one per coverage texture, in the scene's order
     std::vector<MaterialCutout> materials_; ///< by material index

@@ -12,7 +12,8 @@
 namespace inkgrid {
 
 /// The id of a ray that carries no threshold (RayPacket::id): a partly transparent surface is
-/// there for it when it is more than half opaque, always the same way. Outline probes are such
+/// there for it when it is at least half opaque (as a cut-out's coverage at its default
+/// threshold), always the same way. Outline probes are such
 /// rays, so that outlines do not flicker with the samples; so is any ray no threshold was given.
 inline constexpr std::uint32_t kNoThreshold = 0xffffffffu;
 
@@ -47,7 +48,7 @@ inline float shadow_threshold(float sample, std::size_t light) {
 /// object and the side, so that two surfaces along one ray (a pane before a pane, a glass's
 /// front and back) decide apart, while the samples of a pixel stay evenly spread on each.
 inline bool stops_at(std::uint32_t id, float opacity, std::uint32_t object, bool front) {
-    if (id == kNoThreshold) return opacity > 0.5f;
+    if (id == kNoThreshold) return opacity >= 0.5f;
     const std::uint32_t turn = hash_u32(object * 2u + (front ? 1u : 0u)) >> 8;
     const float u = float(std::int32_t((id + turn) & 0xffffffu)) * 0x1p-24f;
     return u < opacity;

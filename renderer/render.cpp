@@ -237,7 +237,7 @@ class FrameRenderer {
         for (const Light& light : scene.lights)
             spots_.push_back(light.type == LightType::spot ? SpotCone::of(light) : SpotCone{});
         partial_ = std::any_of(scene.materials.begin(), scene.materials.end(),
-                               [](const Material& m) { return m.opacity < 1.0f; });
+                               [](const Material& m) { return m.partly_transparent(); });
         for (std::size_t i = 0; i < scene.objects.size(); ++i) {
             const Object& object = scene.objects[i];
             const Style& style = scene.styles[object.style];
@@ -504,7 +504,7 @@ class FrameRenderer {
     }
 
     /// Traces the camera rays of the packet again, as outline probes see the scene (a partly
-    /// transparent surface there when more than half opaque), into scratch.surfaces: the
+    /// transparent surface there when at least half opaque), into scratch.surfaces: the
     /// surface the outlines compare with the probes, which would otherwise see a line wherever
     /// a sample passed a surface that they stop at, or stopped where they pass.
     void view_as_probes(Scratch& scratch, const LaneMask& active) const {
@@ -1205,7 +1205,7 @@ class FrameRenderer {
     std::vector<ObjectShading> objects_;
     std::vector<GeometryView> geometry_; ///< per object, as Embree numbers its geometries
     std::vector<SpotCone> spots_;        ///< per light: a spot light's cone, else unused
-    bool partial_ = false;               ///< whether any material is partly transparent
+    bool partial_ = false; ///< whether any material is partly transparent (rays carry thresholds)
     OutlineTracer outlines_;
     MemoryReservation frame_memory_; ///< held while the frame renders
     Image beauty_;

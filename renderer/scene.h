@@ -99,9 +99,18 @@ struct Material {
     float cutout_threshold = 0.5f;
     glm::vec2 cutout_scale{1.0f};  ///< the cut-out's repeats per unit of (u, v)
     glm::vec2 cutout_offset{0.0f}; ///< added after cutout_scale
+    /// The cut-out's coverage is not held to cutout_threshold but multiplies `opacity`: soft
+    /// edges, a decal that fades out.
+    bool cutout_soft = false;
     /// 1 is opaque. Below it, each camera sample and shadow ray stops at the surface with this
-    /// chance (renderer/opacity.h), and outline probes when it is more than 0.5; 0 is invisible.
+    /// chance (renderer/opacity.h), and outline probes when it is at least 0.5; 0 is invisible.
     float opacity = 1.0f;
+
+    /// Whether rays stop at this surface by chance: it is partly transparent, or its cut-out
+    /// is soft.
+    bool partly_transparent() const {
+        return opacity < 1.0f || (cutout != kNoTexture && cutout_soft);
+    }
 };
 
 /// Ink lines drawn where the image changes from one surface to another (feature lines found by

@@ -288,6 +288,65 @@ TEST_CASE("outline probes see through a cut-out: its holes are outlined", "[cuto
     CHECK(pixel_at_card(ink, 0.75f, 0.0f)[0] == 0.0f);
 }
 
+TEST_CASE("a soft cut-out's coverage is the chance a sample stops there, times the opacity",
+          "[cutout][opacity][render]") {
+    // A flat card before a flat wall (pattern 00000000: each sample is its surface's colour),
+    // under a uniform mask, at 16 samples a pixel.
+    const ScratchDir dir("inkgrid-cutout-soft");
+    const auto grey = write_codes(dir.path() / "grey.png", 2, 2, 1, {64, 64, 64, 64});
+    const auto render_card = [&](const std::string& card) {
+        return render_with(scene_from_json(R"({
+          "camera": { "position": [0, 0, 4], "look_at": [0, 0, 0], "fov": 40 },
+          "image": { "width": 48, "height": 48, "spp": 16 },
+          "default_style": { "pattern": "flat" },
+          "objects": [
+            { "type": "plane", "point": [0, 0, 1], "normal": [0, 0, 1], "size": [1.2, 1.2], "material": )" +
+                                           card + R"( },
+            { "type": "plane", "point": [0, 0, -1], "normal": [0, 0, 1], "size": [20, 20], "material": { "diffuse": [0, 0.2, 1] } }
+          ]
+        })"),
+                           {})
+            .beauty;
+    };
+    const std::string file = std::string(1, '"').append(grey.string()).append(1, '"');
+    const auto middle = [](const Image& image, int c) {
+        double sum = 0;
+        for (int y = 16; y < 32; ++y)
+            for (int x = 16; x < 32; ++x) sum += image.at(x, y)[c];
+        return sum / 256.0;
+    };
+    const double coverage = 64.0 / 255.0;
+    const glm::dvec3 card(1, 0.8, 0), wall(0, 0.2, 1);
+    const Image soft = render_card(R"({ "diffuse": [1, 0.8, 0], "cutout": { "file": )" + file +
+                                   R"(, "soft": true } })");
+    const Image faded =
+        render_card(R"({ "diffuse": [1, 0.8, 0], "opacity": 0.5, "cutout": { "file": )" + file +
+                    R"(, "soft": true } })");
+    const Image held = render_card(R"({ "diffuse": [1, 0.8, 0], "cutout": )" + file + " }");
+    for (int c = 0; c < 3; ++c) {
+        INFO("channel " << c);
+        CHECK(middle(soft, c) ==
+              Approx(coverage * card[c] + (1 - coverage) * wall[c]).margin(0.01));
+        CHECK(middle(faded, c) ==
+              Approx(0.5 * coverage * card[c] + (1 - 0.5 * coverage) * wall[c]).margin(0.01));
+        // Held to the threshold (0.5), a coverage of 0.25 is a hole.
+        CHECK(middle(held, c) == Approx(wall[c]).margin(1e-6));
+    }
+}
+
+TEST_CASE("a soft cut-out's outlines are those of its threshold at 0.5", "[cutout][outline]") {
+    // The probes take a soft cut-out as there where its coverage is at least 0.5, as a cut-out
+    // at the default threshold: the same lines, while its edge's samples stop in proportion.
+    const ScratchDir dir("inkgrid-cutout-soft-outline");
+    const auto hole = square_hole(dir);
+    const std::string outline = R"({ "width": 2, "units": "pixels" })";
+    const RenderResult held = render_with(card_scene(material_with(hole), outline), {Aov::outline});
+    const RenderResult soft =
+        render_with(card_scene(material_with(hole, R"(, "soft": true)"), outline), {Aov::outline});
+    CHECK(identical(*held.aov(Aov::outline), *soft.aov(Aov::outline)));
+    CHECK_FALSE(identical(held.beauty, soft.beauty));
+}
+
 TEST_CASE("a sphere's cut-out follows its texture coordinates", "[cutout][render]") {
     const ScratchDir dir("inkgrid-cutout-sphere");
     // Empty for u < 0.5, full beyond: u = 0.5 faces the camera (+z), so the half towards +x

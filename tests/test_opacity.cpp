@@ -59,10 +59,10 @@ TEST_CASE("a pixel's samples stop at a surface as often as its opacity says, rou
                     // stops the opacity's share of its samples, rounded either way.
                     CHECK(std::abs(float(tile) - a * 64.0f * float(spp)) <= 4.0f);
                 }
-    // A ray without a threshold (an outline probe) stops where the surface is more than half
+    // A ray without a threshold (an outline probe) stops where the surface is at least half
     // opaque, always.
-    CHECK(stops_at(kNoThreshold, 0.51f, 7, true));
-    CHECK(!stops_at(kNoThreshold, 0.5f, 7, true));
+    CHECK(stops_at(kNoThreshold, 0.5f, 7, true));
+    CHECK(!stops_at(kNoThreshold, 0.49f, 7, true));
     CHECK(!stops_at(kNoThreshold, 0.2f, 7, false));
 }
 
@@ -150,11 +150,11 @@ TEST_CASE("a surface of opacity a lets 1 - a of the light through to the shadow 
     }
 }
 
-TEST_CASE("outlines see a surface more than half opaque as there and one less than half as "
+TEST_CASE("outlines see a surface at least half opaque as there and one less than half as "
           "absent, in every sample",
           "[opacity][render][outline]") {
     // A box behind a card, outlined: the card's outline and the box's must be those of an
-    // opaque card when it is more than half opaque, those of no card at all when it is less,
+    // opaque card when it is at least half opaque, those of no card at all when it is less,
     // with no speckle of ink where the samples pass it and the probes do not (or the reverse).
     const std::string scene_json = R"({
       "camera": { "position": [0, 1.2, 5], "look_at": [0, 0.5, 0], "fov": 40 },

@@ -526,12 +526,23 @@ TEST_CASE("cut-outs: a JSON material's cutout and an MTL's map_d", "[scene][cuto
         R"({"diffuse_texture": {"file": "leaf.png", "offset": [0.5, -0.25]},
             "cutout": {"file": "leaf.png", "offset": [0, 2]}})");
     CHECK(apart.cutout_offset == glm::vec2(0, 2));
+    // Soft: the coverage is a chance, not held to a threshold.
+    CHECK_FALSE(plain.cutout_soft);
+    CHECK_FALSE(plain.partly_transparent());
+    const Material soft = material_of(R"({"cutout": {"file": "leaf.png", "soft": true}})");
+    CHECK(soft.cutout_soft);
+    CHECK(soft.partly_transparent());
 
     const auto error = [&](const std::string& material) {
         return inkgrid::test::input_error_of([&] { material_of(material); });
     };
     CHECK_THAT(error(R"({"cutout": {"file": "leaf.png", "threshold": 2}})"),
                Contains("cut.json: /materials/leaf/cutout/threshold") && Contains("1"));
+    CHECK_THAT(error(R"({"cutout": {"file": "leaf.png", "soft": true, "threshold": 0.5}})"),
+               Contains("cut.json: /materials/leaf/cutout/threshold: a soft cut-out has no "
+                        "threshold"));
+    CHECK_THAT(error(R"({"cutout": {"file": "leaf.png", "soft": 1}})"),
+               Contains("/materials/leaf/cutout/soft: expected true or false"));
     CHECK_THAT(error(R"({"cutout": {"file": "leaf.png", "treshold": 0.5}})"),
                Contains("/materials/leaf/cutout") && Contains("treshold"));
     CHECK_THAT(error(R"({"cutout": "nowhere.png"})"),

@@ -174,7 +174,7 @@ section "Glass" glass.png \
   "Two partly transparent materials (\`opacity\`, see [the format](scene-format.md#partly-transparent-surfaces)):
 a light blue glass box (0.35) and a yellow pane (0.7). Each pixel's samples stop at a surface in
 the proportion of its opacity, and pass it otherwise, so the balls behind show through, blended;
-the shadows are as light as the surfaces are clear. The outlines take a surface more than half
+the shadows are as light as the surfaces are clear. The outlines take a surface at least half
 opaque as there: the pane is outlined and hides the ball's outline behind it, while the glass
 draws no line of its own and shows the ball's." \
   "$(render glass)"
