@@ -13,44 +13,48 @@ namespace inkgrid {
 
 /// The id of a ray that carries no threshold (RayPacket::id): a partly transparent surface is
 /// there for it when it is at least half opaque (as a cut-out's coverage at its default
-/// threshold), always the same way. Outline probes are such
-/// rays, so that outlines do not flicker with the samples; so is any ray no threshold was given.
+/// threshold), always the same way. Outline probes are such rays, so that outlines do not
+/// flicker with the samples; so is any ray no threshold was given. No threshold_id() is this.
 inline constexpr std::uint32_t kNoThreshold = 0xffffffffu;
 
-/// A ray's threshold u in [0, 1) as its id: 24 bits of fraction.
-inline std::uint32_t threshold_id(float u) {
-    return std::uint32_t(std::int32_t(u * 0x1p24f)) & 0xffffffu;
+/// A ray's threshold as its id: the low 16 bits are u in [0, 1), which the samples of a pixel
+/// spread evenly (sample_threshold()); the high 16 bits name the ray's stream (its pixel, and
+/// for a shadow ray its light), by which each surface turns u.
+inline std::uint32_t threshold_id(float u, std::uint32_t stream) {
+    return (stream << 16) | (std::uint32_t(std::int32_t(u * 0x1p16f)) & 0xffffu);
 }
 
-/// The threshold of camera sample s of `spp` in pixel (x, y): the pixel's samples are spread
-/// evenly over [0, 1) from an offset set by a 4x4 ordered dither (Bayer's), so that a pixel whose
-/// samples all see one surface of opacity a stops about a x spp of them there (exactly, where
-/// a x spp is a whole number), and at 1 spp the pixels a surface keeps form a regular screen,
-/// like a half-tone, rather than noise.
-inline float sample_threshold(int x, int y, int s, int spp) {
-    // Bayer's 4x4 matrix: every 2x2 block holds four well spread ranks, at every scale.
-    constexpr std::uint8_t kBayer[4][4] = {
-        {0, 8, 2, 10}, {12, 4, 14, 6}, {3, 11, 1, 9}, {15, 7, 13, 5}};
-    const float dither = (float(kBayer[y & 3][x & 3]) + 0.5f) * (1.0f / 16.0f);
-    return (float(s) + dither) / float(spp);
+/// The threshold of camera sample s of `spp`: a pixel's samples spread evenly over [0, 1), so
+/// that a pixel whose samples all see one surface of opacity a stops a x spp of them there,
+/// rounded up or down (exactly, where a x spp is a whole number).
+inline float sample_threshold(int s, int spp) {
+    return (float(s) + 0.5f) / float(spp);
 }
 
-/// The threshold of a sample's shadow rays towards light `light`: its camera ray's, turned by
-/// the golden ratio once per light, so that whether a sample sees a surface and whether its
-/// shadow ray passes it are not the same decision.
-inline float shadow_threshold(float sample, std::size_t light) {
-    const float turned = sample + 0.618034f * float(light + 1);
-    return turned - float(std::int32_t(turned));
+/// The stream of the camera rays of pixel (x, y); it repeats every 256 pixels.
+inline std::uint32_t camera_stream(int x, int y) {
+    return (std::uint32_t(x) & 0xffu) | (std::uint32_t(y) & 0xffu) << 8;
+}
+
+/// The id of the shadow ray towards light `light` of the sample whose camera ray has id
+/// `camera`: its threshold, in a stream of its own, so that whether a sample sees a surface and
+/// whether its shadow ray passes it are decided apart.
+inline std::uint32_t shadow_threshold_id(std::uint32_t camera, std::size_t light) {
+    const std::uint32_t stream = hash_u32((camera >> 16) ^ std::uint32_t(light + 1) * 0x9e3779b9u);
+    return (stream << 16) | (camera & 0xffffu);
 }
 
 /// Whether a ray with id `id` stops at a surface of opacity `opacity` (below 1) of object
-/// `object`, seen from its front (`front`) or back. The threshold is turned by a hash of the
-/// object and the side, so that two surfaces along one ray (a pane before a pane, a glass's
-/// front and back) decide apart, while the samples of a pixel stay evenly spread on each.
+/// `object`, seen from its front (`front`) or back. Each surface turns the ray's threshold by a
+/// hash of itself and the ray's stream: the samples of a pixel stay evenly spread on every
+/// surface, while two surfaces along one ray (a pane before a pane, a glass's front and back)
+/// turn them by amounts that differ from pixel to pixel, so that over the pixels a ray passes
+/// both in the proportion of the product.
 inline bool stops_at(std::uint32_t id, float opacity, std::uint32_t object, bool front) {
     if (id == kNoThreshold) return opacity >= 0.5f;
-    const std::uint32_t turn = hash_u32(object * 2u + (front ? 1u : 0u)) >> 8;
-    const float u = float(std::int32_t((id + turn) & 0xffffffu)) * 0x1p-24f;
+    const std::uint32_t surface = hash_u32(object * 2u + (front ? 1u : 0u));
+    const std::uint32_t turn = hash_u32((id >> 16) * 0x8da6b343u ^ surface);
+    const float u = float(std::int32_t((id + turn) & 0xffffu)) * 0x1p-16f;
     return u < opacity;
 }
 

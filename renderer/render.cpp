@@ -210,9 +210,6 @@ struct Scratch {
     TextureLanes uv{};                 ///< the textured lanes' footprints in texture coordinates
     std::uint64_t trace_ticks = 0;     ///< time inside Embree calls, counted when not shading
     LaneFloats jitter_x{}, jitter_y{}; ///< sample offset from its stratum's centre, in strata
-    /// Each camera ray's opacity threshold (sample_threshold()), when the scene has partly
-    /// transparent surfaces.
-    LaneFloats threshold{};
     /// The centre of the samples' stratum, from their pixel's centre: outline coverage is that of
     /// the stratum's box, so that the boxes of a pixel tile it.
     glm::vec2 centre{0.0f};
@@ -495,12 +492,12 @@ class FrameRenderer {
             }
         }
         scratch.centre = stratum_centre(strata, s);
-        if (partial_)
-            for (int lane = 0; lane < kPacketSize; ++lane) {
-                const int x = bx + lane % kBlockSize, y = by + lane / kBlockSize;
-                scratch.threshold[lane] = sample_threshold(x, y, s, settings.spp);
-                scratch.rays.ray.id[lane] = threshold_id(scratch.threshold[lane]);
-            }
+        if (partial_) {
+            const float u = sample_threshold(s, settings.spp);
+            for (int lane = 0; lane < kPacketSize; ++lane)
+                scratch.rays.ray.id[lane] =
+                    threshold_id(u, camera_stream(bx + lane % kBlockSize, by + lane / kBlockSize));
+        }
     }
 
     /// Traces the camera rays of the packet again, as outline probes see the scene (a partly
@@ -860,7 +857,7 @@ class FrameRenderer {
         if (count == 0) return;
         if (partial_)
             for (int i = 0; i < kPacketSize; ++i)
-                shadow.id[i] = threshold_id(shadow_threshold(scratch.threshold[i], l));
+                shadow.id[i] = shadow_threshold_id(scratch.rays.ray.id[i], l);
         LaneFloats segment;
         std::memcpy(segment, shadow.tfar, sizeof segment);
         traced(scratch, [&] { embree_.occluded(active, shadow, true, options_.packet_call); });

@@ -19,7 +19,8 @@ namespace {
 int samples_stopped(int x, int y, int spp, float a, std::uint32_t object, bool front) {
     int stopped = 0;
     for (int s = 0; s < spp; ++s)
-        stopped += stops_at(threshold_id(sample_threshold(x, y, s, spp)), a, object, front);
+        stopped +=
+            stops_at(threshold_id(sample_threshold(s, spp), camera_stream(x, y)), a, object, front);
     return stopped;
 }
 
@@ -45,25 +46,62 @@ TEST_CASE("a pixel's samples stop at a surface as often as its opacity says, rou
         for (const float a : {0.0f, 0.1f, 0.25f, 0.3f, 0.5f, 0.7f, 0.9f, 0.99f})
             for (const std::uint32_t object : {0u, 3u, 1000u})
                 for (const bool front : {true, false}) {
-                    int within = 0, tile = 0;
-                    for (int y = 0; y < 8; ++y)
-                        for (int x = 0; x < 8; ++x) {
+                    int within = 0;
+                    double stopped = 0;
+                    for (int y = 0; y < 32; ++y)
+                        for (int x = 0; x < 32; ++x) {
                             const int n = samples_stopped(x, y, spp, a, object, front);
                             within += n >= int(std::floor(a * spp)) && n <= int(std::ceil(a * spp));
-                            tile += n;
+                            stopped += n;
                         }
                     INFO(spp << " spp, opacity " << a << ", object " << object << ", front "
                              << front);
-                    CHECK(within == 64);
-                    // The dither spreads the rounding over the pixels: each 4x4 block of them
-                    // stops the opacity's share of its samples, rounded either way.
-                    CHECK(std::abs(float(tile) - a * 64.0f * float(spp)) <= 4.0f);
+                    CHECK(within == 32 * 32);
+                    // Over many pixels the rounding evens out: at most 1 of a pixel's samples
+                    // is rounded, so the share's error shrinks with both.
+                    CHECK(stopped / (1024.0 * spp) == Approx(a).margin(0.05 / spp));
                 }
+}
+
+TEST_CASE("two surfaces along a ray, and a sample's camera and shadow rays, decide apart",
+          "[opacity]") {
+    // A ray passes two surfaces of opacity a and b in the proportion (1 - a)(1 - b) over the
+    // pixels, whatever the two surfaces: a glass's front and back, two objects. And a sample
+    // that passes a surface has its shadow ray pass it in the proportion 1 - a, not always.
+    struct Pair {
+        std::uint32_t object[2];
+        bool front[2];
+    };
+    for (const Pair pair :
+         {Pair{{4, 4}, {true, false}}, Pair{{1, 2}, {true, true}}, Pair{{7, 30}, {false, true}}})
+        for (const auto& [a, b] : {std::pair{0.5f, 0.5f}, {0.35f, 0.35f}, {0.2f, 0.7f}}) {
+            double both = 0, seen_and_lit = 0, seen = 0;
+            const int spp = 4;
+            for (int y = 0; y < 64; ++y)
+                for (int x = 0; x < 64; ++x)
+                    for (int s = 0; s < spp; ++s) {
+                        const std::uint32_t id =
+                            threshold_id(sample_threshold(s, spp), camera_stream(x, y));
+                        const bool first = !stops_at(id, a, pair.object[0], pair.front[0]);
+                        both += first && !stops_at(id, b, pair.object[1], pair.front[1]);
+                        const std::uint32_t shadow = shadow_threshold_id(id, 0);
+                        CHECK(shadow != kNoThreshold);
+                        seen += first;
+                        seen_and_lit +=
+                            first && !stops_at(shadow, a, pair.object[0], pair.front[0]);
+                    }
+            const double rays = 64.0 * 64.0 * spp;
+            INFO("objects " << pair.object[0] << ", " << pair.object[1] << "; opacities " << a
+                            << ", " << b);
+            CHECK(both / rays == Approx((1.0 - a) * (1.0 - b)).margin(0.02));
+            CHECK(seen_and_lit / seen == Approx(1.0 - a).margin(0.02));
+        }
     // A ray without a threshold (an outline probe) stops where the surface is at least half
-    // opaque, always.
+    // opaque, always; no sample's id is that one.
     CHECK(stops_at(kNoThreshold, 0.5f, 7, true));
     CHECK(!stops_at(kNoThreshold, 0.49f, 7, true));
     CHECK(!stops_at(kNoThreshold, 0.2f, 7, false));
+    CHECK(threshold_id(sample_threshold(4095, 4096), camera_stream(255, 255)) != kNoThreshold);
 }
 
 TEST_CASE("a pixel behind a surface of opacity a is a of the surface and 1 - a of what is behind",
@@ -104,8 +142,8 @@ TEST_CASE("a pixel behind a surface of opacity a is a of the surface and 1 - a o
             CHECK(worst < 1e-6f);
         }
     }
-    SECTION("otherwise the blend on average, dithered") {
-        for (const auto& [opacity, spp] : {std::pair{0.3f, 1}, {0.3f, 4}, {0.8f, 1}}) {
+    SECTION("otherwise the blend on average") {
+        for (const auto& [opacity, spp] : {std::pair{0.3f, 4}, {0.8f, 4}, {0.3f, 16}}) {
             const Image image = render_card(std::to_string(opacity), spp);
             for (int c = 0; c < 3; ++c) {
                 INFO("opacity " << opacity << ", " << spp << " spp, channel " << c);
