@@ -172,8 +172,10 @@ Outside both cones only the ambient light is left, and the hatching is at its da
 section "Glass" glass.png \
   "A red ball seen through a light blue glass box, which draws no outline of its own, and another through an outlined yellow pane, both casting light shadows" \
   "Two partly transparent materials (\`opacity\`, see [the format](scene-format.md#partly-transparent-surfaces)):
-a light blue glass box (0.35) and a yellow pane (0.7). Each pixel's samples stop at a surface in
-the proportion of its opacity, and pass it otherwise, so the balls behind show through, blended;
+a light blue glass box (0.35) and a yellow pane (0.7), at 16 samples a pixel. Each pixel's
+samples stop at a surface in the proportion of its opacity, and pass it otherwise, so the balls
+behind show through, blended (at 4 samples a pixel, what is seen through both sides of the box is
+grainy);
 the shadows are as light as the surfaces are clear. The outlines take a surface at least half
 opaque as there: the pane is outlined and hides the ball's outline behind it, while the glass
 draws no line of its own and shows the ball's." \
