@@ -343,6 +343,7 @@ class FrameRenderer {
         for (int s = 0; s < scene_.image.spp; ++s) {
             // 1. One primary ray per pixel of the 4x4 block, all for sample s.
             camera_rays(scratch, bx, by, s);
+            if (partial_) set_thresholds(scratch, bx, by, s);
             scratch.primary_rays += count;
             bool met_partial = false;
             traced(scratch, [&] {
@@ -492,12 +493,17 @@ class FrameRenderer {
             }
         }
         scratch.centre = stratum_centre(strata, s);
-        if (partial_) {
-            const float u = sample_threshold(s, settings.spp);
-            for (int lane = 0; lane < kPacketSize; ++lane)
-                scratch.rays.ray.id[lane] =
-                    threshold_id(u, camera_stream(bx + lane % kBlockSize, by + lane / kBlockSize));
-        }
+    }
+
+    /// Gives the camera rays of sample s of the block at (bx, by) their opacity thresholds
+    /// (renderer/opacity.h), for a scene with partly transparent surfaces.
+    /// Tricky: not inlined, and called only for such scenes: in camera_rays(), it made that too
+    /// large for GCC to inline.
+    [[gnu::noinline]] void set_thresholds(Scratch& scratch, int bx, int by, int s) const {
+        const float u = sample_threshold(s, scene_.image.spp);
+        for (int lane = 0; lane < kPacketSize; ++lane)
+            scratch.rays.ray.id[lane] =
+                threshold_id(u, camera_stream(bx + lane % kBlockSize, by + lane / kBlockSize));
     }
 
     /// Traces the camera rays of the packet again, as outline probes see the scene (a partly
