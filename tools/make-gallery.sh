@@ -163,7 +163,7 @@ shadows and the outlines are found as with a perspective camera." \
   "$(render isometric)"
 section "Spot lights" spotlight.png \
   "Suzanne on a plinth under two spot lights: a soft-edged pool of light on the floor, and on the wall a hard-edged circle holding her shadow, the darkness around both cross-hatched" \
-  "Two spot lights (\`"type": "spot"\`, see [the lights](scene-format.md#lights)) and little
+  "Two spot lights (type \`spot\`, see [the lights](scene-format.md#lights)) and little
 ambient light: the key light's cone of 34 degrees fades over its outer part (\`blend\` 0.45), so
 the hatching thickens smoothly at the edge of its pool on the floor; the blue light's cone of 26
 degrees has a hard edge (\`blend\` 0) and throws Suzanne's shadow inside its circle on the wall.
