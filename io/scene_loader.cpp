@@ -311,10 +311,8 @@ class SceneReader {
     static glm::vec3 spot_direction(JsonFields& f, glm::vec3 position) {
         if (f.has("direction") && f.has("look_at"))
             f.fail(f.pointer_to("look_at"), "give \"direction\" or \"look_at\", not both");
-        if (!f.has("look_at")) {
-            if (!f.has("direction")) f.require_one_of({"direction", "look_at"});
-            return light_direction(f);
-        }
+        f.require_one_of({"direction", "look_at"});
+        if (!f.has("look_at")) return light_direction(f);
         const glm::vec3 forward = f.vec3("look_at", position) - position;
         if (!(glm::length(forward) > 1e-6f))
             f.fail(f.pointer_to("look_at"), "must differ from position");

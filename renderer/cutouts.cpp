@@ -16,7 +16,7 @@ namespace inkgrid {
 
 bool Cutouts::needed(const Scene& scene) {
     return std::any_of(scene.materials.begin(), scene.materials.end(), [](const Material& m) {
-        return m.cutout != kNoTexture || m.opacity < 1.0f;
+        return m.cutout != kNoTexture || m.partly_transparent();
     });
 }
 
@@ -38,18 +38,16 @@ Cutouts::Cutouts(const Scene& scene, int threads) : scene_(scene) {
     materials_.resize(scene.materials.size());
     for (std::size_t m = 0; m < scene.materials.size(); ++m) {
         const Material& material = scene.materials[m];
-        materials_[m].opacity = material.opacity;
+        MaterialCutout& cutout = materials_[m];
+        cutout.opacity = material.opacity;
         if (material.cutout == kNoTexture) continue;
         const auto t = std::size_t(material.cutout);
         if (material.cutout < 0 || t >= scene.textures.size() || mask_of_texture[t] < 0)
             throw std::invalid_argument("material \"" + material.name +
                                         "\": its cut-out is not a coverage texture");
-        materials_[m] = {&masks_[std::size_t(mask_of_texture[t])],
-                         material.cutout_scale,
-                         material.cutout_offset,
-                         material.cutout_threshold,
-                         material.opacity,
-                         material.cutout_soft};
+        cutout.mask = &masks_[std::size_t(mask_of_texture[t])];
+        cutout.scale = material.cutout_scale, cutout.offset = material.cutout_offset;
+        cutout.threshold = material.cutout_threshold, cutout.soft = material.cutout_soft;
     }
     on_object_.resize(scene.objects.size());
     for (std::size_t o = 0; o < scene.objects.size(); ++o) {

@@ -346,10 +346,8 @@ class FrameRenderer {
             if (partial_) set_thresholds(scratch, bx, by, s);
             scratch.primary_rays += count;
             bool met_partial = false;
-            traced(scratch, [&] {
-                embree_.intersect(active, scratch.rays, true, options_.packet_call,
-                                  partial_ ? &met_partial : nullptr);
-            });
+            traced(scratch,
+                   [&] { intersect(active, scratch.rays, partial_ ? &met_partial : nullptr); });
 
             // 2. Surface points of the hits, and shadow rays towards every light.
             scratch.textured = scratch.textured_spheres = 0;
@@ -777,8 +775,9 @@ class FrameRenderer {
         }
     }
 
-    void intersect(const LaneMask& active, RayHitPacket& rays) const {
-        embree_.intersect(active, rays, true, options_.packet_call);
+    /// `met_partial`: as EmbreeScene::intersect() sets it.
+    void intersect(const LaneMask& active, RayHitPacket& rays, bool* met_partial = nullptr) const {
+        embree_.intersect(active, rays, true, options_.packet_call, met_partial);
     }
 
     /// Shadow rays of every lane towards a point or spot light at `light`, or along the unit
@@ -841,20 +840,19 @@ class FrameRenderer {
         const Light& light = scene_.lights[l];
         LaneMask active{};
         // The light's kind is a template argument, so that the lane loop has no branch left.
-        const SpotCone& cone = spots_[l];
-        LaneFloats& lift = scratch.lift_amount;
+        const auto fill_rays = [&]<LightType kType>(glm::vec3 at) {
+            shadow_rays<kType>(scratch.lanes, at, spots_[l], shadow, out, active,
+                               scratch.lift_amount);
+        };
         switch (light.type) {
         case LightType::point:
-            shadow_rays<LightType::point>(scratch.lanes, light.position, cone, shadow, out, active,
-                                          lift);
+            fill_rays.template operator()<LightType::point>(light.position);
             break;
         case LightType::spot:
-            shadow_rays<LightType::spot>(scratch.lanes, light.position, cone, shadow, out, active,
-                                         lift);
+            fill_rays.template operator()<LightType::spot>(light.position);
             break;
         case LightType::directional:
-            shadow_rays<LightType::directional>(scratch.lanes, -glm::normalize(light.direction),
-                                                cone, shadow, out, active, lift);
+            fill_rays.template operator()<LightType::directional>(-glm::normalize(light.direction));
             break;
         }
         std::int64_t count = 0;
