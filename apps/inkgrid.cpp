@@ -98,6 +98,7 @@ struct RenderArgs {
     bool no_floor = false;
     bool orthographic = false;
     std::string texture_memory; ///< empty: limits::kDefaultTextureBudgetMB
+    std::string save_scene;     ///< a model file's scene, written as a scene file; empty: none
 };
 
 struct AovOutput {
@@ -172,19 +173,23 @@ std::filesystem::path file_identity(const std::filesystem::path& path) {
 /// Refuses two images written to one file: the second would silently replace the first. An
 /// empty `output`: the image goes to standard output.
 void check_outputs_distinct(const std::filesystem::path& output,
-                            const std::vector<AovOutput>& aov_outputs) {
+                            const std::vector<AovOutput>& aov_outputs,
+                            const std::filesystem::path& scene_file) {
     std::vector<std::pair<std::filesystem::path, std::string>> seen;
-    if (!output.empty()) seen.emplace_back(file_identity(output), "the image (-o)");
-    for (const AovOutput& a : aov_outputs) {
-        const std::string what = "--aov " + std::string(aov_info(a.aov).name);
-        const std::filesystem::path identity = file_identity(a.path);
+    const auto add = [&](const std::filesystem::path& path, const std::string& what) {
+        const std::filesystem::path identity = file_identity(path);
         for (const auto& [other, other_what] : seen)
             if (other == identity)
-                throw InputError(a.path.string(), "",
-                                 "named for two images, " + other_what + " and " + what +
-                                     ": give each its own file");
+                throw InputError(path.string(), "",
+                                 std::string("named for two ") +
+                                     (path == scene_file ? "outputs, " : "images, ") + other_what +
+                                     " and " + what + ": give each its own file");
         seen.emplace_back(identity, what);
-    }
+    };
+    if (!output.empty()) add(output, "the image (-o)");
+    for (const AovOutput& a : aov_outputs)
+        add(a.path, "--aov " + std::string(aov_info(a.aov).name));
+    if (!scene_file.empty()) add(scene_file, "--save-scene");
 }
 
 /// Checks the outputs before rendering: each path, or standard output for -o -.
@@ -212,13 +217,22 @@ void check_outputs(const RenderArgs& args, const std::vector<AovOutput>& aovs) {
                              "file");
         check_output_path(a.path);
     }
+    if (!args.save_scene.empty()) {
+        if (args.save_scene == kStandardOutputArg)
+            throw InputError("--save-scene", "-", "expected a file name, such as scene.json");
+        check_writable_file(args.save_scene);
+    }
     check_outputs_distinct(to_stdout ? std::filesystem::path() : std::filesystem::path(args.output),
-                           aovs);
+                           aovs, args.save_scene);
 }
 
 /// The command line's --up, --view, --no-floor, --orthographic and --smooth-angle, which only a
 /// model file takes.
 ModelView model_view(const RenderArgs& args, bool model) {
+    if (!model && !args.save_scene.empty())
+        throw InputError("--save-scene", "",
+                         "applies to a model file (.obj) only: it writes the scene inkgrid makes "
+                         "for the model, and a scene file is one already");
     if (!model && !args.smooth_angle.empty())
         throw InputError("--smooth-angle", "",
                          "applies to a model file (.obj) only: in a scene, give the mesh a "
@@ -377,6 +391,15 @@ int run_render(const RenderArgs& args, const InterruptHandler& interrupt) {
 
     threads_to_use("inkgrid", args.threads, "the render uses");
 
+    // Before the render, so that a render that fails or is stopped leaves the scene to edit.
+    if (!args.save_scene.empty()) {
+        const std::string text = model_scene_text(args.scene, view, scene, args.save_scene);
+        FileBatch batch;
+        batch.add(args.save_scene,
+                  {reinterpret_cast<const unsigned char*>(text.data()), text.size()});
+        batch.commit();
+    }
+
     // The meshes are loaded already; what they take counts against the budget all the same.
     const MemoryReservation meshes(&memory, scene_mesh_bytes(scene), "the scene's meshes");
 
@@ -431,8 +454,9 @@ int run_render(const RenderArgs& args, const InterruptHandler& interrupt) {
     write_outputs(args, result, rgba, aov_outputs);
     // Where the image went: from another folder, 'inkgrid.sh render' writes it to that one.
     const std::size_t n = aov_outputs.size();
-    const std::string also =
+    std::string also =
         n == 0 ? "" : " and " + std::to_string(n) + " AOV image" + (n == 1 ? "" : "s");
+    if (!args.save_scene.empty()) also += ", and the scene " + printable(args.save_scene);
     std::fprintf(stderr, "%s; wrote %s%s\n", summary_line(scene, result.stats).c_str(),
                  printable(output).c_str(), also.c_str());
     return 0;
@@ -573,6 +597,11 @@ int main(int argc, char** argv) {
     render_cmd->add_flag("--transparent", args.transparent,
                          "Write the image with an alpha channel and without the scene's "
                          "background, for compositing (.png, .tif or .exr)");
+    render_cmd
+        ->add_option("--save-scene", args.save_scene,
+                     "For a model file: also write the scene drawn as a scene file, to edit and "
+                     "render again (the same image)")
+        ->check(not_empty("an empty value: give a file name such as scene.json"));
     render_cmd->add_flag("--partial", args.partial,
                          "When interrupted (SIGINT, SIGTERM), write the finished tiles to the "
                          "output anyway (unfinished ones black, or transparent with "

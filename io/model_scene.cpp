@@ -1,8 +1,10 @@
 #include "io/model_scene.h"
 
+#include "hatch/pattern.h"
 #include "io/input_file.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -79,7 +81,118 @@ Bounds bounds_of(const Mesh& mesh) {
     return b;
 }
 
+/// The model scene as load_model_scene() reads it, its camera and lights not yet placed: the
+/// model in `file`, which stays in the file's own coordinates until the loader fits it.
+nlohmann::ordered_json model_json(const std::string& file, const ModelView& view) {
+    nlohmann::ordered_json scene = nlohmann::ordered_json::parse(kModelScene);
+    nlohmann::ordered_json& model = scene["objects"][0];
+    model["file"] = file;
+    // The model's creases are inked at this angle, and so shaded (a mesh's smooth_angle follows
+    // its crease_angle); the floor has none.
+    model["outline"] = {{"crease_angle", view.smooth_angle_degrees}};
+    if (!view.floor) scene["objects"].erase(1);
+    const double* rotate = up_axis(view.up)->rotate;
+    model["transform"]["rotate"] = {rotate[0], rotate[1], rotate[2]};
+    model["fit"] = true; // in double precision, before the rounding to float
+    return scene;
+}
+
+/// A float as the double of its shortest decimal form, which JSON prints as that form ("0.1",
+/// not "0.10000000149011612") and which reads back as the same float.
+double shortest(float value) {
+    char text[32];
+    const auto end = std::to_chars(text, text + sizeof text, value).ptr;
+    double result = 0.0;
+    std::from_chars(text, end, result);
+    return result;
+}
+
+nlohmann::ordered_json vector_json(glm::vec3 v) {
+    return {shortest(v.x), shortest(v.y), shortest(v.z)};
+}
+
+/// The path of `file` as a scene file in `scene_file`'s folder names it: relative, so that the
+/// two can move together, unless they have no folder in common but the root.
+std::string path_from(const std::filesystem::path& file, const std::filesystem::path& scene_file) {
+    const std::filesystem::path target = std::filesystem::absolute(file).lexically_normal();
+    const std::filesystem::path folder =
+        std::filesystem::absolute(scene_file).lexically_normal().parent_path();
+    const auto first_below_root = [](const std::filesystem::path& p) {
+        auto part = p.begin();
+        return part == p.end() || ++part == p.end() ? std::filesystem::path() : *part;
+    };
+    if (first_below_root(target) != first_below_root(folder)) return target.generic_string();
+    const std::filesystem::path relative = target.lexically_relative(folder);
+    return (relative.empty() ? target : relative).generic_string();
+}
+
+/// JSON as a person would write it: two spaces an indent, and an array of numbers on one line.
+std::string readable(const nlohmann::ordered_json& json) {
+    const std::string text = json.dump(2);
+    std::string out;
+    bool in_string = false; // a path may hold "[1,2]" too
+    for (std::size_t i = 0; i < text.size();) {
+        if (in_string && text[i] == '\\') { // an escape, and what it escapes
+            out.append(text, i, 2);
+            i += 2;
+            continue;
+        }
+        if (text[i] == '"') in_string = !in_string;
+        const std::size_t end = text.find(']', i);
+        if (!in_string && text[i] == '[' && end != std::string::npos &&
+            text.find_first_not_of("0123456789.-+e, \n", i + 1) == end) {
+            // The array's numbers, without the line breaks and indents between them.
+            out += '[';
+            for (std::size_t k = i + 1; k < end; ++k)
+                if (text[k] == ',')
+                    out += ", ";
+                else if (text[k] != ' ' && text[k] != '\n')
+                    out += text[k];
+            out += ']';
+            i = end + 1;
+        } else {
+            out += text[i++];
+        }
+    }
+    return out + "\n";
+}
+
 } // namespace
+
+std::string model_scene_text(const std::filesystem::path& model, const ModelView& view,
+                             const Scene& scene, const std::filesystem::path& scene_file) {
+    nlohmann::ordered_json json;
+    const Camera& c = scene.camera;
+    json["camera"] = {{"position", vector_json(c.position)},
+                      {"look_at", vector_json(c.look_at)},
+                      {"up", vector_json(c.up)},
+                      {"fov", shortest(c.fov_degrees)}};
+    if (c.projection == Projection::orthographic) {
+        json["camera"]["projection"] = "orthographic";
+        json["camera"]["height"] = shortest(c.view_height);
+    }
+    const nlohmann::ordered_json drawn = model_json(path_from(model, scene_file), view);
+    for (const auto& [key, value] : drawn.items()) json[key] = value;
+    json["image"] = {
+        {"width", scene.image.width}, {"height", scene.image.height}, {"spp", scene.image.spp}};
+    // The lines' width is relative to the height the scene asks for, which now is the height
+    // drawn: the same width in pixels, by the same product the renderer takes.
+    const int reference = scene.outline.reference_height;
+    if (reference > 0)
+        json["outline"]["width"] = shortest(json["outline"]["width"].get<float>() *
+                                            (float(scene.image.height) / float(reference)));
+    if (view.up == ModelView{}.up) json["objects"][0].erase("transform");
+    for (std::size_t i = 0; i < scene.lights.size(); ++i)
+        json["lights"][i]["position"] = vector_json(scene.lights[i].position);
+    const Object& fitted = scene.objects.front();
+    json["styles"]["model"]["pattern"] = hatch::to_column(scene.styles[fitted.style].hatch.pattern);
+    // Without MTL materials the model is drawn in "model"; a "material" key would ignore them.
+    if (fitted.mesh.materials.empty()) json["objects"][0]["material"] = "model";
+    for (std::size_t i = 0; i < scene.objects.size(); ++i)
+        if (!scene.styles[scene.objects[i].style].outline.enabled)
+            json["objects"][i]["outline"]["enabled"] = false;
+    return readable(json);
+}
 
 std::optional<std::string> model_view_problem(const ModelView& view) {
     if (!up_axis(view.up))
@@ -151,18 +264,8 @@ bool is_model_file(const std::filesystem::path& path) {
 LoadedScene load_model_scene(const std::filesystem::path& path, const LoadOptions& options,
                              const ModelView& view) {
     if (const auto problem = model_view_problem(view)) throw std::invalid_argument(*problem);
-    nlohmann::json scene = nlohmann::json::parse(kModelScene);
-    nlohmann::json& model = scene["objects"][0];
-    model["file"] = path.string();
-    // The model's creases are inked at this angle, and so shaded (a mesh's smooth_angle follows
-    // its crease_angle); the floor has none.
-    model["outline"] = {{"crease_angle", view.smooth_angle_degrees}};
-    if (!view.floor) scene["objects"].erase(1);
-    const double* rotate = up_axis(view.up)->rotate;
-    model["transform"]["rotate"] = {rotate[0], rotate[1], rotate[2]};
-    LoadOptions fitted_options = options;
-    fitted_options.fit_meshes = true; // in double precision, before the rounding to float
-    LoadedScene loaded = parse_scene(scene.dump(), path.string(), "", fitted_options);
+    const nlohmann::ordered_json scene = model_json(path.string(), view);
+    LoadedScene loaded = parse_scene(scene.dump(), path.string(), "", options);
     Object& fitted = loaded.scene.objects.front();
     // The model keeps its MTL materials when it has any; a mesh without them is drawn in "model"
     // rather than the default grey, which is darker.
@@ -172,17 +275,6 @@ LoadedScene load_model_scene(const std::filesystem::path& path, const LoadOption
                                        [](const Material& m) { return m.name == "model"; });
         fitted.material = std::uint32_t(grey - materials.begin());
     }
-    // The loader fitted the mesh to a unit box about its centre in double precision, and turned
-    // it up; this sets its base on the floor (and scales it again, a no-op but for rounding).
-    const Bounds box = bounds_of(fitted.mesh);
-    const glm::dvec3 size = box.high - box.low;
-    // Never 0: the OBJ loader refuses a mesh without a triangle of some area.
-    const double largest = std::max({size.x, size.y, size.z});
-    const double scale = 1.0 / largest;
-    const glm::dvec3 base((box.low.x + box.high.x) * 0.5, box.low.y,
-                          (box.low.z + box.high.z) * 0.5);
-    for (glm::vec3& p : fitted.mesh.positions) p = glm::vec3((glm::dvec3(p) - base) * scale);
-    fitted.translation = glm::vec3((glm::dvec3(fitted.translation) - base) * scale);
 
     // The lights turn with the camera, as a turntable's stay with its camera while the model
     // turns: the model is lit alike, from the viewer's upper left, from every side.

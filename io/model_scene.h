@@ -48,6 +48,15 @@ LoadedScene load_model_scene(const std::filesystem::path& path, const LoadOption
 /// scene's image size as it is now: for a width and height other than the scene's.
 void frame_model(Scene& scene, const ModelView& view = {});
 
+/// The text of a scene file that draws what `scene` draws: a scene from load_model_scene() of
+/// `model` with `view`, after any changes to its image size and samples, its camera (framed
+/// again, frame_model()), the model's pattern and the styles' outlines. For a user to edit:
+/// numbers are written in their shortest exact form, and the model is named from the folder of
+/// `scene_file`, where the text is to be written (by its absolute path when no relative path
+/// leads there). Rendered, it gives the same image, to the bit.
+std::string model_scene_text(const std::filesystem::path& model, const ModelView& view,
+                             const Scene& scene, const std::filesystem::path& scene_file);
+
 /// Whether `path` names a model file (.obj) rather than a scene file.
 bool is_model_file(const std::filesystem::path& path);
 

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -380,6 +381,7 @@ class SceneReader {
             object.style = add_style(std::move(own));
         }
         const bool names_material = f.has("material");
+        bool fit = false; // a mesh placed as a model file alone is (fit_model())
         object.material = names_material ? material_index(*f.get("material"),
                                                           f.pointer_to("material"), object.name)
                                          : default_material_;
@@ -416,8 +418,8 @@ class SceneReader {
             // By default an edge is shaded as a crease where the object's outline draws one.
             const float smooth_angle = float(f.number(
                 "smooth_angle", scene_.styles[object.style].outline.crease_degrees, 0.0, 180.0));
-            ObjMesh obj =
-                load_obj(path, {.fit_unit_box = options_.fit_meshes, .smooth_angle = smooth_angle});
+            fit = f.boolean("fit", false);
+            ObjMesh obj = load_obj(path, {.fit_unit_box = fit, .smooth_angle = smooth_angle});
             for (std::string& w : obj.warnings) warnings_.push_back(std::move(w));
             object.mesh = std::move(obj.mesh);
             if (!names_material && !obj.materials.empty()) {
@@ -445,12 +447,36 @@ class SceneReader {
         }
         f.finish();
 
-        if (object.kind == ShapeKind::mesh) {
+        if (fit) {
+            fit_model(object.mesh, transform);
+        } else if (object.kind == ShapeKind::mesh) {
             for (glm::vec3& p : object.mesh.positions) p = transform.point(p);
             for (glm::vec3& n : object.mesh.normals) n = transform.normal(n);
         }
         check_world_extent(object, pointer);
         scene_.objects.push_back(std::move(object));
+    }
+
+    /// A mesh with "fit": its points, read about the centre of their box and scaled to a
+    /// largest side of 1 in double precision, are turned by the transform's rotation, set with
+    /// the base of their box centred on the origin at a largest side of 1 again, and only then
+    /// scaled and moved: placed as 'inkgrid render model.obj' places a model, whatever its
+    /// units or place in its file.
+    static void fit_model(Mesh& mesh, const Transform& transform) {
+        glm::dvec3 low(std::numeric_limits<double>::infinity()), high(-low);
+        for (glm::vec3& p : mesh.positions) {
+            p = transform.rotation * p;
+            low = glm::min(low, glm::dvec3(p));
+            high = glm::max(high, glm::dvec3(p));
+        }
+        const glm::dvec3 size = high - low;
+        // Never 0: the OBJ loader refuses a mesh without a triangle of some area.
+        const double scale = 1.0 / std::max({size.x, size.y, size.z});
+        const glm::dvec3 base((low.x + high.x) * 0.5, low.y, (low.z + high.z) * 0.5);
+        for (glm::vec3& p : mesh.positions)
+            p = transform.scale * glm::vec3((glm::dvec3(p) - base) * scale) + transform.translation;
+        for (glm::vec3& n : mesh.normals)
+            n = glm::normalize(transform.rotation * n / transform.scale);
     }
 
     /// Every file value is in range, but sizes, scales and translations multiply: what Embree

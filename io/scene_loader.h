@@ -29,10 +29,6 @@ struct LoadOptions {
     /// Largest decoded size of the scene's textures together, MB (see
     /// limits::kDefaultTextureBudgetMB).
     std::size_t texture_budget_mb = limits::kDefaultTextureBudgetMB;
-    /// Each mesh file read about the centre of its box and scaled to a largest side of 1, in
-    /// double precision (ObjOptions::fit_unit_box): for load_model_scene(), which places the
-    /// model itself.
-    bool fit_meshes = false;
 };
 
 /// Loads a scene file. Paths inside it are relative to its folder. Throws InputError.

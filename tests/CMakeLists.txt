@@ -21,7 +21,7 @@ add_executable(test_render test_render_invariants.cpp test_phong.cpp test_scene_
                            test_model_scene.cpp test_vertex_normals.cpp test_image_rows.cpp test_cutouts.cpp test_camera.cpp test_opacity.cpp
                            render_helpers.cpp image_compare.cpp)
 target_link_libraries(test_render PRIVATE inkgrid::io inkgrid::renderer OpenImageIO::OpenImageIO
-                                          test_main inkgrid_warnings)
+                                          nlohmann_json::nlohmann_json test_main inkgrid_warnings)
 target_compile_definitions(test_render PRIVATE INKGRID_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 target_compile_definitions(test_render PRIVATE INKGRID_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 catch_discover_tests(test_render)

@@ -170,6 +170,8 @@ TEST_CASE("bad input: exit status 2, one line naming the file and the problem, n
     };
     const auto obj_nan = write_file("nan.obj", "v 0 0 0\nv 1 0 0\nv 0 1 nan\nf 1 2 3\n");
     const auto obj_bad = write_file("broken.obj", "v 0 0 0\nv 1 0 0\nf 1 2 7\n");
+    const std::string bunny = (kSource / "assets/models/bunny.obj").string();
+    const auto twice = scratch("twice.png");
     const std::vector<Case> cases = {
         {"{ \"objects\": [ ", "", "malformed JSON"},
         {R"({"objects": [], "lights": [{"type": "point", "positon": [0, 1, 0]}]})", "",
@@ -193,6 +195,13 @@ TEST_CASE("bad input: exit status 2, one line naming the file and the problem, n
          "--view: 0,90: the elevation must be from -89 to 89 degrees"},
         {"", "render " + obj_bad.string() + " --up w",
          "--up: w: unknown up axis \"w\" (expected y, z, x, -y, -z or -x)"},
+        {"", "render --save-scene s.json",
+         "--save-scene: applies to a model file (.obj) only: it writes the scene inkgrid makes"},
+        {"", "render " + bunny + " --save-scene -", "--save-scene: -: expected a file name"},
+        {"", "render " + bunny + " --save-scene /no/such/folder/s.json",
+         "folder /no/such/folder does not exist"},
+        {"", "render " + bunny + " -o " + twice.string() + " --save-scene " + twice.string(),
+         "named for two outputs, the image (-o) and --save-scene: give each its own file"},
         {R"({"objects": [{"type": "mesh", "file": "broken.obj"}]})", "",
          "broken.obj: line 3: face refers to vertex 7"},
         {R"({"objects": [], "image": {"width": 99999999}})", "", "/image/width"},
@@ -259,6 +268,35 @@ TEST_CASE("render MODEL.obj renders the model alone, framed on a floor", "[cli][
     REQUIRE(alpha.min.size() == 4);
     CHECK(alpha.min[3] == 0.0f);
     CHECK(alpha.max[3] == 1.0f);
+}
+
+TEST_CASE("a model's --save-scene writes its scene, which renders to the same file",
+          "[cli][model]") {
+    const auto drawn = scratch("saved-model.png"), again = scratch("saved-again.png");
+    const auto scene = scratch("saved-model.json");
+    std::filesystem::remove(scene);
+    const std::string options = " --width 90 --spp 1 --view 120,30 --pattern lines-uv -q";
+    const Run r = run("render " + (kSource / "assets/models/suzanne.obj").string() + options +
+                      " -o " + drawn.string() + " --save-scene " + scene.string());
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    CHECK_THAT(r.err, Matches("90x68, 1 spp, [^\n]+; wrote [^\n]+saved-model.png, and the "
+                              "scene [^\n]+saved-model.json\n"));
+    const Run s = run("render " + scene.string() + " -q -o " + again.string());
+    INFO(s.err);
+    REQUIRE(s.status == 0);
+    CHECK_THAT(s.err, Matches("90x68, 1 spp, [^\n]+; wrote [^\n]+saved-again.png\n"));
+    const auto bytes = [](const std::filesystem::path& path) {
+        std::ifstream in(path, std::ios::binary);
+        return std::string(std::istreambuf_iterator<char>(in), {});
+    };
+    CHECK(bytes(drawn).size() > 1000);
+    CHECK(bytes(drawn) == bytes(again)); // PNG writes the same pixels the same way
+    // A scene to edit: what the command line changed is in it.
+    const std::string text = bytes(scene);
+    CHECK_THAT(text, Contains(R"("width": 90)"));
+    CHECK_THAT(text, Contains(R"("pattern": "00111111")"));
+    CHECK_THAT(text, Contains(R"("fit": true)"));
 }
 
 TEST_CASE("the parser's messages for common option mistakes are plain", "[cli][error]") {

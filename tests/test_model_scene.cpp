@@ -1,4 +1,5 @@
 // 'inkgrid render model.obj': a model alone is fitted, framed and lit the same whatever its units.
+#include "hatch/pattern.h"
 #include "io/input_error.h"
 #include "io/model_scene.h"
 #include "renderer/surface_hit.h"
@@ -11,6 +12,7 @@
 #include <string>
 
 #include <glm/geometric.hpp>
+#include <nlohmann/json.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -312,4 +314,64 @@ TEST_CASE("a model with no area, or a broken one, is refused naming the file", "
                Contains("no.obj: no such file"));
     CHECK(is_model_file("x.OBJ"));
     CHECK_FALSE(is_model_file("x.json"));
+}
+
+TEST_CASE("a model's scene file draws the same picture, to the bit", "[model][scene][render]") {
+    // The block far out (1e8, where a float's step is 8 units), so that only a scene file that
+    // fits the model in double precision, as the model file is, can draw it the same.
+    const auto model = write_block("saved.obj", 1.0, {1e8, 1e8, -1e8});
+    std::filesystem::create_directories(kScratch.path() / "scenes");
+    const auto scene_file = kScratch.path() / "scenes" / "saved.json";
+    ModelView turned;
+    turned.up = "z", turned.azimuth_degrees = 200, turned.elevation_degrees = 35;
+    ModelView drawing;
+    drawing.orthographic = true, drawing.floor = false, drawing.smooth_angle_degrees = 20;
+    for (const ModelView& view : {ModelView{}, turned, drawing}) {
+        INFO("up " << view.up << ", azimuth " << view.azimuth_degrees);
+        Scene scene = load_model_scene(model, {}, view).scene;
+        // As the command line changes it: another size and shape, framed again, and a pattern.
+        scene.image.width = 150, scene.image.height = 130, scene.image.spp = 2;
+        frame_model(scene, view);
+        scene.styles[scene.objects[0].style].hatch.pattern = *hatch::parse_pattern("halftone");
+        const std::string text = model_scene_text(model, view, scene, scene_file);
+        const nlohmann::json json = nlohmann::json::parse(text);
+        CHECK(json["objects"][0]["file"] == "../saved.obj"); // from the scene file's folder
+        CHECK(json["objects"][0]["fit"] == true);
+        CHECK(json["styles"]["model"]["pattern"] == "00010111");
+        std::ofstream(scene_file) << text;
+        const LoadedScene saved = load_scene(scene_file);
+        CHECK(saved.warnings.empty());
+        const RenderResult a = render_with(scene, {Aov::object, Aov::outline});
+        const RenderResult b = render_with(saved.scene, {Aov::object, Aov::outline});
+        CHECK(test::identical(a.beauty, b.beauty));
+        CHECK(test::identical(*a.aov(Aov::object), *b.aov(Aov::object)));
+        CHECK(test::identical(*a.aov(Aov::outline), *b.aov(Aov::outline)));
+        // Not a picture that any scene would match: the model fills part of it, lines and all.
+        CHECK(model_pixels(*a.aov(Aov::object), false) > 150 * 130 / 10);
+    }
+}
+
+TEST_CASE("a scene file's fitted mesh is placed as a model file is, then moved", "[model][scene]") {
+    write_block("fit-me.obj", 1000.0, {5000.0, 20.0, -300.0}); // 2000 x 2000 x 1000 units
+    const auto scene_with = [](const std::string& mesh) {
+        const auto path = kScratch.path() / "fit.json";
+        std::ofstream(path) << R"({"objects": [)" + mesh + "]}";
+        return load_scene(path);
+    };
+    const Box box = box_of(scene_with(R"({"type": "mesh", "file": "fit-me.obj", "fit": true,
+        "transform": {"rotate": [-90, 0, 0], "scale": 3, "translate": [1, 2, 3]}})")
+                               .scene.objects[0]
+                               .mesh);
+    // Turned z up first (the file's 1000 of z is now the height), then a largest side of 1 with
+    // its base centred on the origin, then 3 times that, moved by (1, 2, 3).
+    CHECK(box.low.y == Approx(2.0f).margin(1e-5));
+    CHECK(box.high.y - box.low.y == Approx(1.5f).margin(1e-5));
+    CHECK(box.high.x - box.low.x == Approx(3.0f).margin(1e-5));
+    CHECK((box.low.x + box.high.x) * 0.5f == Approx(1.0f).margin(1e-5));
+    CHECK((box.low.z + box.high.z) * 0.5f == Approx(3.0f).margin(1e-5));
+    CHECK_THAT(test::input_error_of(
+                   [&] { scene_with(R"({"type": "mesh", "file": "fit-me.obj", "fit": "yes"})"); }),
+               Contains("/objects/0/fit: expected true or false"));
+    CHECK_THAT(test::input_error_of([&] { scene_with(R"({"type": "sphere", "fit": true})"); }),
+               Contains("/objects/0/fit: unknown key \"fit\""));
 }
