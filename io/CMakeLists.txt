@@ -13,7 +13,7 @@ configure_file(default_scene.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cp
 add_library(inkgrid_io
   json_fields.cpp outline_reader.cpp style_reader.cpp obj_checker.cpp obj_loader.cpp scene_loader.cpp
   image_file.cpp srgb8.cpp output_file.cpp input_file.cpp printable_text.cpp json_document.cpp texture_file.cpp
-  model_scene.cpp far_hatching.cpp plain_number.cpp texture_search.cpp vertex_normals.cpp
+  model_scene.cpp cylinder_mesh.cpp far_hatching.cpp plain_number.cpp texture_search.cpp vertex_normals.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/default_scene.cpp)
 add_library(inkgrid::io ALIAS inkgrid_io)
 target_include_directories(inkgrid_io PUBLIC ${PROJECT_SOURCE_DIR})

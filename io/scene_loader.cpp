@@ -1,5 +1,6 @@
 #include "io/scene_loader.h"
 
+#include "io/cylinder_mesh.h"
 #include "io/input_error.h"
 #include "io/input_file.h"
 #include "io/input_limits.h"
@@ -409,6 +410,23 @@ class SceneReader {
                 f.fail(f.pointer_to("size"), "all sizes must be > 0");
             object.mesh = make_box(center, size);
             object.translation = transform.point(center);
+        } else if (type == "cylinder") {
+            CylinderShape c;
+            c.center = f.vec3("center", c.center);
+            c.axis = f.vec3("axis", c.axis);
+            if (!(glm::length(c.axis) > 0)) f.fail(f.pointer_to("axis"), "must not be zero");
+            c.height = float(f.number("height", 1.0, 0.0, 1e12));
+            if (!(c.height > 0)) f.fail(f.pointer_to("height"), "must be > 0");
+            c.bottom_radius = float(f.number("radius", 0.5, 0.0, 1e12));
+            c.top_radius = float(f.number("top_radius", c.bottom_radius, 0.0, 1e12));
+            if (!(c.bottom_radius > 0 || c.top_radius > 0))
+                f.fail(f.pointer_to(f.has("top_radius") ? "top_radius" : "radius"),
+                       "radius and top_radius cannot both be 0");
+            c.segments = f.integer("segments", c.segments, 3, 4096);
+            c.caps = f.boolean("caps", c.caps);
+            object.mesh = make_cylinder(c);
+            object.translation = transform.point(c.center);
+            object.terminator_offset = kMeshTerminatorOffset; // its side is smooth
         } else if (type == "mesh") {
             const std::string relative = f.required_string("file");
             check_path_text(relative, f.pointer_to("file"));
@@ -442,8 +460,8 @@ class SceneReader {
                 object.mesh.materials.clear();
             }
         } else {
-            f.fail(f.pointer_to("type"),
-                   "unknown object type " + quote(type) + " (expected mesh, sphere, plane or box)");
+            f.fail(f.pointer_to("type"), "unknown object type " + quote(type) +
+                                             " (expected mesh, sphere, plane, box or cylinder)");
         }
         f.finish();
 

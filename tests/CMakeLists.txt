@@ -18,7 +18,7 @@ add_executable(test_render test_render_invariants.cpp test_phong.cpp test_scene_
                            test_self_intersection.cpp test_resource_limits.cpp test_mip_pyramid.cpp
                            test_unit_pow.cpp test_output_file.cpp test_sampling.cpp test_image_buffer.cpp
                            test_texture_sampler.cpp test_shadow_terminator.cpp test_srgb8.cpp
-                           test_model_scene.cpp test_vertex_normals.cpp test_image_rows.cpp test_cutouts.cpp test_camera.cpp test_opacity.cpp
+                           test_model_scene.cpp test_vertex_normals.cpp test_image_rows.cpp test_cutouts.cpp test_camera.cpp test_opacity.cpp test_cylinder.cpp
                            render_helpers.cpp image_compare.cpp)
 target_link_libraries(test_render PRIVATE inkgrid::io inkgrid::renderer OpenImageIO::OpenImageIO
                                           nlohmann_json::nlohmann_json test_main inkgrid_warnings)

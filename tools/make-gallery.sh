@@ -180,6 +180,14 @@ the shadows are as light as the surfaces are clear. The outlines take a surface 
 opaque as there: the pane is outlined and hides the ball's outline behind it, while the glass
 draws no line of its own and shows the ball's." \
   "$(render glass)"
+section "Cylinders and cones" still-life.png \
+  "A still life on a table: a red can, a green bottle, a blue cone and a yellow hexagonal pencil, cross-hatched, their shadows on the table and the wall" \
+  "Every object here but the table and the wall is a \`cylinder\` ([the format](scene-format.md#cylinder)):
+the can one, the bottle three (a body, a frustum without caps for its shoulder, and a neck), the
+cone one with a \`top_radius\` of 0. Their sides are smooth, so only their silhouettes and the
+creases at their caps are inked. The pencil has 6 \`segments\`, and its style draws creases from
+45 degrees, so its hexagonal faces are outlined; its tip is a six-sided cone." \
+  "$(render still-life)"
 section "The bunny in coloured light" bunny.png \
   "The Stanford bunny cross-hatched, with orange lines on its left and blue lines on its right" \
   "The Stanford bunny (\`../models/bunny.obj\`, scaled to about one unit) cross-hatched, under an
