@@ -18,8 +18,8 @@ add_library(inkgrid_io
 add_library(inkgrid::io ALIAS inkgrid_io)
 target_include_directories(inkgrid_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(inkgrid_io
-  PUBLIC inkgrid::renderer
-  PRIVATE nlohmann_json::nlohmann_json tinyobjloader::tinyobjloader OpenImageIO::OpenImageIO
+  PUBLIC inkgrid::renderer nlohmann_json::nlohmann_json
+  PRIVATE tinyobjloader::tinyobjloader OpenImageIO::OpenImageIO
           inkgrid_warnings)
 
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/assets/ DESTINATION ${CMAKE_INSTALL_DATADIR}/inkgrid)

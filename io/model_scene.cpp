@@ -1,6 +1,7 @@
 #include "io/model_scene.h"
 
 #include "hatch/pattern.h"
+#include "io/input_error.h"
 #include "io/input_file.h"
 
 #include <algorithm>
@@ -83,9 +84,10 @@ Bounds bounds_of(const Mesh& mesh) {
 
 /// The model scene as load_model_scene() reads it, its camera and lights not yet placed: the
 /// model in `file`, which stays in the file's own coordinates until the loader fits it.
-nlohmann::ordered_json model_json(const std::string& file, const ModelView& view) {
-    nlohmann::ordered_json scene = nlohmann::ordered_json::parse(kModelScene);
-    nlohmann::ordered_json& model = scene["objects"][0];
+template <class Json>
+Json model_json(const std::string& file, const ModelView& view) {
+    Json scene = Json::parse(kModelScene);
+    Json& model = scene["objects"][0];
     model["file"] = file;
     // The model's creases are inked at this angle, and so shaded (a mesh's smooth_angle follows
     // its crease_angle); the floor has none.
@@ -171,7 +173,7 @@ std::string model_scene_text(const std::filesystem::path& model, const ModelView
         json["camera"]["projection"] = "orthographic";
         json["camera"]["height"] = shortest(c.view_height);
     }
-    const nlohmann::ordered_json drawn = model_json(path_from(model, scene_file), view);
+    const auto drawn = model_json<nlohmann::ordered_json>(path_from(model, scene_file), view);
     for (const auto& [key, value] : drawn.items()) json[key] = value;
     json["image"] = {
         {"width", scene.image.width}, {"height", scene.image.height}, {"spp", scene.image.spp}};
@@ -191,7 +193,13 @@ std::string model_scene_text(const std::filesystem::path& model, const ModelView
     for (std::size_t i = 0; i < scene.objects.size(); ++i)
         if (!scene.styles[scene.objects[i].style].outline.enabled)
             json["objects"][i]["outline"]["enabled"] = false;
-    return readable(json);
+    try {
+        return readable(json);
+    } catch (const nlohmann::json::type_error&) { // what dump() says of a string not UTF-8
+        throw InputError(scene_file.string(), "",
+                         "cannot name the model: its path is not UTF-8, which a scene file must "
+                         "be (rename its file or folder)");
+    }
 }
 
 std::optional<std::string> model_view_problem(const ModelView& view) {
@@ -264,8 +272,9 @@ bool is_model_file(const std::filesystem::path& path) {
 LoadedScene load_model_scene(const std::filesystem::path& path, const LoadOptions& options,
                              const ModelView& view) {
     if (const auto problem = model_view_problem(view)) throw std::invalid_argument(*problem);
-    const nlohmann::ordered_json scene = model_json(path.string(), view);
-    LoadedScene loaded = parse_scene(scene.dump(), path.string(), "", options);
+    // Read as it is, not as text: the path need not be UTF-8, as JSON text must.
+    LoadedScene loaded =
+        read_scene(model_json<nlohmann::json>(path.string(), view), path.string(), "", options);
     Object& fitted = loaded.scene.objects.front();
     // The model keeps its MTL materials when it has any; a mesh without them is drawn in "model"
     // rather than the default grey, which is darker.

@@ -593,7 +593,11 @@ std::optional<std::string> image_settings_problem(const ImageSettings& image) {
 
 LoadedScene parse_scene(std::string_view text, const std::string& file,
                         const std::filesystem::path& base_dir, const LoadOptions& options) {
-    const Json root = parse_json_document(text, file);
+    return read_scene(parse_json_document(text, file), file, base_dir, options);
+}
+
+LoadedScene read_scene(const nlohmann::json& root, const std::string& file,
+                       const std::filesystem::path& base_dir, const LoadOptions& options) {
     return SceneReader(file, base_dir, options).read(root);
 }
 

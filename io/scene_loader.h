@@ -11,6 +11,8 @@
 #include <string_view>
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
+
 namespace inkgrid {
 
 struct LoadedScene {
@@ -41,6 +43,11 @@ LoadedScene load_scene_from_standard_input(const LoadOptions& options = {});
 /// Parses scene JSON text. `file` names it in messages; `base_dir` resolves relative paths.
 LoadedScene parse_scene(std::string_view text, const std::string& file,
                         const std::filesystem::path& base_dir, const LoadOptions& options = {});
+
+/// The same for a scene already parsed, or made in code: its strings are taken as bytes, so a
+/// path from the command line need not be UTF-8, as the text of a scene file must.
+LoadedScene read_scene(const nlohmann::json& root, const std::string& file,
+                       const std::filesystem::path& base_dir, const LoadOptions& options = {});
 
 /// What is wrong with a resolution and sample count (sides, pixels, spp, total samples; see
 /// io/input_limits.h), or nothing. For the scene's "image" and the command line's overrides.

@@ -375,3 +375,18 @@ TEST_CASE("a scene file's fitted mesh is placed as a model file is, then moved",
     CHECK_THAT(test::input_error_of([&] { scene_with(R"({"type": "sphere", "fit": true})"); }),
                Contains("/objects/0/fit: unknown key \"fit\""));
 }
+
+TEST_CASE("a model whose path is not UTF-8 renders, and its scene file is refused",
+          "[model][scene][error]") {
+    // Linux names files in bytes; a folder in Latin-1, as older systems wrote them.
+    const auto folder = kScratch.path() / "caf\xe9";
+    std::filesystem::create_directories(folder);
+    const auto block = write_block("latin.obj", 1.0, {0.0, 0.0, 0.0});
+    const auto model = folder / "latin.obj";
+    std::filesystem::rename(block, model);
+    const Scene scene = load_model_scene(model).scene;
+    CHECK(scene.objects[0].mesh.triangles.size() == 24);
+    CHECK_THAT(test::input_error_of(
+                   [&] { model_scene_text(model, {}, scene, kScratch.path() / "latin.json"); }),
+               Contains("latin.json: cannot name the model: its path is not UTF-8"));
+}
