@@ -723,7 +723,11 @@ int main(int argc, char** argv) {
         const nlohmann::json out = {{"threads", threads},        {"warmup_rounds", warmup},
                                     {"measured_rounds", frames}, {"workloads", rows},
                                     {"sweeps", sweeps},          {"methods_in_turn", methods}};
-        if (!json_path.empty()) write_text_file(json_path, out.dump(2) + "\n");
+        // A scene's file name need not be UTF-8, which JSON must: its stray bytes become U+FFFD.
+        if (!json_path.empty())
+            write_text_file(json_path,
+                            out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) +
+                                "\n");
     } catch (const std::exception& e) {
         std::fprintf(stderr, "inkgrid-bench: %s\n", e.what());
         return 1;

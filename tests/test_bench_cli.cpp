@@ -66,7 +66,8 @@ TEST_CASE("bench: --json holds every measured workload's figures", "[bench]") {
     CHECK(doc.at("methods_in_turn").is_null());
     const nlohmann::json& rows = doc.at("workloads");
     REQUIRE(rows.is_array());
-    REQUIRE(rows.size() == 1);
+    REQUIRE(rows.size() == 2);
+    CHECK(rows[1].at("workload") == "caf\uFFFD.json");
     const nlohmann::json& row = rows[0];
     CHECK(row.at("workload") == "kitchen 1spp");
     CHECK(row.at("width") == 640);
@@ -104,9 +105,14 @@ TEST_CASE("bench: --scene measures the user's scene files as written, and nothin
     const std::filesystem::path source = INKGRID_SOURCE_DIR;
     const auto path = scratch.path() / "scenes.json";
     const auto suzanne = source / "assets/scenes/suzanne.json";
+    // A file name in Latin-1, which the JSON names with U+FFFD for its stray byte.
+    const auto latin = scratch.path() / "caf\xe9.json";
+    std::ofstream(latin)
+        << R"({"image": {"width": 64, "height": 48}, "objects": [{"type": "sphere"}]})";
     // --quick with scenes: the few rounds of --quick, the user's scenes alone.
-    const auto run =
-        bench("--quick --scene '" + suzanne.string() + "' --json '" + path.string() + "'", 120);
+    const auto run = bench("--quick --scene '" + suzanne.string() + "' --scene '" + latin.string() +
+                               "' --json '" + path.string() + "'",
+                           120);
     REQUIRE(run.status == 0);
     CHECK_THAT(run.err, Contains("suzanne.json"));
     CHECK_THAT(run.err, !Contains("kitchen 1spp"));
@@ -117,7 +123,8 @@ TEST_CASE("bench: --scene measures the user's scene files as written, and nothin
     CHECK(doc.at("warmup_rounds") == 1);
     CHECK(doc.at("measured_rounds") == 2);
     const nlohmann::json& rows = doc.at("workloads");
-    REQUIRE(rows.size() == 1);
+    REQUIRE(rows.size() == 2);
+    CHECK(rows[1].at("workload") == "caf\uFFFD.json");
     const nlohmann::json& row = rows[0];
     CHECK(row.at("workload") == "suzanne.json");
     // The size and samples the file gives: 640x480 at 4 spp.
@@ -173,7 +180,8 @@ TEST_CASE("bench: with --threads 1 no speed-up is given, neither 0 nor a number"
     REQUIRE(run.status == 0);
     std::ifstream in(path);
     const nlohmann::json rows = nlohmann::json::parse(in).at("workloads");
-    REQUIRE(rows.size() == 1);
+    REQUIRE(rows.size() == 2);
+    CHECK(rows[1].at("workload") == "caf\uFFFD.json");
     const nlohmann::json& row = rows[0];
     CHECK(row.at("render_seconds").at("median").get<double>() > 0.0);
     for (const char* key : {"speedup_1_to_2_threads", "speedup_1_to_2_threads_rounds",
