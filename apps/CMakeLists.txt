@@ -1,4 +1,5 @@
-add_executable(inkgrid inkgrid.cpp byte_size.cpp interrupt.cpp progress.cpp pattern_chart.cpp)
+add_executable(inkgrid inkgrid.cpp byte_size.cpp interrupt.cpp progress.cpp pattern_chart.cpp
+                       model_sheet.cpp)
 target_link_libraries(inkgrid PRIVATE inkgrid::io inkgrid::renderer CLI11::CLI11 OpenImageIO::OpenImageIO
                                       inkgrid_warnings)
 target_compile_definitions(inkgrid PRIVATE INKGRID_VERSION="${PROJECT_VERSION}")

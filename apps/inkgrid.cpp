@@ -2,6 +2,7 @@
 #include "apps/byte_size.h"
 #include "apps/command_line.h"
 #include "apps/interrupt.h"
+#include "apps/model_sheet.h"
 #include "apps/pattern_chart.h"
 #include "apps/progress.h"
 #include "io/far_hatching.h"
@@ -91,10 +92,10 @@ struct RenderArgs {
     std::string max_memory; ///< empty: default_memory_limit()
     bool partial = false;
     bool transparent = false;
-    std::string up;           ///< empty: ModelView's default
-    std::string view;         ///< "AZIMUTH,ELEVATION", empty: ModelView's default
-    std::string smooth_angle; ///< degrees, empty: ModelView's default
-    std::string format;       ///< of the image on standard output (-o -); empty: png
+    std::string up;                 ///< empty: ModelView's default
+    std::vector<std::string> views; ///< "AZIMUTH,ELEVATION" each; none: ModelView's default
+    std::string smooth_angle;       ///< degrees, empty: ModelView's default
+    std::string format;             ///< of the image on standard output (-o -); empty: png
     bool no_floor = false;
     bool orthographic = false;
     std::string texture_memory; ///< empty: limits::kDefaultTextureBudgetMB
@@ -227,8 +228,8 @@ void check_outputs(const RenderArgs& args, const std::vector<AovOutput>& aovs) {
 }
 
 /// The command line's --up, --view, --no-floor, --orthographic and --smooth-angle, which only a
-/// model file takes.
-ModelView model_view(const RenderArgs& args, bool model) {
+/// model file takes: a view for each --view, or the default view.
+std::vector<ModelView> model_views(const RenderArgs& args, bool model) {
     if (!model && !args.save_scene.empty())
         throw InputError("--save-scene", "",
                          "applies to a model file (.obj) only: it writes the scene inkgrid makes "
@@ -237,11 +238,11 @@ ModelView model_view(const RenderArgs& args, bool model) {
         throw InputError("--smooth-angle", "",
                          "applies to a model file (.obj) only: in a scene, give the mesh a "
                          "\"smooth_angle\"");
-    if (!model && !(args.up.empty() && args.view.empty() && !args.no_floor && !args.orthographic))
-        throw InputError(!args.up.empty()     ? "--up"
-                         : !args.view.empty() ? "--view"
-                         : args.no_floor      ? "--no-floor"
-                                              : "--orthographic",
+    if (!model && !(args.up.empty() && args.views.empty() && !args.no_floor && !args.orthographic))
+        throw InputError(!args.up.empty()      ? "--up"
+                         : !args.views.empty() ? "--view"
+                         : args.no_floor       ? "--no-floor"
+                                               : "--orthographic",
                          "",
                          "applies to a model file (.obj) only: a scene places its own camera and "
                          "objects");
@@ -253,19 +254,6 @@ ModelView model_view(const RenderArgs& args, bool model) {
         if (const auto problem = model_view_problem(view))
             throw InputError("--up", args.up, *problem);
     }
-    if (!args.view.empty()) {
-        const std::size_t comma = args.view.find(',');
-        const auto azimuth =
-            comma == std::string::npos ? std::nullopt : plain_number(args.view.substr(0, comma));
-        const auto elevation =
-            comma == std::string::npos ? std::nullopt : plain_number(args.view.substr(comma + 1));
-        if (!azimuth || !elevation)
-            throw InputError("--view", args.view,
-                             "expected AZIMUTH,ELEVATION in degrees, such as 30,20");
-        view.azimuth_degrees = *azimuth, view.elevation_degrees = *elevation;
-        if (const auto problem = model_view_problem(view))
-            throw InputError("--view", args.view, *problem);
-    }
     if (!args.smooth_angle.empty()) {
         const auto degrees = plain_number(args.smooth_angle);
         if (!degrees)
@@ -275,7 +263,27 @@ ModelView model_view(const RenderArgs& args, bool model) {
         if (const auto problem = model_view_problem(view))
             throw InputError("--smooth-angle", args.smooth_angle, *problem);
     }
-    return view;
+    std::vector<ModelView> views;
+    for (const std::string& text : args.views) {
+        const std::size_t comma = text.find(',');
+        const auto azimuth =
+            comma == std::string::npos ? std::nullopt : plain_number(text.substr(0, comma));
+        const auto elevation =
+            comma == std::string::npos ? std::nullopt : plain_number(text.substr(comma + 1));
+        if (!azimuth || !elevation)
+            throw InputError("--view", text,
+                             "expected AZIMUTH,ELEVATION in degrees, such as 30,20");
+        views.push_back(view);
+        views.back().azimuth_degrees = *azimuth, views.back().elevation_degrees = *elevation;
+        if (const auto problem = model_view_problem(views.back()))
+            throw InputError("--view", text, *problem);
+    }
+    if (views.empty()) views.push_back(view);
+    if (views.size() > 1 && !args.save_scene.empty())
+        throw InputError("--save-scene", "",
+                         "takes one --view: a scene file has one camera, and this sheet has " +
+                             std::to_string(views.size()));
+    return views;
 }
 
 /// Applies the command line's overrides to a loaded scene. For a model file (`model`), --pattern
@@ -317,15 +325,21 @@ void apply_overrides(Scene& scene, const RenderArgs& args, bool model) {
         for (Style& style : scene.styles) style.outline.enabled = false;
 }
 
-std::string summary_line(const Scene& scene, const RenderStats& stats) {
+/// What the render made and how fast; `views` > 1 for a model sheet.
+std::string summary_line(const Scene& scene, const RenderStats& stats, std::size_t views) {
     const int threads = stats.threads;
     const double rays = double(stats.primary_rays + stats.shadow_rays + stats.probe_rays);
     const double seconds = stats.render_seconds;
-    char line[256];
-    std::snprintf(
-        line, sizeof line, "%dx%d, %d spp, %d thread%s: %.2f s, %.2f M rays, %.1f Mrays/s",
-        scene.image.width, scene.image.height, scene.image.spp, threads, threads == 1 ? "" : "s",
-        seconds, rays * 1e-6, seconds > 0 ? rays * 1e-6 / seconds : 0.0);
+    const std::string size =
+        std::to_string(scene.image.width) + "x" + std::to_string(scene.image.height);
+    const std::string picture = views == 1 ? size
+                                           : std::to_string(scene.image.width * int(views)) + "x" +
+                                                 std::to_string(scene.image.height) + " (" +
+                                                 std::to_string(views) + " views of " + size + ")";
+    char line[320];
+    std::snprintf(line, sizeof line, "%s, %d spp, %d thread%s: %.2f s, %.2f M rays, %.1f Mrays/s",
+                  picture.c_str(), scene.image.spp, threads, threads == 1 ? "" : "s", seconds,
+                  rays * 1e-6, seconds > 0 ? rays * 1e-6 / seconds : 0.0);
     return line;
 }
 
@@ -363,7 +377,8 @@ int run_render(const RenderArgs& args, const InterruptHandler& interrupt) {
     load_options.missing_texture =
         args.missing_texture == "magenta" ? MissingTexture::magenta : MissingTexture::error;
     const bool model = !args.scene.empty() && args.scene != "-" && is_model_file(args.scene);
-    const ModelView view = model_view(args, model);
+    const std::vector<ModelView> views = model_views(args, model);
+    const ModelView& view = views.front();
     LoadedScene loaded = args.scene.empty()  ? load_default_scene(load_options)
                          : args.scene == "-" ? load_scene_from_standard_input(load_options)
                          : model             ? load_model_scene(args.scene, load_options, view)
@@ -374,6 +389,13 @@ int run_render(const RenderArgs& args, const InterruptHandler& interrupt) {
     Scene& scene = loaded.scene;
     apply_overrides(scene, args, model);
     if (model) frame_model(scene, view); // for the picture's shape, if --width/--height changed it
+    const bool sheet = views.size() > 1;
+    if (sheet && std::size_t(scene.image.width) * views.size() > std::size_t(limits::kMaxImageSide))
+        throw InputError("--view", "",
+                         std::to_string(views.size()) + " views of " +
+                             std::to_string(scene.image.width) +
+                             " pixels make a sheet wider than " +
+                             std::to_string(limits::kMaxImageSide) + ": lower --width");
     // After --pattern, which may leave no lines to break up; a model is moved to the origin.
     if (!model)
         if (const auto far = far_hatching_warning(scene))
@@ -414,16 +436,23 @@ int run_render(const RenderArgs& args, const InterruptHandler& interrupt) {
     // user did not ask for it; it is reserved before rendering, so that it cannot fail after.
     if (args.transparent && std::ranges::find(options.aovs, Aov::alpha) == options.aovs.end())
         options.aovs.push_back(Aov::alpha);
-    const std::size_t rgba_bytes =
-        args.transparent
-            ? std::size_t(scene.image.width) * std::size_t(scene.image.height) * 4 * sizeof(float)
-            : 0;
+    const std::size_t rgba_bytes = args.transparent
+                                       ? std::size_t(scene.image.width) * views.size() *
+                                             std::size_t(scene.image.height) * 4 * sizeof(float)
+                                       : 0;
     MemoryReservation rgba_memory(&memory, rgba_bytes, "the transparent image");
+    const MemoryReservation sheet_memory(
+        &memory, sheet ? model_sheet_bytes(scene, views.size(), options) : 0, "the model sheet");
 
     ProgressPrinter printer(progress, args.quiet);
     RenderResult result;
     try {
-        result = render(scene, options);
+        result = sheet ? render_model_sheet(scene, views, options,
+                                            [&](std::size_t panel) {
+                                                progress.tiles_done = 0;
+                                                printer.begin_part(panel, views.size());
+                                            })
+                       : render(scene, options);
     } catch (const RenderCancelled&) {
         throw Interrupted{interrupt.signal()};
     }
@@ -457,8 +486,9 @@ int run_render(const RenderArgs& args, const InterruptHandler& interrupt) {
     std::string also =
         n == 0 ? "" : " and " + std::to_string(n) + " AOV image" + (n == 1 ? "" : "s");
     if (!args.save_scene.empty()) also += ", and the scene " + printable(args.save_scene);
-    std::fprintf(stderr, "%s; wrote %s%s\n", summary_line(scene, result.stats).c_str(),
-                 printable(output).c_str(), also.c_str());
+    std::fprintf(stderr, "%s; wrote %s%s\n",
+                 summary_line(scene, result.stats, views.size()).c_str(), printable(output).c_str(),
+                 also.c_str());
     return 0;
 }
 
@@ -546,8 +576,10 @@ int main(int argc, char** argv) {
                      "characters of 0/1 or one of " +
                          pattern_name_list())
         ->check(not_empty("an empty value: give 8 characters of 0 and 1 or a pattern's name"));
-    render_cmd->add_option("--aov", args.aovs,
-                           "Extra image NAME=FILE, NAME one of " + aov_name_list());
+    // One value an occurrence: a scene file after "--aov ink=FILE" is the scene, not an AOV.
+    render_cmd
+        ->add_option("--aov", args.aovs, "Extra image NAME=FILE, NAME one of " + aov_name_list())
+        ->allow_extra_args(false);
     render_cmd
         ->add_option("--missing-texture", args.missing_texture,
                      "A texture file that does not exist: 'error' stops, 'magenta' warns and "
@@ -575,10 +607,12 @@ int main(int argc, char** argv) {
                      "A model's axis that points up: y (default), z, x, -y, -z or -x")
         ->check(not_empty("an empty value: give y, z, x, -y, -z or -x, or leave the option out"));
     render_cmd
-        ->add_option("--view", args.view,
+        ->add_option("--view", args.views,
                      "Where the camera looks at a model from: AZIMUTH,ELEVATION in degrees, "
                      "round from its front towards the viewer's right (+x) and above it "
-                     "(default 30,20)")
+                     "(default 30,20); given more than once, a sheet of the views side by side, "
+                     "at one scale")
+        ->allow_extra_args(false)
         ->check(not_empty("an empty value: give AZIMUTH,ELEVATION such as 30,20, or leave the "
                           "option out"));
     render_cmd->add_flag("--no-floor", args.no_floor,

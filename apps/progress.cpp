@@ -28,6 +28,11 @@ void ProgressPrinter::stop() {
     if (terminal_) std::fprintf(stderr, "\r\033[K");
 }
 
+void ProgressPrinter::begin_part(std::size_t index, std::size_t count) {
+    parts_ = count;
+    part_ = index;
+}
+
 void ProgressPrinter::run() {
     using clock = std::chrono::steady_clock;
     const auto start = clock::now();
@@ -41,7 +46,8 @@ void ProgressPrinter::run() {
         const std::int64_t total = progress_.tiles_total.load();
         const std::int64_t done = progress_.tiles_done.load();
         if (total <= 0) continue;
-        const double fraction = double(done) / double(total);
+        const double fraction =
+            (double(part_.load()) + double(done) / double(total)) / double(parts_.load());
         const double elapsed = std::chrono::duration<double>(clock::now() - start).count();
         const double eta = fraction > 0 ? elapsed * (1.0 - fraction) / fraction : 0.0;
         if (terminal_) {

@@ -4,6 +4,7 @@
 
 #include "renderer/render.h"
 
+#include <atomic>
 #include <condition_variable>
 #include <mutex>
 #include <thread>
@@ -18,6 +19,9 @@ class ProgressPrinter {
     /// Stops printing and clears the updating line, at once: the printing thread waits on a
     /// condition, not in a sleep that would hold up the end of every render by up to a tick.
     void stop();
+    /// For a render in parts (a model sheet's panels): part `index` of `count` now renders, and
+    /// the progress is that of the whole.
+    void begin_part(std::size_t index, std::size_t count);
 
   private:
     void run();
@@ -28,6 +32,7 @@ class ProgressPrinter {
     bool stop_ = false; ///< guarded by mutex_
     std::thread thread_;
     bool terminal_ = false;
+    std::atomic<std::size_t> part_{0}, parts_{1};
 };
 
 } // namespace inkgrid

@@ -217,16 +217,28 @@ std::optional<std::string> model_view_problem(const ModelView& view) {
     return std::nullopt;
 }
 
-void frame_model(Scene& scene, const ModelView& view) {
+namespace {
+
+/// Where one view's camera stands to frame the model whole, before the views of a sheet agree on
+/// one scale.
+struct Framing {
+    glm::dvec3 centre, towards_camera;
+    double distance = 0.0;    ///< perspective: from the box's centre
+    double half_height = 0.0; ///< orthographic: half the view's height
+    double front = 0.0;       ///< how far the box reaches towards the camera from its centre
+};
+
+Framing framing_of(const Scene& scene, const ModelView& view) {
     if (const auto problem = model_view_problem(view)) throw std::invalid_argument(*problem);
     const Bounds box = bounds_of(scene.objects.front().mesh);
-    const glm::dvec3 centre = (box.low + box.high) * 0.5;
+    Framing f;
+    f.centre = (box.low + box.high) * 0.5;
     const double azimuth = glm::radians(view.azimuth_degrees);
     const double elevation = glm::radians(view.elevation_degrees);
-    const glm::dvec3 towards_camera(std::sin(azimuth) * std::cos(elevation), std::sin(elevation),
-                                    std::cos(azimuth) * std::cos(elevation));
-    const glm::dvec3 right = glm::normalize(glm::cross(-towards_camera, glm::dvec3(0, 1, 0)));
-    const glm::dvec3 up = glm::cross(right, -towards_camera);
+    f.towards_camera = glm::dvec3(std::sin(azimuth) * std::cos(elevation), std::sin(elevation),
+                                  std::cos(azimuth) * std::cos(elevation));
+    const glm::dvec3 right = glm::normalize(glm::cross(-f.towards_camera, glm::dvec3(0, 1, 0)));
+    const glm::dvec3 up = glm::cross(right, -f.towards_camera);
     const double tan_half_height = std::tan(glm::radians(0.5 * double(kFovDegrees)));
     const double tan_half_width =
         tan_half_height * double(scene.image.width) / double(scene.image.height);
@@ -234,35 +246,77 @@ void frame_model(Scene& scene, const ModelView& view) {
     // (from the centre) seen from distance d lies at depth d - q.towards, and at q.up and
     // q.right off the axis. An orthographic view, whose size does not change with distance,
     // needs the same margins: every corner within kFill of its half height and half width.
-    double distance = 0.0, half_height = 0.0, front = 0.0;
     for (int i = 0; i < 8; ++i) {
         const glm::dvec3 corner(i & 1 ? box.high.x : box.low.x, i & 2 ? box.high.y : box.low.y,
                                 i & 4 ? box.high.z : box.low.z);
-        const glm::dvec3 q = corner - centre;
-        const double in_front = glm::dot(q, towards_camera);
+        const glm::dvec3 q = corner - f.centre;
+        const double in_front = glm::dot(q, f.towards_camera);
         const double along_up = std::abs(glm::dot(q, up));
         const double along_right = std::abs(glm::dot(q, right));
-        distance = std::max({distance, in_front + along_up / (kFill * tan_half_height),
-                             in_front + along_right / (kFill * tan_half_width)});
-        front = std::max(front, in_front);
-        half_height = std::max({half_height, along_up / kFill,
-                                along_right / kFill * tan_half_height / tan_half_width});
+        f.distance = std::max({f.distance, in_front + along_up / (kFill * tan_half_height),
+                               in_front + along_right / (kFill * tan_half_width)});
+        f.front = std::max(f.front, in_front);
+        f.half_height = std::max({f.half_height, along_up / kFill,
+                                  along_right / kFill * tan_half_height / tan_half_width});
     }
-    Camera& camera = scene.camera;
+    return f;
+}
+
+/// The camera of `view` framed as `f` says.
+Camera camera_of(const Framing& f, const ModelView& view) {
+    Camera camera;
     camera.fov_degrees = kFovDegrees;
-    camera.look_at = glm::vec3(centre);
-    camera.position = glm::vec3(centre + towards_camera * distance);
+    camera.look_at = glm::vec3(f.centre);
+    camera.position = glm::vec3(f.centre + f.towards_camera * f.distance);
     camera.up = glm::vec3(0.0f, 1.0f, 0.0f);
     camera.projection = view.orthographic ? Projection::orthographic : Projection::perspective;
-    if (!view.orthographic) return;
-    camera.view_height = float(2.0 * half_height);
+    if (!view.orthographic) return camera;
+    camera.view_height = float(2.0 * f.half_height);
     // The rays leave a plane in front of the model, and high enough that the frame's lower
     // edge is above the floor (y = 0), which would otherwise cut it off below the horizon.
-    double back = front + 1.0;
+    double back = f.front + 1.0;
+    const double elevation = glm::radians(view.elevation_degrees);
     if (view.floor && std::sin(elevation) > 1e-3)
-        back = std::max(back,
-                        (half_height * std::cos(elevation) - centre.y) / std::sin(elevation) + 1.0);
-    camera.position = glm::vec3(centre + towards_camera * back);
+        back = std::max(
+            back, (f.half_height * std::cos(elevation) - f.centre.y) / std::sin(elevation) + 1.0);
+    camera.position = glm::vec3(f.centre + f.towards_camera * back);
+    return camera;
+}
+
+} // namespace
+
+void frame_model(Scene& scene, const ModelView& view) {
+    scene.camera = camera_of(framing_of(scene, view), view);
+}
+
+std::vector<Camera> frame_model_sheet(const Scene& scene, std::span<const ModelView> views) {
+    std::vector<Framing> framings;
+    double distance = 0.0, half_height = 0.0;
+    for (const ModelView& view : views) {
+        framings.push_back(framing_of(scene, view));
+        distance = std::max(distance, framings.back().distance);
+        half_height = std::max(half_height, framings.back().half_height);
+    }
+    std::vector<Camera> cameras;
+    for (std::size_t i = 0; i < views.size(); ++i) {
+        framings[i].distance = distance, framings[i].half_height = half_height;
+        cameras.push_back(camera_of(framings[i], views[i]));
+    }
+    return cameras;
+}
+
+void light_model(Scene& scene, const ModelView& view) {
+    // The lights turn with the camera, as a turntable's stay with its camera while the model
+    // turns: the model is lit alike, from the viewer's upper left, from every side.
+    const nlohmann::json lights = nlohmann::json::parse(kModelScene)["lights"];
+    const double turn = glm::radians(view.azimuth_degrees - ModelView{}.azimuth_degrees);
+    for (std::size_t i = 0; i < scene.lights.size(); ++i) {
+        const auto& at = lights.at(i).at("position");
+        const glm::dvec3 p(glm::vec3(at[0].get<float>(), at[1].get<float>(), at[2].get<float>()));
+        scene.lights[i].position =
+            glm::vec3(glm::dvec3(p.x * std::cos(turn) + p.z * std::sin(turn), p.y,
+                                 -p.x * std::sin(turn) + p.z * std::cos(turn)));
+    }
 }
 
 bool is_model_file(const std::filesystem::path& path) {
@@ -285,14 +339,7 @@ LoadedScene load_model_scene(const std::filesystem::path& path, const LoadOption
         fitted.material = std::uint32_t(grey - materials.begin());
     }
 
-    // The lights turn with the camera, as a turntable's stay with its camera while the model
-    // turns: the model is lit alike, from the viewer's upper left, from every side.
-    const double turn = glm::radians(view.azimuth_degrees - ModelView{}.azimuth_degrees);
-    for (Light& light : loaded.scene.lights) {
-        const glm::dvec3 p(light.position);
-        light.position = glm::vec3(glm::dvec3(p.x * std::cos(turn) + p.z * std::sin(turn), p.y,
-                                              -p.x * std::sin(turn) + p.z * std::cos(turn)));
-    }
+    light_model(loaded.scene, view);
     frame_model(loaded.scene, view);
     return loaded;
 }

@@ -6,7 +6,9 @@
 
 #include <filesystem>
 #include <optional>
+#include <span>
 #include <string>
+#include <vector>
 
 namespace inkgrid {
 
@@ -56,6 +58,15 @@ void frame_model(Scene& scene, const ModelView& view = {});
 /// leads there). Rendered, it gives the same image, to the bit.
 std::string model_scene_text(const std::filesystem::path& model, const ModelView& view,
                              const Scene& scene, const std::filesystem::path& scene_file);
+
+/// The cameras of a model sheet, one for each of `views` of a scene from load_model_scene():
+/// each framed as frame_model() frames it, but all at the distance (seen orthographically: the
+/// view's height) of the view that needs the most, so that the model is drawn at one scale in
+/// every panel. One view is framed as frame_model() frames it.
+std::vector<Camera> frame_model_sheet(const Scene& scene, std::span<const ModelView> views);
+
+/// Places the lights of a scene from load_model_scene() for `view`: they turn with the camera.
+void light_model(Scene& scene, const ModelView& view);
 
 /// Whether `path` names a model file (.obj) rather than a scene file.
 bool is_model_file(const std::filesystem::path& path);

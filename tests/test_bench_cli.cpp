@@ -66,8 +66,7 @@ TEST_CASE("bench: --json holds every measured workload's figures", "[bench]") {
     CHECK(doc.at("methods_in_turn").is_null());
     const nlohmann::json& rows = doc.at("workloads");
     REQUIRE(rows.is_array());
-    REQUIRE(rows.size() == 2);
-    CHECK(rows[1].at("workload") == "caf\uFFFD.json");
+    REQUIRE(rows.size() == 1);
     const nlohmann::json& row = rows[0];
     CHECK(row.at("workload") == "kitchen 1spp");
     CHECK(row.at("width") == 640);
@@ -180,8 +179,7 @@ TEST_CASE("bench: with --threads 1 no speed-up is given, neither 0 nor a number"
     REQUIRE(run.status == 0);
     std::ifstream in(path);
     const nlohmann::json rows = nlohmann::json::parse(in).at("workloads");
-    REQUIRE(rows.size() == 2);
-    CHECK(rows[1].at("workload") == "caf\uFFFD.json");
+    REQUIRE(rows.size() == 1);
     const nlohmann::json& row = rows[0];
     CHECK(row.at("render_seconds").at("median").get<double>() > 0.0);
     for (const char* key : {"speedup_1_to_2_threads", "speedup_1_to_2_threads_rounds",

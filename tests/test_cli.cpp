@@ -299,6 +299,44 @@ TEST_CASE("a model's --save-scene writes its scene, which renders to the same fi
     CHECK_THAT(text, Contains(R"("fit": true)"));
 }
 
+TEST_CASE("a model file's --view given more than once draws a sheet, its panels side by side",
+          "[cli][model]") {
+    const std::string bunny = (kSource / "assets/models/bunny.obj").string();
+    const auto single = scratch("sheet-single.png"), sheet = scratch("sheet.png");
+    const auto depth = scratch("sheet-depth.exr");
+    REQUIRE(run("render " + bunny + " --view 30,20 --width 80 --spp 1 -q -o " + single.string())
+                .status == 0);
+    // Two views the same: the same framing as alone, so each panel is the single render.
+    const Run r = run("render " + bunny + " --view 30,20 --view 30,20 --width 80 --spp 1 -q -o " +
+                      sheet.string() + " --aov depth=" + depth.string());
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    CHECK_THAT(r.err, Matches("160x60 \\(2 views of 80x60\\), 1 spp, [^\n]+; wrote [^\n]+sheet.png "
+                              "and 1 AOV image\n"));
+    const OIIO::ImageBuf one(single.string()), both(sheet.string()), far(depth.string());
+    REQUIRE(both.spec().width == 160);
+    REQUIRE(both.spec().height == 60);
+    CHECK(far.spec().width == 160);
+    for (const int x0 : {0, 80}) {
+        const auto panel = OIIO::ImageBufAlgo::cut(both, OIIO::ROI(x0, x0 + 80, 0, 60));
+        const auto diff = OIIO::ImageBufAlgo::compare(panel, one, 0.0f, 0.0f);
+        CHECK(diff.nfail == 0);
+        CHECK(diff.maxerror == 0.0);
+    }
+    // What a sheet cannot be.
+    const Run saved = run("render " + bunny + " --view 0,0 --view 90,0 -q -o " + sheet.string() +
+                          " --save-scene " + scratch("sheet.json").string());
+    CHECK(saved.status == 2);
+    CHECK_THAT(saved.err, Contains("--save-scene: takes one --view: a scene file has one camera, "
+                                   "and this sheet has 2"));
+    const Run wide =
+        run("render " + bunny + " --view 0,0 --view 90,0 --width 9000 -q -o " + sheet.string());
+    CHECK(wide.status == 2);
+    CHECK_THAT(
+        wide.err,
+        Contains("--view: 2 views of 9000 pixels make a sheet wider than 16384: lower --width"));
+}
+
 TEST_CASE("the parser's messages for common option mistakes are plain", "[cli][error]") {
     const struct {
         std::string args, message;

@@ -390,3 +390,48 @@ TEST_CASE("a model whose path is not UTF-8 renders, and its scene file is refuse
                    [&] { model_scene_text(model, {}, scene, kScratch.path() / "latin.json"); }),
                Contains("latin.json: cannot name the model: its path is not UTF-8"));
 }
+
+TEST_CASE("a model sheet's views are framed at one scale", "[model][render]") {
+    const auto path = write_block("sheet.obj", 1.0, {0.0, 0.0, 0.0}); // 1 x 1 x 0.5 fitted
+    ModelView front, top;
+    front.floor = top.floor = false;
+    front.orthographic = top.orthographic = true;
+    front.azimuth_degrees = top.azimuth_degrees = 0;
+    front.elevation_degrees = 0, top.elevation_degrees = 89;
+    Scene scene = load_model_scene(path, {}, front).scene;
+    scene.image.width = 160, scene.image.height = 120, scene.image.spp = 1;
+    // One view is framed as frame_model() frames it.
+    const ModelView one[] = {top};
+    frame_model(scene, top);
+    const Camera alone = scene.camera;
+    const Camera framed = frame_model_sheet(scene, one)[0];
+    CHECK(framed.position == alone.position);
+    CHECK(framed.view_height == alone.view_height);
+    // The model's width in pixels, from the object AOV: the block's 1 unit along x.
+    const auto model_width = [&](const Camera& camera) {
+        Scene s = scene;
+        s.camera = camera;
+        const RenderResult r = render_with(s, {Aov::object});
+        const Image& object = *r.aov(Aov::object);
+        int low = object.width, high = -1;
+        const glm::vec3 model = object_id_color(0);
+        for (int y = 0; y < object.height; ++y)
+            for (int x = 0; x < object.width; ++x) {
+                const float* p = object.at(x, y);
+                if (glm::length(glm::vec3(p[0], p[1], p[2]) - model) < 1e-4f)
+                    low = std::min(low, x), high = std::max(high, x);
+            }
+        return high - low + 1;
+    };
+    // Framed alone, the top view (the block 0.5 deep) is drawn larger than the front one.
+    frame_model(scene, front);
+    const int front_alone = model_width(scene.camera), top_alone = model_width(alone);
+    CHECK(top_alone > front_alone + 10);
+    // In a sheet both are at the scale of the view that needs the most room, the front one.
+    const ModelView views[] = {front, top};
+    const std::vector<Camera> sheet = frame_model_sheet(scene, views);
+    REQUIRE(sheet.size() == 2);
+    CHECK(sheet[0].view_height == sheet[1].view_height);
+    CHECK(model_width(sheet[0]) == front_alone);
+    CHECK(std::abs(model_width(sheet[1]) - front_alone) <= 1);
+}

@@ -209,6 +209,16 @@ model scaled to one unit and set on a paper floor, seen from 30° to its right a
 cross-hatched under a key light from the upper left. \`--view\` and \`--up\` turn the camera and
 the model." \
   "$shown_inkgrid render assets/models/bunny.obj -o $images/model-bunny.png --width 640"
+sheet_views="--orthographic --view 0,10 --view 90,10 --view 180,10 --view 270,10 --width 200 --height 200"
+# shellcheck disable=SC2086 # the views are separate arguments
+"$inkgrid" render assets/models/suzanne.obj -o "$images/model-sheet.png" $sheet_views --quiet 2>/dev/null
+section "A model sheet" model-sheet.png \
+  "Suzanne seen from the front, her left, behind and her right, side by side at one scale, cross-hatched on a paper floor" \
+  "A turnaround: \`--view\` given four times draws the model from each view, side by side, at the
+scale of the view that needs the most room, so that it is the same size in every panel
+([a sheet of views](../README.md#a-model-alone)). Parallel rays (\`--orthographic\`) keep the
+panels' proportions comparable, as on a model sheet." \
+  "$shown_inkgrid render assets/models/suzanne.obj -o $images/model-sheet.png $sheet_views"
 section "The example scene" example.png \
   "A red ball and the bunny on a lined floor" \
   "\`assets/scenes/example.json\`, the scene [the format reference](scene-format.md#assetsscenesexamplejson-explained) explains key by key." \
