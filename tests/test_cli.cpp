@@ -143,6 +143,24 @@ TEST_CASE("render a scene file with a pattern override", "[cli]") {
     CHECK(std::filesystem::exists(out));
 }
 
+TEST_CASE("a scene after an option that may repeat is the scene, not another value", "[cli]") {
+    const auto out = scratch("after-aov.png"), ink = scratch("after-aov-ink.exr");
+    std::filesystem::remove(out);
+    const std::string example = (kSource / "assets/scenes/example.json").string();
+    const Run r = run("render --aov ink=" + ink.string() + " " + example + " -o " + out.string() +
+                      " --width 80 --spp 1 -q");
+    INFO(r.err);
+    CHECK(r.status == 0);
+    CHECK(std::filesystem::exists(out));
+    CHECK(std::filesystem::exists(ink));
+    const std::string bunny = (kSource / "assets/models/bunny.obj").string();
+    const Run v =
+        run("render --view 10,20 " + bunny + " -o " + out.string() + " --width 80 --spp 1 -q");
+    INFO(v.err);
+    CHECK(v.status == 0);
+    CHECK_THAT(v.err, Contains("80x60, 1 spp"));
+}
+
 TEST_CASE("the kitchen's outlines, and --no-outlines", "[cli][outline]") {
     // Each run writes its own file: OpenImageIO caches images by name.
     const auto ink_of = [](const std::string& extra, const std::string& name) {
