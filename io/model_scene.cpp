@@ -83,7 +83,8 @@ Bounds bounds_of(const Mesh& mesh) {
 }
 
 /// The model scene as load_model_scene() reads it, its camera and lights not yet placed: the
-/// model in `file`, which stays in the file's own coordinates until the loader fits it.
+/// model in `file`, which stays in the file's own coordinates until the loader fits it. As
+/// nlohmann::json to read, as ordered_json to write with its keys in the template's order.
 template <class Json>
 Json model_json(const std::string& file, const ModelView& view) {
     Json scene = Json::parse(kModelScene);
