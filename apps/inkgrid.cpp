@@ -414,13 +414,9 @@ int run_render(const RenderArgs& args, const InterruptHandler& interrupt) {
     threads_to_use("inkgrid", args.threads, "the render uses");
 
     // Before the render, so that a render that fails or is stopped leaves the scene to edit.
-    if (!args.save_scene.empty()) {
-        const std::string text = model_scene_text(args.scene, view, scene, args.save_scene);
-        FileBatch batch;
-        batch.add(args.save_scene,
-                  {reinterpret_cast<const unsigned char*>(text.data()), text.size()});
-        batch.commit();
-    }
+    if (!args.save_scene.empty())
+        write_text_file(args.save_scene,
+                        model_scene_text(args.scene, view, scene, args.save_scene));
 
     // The meshes are loaded already; what they take counts against the budget all the same.
     const MemoryReservation meshes(&memory, scene_mesh_bytes(scene), "the scene's meshes");

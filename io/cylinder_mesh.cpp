@@ -2,8 +2,10 @@
 
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include <glm/geometric.hpp>
+#include <glm/vec2.hpp>
 
 namespace inkgrid {
 
@@ -19,12 +21,22 @@ Mesh make_cylinder(const CylinderShape& shape) {
     const float r0 = shape.bottom_radius, r1 = shape.top_radius;
     const int n = shape.segments;
 
+    // The angles round the axis, from behind (-front) through `right`, as (sine, cosine): the
+    // side's columns and the caps' rims, the first again at the end.
+    std::vector<glm::vec2> around(std::size_t(n) + 1);
+    for (int j = 0; j <= n; ++j) {
+        const double angle = std::numbers::pi * (2.0 * j / n - 1.0);
+        around[std::size_t(j)] = {float(std::sin(angle)), float(std::cos(angle))};
+    }
+    const auto out_at = [&](int j) {
+        return around[std::size_t(j)].x * right + around[std::size_t(j)].y * front;
+    };
+
     Mesh mesh;
     // The side: a column of two vertices per angle, the seam's column twice (u 0 and 1). The
     // normal leans along the axis as far as the radius shrinks over the height.
     for (int j = 0; j <= n; ++j) {
-        const double angle = std::numbers::pi * (2.0 * j / n - 1.0);
-        const glm::vec3 out = float(std::sin(angle)) * right + float(std::cos(angle)) * front;
+        const glm::vec3 out = out_at(j);
         const glm::vec3 normal = glm::normalize(out * shape.height + axis * (r0 - r1));
         const float u = float(j) / float(n);
         mesh.positions.push_back(bottom + r0 * out);
@@ -49,9 +61,8 @@ Mesh make_cylinder(const CylinderShape& shape) {
         mesh.normals.push_back(normal);
         mesh.uvs.emplace_back(0.5f, 0.5f);
         for (int j = 0; j < n; ++j) {
-            const double angle = std::numbers::pi * (2.0 * j / n - 1.0);
-            const float s = float(std::sin(angle)), c = float(std::cos(angle));
-            mesh.positions.push_back(centre + radius * (s * right + c * front));
+            const float s = around[std::size_t(j)].x, c = around[std::size_t(j)].y;
+            mesh.positions.push_back(centre + radius * out_at(j));
             mesh.normals.push_back(normal);
             mesh.uvs.emplace_back(0.5f + 0.5f * s, 0.5f - 0.5f * sign * c);
         }
